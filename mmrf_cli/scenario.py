@@ -1,0 +1,312 @@
+"""A scenario: the scene, the goal, the interference timeline and the limits of a run.
+
+These are plain frozen records; :mod:`mmrf_cli.scenario_loader` reads them from YAML (the format
+is documented in ``docs/scenario-format.md``) and checks them before anything runs.
+Lengths are metres, angles radians, times simulated seconds.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from enum import Enum
+from pathlib import Path
+
+from mmrf_cli.subtask import SubtaskRef
+
+#: Named colours a block or region may use, as RGBA in [0, 1].
+COLORS: dict[str, tuple[float, float, float, float]] = {
+    "red": (0.85, 0.15, 0.15, 1.0),
+    "green": (0.15, 0.7, 0.2, 1.0),
+    "blue": (0.15, 0.3, 0.85, 1.0),
+    "yellow": (0.95, 0.85, 0.1, 1.0),
+    "orange": (1.0, 0.55, 0.0, 1.0),
+    "purple": (0.55, 0.2, 0.75, 1.0),
+    "cyan": (0.1, 0.8, 0.85, 1.0),
+    "magenta": (0.9, 0.2, 0.7, 1.0),
+    "white": (0.95, 0.95, 0.95, 1.0),
+    "black": (0.1, 0.1, 0.1, 1.0),
+    "gray": (0.5, 0.5, 0.5, 1.0),
+    "brown": (0.55, 0.35, 0.15, 1.0),
+    "pink": (1.0, 0.6, 0.7, 1.0),
+}
+
+ROBOT_MODELS: tuple[str, ...] = ("panda",)
+
+
+class Clock(str, Enum):
+    """How thinking is charged on the simulated clock."""
+
+    MEASURED = "measured"
+    MODEL = "model"
+
+
+@dataclass(frozen=True)
+class Robot:
+    """The arm.
+
+    Attributes:
+        model: robot model name, one of :data:`ROBOT_MODELS`.
+        base: (x, y) of the robot base on the table [m].
+        speed: fraction in (0, 1] of the joint velocity and acceleration limits.
+    """
+
+    model: str = "panda"
+    base: tuple[float, float] = (0.0, 0.0)
+    speed: float = 0.3
+
+
+@dataclass(frozen=True)
+class Table:
+    """The table; its top is the plane z = 0.
+
+    Attributes:
+        size: (x, y) extent [m].
+        center: (x, y) of the table centre [m].
+    """
+
+    size: tuple[float, float] = (1.2, 1.6)
+    center: tuple[float, float] = (0.4, 0.0)
+
+    def contains(self, x: float, y: float, margin: float = 0.0) -> bool:
+        """Whether (x, y) lies on the table top, at least ``margin`` [m] inside its edge."""
+        hx, hy = self.size[0] / 2 - margin, self.size[1] / 2 - margin
+        return abs(x - self.center[0]) <= hx and abs(y - self.center[1]) <= hy
+
+
+@dataclass(frozen=True)
+class Block:
+    """A cube, resting on the table at ``position`` or on the block ``on``.
+
+    Attributes:
+        name: unique name, used in goals and triggers.
+        size: edge length [m].
+        color: RGBA in [0, 1].
+        position: (x, y) of its centre on the table [m], or None when it starts on a block.
+        yaw: rotation about z [rad].
+        on: name of the block it starts on, or None.
+        mass: [kg].
+        friction: lateral friction coefficient.
+    """
+
+    name: str
+    size: float = 0.05
+    color: tuple[float, float, float, float] = COLORS["gray"]
+    position: tuple[float, float] | None = None
+    yaw: float = 0.0
+    on: str | None = None
+    mass: float = 0.1
+    friction: float = 0.8
+
+
+@dataclass(frozen=True)
+class Region:
+    """A flat marked rectangle on the table.
+
+    Attributes:
+        name: unique name.
+        center: (x, y) [m].
+        size: (x, y) extent [m].
+        color: RGBA in [0, 1] of its marker.
+    """
+
+    name: str
+    center: tuple[float, float]
+    size: tuple[float, float]
+    color: tuple[float, float, float, float] = (0.6, 0.6, 0.9, 0.5)
+
+    def contains(self, x: float, y: float, margin: float = 0.0) -> bool:
+        """Whether (x, y) lies inside the region, at least ``margin`` [m] inside its edge."""
+        hx, hy = self.size[0] / 2 - margin, self.size[1] / 2 - margin
+        return abs(x - self.center[0]) <= hx and abs(y - self.center[1]) <= hy
+
+
+@dataclass(frozen=True)
+class Fact:
+    """A ground logic fact, e.g. ``on green red`` is ``Fact("on", ("green", "red"))``."""
+
+    predicate: str
+    args: tuple[str, ...] = ()
+
+    def __str__(self) -> str:
+        return " ".join((self.predicate, *self.args))
+
+
+class TriggerKind(str, Enum):
+    """When an interference event fires."""
+
+    START = "start"  # right after the initial plan is made, before execution
+    AT = "at"  # a simulated time after execution started
+    BEFORE = "before"  # the moment a subtask starts
+    AFTER = "after"  # the moment a subtask ends
+
+
+@dataclass(frozen=True)
+class Trigger:
+    """The trigger of an interference event.
+
+    Attributes:
+        kind: which kind of trigger.
+        time: for ``at``: simulated seconds after execution started.
+        subtask: for ``before`` and ``after``: the subtask.
+    """
+
+    kind: TriggerKind
+    time: float | None = None
+    subtask: SubtaskRef | None = None
+
+    def __str__(self) -> str:
+        if self.kind is TriggerKind.START:
+            return "start"
+        if self.kind is TriggerKind.AT:
+            return f"at {self.time:g} s"
+        return f"{self.kind.value} {self.subtask}"
+
+
+class ActionKind(str, Enum):
+    """What a person does to the scene."""
+
+    DISPLACE = "displace"  # push a block by an offset (slight)
+    RESTORE = "restore"  # put a block back where it started (middle)
+    PUT = "put"  # put a block onto another, into a region or at a point (heavy)
+    BLOCK = "block"  # hold a hand over a block for a while: grasps fail
+
+
+@dataclass(frozen=True)
+class Action:
+    """The action of an interference event.
+
+    Attributes:
+        kind: which kind of action.
+        target: the block acted on.
+        offset: for ``displace``: (dx, dy, dyaw) [m, m, rad].
+        on: for ``put``: the block it is put onto.
+        region: for ``put``: the region it is put into.
+        at: for ``put``: the (x, y) table point it is put at [m].
+        duration: for ``block``: how long the hand stays [s].
+    """
+
+    kind: ActionKind
+    target: str
+    offset: tuple[float, float, float] | None = None
+    on: str | None = None
+    region: str | None = None
+    at: tuple[float, float] | None = None
+    duration: float | None = None
+
+    def __str__(self) -> str:
+        if self.kind is ActionKind.DISPLACE:
+            assert self.offset is not None
+            dx, dy, dyaw = self.offset
+            text = f"displace {self.target} by ({dx:+.3f}, {dy:+.3f}) m"
+            return text + (f", yaw {dyaw:+.2f} rad" if dyaw else "")
+        if self.kind is ActionKind.RESTORE:
+            return f"restore {self.target}"
+        if self.kind is ActionKind.BLOCK:
+            return f"block {self.target} for {self.duration:g} s"
+        if self.on is not None:
+            return f"put {self.target} on {self.on}"
+        if self.region is not None:
+            return f"put {self.target} in {self.region}"
+        assert self.at is not None
+        return f"put {self.target} at ({self.at[0]:.3f}, {self.at[1]:.3f})"
+
+
+@dataclass(frozen=True)
+class Interference:
+    """One event of the interference timeline: it fires once, when its trigger comes.
+
+    Attributes:
+        when: the trigger.
+        do: the action.
+        line: line of the event in its scenario file (0 when not read from a file).
+    """
+
+    when: Trigger
+    do: Action
+    line: int = 0
+
+
+@dataclass(frozen=True)
+class Limits:
+    """Limits of a run [s of simulated time]."""
+
+    time: float = 300.0
+    scheduler_patience: float = 20.0
+    planner_patience: float = 10.0
+
+
+@dataclass(frozen=True)
+class Sensing:
+    """Sensor model: ``position_noise`` is the std of Gaussian noise on measured positions [m]."""
+
+    position_noise: float = 0.0
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """A whole scenario. Build it with :func:`mmrf_cli.scenario_loader.load_scenario`.
+
+    Attributes:
+        name: scenario name (default: the file's stem).
+        description: free text.
+        domain: path of the PDDL domain.
+        seed: base seed; trials use seed, seed + 1, ...
+        robot, table: the arm and the table.
+        blocks: the blocks, in the order given (a block standing on another comes after it).
+        regions: the regions.
+        goal: facts that must hold at the end.
+        interference: the timeline, in file order.
+        layout_jitter: std of a random (x, y) offset added to each table-standing block per trial [m].
+        limits, sensing: see their classes.
+        clock: how thinking is charged.
+        compute_scale: planning costs this many times its measured time.
+        source: the file it was read from, if any.
+    """
+
+    name: str
+    domain: Path
+    description: str = ""
+    seed: int = 0
+    robot: Robot = field(default_factory=Robot)
+    table: Table = field(default_factory=Table)
+    blocks: tuple[Block, ...] = ()
+    regions: tuple[Region, ...] = ()
+    goal: tuple[Fact, ...] = ()
+    interference: tuple[Interference, ...] = ()
+    layout_jitter: float = 0.0
+    limits: Limits = field(default_factory=Limits)
+    sensing: Sensing = field(default_factory=Sensing)
+    clock: Clock = Clock.MEASURED
+    compute_scale: float = 1.0
+    source: Path | None = None
+
+    def block(self, name: str) -> Block:
+        """Returns the block called ``name``; raises UnknownNameError otherwise."""
+        for b in self.blocks:
+            if b.name == name:
+                return b
+        from mmrf_cli.errors import UnknownNameError
+
+        raise UnknownNameError("block", name, [b.name for b in self.blocks])
+
+    def region(self, name: str) -> Region:
+        """Returns the region called ``name``; raises UnknownNameError otherwise."""
+        for r in self.regions:
+            if r.name == name:
+                return r
+        from mmrf_cli.errors import UnknownNameError
+
+        raise UnknownNameError("region", name, [r.name for r in self.regions])
+
+    def start_positions(self) -> dict[str, tuple[float, float, float]]:
+        """Centre (x, y, z) [m] of every block at the start, stacks resolved, without jitter."""
+        out: dict[str, tuple[float, float, float]] = {}
+        for b in self.blocks:
+            if b.on is None:
+                assert b.position is not None
+                out[b.name] = (b.position[0], b.position[1], b.size / 2)
+            else:
+                below = self.block(b.on)
+                x, y, z = out[below.name]
+                out[b.name] = (x, y, z + below.size / 2 + b.size / 2)
+        return out

@@ -96,7 +96,8 @@ def did_you_mean(name: str, choices: Iterable[str]) -> str:
         choices: the valid names.
 
     Returns:
-        e.g. "; did you mean 'position'? (valid: position, size, yaw)", or "" when there are no choices.
+        e.g. "; did you mean 'position'? (valid: position, size, yaw)", or "" when there
+        are no choices.
     """
     choices = sorted(choices)
     if not choices:

@@ -256,7 +256,8 @@ class Scenario:
         regions: the regions.
         goal: facts that must hold at the end.
         interference: the timeline, in file order.
-        layout_jitter: std of a random (x, y) offset added to each table-standing block per trial [m].
+        layout_jitter: std of a random (x, y) offset added to each table-standing block per
+            trial [m].
         limits, sensing: see their classes.
         clock: how thinking is charged.
         compute_scale: planning costs this many times its measured time.

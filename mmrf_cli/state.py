@@ -5,7 +5,7 @@ Arrays are numpy and treated as read-only; a NumericState is a value, never muta
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -38,8 +38,8 @@ class NumericState:
     gripper_orientation: np.ndarray
     gripper_width: float
     regions: tuple[str, ...] = ()
-    region_centers: np.ndarray = np.zeros((0, 2))
-    region_sizes: np.ndarray = np.zeros((0, 2))
+    region_centers: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
+    region_sizes: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
     time: float = 0.0
 
     def index(self, block: str) -> int:
@@ -57,6 +57,4 @@ class NumericState:
 
     def with_positions(self, positions: np.ndarray) -> NumericState:
         """A copy with the block positions replaced, e.g. by noisy measurements."""
-        from dataclasses import replace
-
         return replace(self, positions=np.asarray(positions, dtype=float).reshape(-1, 3))

@@ -7,6 +7,7 @@ configurations are registered by name in :data:`SEARCHES`.
 
 from __future__ import annotations
 
+import contextlib
 import importlib.util
 import subprocess
 import sys
@@ -176,10 +177,8 @@ def parse_plan(text: str) -> tuple[tuple[GroundAction, ...], float]:
         line = raw.strip()
         if line.startswith(";"):
             if "cost" in line and "=" in line:
-                try:
+                with contextlib.suppress(ValueError, IndexError):
                     cost = float(line.split("=", 1)[1].split()[0])
-                except (ValueError, IndexError):
-                    pass
             continue
         if line.startswith("(") and line.endswith(")"):
             name, *args = line[1:-1].split()

@@ -223,7 +223,7 @@ class Interference:
 
     when: Trigger
     do: Action
-    line: int = 0
+    line: int = field(default=0, compare=False)  # where it was written, not what it is
 
 
 @dataclass(frozen=True)

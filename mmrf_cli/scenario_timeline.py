@@ -1,0 +1,179 @@
+"""The interference timeline of a scenario: what a person does to the scene, and when.
+
+Each event is ``{when: <trigger>, do: <action>}`` and fires once. Triggers: ``start`` (right after
+the initial plan is made), ``{at: <seconds>}``, ``{before: <subtask>}``, ``{after: <subtask>}``.
+Actions: ``{displace: <block>, by: [dx, dy(, dyaw)]}``, ``{restore: <block>}``,
+``{put: <block>, on: <block> | in: <region> | at: [x, y]}``, ``{block: <block>, for: <seconds>}``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import replace
+
+from mmrf_cli.errors import did_you_mean
+from mmrf_cli.scenario import Action, ActionKind, Block, Interference, Table, Trigger, TriggerKind
+from mmrf_cli.scenario_geometry import off_table
+from mmrf_cli.scenario_names import Names
+from mmrf_cli.yaml_lines import Fields, describe
+
+#: The keys each kind of action takes (its own name first).
+ACTION_KEYS: dict[str, tuple[str, ...]] = {
+    "displace": ("displace", "by"),
+    "restore": ("restore",),
+    "put": ("put", "on", "in", "at"),
+    "block": ("block", "for"),
+}
+_ACTION_REQUIRED = {"displace": ("by",), "block": ("for",)}
+_TRIGGER_FORMS = "start, {at: <seconds>}, {before: <subtask>} or {after: <subtask>}"
+
+
+class TimelineReader:
+    """Reads the ``interference`` list, reporting to ``fields``."""
+
+    def __init__(self, fields: Fields, names: Names) -> None:
+        self.f, self.names = fields, names
+
+    def read(
+        self, value: object, table: Table | None, blocks: Mapping[str, Block]
+    ) -> tuple[Interference, ...]:
+        """Reads the interference timeline (file order)."""
+        if value is None:
+            return ()
+        if not isinstance(value, list):
+            self.f.error(
+                "interference",
+                f"expected a list of events '- when: ...  do: ...', got {describe(value)}",
+                "type",
+            )
+            return ()
+        events = []
+        for i, item in enumerate(value):
+            key = f"interference[{i}]"
+            spec = self.f.mapping(
+                item, key, ("when", "do"), ("when", "do"), "an event {when: ..., do: ...}"
+            )
+            if spec is None:
+                continue
+            when = self._trigger(spec["when"], f"{key}.when") if "when" in spec else None
+            do = self._action(spec["do"], f"{key}.do", table, blocks) if "do" in spec else None
+            if when is not None and do is not None:
+                events.append(Interference(when, do, self.f.line(key)))
+        return tuple(events)
+
+    def _trigger(self, value: object, key: str) -> Trigger | None:
+        if value == "start":
+            return Trigger(TriggerKind.START)
+        if not isinstance(value, dict) or len(value) != 1:
+            shown = f"{value!r}" if isinstance(value, str) else describe(value)
+            self.f.error(key, f"expected {_TRIGGER_FORMS}, got {shown}", "type")
+            return None
+        spec = self.f.mapping(value, key, ("at", "before", "after"))
+        if not spec:
+            return None
+        (word, arg), sub = next(iter(spec.items())), f"{key}.{next(iter(spec))}"
+        if word == "at":
+            time = self.f.number(arg, sub, ge=0)
+            return Trigger(TriggerKind.AT, time=time) if time is not None else None
+        subtask = self.names.subtask(arg, sub)
+        return Trigger(TriggerKind(word), subtask=subtask) if subtask is not None else None
+
+    def _action(
+        self, value: object, key: str, table: Table | None, blocks: Mapping[str, Block]
+    ) -> Action | None:
+        if not isinstance(value, dict):
+            self.f.error(
+                key,
+                f"expected an action such as {{displace: blue, by: [dx, dy]}}, got "
+                f"{describe(value)}",
+                "type",
+            )
+            return None
+        kinds = [k for k in ACTION_KEYS if k in value]
+        if len(kinds) > 1:
+            self.f.error(
+                key,
+                f"expected exactly one action, got {', '.join(kinds)}; give each "
+                "action its own event",
+                "action",
+            )
+            return None
+        if not kinds:
+            unknown = [k for k in value if not any(k in keys for keys in ACTION_KEYS.values())]
+            for name in unknown:
+                self.f.error(
+                    f"{key}.{name}",
+                    f"unknown action {name!r}{did_you_mean(name, ACTION_KEYS)}",
+                    "unknown-key",
+                )
+            if not unknown:
+                self.f.error(key, f"no action given; valid: {', '.join(ACTION_KEYS)}", "action")
+            return None
+        kind = kinds[0]
+        spec = self.f.mapping(value, key, ACTION_KEYS[kind], _ACTION_REQUIRED.get(kind, ()))
+        if spec is None:
+            return None
+        target = spec[kind]
+        if not isinstance(target, str):
+            self.f.error(
+                f"{key}.{kind}", f"expected the name of a block, got {describe(target)}", "type"
+            )
+            target = None
+        elif not self.names.argument(target, "block", f"{key}.{kind}", f"{kind} {target}"):
+            target = None
+        # The rest is read even without a target, so that its problems are found too.
+        action: Action | None = None
+        if kind == "displace" and "by" in spec:
+            by = self.f.vector(spec["by"], f"{key}.by", "[dx, dy] or [dx, dy, dyaw]", (2, 3))
+            if by is not None:
+                action = Action(ActionKind.DISPLACE, "", offset=(by[0], by[1], (*by, 0.0)[2]))
+        elif kind == "block" and "for" in spec:
+            seconds = self.f.number(spec["for"], f"{key}.for", gt=0)
+            if seconds is not None:
+                action = Action(ActionKind.BLOCK, "", duration=seconds)
+        elif kind == "restore":
+            action = Action(ActionKind.RESTORE, "")
+        elif kind == "put":
+            action = self._put(spec, key, target or "", table, blocks)
+        if action is None or target is None:
+            return None
+        return replace(action, target=target)
+
+    def _put(
+        self, spec: dict, key: str, target: str, table: Table | None, blocks: Mapping[str, Block]
+    ) -> Action | None:
+        places = [k for k in ("on", "in", "at") if k in spec]
+        if len(places) != 1:
+            self.f.error(
+                key,
+                f"put takes exactly one of 'on: <block>', 'in: <region>', "
+                f"'at: [x, y]', got {', '.join(places) or 'none'}",
+                "action",
+            )
+            return None
+        where, arg, sub = places[0], spec[places[0]], f"{key}.{places[0]}"
+        if where == "at":
+            at = self.f.vector(arg, sub)
+            block = blocks.get(target)
+            margin = block.size / 2 if block is not None else 0.0
+            if at is not None and table is not None and not table.contains(*at, margin):
+                self.f.error(
+                    sub,
+                    f"({at[0]:g}, {at[1]:g}) is off the table for {target or 'the block'}; valid: "
+                    f"{off_table(table, margin)}",
+                    "off-table",
+                )
+                return None
+            return Action(ActionKind.PUT, target, at=at) if at is not None else None  # type: ignore[arg-type]
+        kind = "block" if where == "on" else "region"
+        if not isinstance(arg, str):
+            self.f.error(sub, f"expected the name of a {kind}, got {describe(arg)}", "type")
+            return None
+        if not self.names.argument(arg, kind, sub, f"put {target or '<block>'} {where} {arg}"):
+            return None
+        if arg == target:
+            self.f.error(sub, f"cannot put {target} on itself; name another block", "contradiction")
+            return None
+        if where == "on":
+            return Action(ActionKind.PUT, target, on=arg)
+        return Action(ActionKind.PUT, target, region=arg)

@@ -24,7 +24,7 @@ from mmrf_cli.errors import MmrfError, UnknownNameError
 #: Search configurations by name: arguments given to the Fast Downward driver before the files.
 SEARCHES: dict[str, tuple[str, ...]] = {
     "lama-first": ("--alias", "lama-first"),  # greedy, fast, not optimal (default)
-    "optimal": ("--alias", "seq-opt-lmcut"),  # A* with LM-cut: shortest plans
+    "optimal": ("--search", "astar(hmax())"),  # A* with h_max: shortest plans
     "ff-greedy": ("--evaluator", "h=ff()", "--search", "lazy_greedy([h], preferred=[h])"),
     "blind": ("--search", "astar(blind())"),  # uninformed, optimal; for tiny problems and tests
 }

@@ -1,0 +1,75 @@
+"""Checking a scenario file: the scenario loader's findings, then its goal against its domain."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+from mmrf_cli.errors import Finding, ScenarioError, did_you_mean
+from mmrf_cli.scenario_loader import load_scenario
+from mmrf_cli.state_evaluator import normalize_predicate
+from mmrf_cli.validation_report import FileReport, blocking
+
+if TYPE_CHECKING:
+    from mmrf_cli.validation import Validator
+
+
+def check_scenario(path: Path, validator: Validator) -> FileReport:
+    """Checks a scenario file with the scenario loader, then its goal predicates (name and
+    arity) against its domain, naming the goal's line.
+
+    Args:
+        path: the YAML file.
+        validator: reads and checks the domain (cached across files).
+
+    Returns:
+        The report on the scenario file.
+    """
+    try:
+        scenario, lines = load_scenario(path, with_lines=True)
+    except ScenarioError as e:
+        if any(f.code == "unreadable" for f in e.findings):
+            return FileReport(path, "unreadable", e.findings)
+        return FileReport(path, "scenario", e.findings)
+    domain = Path(scenario.domain)
+    if not domain.is_absolute():
+        domain = path.parent / domain
+    at = lines.get("domain", 0)
+    report = validator.domain_report(domain)
+    parsed = validator.source(domain).parsed if report.kind == "domain" else None
+    if parsed is None or parsed.domain is None or blocking(report):
+        why = report.findings[0].message if report.kind == "unreadable" else "has errors"
+        default = "" if "domain" in lines else " (the default domain)"
+        message = f"its domain {domain}{default} {why} (check it with: mmrf validate {domain})"
+        return FileReport(
+            path,
+            "scenario",
+            (Finding(path, at, "domain", message, "error", 0, "bad-domain"),),
+            against=domain,
+        )
+    # the loader writes goal predicates in the State Evaluator's spelling (on-table); a domain
+    # may spell them ontable or on_table
+    predicates = {
+        normalize_predicate(name): p
+        for name, p in validator.source(domain).signature.predicates.items()
+    }
+    findings: list[Finding] = []
+    for i, fact in enumerate(scenario.goal):
+        key = f"goal[{i}]"
+        name = normalize_predicate(fact.predicate)
+        declared = predicates.get(name)
+        if declared is None:
+            hint = did_you_mean(name, predicates)
+            message = f"goal {str(fact)!r}: predicate {name!r} is not in the domain {domain}{hint}"
+            code = "undefined-predicate"
+        elif declared.arity != len(fact.args):
+            message = (
+                f"goal {str(fact)!r}: predicate {name!r} takes {declared.arity} arguments in the "
+                f"domain {domain} (line {declared.line}), got {len(fact.args)}"
+            )
+            code = "arity"
+        else:
+            continue
+        line = lines.get(key, lines.get("goal", 0))
+        findings.append(Finding(path, line, key, message, "error", 0, code))
+    return FileReport(path, "scenario", tuple(findings), against=domain)

@@ -1,0 +1,186 @@
+"""``mmrf validate`` on the command line: output format, exit codes, JSON, garbage input."""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import subprocess
+import sys
+
+import pytest
+from click.testing import CliRunner
+from conftest import DATA, REPO_ROOT
+
+from mmrf_cli.cli import main
+
+BLOCKS = DATA / "pddl" / "mmrf_blocks.pddl"
+STACK = DATA / "pddl" / "mmrf_blocks_stack.pddl"
+
+
+def _line_of(text: str, needle: str) -> int:
+    return 1 + next(i for i, line in enumerate(text.splitlines()) if needle in line)
+
+
+def _run(*args: str):
+    return CliRunner().invoke(main, ["validate", *map(str, args)])
+
+
+def test_a_valid_domain_exits_0_with_summary_and_readiness():
+    result = _run(BLOCKS)
+    assert result.exit_code == 0, result.output
+    lines = result.output.splitlines()
+    assert lines[-1] == f"{BLOCKS}: valid"
+    assert f"{BLOCKS}: MMRF readiness:" in lines and "  MMRF-ready" in lines
+
+
+def test_an_invalid_domain_exits_1_with_path_line_column_severity(tmp_path):
+    bad = tmp_path / "bad.pddl"
+    bad.write_text(BLOCKS.read_text().replace("(holding ?b) (not (hand-empty))", "(holdin ?b)"))
+    result = _run(bad)
+    assert result.exit_code == 1
+    first = result.output.splitlines()[0]
+    assert (
+        first.startswith(f"{bad}:{_line_of(bad.read_text(), '(holdin ?b)')}:")
+        and ": error: action pick: undefined predicate" in first
+    )
+    assert result.output.splitlines()[-1] == f"{bad}: invalid (1 error)"
+
+
+def test_warnings_keep_a_file_valid(tmp_path):
+    lax = tmp_path / "lax.pddl"
+    lax.write_text(BLOCKS.read_text().replace(":equality", ""))
+    result = _run(lax)
+    assert result.exit_code == 0
+    assert (
+        f"{lax}:{_line_of(lax.read_text(), '(= ?b ?to)')}:" in result.output
+        and ": warning: uses equality" in result.output
+    )
+    assert result.output.splitlines()[-1] == f"{lax}: valid (1 warning)"
+
+
+def test_folder_input_pairs_problems_and_counts_files(tmp_path):
+    shutil.copy(BLOCKS, tmp_path / "domain.pddl")
+    shutil.copy(STACK, tmp_path / "instance-1.pddl")
+    (tmp_path / "sub").mkdir()
+    (tmp_path / "sub" / "x.yml").write_text("name: [unclosed\n")
+    result = _run(tmp_path)
+    assert result.exit_code == 1
+    lines = result.output.splitlines()
+    assert f"{tmp_path / 'instance-1.pddl'}: valid" in lines
+    assert lines[-1] == "3 files: 2 valid, 1 invalid"
+
+
+def test_json_lists_every_file_with_its_findings(tmp_path):
+    bad = tmp_path / "bad.pddl"
+    bad.write_text("(define (domain d)\n  (:action a :effect (p)))\n")
+    result = _run("--json", BLOCKS, bad)
+    assert result.exit_code == 1
+    data = json.loads(result.output)
+    assert data["valid"] is False
+    good, broken = data["files"]
+    assert (good["kind"], good["valid"], broken["valid"]) == ("domain", True, False)
+    (finding,) = [f for f in broken["findings"] if f["severity"] == "error"]
+    assert finding == {
+        "path": str(bad),
+        "line": 2,
+        "column": 22,
+        "key": "action a",
+        "severity": "error",
+        "code": "undefined-predicate",
+        "message": "undefined predicate 'p'",
+    }
+
+
+def test_problem_and_plan_replay(tmp_path):
+    plan = tmp_path / "sas_plan"
+    plan.write_text("(move_free green)\n(pick green)\n(move_hold green red)\n")
+    result = _run(BLOCKS, "--problem", STACK, "--plan", plan)
+    assert result.exit_code == 1
+    assert (
+        f"{plan}:3: error: the plan ends after 3 steps without reaching the goal" in result.output
+    )
+    plan.write_text(plan.read_text() + "(place green red)\n")
+    assert _run(BLOCKS, "--problem", STACK, "--plan", plan).exit_code == 0
+
+
+def test_strict_mmrf_readiness_turns_notes_into_errors(ipc_corpus):
+    domain = ipc_corpus / "ipc-2000" / "blocks-strips-typed" / "domain.pddl"
+    relaxed = _run(domain)
+    assert relaxed.exit_code == 0
+    assert "note:" not in relaxed.output and "not MMRF-ready" in relaxed.output
+    strict = _run("--mmrf", domain)
+    assert strict.exit_code == 1
+    assert ": error: action stack: maps to no MMRF subtask type" in strict.output
+
+
+def test_scenario_files(tmp_path):
+    scene = tmp_path / "scene.yaml"
+    body = (
+        f"name: s\ndomain: {BLOCKS}\n"
+        "blocks:\n  red: {size: 0.05, color: red, position: [0.5, -0.2]}\n"
+        "  green: {size: 0.05, color: green, position: [0.4, 0.15]}\n"
+        "goal:\n  - on green red\n"
+    )
+    scene.write_text(body)
+    assert _run(scene).exit_code == 0
+    scene.write_text(body.replace("on green red", "on green purple"))
+    result = _run(scene)
+    assert result.exit_code == 1 and f"{scene}:7:" in result.output
+
+
+@pytest.mark.parametrize(
+    ("setup", "message"),
+    [
+        (lambda p: p / "missing.pddl", "no such file or directory"),
+        (lambda p: _write(p / "empty.pddl", b""), "empty file"),
+        (lambda p: _write(p / "blob.pddl", bytes(range(256)) * 4), "not a text file"),
+        (lambda p: _mkdir(p / "nothing"), "no *.pddl, *.yaml or *.yml files in this folder"),
+    ],
+)
+def test_unreadable_input_exits_2_with_a_clear_message(tmp_path, setup, message):
+    target = setup(tmp_path)
+    result = _run(target)
+    assert result.exit_code == 2
+    assert f"{target}: error: {message}" in result.output
+    assert result.exception is None or isinstance(result.exception, SystemExit)
+
+
+def _write(path, data: bytes):
+    path.write_bytes(data)
+    return path
+
+
+def _mkdir(path):
+    path.mkdir()
+    (path / "readme.txt").write_text("no pddl here")
+    return path
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["--plan", "p.txt", str(BLOCKS)], "--plan needs --problem"),
+        (["--problem", str(STACK), str(BLOCKS), str(BLOCKS)], "exactly one domain FILE"),
+        ([], "Missing argument"),
+    ],
+)
+def test_usage_errors_exit_2(args, message):
+    result = _run(*args)
+    assert result.exit_code == 2 and message in result.output
+
+
+def test_garbage_never_gives_a_traceback(tmp_path):
+    (tmp_path / "a.pddl").write_bytes(os.urandom(2000).replace(b"\0", b"x"))
+    (tmp_path / "b.pddl").write_text("(define (domain" + ")" * 50 + "(" * 50)
+    (tmp_path / "c.yaml").write_bytes(b"\xff\xfe: [")
+    run = subprocess.run(
+        [sys.executable, "-m", "mmrf_cli.cli", "validate", str(tmp_path)],
+        capture_output=True,
+        text=True,
+        cwd=REPO_ROOT,
+        timeout=60,
+    )
+    assert run.returncode in (1, 2)
+    assert "Traceback" not in run.stderr + run.stdout
+    assert f"{tmp_path / 'b.pddl'}:1:" in run.stdout

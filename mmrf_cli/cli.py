@@ -52,7 +52,7 @@ def validate(
     import json
 
     from mmrf_cli.errors import MmrfError
-    from mmrf_cli.validation import Validator
+    from mmrf_cli.validation.validator import Validator
 
     try:
         report = Validator(strict_mmrf).validate(list(files), problem, plan)

@@ -26,34 +26,11 @@ from dataclasses import dataclass
 import numpy as np
 
 from mmrf_cli.errors import MmrfError, UnknownNameError
-from mmrf_cli.scenario import Fact
+from mmrf_cli.predicates import PREDICATE_SIGNATURES, normalize_predicate
+from mmrf_cli.scenario.records import Fact
 from mmrf_cli.state import NumericState
 
-#: Predicates the State Evaluator has a rule for, with their argument types
-#: (``surface`` is a block or a region).
-PREDICATE_SIGNATURES: dict[str, tuple[str, ...]] = {
-    "holding": ("block",),
-    "hand-empty": (),
-    "gripper-on": ("surface",),
-    "on": ("block", "block"),
-    "in": ("block", "region"),
-    "on-table": ("block",),
-}
-
 LogicState = frozenset[Fact]
-
-
-def normalize_predicate(name: str) -> str:
-    """Canonical spelling of a predicate name: ``HandEmpty``, ``hand_empty`` -> ``hand-empty``.
-
-    Returns the key of :data:`PREDICATE_SIGNATURES` when the name matches one up to case,
-    hyphens and underscores, else ``name`` lower-cased.
-    """
-    squashed = name.lower().replace("-", "").replace("_", "")
-    for key in PREDICATE_SIGNATURES:
-        if key.replace("-", "") == squashed:
-            return key
-    return name.lower()
 
 
 @dataclass(frozen=True)

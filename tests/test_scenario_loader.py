@@ -1,4 +1,4 @@
-"""Tests of mmrf_cli.scenario_loader: reading, checking and writing scenario files."""
+"""Tests of mmrf_cli.scenario.loader: reading, checking and writing scenario files."""
 
 from __future__ import annotations
 
@@ -31,7 +31,7 @@ from mmrf_cli.scenario import (
     Trigger,
     TriggerKind,
 )
-from mmrf_cli.scenario_loader import DEFAULT_DOMAIN, dump_scenario, load_scenario, parse_scenario
+from mmrf_cli.scenario.loader import DEFAULT_DOMAIN, dump_scenario, load_scenario, parse_scenario
 from mmrf_cli.subtask import SubtaskRef, SubtaskType
 from tests.conftest import REPO_ROOT, SCENARIOS
 
@@ -270,7 +270,7 @@ def test_with_lines_gives_the_line_of_every_key_and_item() -> None:
 
 def test_loading_does_not_import_pybullet() -> None:
     code = (
-        "import sys; from mmrf_cli.scenario_loader import load_scenario; "
+        "import sys; from mmrf_cli.scenario.loader import load_scenario; "
         f"load_scenario({str(SCENARIOS / 'stack_heavy.yaml')!r}); "
         "assert 'pybullet' not in sys.modules, 'pybullet imported'"
     )

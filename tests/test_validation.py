@@ -12,8 +12,8 @@ from conftest import DATA
 from fd_agreement import agreement_counts, disagreements, load_verdicts
 
 from mmrf_cli.errors import MmrfError
-from mmrf_cli.validation import Validator
-from mmrf_cli.validation_report import format_finding
+from mmrf_cli.validation.report import format_finding
+from mmrf_cli.validation.validator import Validator
 
 BLOCKS = DATA / "pddl" / "mmrf_blocks.pddl"
 STACK = DATA / "pddl" / "mmrf_blocks_stack.pddl"

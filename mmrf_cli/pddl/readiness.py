@@ -14,12 +14,8 @@ from dataclasses import dataclass
 
 from mmrf_cli.errors import Finding
 from mmrf_cli.pddl.model import Domain
-from mmrf_cli.state_evaluator import PREDICATE_SIGNATURES, normalize_predicate
+from mmrf_cli.predicates import PREDICATE_SIGNATURES, SOLVER_PREDICATES, normalize_predicate
 from mmrf_cli.subtask import SUBTASK_TYPES
-
-#: Predicates the TAMP Solver states itself (``pddl/blocks.pddl``: what it knows to be in the way
-#: of a grasp or placement); they are never observed, so they need no State Evaluator rule.
-SOLVER_PREDICATES: frozenset[str] = frozenset({"clear", "obstructs"})
 
 
 def subtask_type_of(action: str) -> str | None:

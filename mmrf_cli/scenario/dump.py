@@ -23,7 +23,7 @@ from mmrf_cli.scenario import (
     Trigger,
     TriggerKind,
 )
-from mmrf_cli.yaml_lines import Dumper
+from mmrf_cli.scenario.yaml_lines import Dumper
 
 _COLOR_NAMES = {rgba: name for name, rgba in COLORS.items()}
 
@@ -122,7 +122,7 @@ def dump_scenario(scenario: Scenario, *, base: Path | None = None) -> str:
     Returns:
         The YAML text; ``source`` is not part of it (it is where a text was read from).
     """
-    from mmrf_cli.scenario_loader import DEFAULT_DOMAIN
+    from mmrf_cli.scenario.loader import DEFAULT_DOMAIN
 
     s = scenario
     if base is None and s.source is not None:

@@ -17,7 +17,7 @@ from mmrf_cli.pddl.parser import Parsed, parse
 from mmrf_cli.pddl.plan import read_plan, replay, replay_findings
 from mmrf_cli.pddl.readiness import check_readiness
 from mmrf_cli.pddl.signature import Signature
-from mmrf_cli.validation_report import FileReport, ValidationReport, blocking, unreadable
+from mmrf_cli.validation.report import FileReport, ValidationReport, blocking, unreadable
 
 PDDL_SUFFIXES = (".pddl",)
 SCENARIO_SUFFIXES = (".yaml", ".yml")
@@ -143,7 +143,7 @@ class Validator:
 
     def _file(self, path: Path, domains_by_dir: dict[Path, list[Path]]) -> FileReport:
         if path.suffix.lower() in SCENARIO_SUFFIXES:
-            from mmrf_cli.scenario_validation import check_scenario
+            from mmrf_cli.validation.scenario import check_scenario
 
             return check_scenario(path, self)
         src = self.source(path)

@@ -2,7 +2,7 @@
 
 Blocks keep the file order, except that a block is moved up before the block standing on it
 (depth first), so that every block comes after the one it stands on. Only one block may stand
-on another. The geometry is checked by :mod:`mmrf_cli.scenario_geometry`.
+on another. The geometry is checked by :mod:`mmrf_cli.scenario.geometry`.
 """
 
 from __future__ import annotations
@@ -11,9 +11,9 @@ import re
 
 from mmrf_cli.errors import did_you_mean
 from mmrf_cli.scenario import COLORS, Block, Region, Table
-from mmrf_cli.scenario_geometry import check_blocks_geometry, check_regions_geometry
-from mmrf_cli.scenario_names import RESERVED_NAMES, Names
-from mmrf_cli.yaml_lines import Fields, describe
+from mmrf_cli.scenario.geometry import check_blocks_geometry, check_regions_geometry
+from mmrf_cli.scenario.names import RESERVED_NAMES, Names
+from mmrf_cli.scenario.yaml_lines import Fields, describe
 
 #: Block and region names: lower case because PDDL names are case-insensitive.
 NAME_PATTERN = re.compile(r"^[a-z][a-z0-9_-]*$")

@@ -13,9 +13,9 @@ from dataclasses import replace
 
 from mmrf_cli.errors import did_you_mean
 from mmrf_cli.scenario import Action, ActionKind, Block, Interference, Table, Trigger, TriggerKind
-from mmrf_cli.scenario_geometry import off_table
-from mmrf_cli.scenario_names import Names
-from mmrf_cli.yaml_lines import Fields, describe
+from mmrf_cli.scenario.geometry import off_table
+from mmrf_cli.scenario.names import Names
+from mmrf_cli.scenario.yaml_lines import Fields, describe
 
 #: The keys each kind of action takes (its own name first).
 ACTION_KEYS: dict[str, tuple[str, ...]] = {

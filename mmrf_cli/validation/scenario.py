@@ -6,12 +6,12 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from mmrf_cli.errors import Finding, ScenarioError, did_you_mean
-from mmrf_cli.scenario_loader import load_scenario
-from mmrf_cli.state_evaluator import normalize_predicate
-from mmrf_cli.validation_report import FileReport, blocking
+from mmrf_cli.predicates import normalize_predicate
+from mmrf_cli.scenario.loader import load_scenario
+from mmrf_cli.validation.report import FileReport, blocking
 
 if TYPE_CHECKING:
-    from mmrf_cli.validation import Validator
+    from mmrf_cli.validation.validator import Validator
 
 
 def check_scenario(path: Path, validator: Validator) -> FileReport:

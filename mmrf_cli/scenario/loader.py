@@ -20,18 +20,18 @@ from mmrf_cli.scenario import (
     Sensing,
     Table,
 )
-from mmrf_cli.scenario_dump import dump_scenario
-from mmrf_cli.scenario_geometry import off_table
-from mmrf_cli.scenario_goal import GoalReader
-from mmrf_cli.scenario_layout import LayoutReader
-from mmrf_cli.scenario_names import Names
-from mmrf_cli.scenario_timeline import TimelineReader
-from mmrf_cli.yaml_lines import Fields, YamlDocument, read_yaml
+from mmrf_cli.scenario.dump import dump_scenario
+from mmrf_cli.scenario.geometry import off_table
+from mmrf_cli.scenario.goal import GoalReader
+from mmrf_cli.scenario.layout import LayoutReader
+from mmrf_cli.scenario.names import Names
+from mmrf_cli.scenario.timeline import TimelineReader
+from mmrf_cli.scenario.yaml_lines import Fields, YamlDocument, read_yaml
 
 __all__ = ["DEFAULT_DOMAIN", "dump_scenario", "load_scenario", "parse_scenario"]
 
 #: The project's blocks domain (the file is written with the PDDL domains; it may not exist yet).
-DEFAULT_DOMAIN: Path = Path(__file__).resolve().parent.parent / "pddl" / "blocks.pddl"
+DEFAULT_DOMAIN: Path = Path(__file__).resolve().parents[2] / "pddl" / "blocks.pddl"
 
 TOP_KEYS = (
     "name",

@@ -1,6 +1,6 @@
 """A scenario: the scene, the goal, the interference timeline and the limits of a run.
 
-These are plain frozen records; :mod:`mmrf_cli.scenario_loader` reads them from YAML (the format
+These are plain frozen records; :mod:`mmrf_cli.scenario.loader` reads them from YAML (the format
 is documented in ``docs/scenario-format.md``) and checks them before anything runs.
 Lengths are metres, angles radians, times simulated seconds.
 """
@@ -244,7 +244,7 @@ class Sensing:
 
 @dataclass(frozen=True)
 class Scenario:
-    """A whole scenario. Build it with :func:`mmrf_cli.scenario_loader.load_scenario`.
+    """A whole scenario. Build it with :func:`mmrf_cli.scenario.loader.load_scenario`.
 
     Attributes:
         name: scenario name (default: the file's stem).

@@ -1,0 +1,43 @@
+"""Scenarios: the records (re-exported here), and their YAML loader and dumper.
+
+``from mmrf_cli.scenario import Scenario, Block, Fact`` for the records;
+``from mmrf_cli.scenario.loader import load_scenario`` to read a file.
+"""
+
+from mmrf_cli.scenario.records import (
+    COLORS,
+    ROBOT_MODELS,
+    Action,
+    ActionKind,
+    Block,
+    Clock,
+    Fact,
+    Interference,
+    Limits,
+    Region,
+    Robot,
+    Scenario,
+    Sensing,
+    Table,
+    Trigger,
+    TriggerKind,
+)
+
+__all__ = [
+    "COLORS",
+    "ROBOT_MODELS",
+    "Action",
+    "ActionKind",
+    "Block",
+    "Clock",
+    "Fact",
+    "Interference",
+    "Limits",
+    "Region",
+    "Robot",
+    "Scenario",
+    "Sensing",
+    "Table",
+    "Trigger",
+    "TriggerKind",
+]

@@ -22,9 +22,7 @@ Near misses (distance >= 0) that pybullet's contact query also reports never cou
 from __future__ import annotations
 
 import math
-import weakref
 from collections.abc import Collection, Sequence
-from types import TracebackType
 from typing import NamedTuple
 
 import numpy as np
@@ -42,12 +40,12 @@ from mmrf_cli.kinematics import (
 )
 from mmrf_cli.scenario import Scenario
 from mmrf_cli.scene import (
+    ClientOwner,
     Pose,
     SceneBodies,
     add_box,
     build_scene,
     bullet,
-    connect,
     parking_spot,
     start_poses,
 )
@@ -108,7 +106,7 @@ class Collision(NamedTuple):
     distance: float
 
 
-class PlanningWorld:
+class PlanningWorld(ClientOwner):
     """Collision checking of arm configurations in a static copy of the scene.
 
     Args:
@@ -123,9 +121,7 @@ class PlanningWorld:
         self._p = p = bullet()
         self.scenario = scenario
         self.held_tolerance = held_tolerance
-        self.client = cid = connect()
-        self._finalizer = weakref.finalize(self, p.disconnect, cid)
-        self._closed = False
+        cid = self._open_client()
         poses = start_poses(scenario)
         self._poses = dict(poses)
         self.bodies: SceneBodies = build_scene(cid, scenario, poses, planning=True)
@@ -147,24 +143,6 @@ class PlanningWorld:
         self._sizes = {b.name: b.size for b in scenario.blocks}
         self._held: str | None = None  # block whose body is parked while its proxy is used
         self._fingers_free = [[FINGER_OPEN], [FINGER_OPEN]]
-
-    # ----- lifetime -------------------------------------------------------------------------
-    def close(self) -> None:
-        """Disconnects the client."""
-        if not self._closed:
-            self._closed = True
-            self._finalizer()
-
-    def __enter__(self) -> PlanningWorld:
-        return self
-
-    def __exit__(
-        self,
-        exc_type: type[BaseException] | None,
-        exc: BaseException | None,
-        tb: TracebackType | None,
-    ) -> None:
-        self.close()
 
     # ----- the scene ------------------------------------------------------------------------
     def set_block_pose(

@@ -12,9 +12,11 @@ from __future__ import annotations
 import functools
 import os
 import sys
+import weakref
 from collections.abc import Mapping
 from dataclasses import dataclass, field
-from types import MappingProxyType, ModuleType
+from types import MappingProxyType, ModuleType, TracebackType
+from typing import TypeVar
 
 import numpy as np
 
@@ -74,6 +76,41 @@ def connect() -> int:
     cid = p.connect(p.DIRECT)
     p.setAdditionalSearchPath(pybullet_data.getDataPath(), physicsClientId=cid)
     return cid
+
+
+class ClientOwner:
+    """Owns one headless pybullet client: opened by :meth:`_open_client`, closed by :meth:`close`,
+    by leaving a ``with`` block, or when the owner is garbage-collected."""
+
+    client: int
+    _closed: bool = True
+
+    def _open_client(self) -> int:
+        p = bullet()
+        self.client = connect()
+        self._closed = False
+        self._finalizer = weakref.finalize(self, p.disconnect, self.client)
+        return self.client
+
+    def close(self) -> None:
+        """Disconnects the client; the owner cannot be used afterwards."""
+        if not self._closed:
+            self._closed = True
+            self._finalizer()
+
+    def __enter__(self: _Owner) -> _Owner:
+        return self
+
+    def __exit__(
+        self,
+        exc_type: type[BaseException] | None,
+        exc: BaseException | None,
+        tb: TracebackType | None,
+    ) -> None:
+        self.close()
+
+
+_Owner = TypeVar("_Owner", bound=ClientOwner)
 
 
 def start_poses(scenario: Scenario, rng: np.random.Generator | None = None) -> dict[str, Pose]:

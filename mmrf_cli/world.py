@@ -14,7 +14,6 @@ import math
 import os
 import weakref
 from collections.abc import Sequence
-from types import TracebackType
 
 import numpy as np
 
@@ -31,12 +30,12 @@ from mmrf_cli.kinematics import (
 )
 from mmrf_cli.scenario import Action, Scenario
 from mmrf_cli.scene import (
+    ClientOwner,
     Pose,
     SceneBodies,
     add_box,
     build_scene,
     bullet,
-    connect,
     parking_spot,
     start_poses,
 )
@@ -54,7 +53,7 @@ VELOCITY_GAIN = 1.0
 HAND_THICKNESS = 0.03
 
 
-class World:
+class World(ClientOwner):
     """The physics world of one scenario trial.
 
     Args:
@@ -76,10 +75,7 @@ class World:
         layout_seq, noise_seq = np.random.SeedSequence(seed).spawn(2)
         self._noise = np.random.default_rng(noise_seq)
         self.start_poses: dict[str, Pose] = start_poses(scenario, np.random.default_rng(layout_seq))
-        self.client = connect()
-        p, cid = self._p, self.client
-        self._closed = False
-        self._finalizer = weakref.finalize(self, p.disconnect, cid)
+        p, cid = self._p, self._open_client()
         p.setGravity(0, 0, GRAVITY, physicsClientId=cid)
         p.setPhysicsEngineParameter(
             fixedTimeStep=time_step, deterministicOverlappingPairs=1, physicsClientId=cid
@@ -94,24 +90,6 @@ class World:
         self._motors = MotorCommand(tuple(HOME_Q), (0.0,) * 7, FINGER_OPEN, FINGER_MAX_FORCE)
         self._send_motors()
         self._origin = (os.getpid(), next(_SERIALS))
-
-    # ----- lifetime -------------------------------------------------------------------------
-    def close(self) -> None:
-        """Disconnects the client; the world cannot be used afterwards."""
-        if not self._closed:
-            self._closed = True
-            self._finalizer()
-
-    def __enter__(self) -> World:
-        return self
-
-    def __exit__(
-        self,
-        exc_type: type[BaseException] | None,
-        exc: BaseException | None,
-        tb: TracebackType | None,
-    ) -> None:
-        self.close()
 
     # ----- clock ----------------------------------------------------------------------------
     @property

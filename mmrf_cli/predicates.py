@@ -6,7 +6,7 @@ Kept free of numpy and pybullet so that loading and validating files stays fast.
 from __future__ import annotations
 
 #: Predicates the State Evaluator has a rule for, with their argument types
-#: (``surface`` is a block or a region).
+#: (``surface`` is a block, a region or the ``table``).
 PREDICATE_SIGNATURES: dict[str, tuple[str, ...]] = {
     "holding": ("block",),
     "hand-empty": (),

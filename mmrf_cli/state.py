@@ -26,6 +26,8 @@ class NumericState:
         regions: region names; index j of every per-region array.
         region_centers: (R, 2) region centres (x, y) [m].
         region_sizes: (R, 2) region extents (x, y) [m].
+        table_center: (2,) table centre (x, y) [m]; its top is z = 0.
+        table_size: (2,) table extent (x, y) [m].
         time: simulated time the state was measured at [s].
     """
 
@@ -40,6 +42,8 @@ class NumericState:
     regions: tuple[str, ...] = ()
     region_centers: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
     region_sizes: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
+    table_center: np.ndarray = field(default_factory=lambda: np.array([0.4, 0.0]))
+    table_size: np.ndarray = field(default_factory=lambda: np.array([1.2, 1.6]))
     time: float = 0.0
 
     def index(self, block: str) -> int:

@@ -10,7 +10,8 @@ Rules (all lengths in [m]; ``top(s)`` is the z of a surface's top, 0 for a regio
 - ``holding b``: |w_gripper - size_b| < width and ||p_gripper - p_b|| < grasp_distance.
 - ``hand-empty``: no ``holding b`` holds.
 - ``gripper-on s``: the gripper is above s, ready to descend: horizontal distance to a block's
-  centre < above_xy (for a region: inside it), and
+  centre < above_xy (for a region: inside it; for the ``table``: over the table, outside every
+  region and farther than one block size from every block not held), and
   approach_min <= z_gripper - top(s) <= approach_max.
 - ``on a b``: a is not held, |xy_a - xy_b| < stack_xy and
   |z_a - z_b - (size_a + size_b)/2| < rest_z.
@@ -122,7 +123,7 @@ class StateEvaluator:
             known = {
                 "block": state.blocks,
                 "region": state.regions,
-                "surface": state.blocks + state.regions,
+                "surface": (*state.blocks, *state.regions, "table"),
             }[kind]
             if arg not in known:
                 raise UnknownNameError(kind, arg, known)
@@ -164,12 +165,18 @@ class StateEvaluator:
         height = grip[2] - (m.pos[:, 2] + m.sizes / 2)
         block_ok = block_xy & (height >= tol.approach_min) & (height <= tol.approach_max) & ~m.held
         facts = [Fact("gripper-on", (state.blocks[i],)) for i in np.flatnonzero(block_ok)]
-        if state.regions:
-            centers = np.asarray(state.region_centers, dtype=float).reshape(-1, 2)
-            half = np.asarray(state.region_sizes, dtype=float).reshape(-1, 2) / 2
-            inside = np.all(np.abs(grip[:2] - centers) <= half, axis=1)
-            if tol.approach_min <= grip[2] <= tol.approach_max:
-                facts += [Fact("gripper-on", (state.regions[j],)) for j in np.flatnonzero(inside)]
+        if not tol.approach_min <= grip[2] <= tol.approach_max:
+            return facts
+        centers = np.asarray(state.region_centers, dtype=float).reshape(-1, 2)
+        half = np.asarray(state.region_sizes, dtype=float).reshape(-1, 2) / 2
+        inside = np.all(np.abs(grip[:2] - centers) <= half, axis=1)
+        facts += [Fact("gripper-on", (state.regions[j],)) for j in np.flatnonzero(inside)]
+        # The table counts where nothing else is under the gripper: no region, and no block
+        # (held ones excepted) within one block size of the gripper's vertical.
+        over_table = np.all(np.abs(grip[:2] - state.table_center) <= state.table_size / 2)
+        over_block = (np.linalg.norm(m.pos[:, :2] - grip[:2], axis=1) < m.sizes) & ~m.held
+        if over_table and not inside.any() and not over_block.any():
+            facts.append(Fact("gripper-on", ("table",)))
         return facts
 
     def _on(self, state: NumericState, m: _Masks) -> Iterable[Fact]:

@@ -202,6 +202,8 @@ class World(ClientOwner):
             regions=tuple(r.name for r in regions),
             region_centers=np.array([r.center for r in regions], dtype=float).reshape(-1, 2),
             region_sizes=np.array([r.size for r in regions], dtype=float).reshape(-1, 2),
+            table_center=np.array(self.scenario.table.center, dtype=float),
+            table_size=np.array(self.scenario.table.size, dtype=float),
             time=self.time,
         )
 

@@ -94,6 +94,25 @@ def test_gripper_on_block_and_region():
     assert "gripper-on red" not in facts(state)
 
 
+def test_gripper_on_table_only_where_nothing_is_below():
+    free_spot = (0.7, 0.1, 0.1)
+    assert "gripper-on table" in facts(scene({"red": (0.5, -0.2, S / 2)}, gripper=free_spot))
+    # over a block, over a region, or too high: not the table
+    assert "gripper-on table" not in facts(
+        scene({"red": (0.5, -0.2, S / 2)}, gripper=(0.5, -0.2, 0.1))
+    )
+    assert "gripper-on table" not in facts(
+        scene({"red": (0.5, -0.2, S / 2)}, gripper=(0.45, 0.35, 0.1), regions=REGION)
+    )
+    assert "gripper-on table" not in facts(
+        scene({"red": (0.5, -0.2, S / 2)}, gripper=(0.7, 0.1, 0.5))
+    )
+    # a held block is carried, not something under the gripper
+    grip = (0.7, 0.1, 0.1)
+    state = scene({"red": grip}, gripper=grip, width=S)
+    assert {"holding red", "gripper-on table"} <= facts(state)
+
+
 def test_in_region():
     state = scene({"red": (0.50, 0.40, S / 2), "green": (0.7, 0.0, S / 2)}, regions=REGION)
     got = facts(state)
@@ -180,6 +199,7 @@ def test_near_miss_gripper_on_height(height: float, inside: bool):
 def test_holds_checks_names_and_arity():
     state = scene({"red": (0.5, 0.0, S / 2)}, regions=REGION)
     assert EV.holds(state, Fact("OnTable", ("red",)))
+    assert not EV.holds(state, Fact("gripper-on", ("table",)))
     assert not EV.holds(state, Fact("in", ("red", "left")))
     with pytest.raises(UnknownNameError, match="did you mean 'red'"):
         EV.holds(state, Fact("on-table", ("rde",)))
@@ -265,6 +285,9 @@ def test_vectorized_rules_match_pairwise_definition(blocks, grip, width):
                 dxy = np.linalg.norm(pos[i, :2] - pos[j, :2])
                 if dxy < TOL.stack_xy and abs(pos[i, 2] - pos[j, 2] - S) < TOL.rest_z:
                     expected.add(Fact("on", (a, b)))
+    clear_below = all(held[i] or np.linalg.norm(pos[i, :2] - g[:2]) >= S for i in range(len(pos)))
+    if clear_below and TOL.approach_min <= g[2] <= TOL.approach_max:
+        expected.add(Fact("gripper-on", ("table",)))
     assert got == expected
     # hand-empty and holding exclude each other
     assert (Fact("hand-empty") in got) != any(f.predicate == "holding" for f in got)

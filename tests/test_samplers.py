@@ -1,0 +1,128 @@
+"""Samplers: grasps and relative placements, seeded and collision-aware."""
+
+from __future__ import annotations
+
+import math
+from itertools import islice
+
+import numpy as np
+import pytest
+
+from mmrf_cli.kinematics import compose_pose, quaternion_yaw, top_down_orientation, yaw_quaternion
+from mmrf_cli.samplers import (
+    NEIGHBOUR_CLEARANCE,
+    PLACE_GAP,
+    grasps,
+    obstructions,
+    placement_pose,
+    placements,
+)
+from mmrf_cli.scenario.loader import load_scenario
+from tests.conftest import SCENARIOS
+
+STACK = load_scenario(SCENARIOS / "stack_none.yaml")
+REARRANGE = load_scenario(SCENARIOS / "rearrange_none.yaml")
+
+
+def poses_of(scenario):
+    return {
+        b.name: (p, yaw_quaternion(b.yaw))
+        for b, p in zip(scenario.blocks, scenario.start_positions().values(), strict=True)
+    }
+
+
+def test_grasps_come_face_aligned_nearest_yaw_first():
+    pose = ((0.5, 0.0, 0.025), yaw_quaternion(0.3))
+    got = list(grasps("red", pose, current_yaw=0.25, rng=np.random.default_rng(0)))
+    assert len(got) == 8
+    wrist_turns = []
+    for g in got[:4]:
+        assert np.allclose(g.position, 0.0, atol=1e-9)  # grasped at its centre
+        # Gripper yaw that holds the block by g, from T_b = T_g * g.
+        for k in range(4):
+            yaw = 0.3 + k * math.pi / 2
+            _, orn = compose_pose(
+                np.zeros(3),
+                top_down_orientation(yaw),
+                np.array(g.position),
+                np.array(g.orientation),
+            )
+            if abs(quaternion_yaw(orn) - 0.3) < 1e-6 and abs(orn[2] ** 2 + orn[3] ** 2 - 1) < 1e-6:
+                wrist_turns.append(abs(math.remainder(yaw - 0.25, 2 * math.pi)))
+                break
+    assert len(wrist_turns) == 4
+    assert wrist_turns == sorted(wrist_turns)  # least wrist rotation first
+    assert wrist_turns[0] == pytest.approx(0.05)
+
+
+def test_grasps_are_seeded():
+    pose = ((0.5, 0.0, 0.025), yaw_quaternion(0.0))
+    a = list(grasps("red", pose, 0.0, np.random.default_rng(3)))
+    b = list(grasps("red", pose, 0.0, np.random.default_rng(3)))
+    assert a == b
+
+
+def test_placement_on_a_block_is_centred_on_top():
+    poses = poses_of(STACK)
+    first = next(placements(STACK, "green", "red", poses, np.random.default_rng(0)))
+    (x, y, z), _ = placement_pose(STACK, first, poses)
+    rx, ry, rz = poses["red"][0]
+    assert (x, y) == pytest.approx((rx, ry), abs=1e-9)
+    assert z == pytest.approx(rz + 0.05 + PLACE_GAP, abs=1e-9)
+
+
+def test_placement_follows_its_surface():
+    """Object-centric: the same relative placement lands on the block wherever it went."""
+    poses = poses_of(STACK)
+    pl = next(placements(STACK, "green", "red", poses, np.random.default_rng(0)))
+    moved = {**poses, "red": ((0.6, -0.1, 0.025), yaw_quaternion(0.5))}
+    (x, y, _), orn = placement_pose(STACK, pl, moved)
+    assert (x, y) == pytest.approx((0.6, -0.1))
+    assert quaternion_yaw(orn) == pytest.approx(0.5)
+
+
+def test_region_placements_lie_inside_and_clear_of_others():
+    poses = poses_of(REARRANGE)
+    region = REARRANGE.region("left")
+    # Put one block in the middle of the region: the others must keep clear of it.
+    poses["purple"] = ((*region.center, 0.025), yaw_quaternion(0.0))
+    got = list(islice(placements(REARRANGE, "red", "left", poses, np.random.default_rng(1)), 20))
+    assert got, "a 20 cm region with one block in it has room for another"
+    for pl in got:
+        (x, y, z), _ = placement_pose(REARRANGE, pl, poses)
+        assert region.contains(x, y, margin=0.025 - 1e-9)
+        assert z == pytest.approx(0.025 + PLACE_GAP)
+        assert not obstructions(REARRANGE, "red", pl, poses)
+        px, py = region.center
+        assert max(abs(x - px), abs(y - py)) >= 0.05 + NEIGHBOUR_CLEARANCE - 1e-9
+
+
+def test_table_placements_stay_out_of_regions():
+    poses = poses_of(REARRANGE)
+    for pl in islice(placements(REARRANGE, "purple", "table", poses, np.random.default_rng(2)), 30):
+        (x, y, _), _ = placement_pose(REARRANGE, pl, poses)
+        assert not any(r.contains(x, y, margin=-0.025) for r in REARRANGE.regions)
+        assert REARRANGE.table.contains(x, y, margin=0.05)
+
+
+def test_an_occupied_block_yields_no_placement_and_names_the_obstruction():
+    poses = poses_of(STACK)
+    rx, ry, rz = poses["red"][0]
+    poses["yellow"] = ((rx, ry, rz + 0.05), yaw_quaternion(0.0))  # yellow lies on red
+    assert list(placements(STACK, "green", "red", poses, np.random.default_rng(0))) == []
+    from mmrf_cli.subtask import Placement
+
+    centred = Placement("red", (0.0, 0.0, 0.05 + PLACE_GAP), (0.0, 0.0, 0.0, 1.0))
+    assert obstructions(STACK, "green", centred, poses) == ("yellow",)
+
+
+def test_a_full_region_yields_nothing():
+    poses = poses_of(REARRANGE)
+    region = REARRANGE.region("left")
+    cx, cy = region.center
+    names = ["green", "blue", "yellow", "purple"]
+    for name, (dx, dy) in zip(
+        names, [(-0.05, -0.05), (-0.05, 0.05), (0.05, -0.05), (0.05, 0.05)], strict=True
+    ):
+        poses[name] = ((cx + dx, cy + dy, 0.025), yaw_quaternion(0.0))
+    assert list(placements(REARRANGE, "red", "left", poses, np.random.default_rng(0))) == []

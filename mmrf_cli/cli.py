@@ -66,5 +66,101 @@ def validate(
     sys.exit(2 if report.unreadable else 0 if report.valid else 1)
 
 
+def _load_scenario_or_exit(path: Path):
+    """Loads a scenario; on bad input prints every finding and exits 2."""
+    from mmrf_cli.errors import ScenarioError
+    from mmrf_cli.scenario.loader import load_scenario
+
+    try:
+        return load_scenario(path)
+    except ScenarioError as e:
+        for finding in e.findings:
+            click.echo(str(finding), err=True)
+        sys.exit(2)
+
+
+def _choices(module: str, registry: str) -> list[str]:
+    """Registry keys for click.Choice, read without importing heavy back-ends."""
+    import importlib
+
+    return sorted(getattr(importlib.import_module(module), registry))
+
+
+@main.command()
+@click.argument("scenario", type=click.Path(path_type=Path, dir_okay=False))
+@click.option(
+    "--seed", type=int, default=None, help="World and sampler seed [default: the scenario's]."
+)
+@click.option(
+    "--search",
+    type=click.Choice(_choices("mmrf_cli.symbolic", "SEARCHES")),
+    default="optimal",
+    show_default=True,
+    help="Fast Downward search configuration.",
+)
+@click.option(
+    "--planner",
+    type=click.Choice(_choices("mmrf_cli.motion", "PLANNERS")),
+    default="rrtconnect",
+    show_default=True,
+    help="OMPL motion planner.",
+)
+@click.option(
+    "--start-events",
+    is_flag=True,
+    help="Apply the scenario's `when: start` interference first (stack_heavy: yellow onto red).",
+)
+@click.option(
+    "--budget",
+    type=click.FloatRange(min=0.1),
+    default=20.0,
+    show_default=True,
+    help="Planning time limit [s].",
+)
+@click.option(
+    "--json",
+    "json_file",
+    type=click.Path(path_type=Path, dir_okay=False),
+    help="Write the plan as JSON to this file.",
+)
+def plan(
+    scenario: Path,
+    seed: int | None,
+    search: str,
+    planner: str,
+    start_events: bool,
+    budget: float,
+    json_file: Path | None,
+) -> None:
+    """Plan a scenario's nominal subtask plan (TAMP Solver only, no execution).
+
+    Prints each subtask with its L_P, L_E, path length and planning time. Exit status: 0 planned,
+    1 no plan (the reason says which subtask and level), 2 bad input.
+    """
+    import json
+
+    from rich.console import Console
+
+    from mmrf_cli.errors import MmrfError
+    from mmrf_cli.plan_report import plan_json, plan_summary, plan_table
+    from mmrf_cli.tamp_solver import plan_scenario
+
+    sc = _load_scenario_or_exit(scenario)
+    try:
+        made = plan_scenario(
+            sc, seed=seed, search=search, planner=planner, start_events=start_events, budget=budget
+        )
+    except MmrfError as e:
+        click.echo(f"error: {e}", err=True)
+        sys.exit(2)
+    console = Console()
+    console.print(plan_table(made, f"{sc.name}: nominal plan"))
+    for line in plan_summary(made):
+        console.print(line, highlight=False)
+    if json_file is not None:
+        json_file.write_text(json.dumps(plan_json(made, sc.name), indent=1))
+    sys.exit(0 if made.result.solved else 1)
+
+
 if __name__ == "__main__":
     main()

@@ -1,0 +1,363 @@
+"""f_target and pi_n of each subtask type (paper, Sections III-A and III-C).
+
+``Skills.plan(subtask, start)`` computes a subtask's target from its object-centric params and
+the start state chi_start (``f_target``), then its motion u_n and end state chi_end (``pi_n``):
+
+- ``move_free b``: to the approach pose above b's grasp (collision-free motion, empty hand).
+- ``pick b``: straight down to the grasp, close, straight back up holding b.
+- ``move_hold b s``: to the approach pose above b's placement on s, carrying b.
+- ``place b s``: straight down to the placement, open, straight back up; b stays there.
+
+The robot returns along its descent after a grasp or a placement, as in the paper, so only the
+handled block's pose differs between a pick's or a place's start and end states.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+from enum import Enum
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from mmrf_cli.kinematics import compose_pose, quat_conjugate, quat_rotate
+from mmrf_cli.planning_world import Grasp, PlanningWorld
+from mmrf_cli.samplers import PLACE_GAP, obstructions, placement_pose
+from mmrf_cli.subtask import (
+    GripperCommand,
+    Motion,
+    PlanState,
+    Pose,
+    Segment,
+    Subtask,
+    SubtaskType,
+)
+
+if TYPE_CHECKING:
+    from mmrf_cli.motion import MotionPlanner
+    from mmrf_cli.scenario import Scenario
+
+#: Height of the approach pose above a grasp or a placement [m].
+APPROACH = 0.10
+#: Joint step of the straight descents and ascents' collision checks [rad].
+STRAIGHT_RESOLUTION = 0.01
+#: Two configurations closer than this are the same for reuse [rad].
+SAME_Q = 1e-3
+
+
+class SkillStatus(str, Enum):
+    """Outcome of planning one subtask."""
+
+    OK = "ok"
+    NO_TARGET = "no-target"  # f_target found nothing: IK failed or the target collides
+    OBSTRUCTED = "obstructed"  # another block is in the way (named in ``obstructing``)
+    NO_MOTION = "no-motion"  # pi_n found no collision-free motion within its budget
+    INVALID = "invalid"  # the subtask does not fit its start state (e.g. nothing held)
+
+
+@dataclass(frozen=True, eq=False)
+class SkillResult:
+    """What planning one subtask gave.
+
+    Attributes:
+        status: the outcome.
+        motion: u_n when OK.
+        end: chi_end when OK.
+        reason: for a failure, what went wrong, in words.
+        obstructing: blocks found in the way (OBSTRUCTED).
+        reused: the previous motion was still valid and was kept.
+        time: wall time [s].
+    """
+
+    status: SkillStatus
+    motion: Motion | None = None
+    end: PlanState | None = None
+    reason: str = ""
+    obstructing: tuple[str, ...] = ()
+    reused: bool = False
+    time: float = 0.0
+
+    @property
+    def ok(self) -> bool:
+        """Whether the subtask is feasible at motion level."""
+        return self.status is SkillStatus.OK
+
+
+class Skills:
+    """Plans subtasks in a planning world.
+
+    Args:
+        scenario: the scene's geometry.
+        world: the planning world (its block poses are set from each start state).
+        motion: the motion planner on that world.
+        planner: OMPL planner name for free and holding motions.
+        budget: time budget of one motion [s].
+    """
+
+    def __init__(
+        self,
+        scenario: Scenario,
+        world: PlanningWorld,
+        motion: MotionPlanner,
+        *,
+        planner: str = "rrtconnect",
+        budget: float = 1.0,
+    ) -> None:
+        self.scenario = scenario
+        self.world = world
+        self.motion = motion
+        self.planner = planner
+        self.budget = budget
+
+    def plan(
+        self, subtask: Subtask, start: PlanState, previous: Motion | None = None
+    ) -> SkillResult:
+        """Target, motion and end state of ``subtask`` from ``start``.
+
+        Args:
+            subtask: the subtask, its params bound (a grasp; a placement for move_hold, place).
+            start: chi_start.
+            previous: the subtask's previous u_n; kept when it still fits and is valid.
+
+        Returns:
+            The result; a failure names why (and which blocks are in the way, if any).
+        """
+        t0 = time.perf_counter()
+        problem = self._check(subtask, start)
+        if problem:
+            return SkillResult(SkillStatus.INVALID, reason=problem)
+        self._set_scene(start)
+        handler = {
+            SubtaskType.MOVE_FREE: self._move_free,
+            SubtaskType.PICK: self._pick,
+            SubtaskType.MOVE_HOLD: self._move_hold,
+            SubtaskType.PLACE: self._place,
+        }[subtask.type]
+        result = handler(subtask, start, previous)
+        elapsed = time.perf_counter() - t0
+        motion = result.motion
+        if motion is not None:
+            motion = Motion(motion.segments, planning_time=elapsed)
+        return SkillResult(
+            result.status,
+            motion,
+            result.end,
+            result.reason,
+            result.obstructing,
+            result.reused,
+            elapsed,
+        )
+
+    # -- checks ----------------------------------------------------------------------------
+
+    @staticmethod
+    def _check(subtask: Subtask, start: PlanState) -> str:
+        block = subtask.args[0]
+        if block not in start.poses:
+            return f"{subtask}: unknown block {block!r}"
+        if subtask.params.grasp is None:
+            return f"{subtask}: no grasp bound"
+        if subtask.type in (SubtaskType.MOVE_HOLD, SubtaskType.PLACE):
+            if subtask.params.placement is None:
+                return f"{subtask}: no placement bound"
+            if start.held is None or start.held.block != block:
+                held = start.held.block if start.held else "nothing"
+                return f"{subtask}: the gripper holds {held}, not {block}"
+        elif start.held is not None:
+            return f"{subtask}: the gripper already holds {start.held.block}"
+        return ""
+
+    def _set_scene(self, start: PlanState) -> None:
+        held = start.held.block if start.held is not None else None
+        for name, (pos, orn) in start.poses.items():
+            if name != held:
+                self.world.set_block_pose(name, pos, orn)
+
+    # -- the four types --------------------------------------------------------------------
+
+    def _move_free(self, st: Subtask, start: PlanState, previous: Motion | None) -> SkillResult:
+        grasp = st.params.grasp
+        assert grasp is not None
+        q, why = self._ik_at(_gripper_pose(start.poses[st.args[0]], grasp, APPROACH), start.q)
+        if q is None:
+            return SkillResult(SkillStatus.NO_TARGET, reason=f"{st}: approach pose {why}")
+        blocked = self._blocking(q, None, ())
+        if blocked is not None:
+            return blocked
+        return self._transit(st, start, q, None, previous, start)
+
+    def _pick(self, st: Subtask, start: PlanState, previous: Motion | None) -> SkillResult:
+        block, grasp = st.args[0], st.params.grasp
+        assert grasp is not None
+        q, why = self._ik_at(_gripper_pose(start.poses[block], grasp, 0.0), start.q)
+        if q is None:
+            return SkillResult(SkillStatus.NO_TARGET, reason=f"{st}: grasp pose {why}")
+        q0 = np.asarray(start.q, dtype=float)
+        down = self._straight(st, q0, q, None, (block,))
+        if not isinstance(down, Segment):
+            return down
+        up = self._straight(st, q, q0, grasp, (), kind="retreat")
+        if not isinstance(up, Segment):
+            return up
+        down = Segment(down.path, None, GripperCommand.CLOSE, "approach")
+        carried = _block_pose(self.world, q0, grasp)
+        end = PlanState({**start.poses, block: carried}, tuple(map(float, q0)), grasp)
+        return SkillResult(SkillStatus.OK, Motion((down, up)), end)
+
+    def _move_hold(self, st: Subtask, start: PlanState, previous: Motion | None) -> SkillResult:
+        block, grasp, placement = st.args[0], st.params.grasp, st.params.placement
+        assert grasp is not None and placement is not None
+        target = placement_pose(self.scenario, placement, start.poses)
+        in_way = obstructions(self.scenario, block, placement, start.poses)
+        if in_way:
+            return _obstructed(st, in_way, "its placement")
+        q, why = self._ik_at(_gripper_pose(target, grasp, APPROACH), start.q)
+        if q is None:
+            return SkillResult(SkillStatus.NO_TARGET, reason=f"{st}: approach pose {why}")
+        blocked = self._blocking(q, grasp, ())
+        if blocked is not None:
+            return blocked
+        return self._transit(st, start, q, grasp, previous, None)
+
+    def _place(self, st: Subtask, start: PlanState, previous: Motion | None) -> SkillResult:
+        block, grasp, placement = st.args[0], st.params.grasp, st.params.placement
+        assert grasp is not None and placement is not None
+        target = placement_pose(self.scenario, placement, start.poses)
+        in_way = obstructions(self.scenario, block, placement, start.poses)
+        if in_way:
+            return _obstructed(st, in_way, "its placement")
+        q, why = self._ik_at(_gripper_pose(target, grasp, 0.0), start.q)
+        if q is None:
+            return SkillResult(SkillStatus.NO_TARGET, reason=f"{st}: placement pose {why}")
+        q0 = np.asarray(start.q, dtype=float)
+        down = self._straight(st, q0, q, grasp, ())
+        if not isinstance(down, Segment):
+            return down
+        # The released block stays put: the retreating fingers may touch it, nothing else.
+        self.world.set_block_pose(block, *target)
+        up = self._straight(st, q, q0, None, (block,), kind="retreat")
+        if not isinstance(up, Segment):
+            return up
+        down = Segment(down.path, grasp, GripperCommand.OPEN, "approach")
+        # Released a hair above its support, the block drops onto it.
+        (x, y, z), orn = target
+        rest = ((x, y, z - PLACE_GAP), orn)
+        end = PlanState({**start.poses, block: rest}, tuple(map(float, q0)), None)
+        return SkillResult(SkillStatus.OK, Motion((down, up)), end)
+
+    # -- pieces ----------------------------------------------------------------------------
+
+    def _ik_at(self, pose: Pose, seed: tuple[float, ...]) -> tuple[np.ndarray | None, str]:
+        result = self.world.kinematics.ik(
+            np.asarray(pose[0]), np.asarray(pose[1]), np.asarray(seed, dtype=float)
+        )
+        if not result.ok:
+            return None, f"unreachable (IK error {result.error * 1e3:.1f} mm)"
+        return np.asarray(result.q, dtype=float), ""
+
+    def _blocking(
+        self, q: np.ndarray, held: Grasp | None, allowed: tuple[str, ...]
+    ) -> SkillResult | None:
+        """None when ``q`` is free, else why not (naming the blocks in the way)."""
+        if self.world.check(q, held, allowed):
+            return None
+        hits = self.world.collisions(q, held, allowed)
+        blocks = sorted({c.b for c in hits if c.b in self.world.bodies.blocks} - {_name(held)})
+        if blocks:
+            return SkillResult(
+                SkillStatus.OBSTRUCTED,
+                reason=f"target configuration collides with {', '.join(blocks)}",
+                obstructing=tuple(blocks),
+            )
+        what = ", ".join(sorted({f"{c.a}-{c.b}" for c in hits}))
+        return SkillResult(SkillStatus.NO_TARGET, reason=f"target configuration collides ({what})")
+
+    def _straight(
+        self,
+        st: Subtask,
+        q_a: np.ndarray,
+        q_b: np.ndarray,
+        held: Grasp | None,
+        allowed: tuple[str, ...],
+        kind: str = "approach",
+    ) -> Segment | SkillResult:
+        """The straight joint-space line of a descent or an ascent, or why it collides."""
+        n = max(1, int(np.ceil(np.max(np.abs(q_b - q_a)) / STRAIGHT_RESOLUTION)))
+        for i in range(n + 1):
+            q = q_a + (q_b - q_a) * (i / n)
+            blocked = self._blocking(q, held, allowed)
+            if blocked is not None:
+                where = "descent" if kind == "approach" else "ascent"
+                if blocked.status is SkillStatus.OBSTRUCTED:
+                    return _obstructed(st, blocked.obstructing, f"its {where}")
+                return SkillResult(blocked.status, reason=f"{st}: {where}: {blocked.reason}")
+        return Segment(np.array([q_a, q_b]), held, None, kind)
+
+    def _transit(
+        self,
+        st: Subtask,
+        start: PlanState,
+        q_goal: np.ndarray,
+        held: Grasp | None,
+        previous: Motion | None,
+        same_poses: PlanState | None,
+    ) -> SkillResult:
+        """A collision-free motion from start.q to ``q_goal``, reusing ``previous`` if valid."""
+        q0 = np.asarray(start.q, dtype=float)
+        path, reused = None, False
+        if previous is not None and len(previous.segments) == 1:
+            old = previous.segments[0].path
+            fits = np.allclose(old[0], q0, atol=SAME_Q) and np.allclose(
+                old[-1], q_goal, atol=SAME_Q
+            )
+            if fits:
+                # Pinned to this start and target exactly, so the chain stays continuous.
+                candidate = np.array(old, dtype=float)
+                candidate[0], candidate[-1] = q0, q_goal
+                if self.motion.still_valid(candidate, held=held):
+                    path, reused = candidate, True
+        if path is None:
+            result = self.motion.plan(
+                q0, q_goal, held=held, planner=self.planner, budget=self.budget
+            )
+            if result.path is None:
+                return SkillResult(
+                    SkillStatus.NO_MOTION,
+                    reason=f"{st}: no collision-free motion ({result.status.value})",
+                )
+            path = result.path
+        if held is None:
+            poses = start.poses
+        else:
+            poses = {**start.poses, held.block: _block_pose(self.world, q_goal, held)}
+        end = PlanState(poses, tuple(map(float, q_goal)), held)
+        return SkillResult(SkillStatus.OK, Motion((Segment(path, held),)), end, reused=reused)
+
+
+def _name(held: Grasp | None) -> str:
+    return held.block if held is not None else ""
+
+
+def _obstructed(st: Subtask, blocks: tuple[str, ...], where: str) -> SkillResult:
+    return SkillResult(
+        SkillStatus.OBSTRUCTED,
+        reason=f"{st}: {', '.join(blocks)} in the way of {where}",
+        obstructing=tuple(blocks),
+    )
+
+
+def _gripper_pose(block_pose: Pose, grasp: Grasp, lift: float) -> Pose:
+    """Gripper pose that holds a block at ``block_pose`` by ``grasp``, raised by ``lift`` [m]."""
+    inv_orn = quat_conjugate(np.asarray(grasp.orientation, dtype=float))
+    inv_pos = -quat_rotate(inv_orn, np.asarray(grasp.position, dtype=float))
+    pos, orn = compose_pose(np.asarray(block_pose[0]), np.asarray(block_pose[1]), inv_pos, inv_orn)
+    pos = pos + np.array([0.0, 0.0, lift])
+    return (tuple(map(float, pos)), tuple(map(float, orn)))  # type: ignore[return-value]
+
+
+def _block_pose(world: PlanningWorld, q: np.ndarray, grasp: Grasp) -> Pose:
+    """Pose of a block held by ``grasp`` when the arm is at ``q``."""
+    gpos, gorn = world.kinematics.fk(q)
+    pos, orn = compose_pose(gpos, gorn, np.asarray(grasp.position), np.asarray(grasp.orientation))
+    return (tuple(map(float, pos)), tuple(map(float, orn)))  # type: ignore[return-value]

@@ -1,0 +1,220 @@
+"""TAMP Solver: real Fast Downward, real OMPL, real pybullet; every plan checked independently."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from mmrf_cli.plan_check import check_plan
+from mmrf_cli.planning_world import PlanningWorld
+from mmrf_cli.scenario import Fact, TriggerKind
+from mmrf_cli.scenario.loader import load_scenario, parse_scenario
+from mmrf_cli.state_evaluator import StateEvaluator
+from mmrf_cli.subtask import SubtaskType
+from mmrf_cli.tamp_solver import TampSolver, TampStatus, plan_scenario, start_state
+from mmrf_cli.world import World
+from tests.conftest import SCENARIOS
+
+#: The four problems of the issue: (scenario, apply its start interference first).
+PROBLEMS = {
+    "stack": ("stack_none", False),
+    "stack-obstructed": ("stack_heavy", True),
+    "rearrange": ("rearrange_none", False),
+    "rearrange-obstructed": ("rearrange_heavy", True),
+}
+
+
+def measured(scenario, seed=0, start_events=False, act=None):
+    """(numeric state, logic state) of the scenario's world after it settled."""
+    with World(scenario, seed=seed) as world:
+        world.run(0.25)
+        if start_events:
+            for ev in scenario.interference:
+                if ev.when.kind is TriggerKind.START:
+                    world.apply(ev.do)
+        if act is not None:
+            act(world)
+        numeric = world.numeric_state()
+    return numeric, StateEvaluator().evaluate(numeric)
+
+
+def solve(scenario, numeric, logic, previous=(), seed=0, budget=20.0):
+    with PlanningWorld(scenario, seed=seed) as pw:
+        pw.set_state(numeric)
+        solver = TampSolver(scenario, pw, seed=seed)
+        start = start_state(numeric, logic)
+        result = solver.solve(start, logic, previous=previous, budget=budget)
+        if result.solved:
+            # Checked again here, independently, at a finer resolution than the solver uses.
+            again = check_plan(
+                solver.domain,
+                result.plan,
+                logic,
+                scenario.goal,
+                world=pw,
+                start=start,
+                resolution=0.004,
+            )
+            assert again.ok, again.problems
+    return result
+
+
+def written(result):
+    return [str(st) for st in result.plan]
+
+
+@pytest.mark.parametrize("name", sorted(PROBLEMS))
+def test_each_problem_is_solved_and_checked(name):
+    scenario_name, events = PROBLEMS[name]
+    scenario = load_scenario(SCENARIOS / f"{scenario_name}.yaml")
+    numeric, logic = measured(scenario, start_events=events)
+    result = solve(scenario, numeric, logic)
+    assert result.status is TampStatus.SOLVED, result.reason
+    assert result.check is not None and result.check.ok
+    for st in result.plan:
+        assert st.motion is not None and st.end is not None
+        assert st.pre and st.eff
+    # The plan's last end state satisfies the goal geometrically.
+    final = result.plan[-1].end
+    for fact in scenario.goal:
+        if fact.predicate == "on":
+            top, bottom = (np.array(final.poses[b][0]) for b in fact.args)
+            assert np.linalg.norm(top[:2] - bottom[:2]) < 0.01
+            assert abs(top[2] - bottom[2] - 0.05) < 0.003
+        elif fact.predicate == "in":
+            (x, y, _), _ = final.poses[fact.args[0]]
+            assert scenario.region(fact.args[1]).contains(x, y)
+
+
+def test_stack_plan_is_the_paper_plan():
+    scenario = load_scenario(SCENARIOS / "stack_none.yaml")
+    numeric, logic = measured(scenario)
+    result = solve(scenario, numeric, logic)
+    assert written(result) == [
+        "move_free green",
+        "pick green",
+        "move_hold green red",
+        "place green red",
+        "move_free blue",
+        "pick blue",
+        "move_hold blue green",
+        "place blue green",
+    ]
+    place = result.plan[3]
+    assert place.pre == {Fact("holding", ("green",)), Fact("gripper-on", ("red",))}
+    assert Fact("on", ("green", "red")) in place.eff
+
+
+def test_heavy_stack_moves_the_unrelated_block_first():
+    scenario = load_scenario(SCENARIOS / "stack_heavy.yaml")
+    numeric, logic = measured(scenario, start_events=True)
+    assert Fact("on", ("yellow", "red")) in logic
+    steps = written(solve(scenario, numeric, logic))
+    assert "pick yellow" in steps
+    assert steps.index("pick yellow") < steps.index("place green red")
+
+
+def test_a_block_found_in_the_way_feeds_back_into_the_search():
+    """yellow lies on red, off-centre: too far off for the State Evaluator's ``on``, so the logic
+    state does not say it is in the way; the placement sampler finds it, and the next search
+    moves it first."""
+    scenario = load_scenario(SCENARIOS / "stack_none.yaml")
+
+    def lean(world):
+        (x, y, z), _ = world.block_pose("red")
+        world.set_block_pose("yellow", (x + 0.023, y, z + 0.0505), (0, 0, 0, 1))
+        world.run(0.3)
+
+    numeric, logic = measured(scenario, act=lean)
+    assert not any(f.predicate == "on" for f in logic)
+    assert numeric.position("yellow")[2] > 0.07  # still lying on red
+    result = solve(scenario, numeric, logic)
+    assert result.status is TampStatus.SOLVED, result.reason
+    assert Fact("obstructs", ("yellow", "red")) in result.solver_facts
+    assert result.searches == 2
+    steps = written(result)
+    assert steps.index("pick yellow") < steps.index("place green red")
+
+
+def test_warm_start_after_a_slight_displacement_reuses_bindings():
+    scenario = load_scenario(SCENARIOS / "stack_none.yaml")
+    numeric, logic = measured(scenario)
+    cold = solve(scenario, numeric, logic)
+    assert cold.solved and cold.searches == 1
+
+    def push(world):
+        (x, y, z), orn = world.block_pose("blue")
+        world.set_block_pose("blue", (x + 0.03, y - 0.02, z), orn)
+        world.run(0.2)
+
+    numeric2, logic2 = measured(scenario, act=push)
+    assert logic2 == logic  # a slight interference: the logic state is unchanged
+    warm = solve(scenario, numeric2, logic2, previous=cold.plan)
+    assert warm.status is TampStatus.SOLVED, warm.reason
+    assert warm.searches == 0  # the previous skeleton still reaches the goal
+    assert written(warm) == written(cold)
+    assert warm.reused_params >= 3  # grasps and placements are object-centric
+    assert warm.reused_motions >= 1  # the first motion, to green, did not change
+    # The pick of blue follows blue to where it was pushed.
+    pick_blue = next(st for st in warm.plan if str(st) == "pick blue")
+    carried = np.array(pick_blue.end.poses["blue"][0])
+    assert carried[0] == pytest.approx(numeric2.position("blue")[0], abs=0.005)
+
+
+UNREACHABLE = """
+name: crowded
+blocks:
+  red:   {size: 0.05, color: red,   position: [0.45, -0.20]}
+  green: {size: 0.05, color: green, position: [0.55, -0.20]}
+regions:
+  small: {center: [0.45, 0.30], size: [0.07, 0.07]}
+goal:
+  - in red small
+  - in green small
+"""
+
+
+def test_a_goal_that_cannot_be_reached_fails_with_the_reason_within_budget():
+    scenario = parse_scenario(UNREACHABLE)
+    numeric, logic = measured(scenario)
+    result = solve(scenario, numeric, logic, budget=15.0)
+    assert result.status in (TampStatus.INFEASIBLE, TampStatus.UNREACHABLE)
+    assert result.time < 15.0 + 1.0
+    assert "small" in result.reason and "place" in result.reason
+    assert "motion level" in result.reason or "symbolic level" in result.reason
+
+
+def test_contradictory_goal_is_unreachable_at_symbolic_level():
+    scenario = load_scenario(SCENARIOS / "stack_none.yaml")
+    numeric, logic = measured(scenario)
+    with PlanningWorld(scenario) as pw:
+        pw.set_state(numeric)
+        solver = TampSolver(scenario, pw)
+        goal = (Fact("on", ("green", "red")), Fact("on", ("blue", "red")))
+        result = solver.solve(start_state(numeric, logic), logic, goal)
+    assert result.status is TampStatus.UNREACHABLE
+    assert "symbolic level" in result.reason
+
+
+def test_plan_scenario_reports_start_events_and_seed():
+    scenario = load_scenario(SCENARIOS / "stack_heavy.yaml")
+    made = plan_scenario(scenario, seed=3, start_events=True)
+    assert made.seed == 3 and made.events == ("put yellow on red",)
+    assert made.result.solved
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", sorted(PROBLEMS))
+def test_success_rate_over_twenty_seeds(name):
+    scenario_name, events = PROBLEMS[name]
+    scenario = load_scenario(SCENARIOS / f"{scenario_name}.yaml")
+    failures = []
+    for seed in range(20):
+        numeric, logic = measured(scenario, seed=seed, start_events=events)
+        result = solve(scenario, numeric, logic, seed=seed)
+        if not result.solved:
+            failures.append((seed, result.reason))
+        else:
+            types = [st.type for st in result.plan]
+            assert types.count(SubtaskType.PICK) == types.count(SubtaskType.PLACE)
+    assert not failures, failures

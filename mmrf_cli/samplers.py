@@ -123,8 +123,8 @@ def placements(
                 yield candidate
         return
     z = size / 2 + PLACE_GAP
-    first = surface != TABLE
-    for _ in range(tries):
+    drawn: list[Placement] = []
+    for i in range(tries):
         if surface == TABLE:
             x, y = _table_point(scenario, size, rng)
             cx, cy = scenario.table.center
@@ -134,13 +134,27 @@ def placements(
             hx, hy = region.size[0] / 2 - size / 2, region.size[1] / 2 - size / 2
             if hx < 0 or hy < 0:
                 return  # the block cannot fit inside the region at all
-            if first:
-                rel, first = (0.0, 0.0, z), False
+            if i == 0:
+                rel = (0.0, 0.0, z)
             else:
                 rel = (float(rng.uniform(-hx, hx)), float(rng.uniform(-hy, hy)), z)
         candidate = Placement(surface, rel, (0.0, 0.0, 0.0, 1.0))
         if _fits(scenario, block, candidate, poses, others):
-            yield candidate
+            drawn.append(candidate)
+    # Roomiest first: far from the other blocks, so fingers and later blocks find space.
+    yield from sorted(drawn, key=lambda c: -_clearance(scenario, c, poses, others))
+
+
+def _clearance(
+    scenario: Scenario,
+    placement: Placement,
+    poses: Mapping[str, Pose],
+    others: list[tuple[str, Pose]],
+) -> float:
+    """Horizontal distance [m] from a placed block to the nearest other block (capped)."""
+    (x, y, _), _ = placement_pose(scenario, placement, poses)
+    gaps = [math.hypot(p[0] - x, p[1] - y) for _, (p, _) in others]
+    return min([0.15, *gaps])
 
 
 def _table_point(scenario: Scenario, size: float, rng: np.random.Generator) -> tuple[float, float]:

@@ -312,6 +312,7 @@ class TampSolver:
         states = [start]
         out: list[Subtask] = []
         reused: list[bool] = []
+        in_way: dict[tuple[str, int], set[str]] = {}
         i, bindings = 0, 0
         while i < len(skeleton):
             if time.perf_counter() > deadline:
@@ -345,20 +346,23 @@ class TampSolver:
                 states[i + 1 :] = [result.end]  # type: ignore[list-item]
                 i += 1
                 continue
-            if result.status is SkillStatus.OBSTRUCTED:
+            # Resample the param this subtask depends on most, and replan from its first user;
+            # blocks found in the way are told to the search only once no sample avoids them.
+            key = pkey if pkey is not None else gkey
+            if result.status is SkillStatus.OBSTRUCTED and key is not None:
+                in_way.setdefault(key, set()).update(result.obstructing)
+            if key is not None:
+                values[key] = next(samplers[key], None)
+            if key is None or values[key] is None:
+                blocks = tuple(sorted(in_way.get(key, ()))) if key is not None else ()
+                if not blocks:
+                    return _Failure(i, result.reason)
                 surface = (
                     st.args[-1]
                     if st.type in (SubtaskType.MOVE_HOLD, SubtaskType.PLACE)
                     else st.args[0]
                 )
-                return _Failure(i, result.reason, result.obstructing, surface)
-            # Resample the param this subtask depends on most, and replan from its first user.
-            key = pkey if pkey is not None else gkey
-            if key is None:
-                return _Failure(i, result.reason)
-            values[key] = next(samplers[key], None)
-            if values[key] is None:
-                return _Failure(i, result.reason)
+                return _Failure(i, result.reason, blocks, surface)
             i = min(j for j, g in enumerate(groups) if key in g)
         return tuple(out), reused_params, sum(reused[: len(out)])
 

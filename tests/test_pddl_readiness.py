@@ -96,3 +96,23 @@ def test_strict_readiness_makes_the_findings_errors_and_checks_arity():
         in by_key["predicate on"].message
     )
     assert "has no State Evaluator rule" in by_key["predicate glued"].message
+
+
+def test_the_projects_domain_is_valid_and_ready_under_strict_readiness():
+    """`mmrf validate --mmrf pddl/blocks.pddl` passes: every action a subtask type, every
+    predicate a State Evaluator rule or the TAMP Solver's own."""
+    import subprocess
+    import sys
+
+    domain = PDDL_DIR / "blocks.pddl"
+    readiness = check_readiness(parse(domain.read_text()).domain)
+    assert readiness.ready
+    assert {readiness.actions[a] for a in ("place", "place_in", "place_on_table")} == {"place"}
+    run = subprocess.run(
+        [sys.executable, "-m", "mmrf_cli.cli", "validate", "--mmrf", str(domain)],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert run.returncode == 0, run.stdout + run.stderr
+    assert "MMRF-ready" in run.stdout and "valid" in run.stdout

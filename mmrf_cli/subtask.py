@@ -137,9 +137,9 @@ class Segment:
     @property
     def length(self) -> float:
         """Joint-space length: sum of the Euclidean waypoint distances [rad]."""
-        import numpy as np
+        from mmrf_cli.motion import path_length
 
-        return float(np.linalg.norm(np.diff(self.path, axis=0), axis=1).sum())
+        return path_length(self.path)
 
 
 @dataclass(frozen=True, eq=False)

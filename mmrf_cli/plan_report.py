@@ -25,8 +25,8 @@ def plan_table(plan: ScenarioPlan, title: str) -> Table:
     table.add_column("subtask")
     table.add_column("L_P")
     table.add_column("L_E")
-    table.add_column("path [rad]", justify="right")
-    table.add_column("planning [ms]", justify="right")
+    table.add_column("path (rad)", justify="right")
+    table.add_column("planning (ms)", justify="right")
     for i, st in enumerate(result.plan, 1):
         motion = st.motion
         table.add_row(

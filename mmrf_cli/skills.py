@@ -15,7 +15,7 @@ handled block's pose differs between a pick's or a place's start and end states.
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from enum import Enum
 from typing import TYPE_CHECKING
 
@@ -54,6 +54,21 @@ class SkillStatus(str, Enum):
     OBSTRUCTED = "obstructed"  # another block is in the way (named in ``obstructing``)
     NO_MOTION = "no-motion"  # pi_n found no collision-free motion within its budget
     INVALID = "invalid"  # the subtask does not fit its start state (e.g. nothing held)
+
+
+@dataclass(frozen=True, eq=False)
+class Target:
+    """chi_target of a subtask, as f_target gives it.
+
+    Attributes:
+        q: (7,) the configuration the subtask drives to (approach, grasp or placement) [rad].
+        end: chi_end, the state the subtask leaves.
+        placed: for place: the pose the block is released at.
+    """
+
+    q: np.ndarray
+    end: PlanState
+    placed: Pose | None = None
 
 
 @dataclass(frozen=True, eq=False)
@@ -113,7 +128,8 @@ class Skills:
     def plan(
         self, subtask: Subtask, start: PlanState, previous: Motion | None = None
     ) -> SkillResult:
-        """Target, motion and end state of ``subtask`` from ``start``.
+        """Target, motion and end state of ``subtask`` from ``start``: :meth:`target`, then
+        :meth:`motion`.
 
         Args:
             subtask: the subtask, its params bound (a grasp; a placement for move_hold, place).
@@ -124,30 +140,49 @@ class Skills:
             The result; a failure names why (and which blocks are in the way, if any).
         """
         t0 = time.perf_counter()
+        target = self.target(subtask, start)
+        if isinstance(target, SkillResult):
+            return replace(target, time=time.perf_counter() - t0)
+        return self._motion(subtask, start, target, previous, t0)
+
+    def target(self, subtask: Subtask, start: PlanState) -> Target | SkillResult:
+        """f_target: the configuration the subtask drives to and the state it leaves.
+
+        Both follow from the params and the start state alone (the motion between does not
+        change them), so the next subtask's start is known before this motion is planned.
+
+        Returns:
+            The target, or a failed result saying why there is none.
+        """
         problem = self._check(subtask, start)
         if problem:
             return SkillResult(SkillStatus.INVALID, reason=problem)
         self._set_scene(start)
-        handler = {
-            SubtaskType.MOVE_FREE: self._move_free,
-            SubtaskType.PICK: self._pick,
-            SubtaskType.MOVE_HOLD: self._move_hold,
-            SubtaskType.PLACE: self._place,
-        }[subtask.type]
-        result = handler(subtask, start, previous)
+        return self._target(subtask, start)
+
+    def motion(
+        self, subtask: Subtask, start: PlanState, target: Target, previous: Motion | None = None
+    ) -> SkillResult:
+        """pi_n: the motion from ``start`` to ``target`` (from :meth:`target`), reusing
+        ``previous`` while it fits and stays collision-free."""
+        problem = self._check(subtask, start)
+        if problem:
+            return SkillResult(SkillStatus.INVALID, reason=problem)
+        return self._motion(subtask, start, target, previous, time.perf_counter())
+
+    def _motion(
+        self, st: Subtask, start: PlanState, target: Target, previous: Motion | None, t0: float
+    ) -> SkillResult:
+        self._set_scene(start)
+        if st.type in (SubtaskType.MOVE_FREE, SubtaskType.MOVE_HOLD):
+            result = self._transit(st, start, target, previous)
+        else:
+            result = self._down_and_up(st, start, target)
         elapsed = time.perf_counter() - t0
         motion = result.motion
         if motion is not None:
             motion = Motion(motion.segments, planning_time=elapsed)
-        return SkillResult(
-            result.status,
-            motion,
-            result.end,
-            result.reason,
-            result.obstructing,
-            result.reused,
-            elapsed,
-        )
+        return replace(result, motion=motion, time=elapsed)
 
     # -- checks ----------------------------------------------------------------------------
 
@@ -174,77 +209,76 @@ class Skills:
             if name != held:
                 self.world.set_block_pose(name, pos, orn)
 
-    # -- the four types --------------------------------------------------------------------
+    # -- targets of the four types ---------------------------------------------------------
 
-    def _move_free(self, st: Subtask, start: PlanState, previous: Motion | None) -> SkillResult:
-        grasp = st.params.grasp
-        assert grasp is not None
-        q, why = self._ik_at(_gripper_pose(start.poses[st.args[0]], grasp, APPROACH), start.q)
-        if q is None:
-            return SkillResult(SkillStatus.NO_TARGET, reason=f"{st}: approach pose {why}")
-        blocked = self._blocking(q, None, ())
-        if blocked is not None:
-            return blocked
-        return self._transit(st, start, q, None, previous, start)
-
-    def _pick(self, st: Subtask, start: PlanState, previous: Motion | None) -> SkillResult:
-        block, grasp = st.args[0], st.params.grasp
-        assert grasp is not None
-        q, why = self._ik_at(_gripper_pose(start.poses[block], grasp, 0.0), start.q)
-        if q is None:
-            return SkillResult(SkillStatus.NO_TARGET, reason=f"{st}: grasp pose {why}")
-        q0 = np.asarray(start.q, dtype=float)
-        down = self._straight(st, q0, q, None, (block,))
-        if not isinstance(down, Segment):
-            return down
-        up = self._straight(st, q, q0, grasp, (), kind="retreat")
-        if not isinstance(up, Segment):
-            return up
-        down = Segment(down.path, None, GripperCommand.CLOSE, "approach")
-        carried = _block_pose(self.world, q0, grasp)
-        end = PlanState({**start.poses, block: carried}, tuple(map(float, q0)), grasp)
-        return SkillResult(SkillStatus.OK, Motion((down, up)), end)
-
-    def _move_hold(self, st: Subtask, start: PlanState, previous: Motion | None) -> SkillResult:
+    def _target(self, st: Subtask, start: PlanState) -> Target | SkillResult:
         block, grasp, placement = st.args[0], st.params.grasp, st.params.placement
-        assert grasp is not None and placement is not None
-        target = placement_pose(self.scenario, placement, start.poses)
+        assert grasp is not None
+        q0 = tuple(map(float, start.q))
+        if st.type is SubtaskType.MOVE_FREE:
+            q, why = self._ik_at(_gripper_pose(start.poses[block], grasp, APPROACH), start.q)
+            if q is None:
+                return SkillResult(SkillStatus.NO_TARGET, reason=f"{st}: approach pose {why}")
+            blocked = self._blocking(q, None, ())
+            if blocked is not None:
+                return blocked
+            return Target(q, PlanState(start.poses, tuple(map(float, q)), None))
+        if st.type is SubtaskType.PICK:
+            q, why = self._ik_at(_gripper_pose(start.poses[block], grasp, 0.0), start.q)
+            if q is None:
+                return SkillResult(SkillStatus.NO_TARGET, reason=f"{st}: grasp pose {why}")
+            carried = _block_pose(self.world, np.asarray(q0), grasp)
+            return Target(q, PlanState({**start.poses, block: carried}, q0, grasp))
+        assert placement is not None
+        pose = placement_pose(self.scenario, placement, start.poses)
         in_way = obstructions(self.scenario, block, placement, start.poses)
         if in_way:
             return _obstructed(st, in_way, "its placement")
-        q, why = self._ik_at(_gripper_pose(target, grasp, APPROACH), start.q)
-        if q is None:
-            return SkillResult(SkillStatus.NO_TARGET, reason=f"{st}: approach pose {why}")
-        blocked = self._blocking(q, grasp, ())
-        if blocked is not None:
-            return blocked
-        return self._transit(st, start, q, grasp, previous, None)
-
-    def _place(self, st: Subtask, start: PlanState, previous: Motion | None) -> SkillResult:
-        block, grasp, placement = st.args[0], st.params.grasp, st.params.placement
-        assert grasp is not None and placement is not None
-        target = placement_pose(self.scenario, placement, start.poses)
-        in_way = obstructions(self.scenario, block, placement, start.poses)
-        if in_way:
-            return _obstructed(st, in_way, "its placement")
-        q, why = self._ik_at(_gripper_pose(target, grasp, 0.0), start.q)
+        if st.type is SubtaskType.MOVE_HOLD:
+            q, why = self._ik_at(_gripper_pose(pose, grasp, APPROACH), start.q)
+            if q is None:
+                return SkillResult(SkillStatus.NO_TARGET, reason=f"{st}: approach pose {why}")
+            blocked = self._blocking(q, grasp, ())
+            if blocked is not None:
+                return blocked
+            carried = _block_pose(self.world, q, grasp)
+            return Target(
+                q, PlanState({**start.poses, block: carried}, tuple(map(float, q)), grasp)
+            )
+        q, why = self._ik_at(_gripper_pose(pose, grasp, 0.0), start.q)
         if q is None:
             return SkillResult(SkillStatus.NO_TARGET, reason=f"{st}: placement pose {why}")
-        q0 = np.asarray(start.q, dtype=float)
-        down = self._straight(st, q0, q, grasp, ())
-        if not isinstance(down, Segment):
-            return down
-        # The released block stays put: the retreating fingers may touch it, nothing else.
-        self.world.set_block_pose(block, *target)
-        up = self._straight(st, q, q0, None, (block,), kind="retreat")
-        if not isinstance(up, Segment):
-            return up
-        down = Segment(down.path, grasp, GripperCommand.OPEN, "approach")
         # Released a hair above its support, the block drops onto it.
-        (x, y, z), orn = target
+        (x, y, z), orn = pose
         rest = ((x, y, z - PLACE_GAP), orn)
-        end = PlanState({**start.poses, block: rest}, tuple(map(float, q0)), None)
-        return SkillResult(SkillStatus.OK, Motion((down, up)), end)
+        return Target(q, PlanState({**start.poses, block: rest}, q0, None), pose)
+
+    # -- motions ---------------------------------------------------------------------------
+
+    def _down_and_up(self, st: Subtask, start: PlanState, target: Target) -> SkillResult:
+        """Pick and place: straight down to the target, the gripper command, straight back."""
+        block, grasp = st.args[0], st.params.grasp
+        q0, q = np.asarray(start.q, dtype=float), target.q
+        if st.type is SubtaskType.PICK:
+            down = self._straight(st, q0, q, None, (block,))
+            if not isinstance(down, Segment):
+                return down
+            up = self._straight(st, q, q0, grasp, (), kind="retreat")
+            if not isinstance(up, Segment):
+                return up
+            down = Segment(down.path, None, GripperCommand.CLOSE, "approach")
+        else:
+            down = self._straight(st, q0, q, grasp, ())
+            if not isinstance(down, Segment):
+                return down
+            # The released block stays put: the retreating fingers may touch it, nothing else.
+            assert target.placed is not None
+            self.world.set_block_pose(block, *target.placed)
+            up = self._straight(st, q, q0, None, (block,), kind="retreat")
+            if not isinstance(up, Segment):
+                return up
+            down = Segment(down.path, grasp, GripperCommand.OPEN, "approach")
+        return SkillResult(SkillStatus.OK, Motion((down, up)), target.end)
 
     # -- pieces ----------------------------------------------------------------------------
 
@@ -295,16 +329,10 @@ class Skills:
         return Segment(np.array([q_a, q_b]), held, None, kind)
 
     def _transit(
-        self,
-        st: Subtask,
-        start: PlanState,
-        q_goal: np.ndarray,
-        held: Grasp | None,
-        previous: Motion | None,
-        same_poses: PlanState | None,
+        self, st: Subtask, start: PlanState, target: Target, previous: Motion | None
     ) -> SkillResult:
-        """A collision-free motion from start.q to ``q_goal``, reusing ``previous`` if valid."""
-        q0 = np.asarray(start.q, dtype=float)
+        """A collision-free motion from start.q to the target, reusing ``previous`` if valid."""
+        q0, q_goal, held = np.asarray(start.q, dtype=float), target.q, start.held
         path, reused = None, False
         if previous is not None and len(previous.segments) == 1:
             old = previous.segments[0].path
@@ -327,12 +355,8 @@ class Skills:
                     reason=f"{st}: no collision-free motion ({result.status.value})",
                 )
             path = result.path
-        if held is None:
-            poses = start.poses
-        else:
-            poses = {**start.poses, held.block: _block_pose(self.world, q_goal, held)}
-        end = PlanState(poses, tuple(map(float, q_goal)), held)
-        return SkillResult(SkillStatus.OK, Motion((Segment(path, held),)), end, reused=reused)
+        motion = Motion((Segment(path, held),))
+        return SkillResult(SkillStatus.OK, motion, target.end, reused=reused)
 
 
 def _name(held: Grasp | None) -> str:

@@ -121,7 +121,7 @@ class Skills:
     ) -> None:
         self.scenario = scenario
         self.world = world
-        self.motion = motion
+        self.motion_planner = motion
         self.planner = planner
         self.budget = budget
 
@@ -343,10 +343,10 @@ class Skills:
                 # Pinned to this start and target exactly, so the chain stays continuous.
                 candidate = np.array(old, dtype=float)
                 candidate[0], candidate[-1] = q0, q_goal
-                if self.motion.still_valid(candidate, held=held):
+                if self.motion_planner.still_valid(candidate, held=held):
                     path, reused = candidate, True
         if path is None:
-            result = self.motion.plan(
+            result = self.motion_planner.plan(
                 q0, q_goal, held=held, planner=self.planner, budget=self.budget
             )
             if result.path is None:

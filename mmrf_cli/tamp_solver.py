@@ -20,7 +20,7 @@ from the current logic state (no search at all), and its params and still-valid 
 from __future__ import annotations
 
 import time
-from collections.abc import Iterator, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass, replace
 from enum import Enum
 from pathlib import Path
@@ -29,16 +29,15 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from mmrf_cli import symbolic
+from mmrf_cli.binding import Binder, BindFailure
 from mmrf_cli.errors import MmrfError, PddlError
-from mmrf_cli.kinematics import gripper_yaw
 from mmrf_cli.motion import MotionPlanner
 from mmrf_cli.plan_check import PlanCheck, check_plan
 from mmrf_cli.planning_world import Grasp, PlanningWorld
 from mmrf_cli.problem import make_problem
-from mmrf_cli.samplers import grasps, placements
 from mmrf_cli.scenario import Fact
-from mmrf_cli.skills import Skills, SkillStatus
-from mmrf_cli.subtask import PlanState, Subtask, SubtaskParams, SubtaskType
+from mmrf_cli.skills import Skills
+from mmrf_cli.subtask import PlanState, Subtask
 from mmrf_cli.subtask_logic import apply_symbolic, subtasks_of
 
 if TYPE_CHECKING:
@@ -48,8 +47,6 @@ if TYPE_CHECKING:
 
 #: Searches of one solve at most (each adds what the geometry found in the way).
 MAX_SEARCHES = 8
-#: Bindings of one skeleton at most before it is given up.
-MAX_BINDINGS = 60
 
 
 class TampStatus(str, Enum):
@@ -96,14 +93,6 @@ class TampResult:
         return self.status is TampStatus.SOLVED
 
 
-@dataclass(frozen=True, eq=False)
-class _Failure:
-    index: int
-    reason: str
-    obstructing: tuple[str, ...] = ()
-    surface: str = ""
-
-
 class TampSolver:
     """Plans nominal subtask plans for one scenario.
 
@@ -137,7 +126,7 @@ class TampSolver:
         self.domain_text, self.domain = _read_domain(scenario.domain)
         self.motion = MotionPlanner(world, seed=seed)
         self.skills = Skills(scenario, world, self.motion, planner=planner, budget=motion_budget)
-        self._rng = np.random.default_rng(seed)
+        self.binder = Binder(scenario, self.skills, np.random.default_rng(seed))
 
     def solve(
         self,
@@ -223,8 +212,10 @@ class TampSolver:
                         status, f"symbolic level: {why}", t0, search_time, searches, solver_facts
                     )
                 skeleton = subtasks_of(self.domain, found.plan)
-            bound = self._bind(skeleton, start, previous, t0 + budget)
-            if isinstance(bound, _Failure):
+            old = {(st.type, st.args): st for st in previous}
+            priors = [old.get((st.type, st.args)) for st in skeleton]
+            bound = self.binder.bind(skeleton, start, priors, t0 + budget)
+            if isinstance(bound, BindFailure):
                 st = skeleton[bound.index] if bound.index < len(skeleton) else None
                 last = (
                     f"subtask {bound.index + 1} ({st}) infeasible at motion level: {bound.reason}"
@@ -237,7 +228,11 @@ class TampSolver:
                 solver_facts |= new
                 skeleton = None
                 continue
-            plan, reused_params, reused_motions = bound
+            plan, reused_params, reused_motions = (
+                bound.plan,
+                bound.reused_params,
+                bound.reused_motions,
+            )
             check = check_plan(self.domain, plan, logic, goal, world=self.world, start=start)
             if not check.ok:
                 return self._fail(
@@ -295,115 +290,6 @@ class TampSolver:
             return tuple(replace(st, motion=None, end=None) for st in previous)
         return None
 
-    # -- binding ---------------------------------------------------------------------------
-
-    def _bind(
-        self,
-        skeleton: tuple[Subtask, ...],
-        start: PlanState,
-        previous: tuple[Subtask, ...],
-        deadline: float,
-    ) -> tuple[tuple[Subtask, ...], int, int] | _Failure:
-        groups = _param_groups(skeleton)
-        old = {(st.type, st.args): st for st in previous}
-        values: dict[tuple[str, int], object] = {}
-        samplers: dict[tuple[str, int], Iterator[object]] = {}
-        reused_params = 0
-        states = [start]
-        out: list[Subtask] = []
-        reused: list[bool] = []
-        in_way: dict[tuple[str, int], set[str]] = {}
-        i, bindings = 0, 0
-        while i < len(skeleton):
-            if time.perf_counter() > deadline:
-                return _Failure(i, "out of time while binding")
-            bindings += 1
-            if bindings > MAX_BINDINGS:
-                return _Failure(i, "no params found that make it feasible")
-            st, state = skeleton[i], states[i]
-            gkey, pkey = groups[i]
-            for key, kind in ((gkey, "grasp"), (pkey, "placement")):
-                if key is None or key in values:
-                    continue
-                prior = old.get((st.type, st.args))
-                prior_value = getattr(prior.params, kind) if prior else None
-                samplers[key] = self._sampler(kind, st, state, prior_value)
-                values[key] = next(samplers[key], None)
-                if prior_value is not None and values[key] is prior_value:
-                    reused_params += 1
-                if values[key] is None:
-                    return _Failure(i, f"no {kind} for {st}", *self._in_way(st, state, kind))
-            params = SubtaskParams(
-                grasp=values[gkey] if gkey else None,  # type: ignore[arg-type]
-                placement=values[pkey] if pkey else None,  # type: ignore[arg-type]
-            )
-            st = replace(st, params=params)
-            prior = old.get((st.type, st.args))
-            result = self.skills.plan(st, state, prior.motion if prior else None)
-            if result.ok:
-                out[i:] = [replace(st, motion=result.motion, end=result.end)]
-                reused[i:] = [result.reused]
-                states[i + 1 :] = [result.end]  # type: ignore[list-item]
-                i += 1
-                continue
-            # Resample the param this subtask depends on most, and replan from its first user;
-            # blocks found in the way are told to the search only once no sample avoids them.
-            key = pkey if pkey is not None else gkey
-            if result.status is SkillStatus.OBSTRUCTED and key is not None:
-                in_way.setdefault(key, set()).update(result.obstructing)
-            if key is not None:
-                values[key] = next(samplers[key], None)
-            if key is None or values[key] is None:
-                blocks = tuple(sorted(in_way.get(key, ()))) if key is not None else ()
-                if not blocks:
-                    return _Failure(i, result.reason)
-                surface = (
-                    st.args[-1]
-                    if st.type in (SubtaskType.MOVE_HOLD, SubtaskType.PLACE)
-                    else st.args[0]
-                )
-                return _Failure(i, result.reason, blocks, surface)
-            i = min(j for j, g in enumerate(groups) if key in g)
-        return tuple(out), reused_params, sum(reused[: len(out)])
-
-    def _sampler(self, kind: str, st: Subtask, state: PlanState, prior: object) -> Iterator[object]:
-        block = st.args[0]
-        if kind == "grasp":
-            if state.held is not None and state.held.block == block:
-                fresh: Iterator[object] = iter([state.held])
-            else:
-                q = np.asarray(state.q, dtype=float)
-                yaw = gripper_yaw(self.world.kinematics.fk(q)[1])
-                fresh = grasps(block, state.poses[block], yaw, self._rng)
-        else:
-            fresh = placements(self.scenario, block, st.args[1], state.poses, self._rng)
-        if prior is None:
-            return fresh
-        return _chain_first(prior, fresh)
-
-    def _in_way(self, st: Subtask, state: PlanState, kind: str) -> tuple[tuple[str, ...], str]:
-        """Blocks standing on a placement's surface when no placement fits there."""
-        if kind != "placement":
-            return (), ""
-        surface = st.args[1]
-        if surface in state.poses:
-            return tuple(
-                n
-                for n, (p, _) in state.poses.items()
-                if n not in (surface, st.args[0])
-                and _stands_on(self.scenario, p, state.poses[surface][0], n, surface)
-            ), surface
-        try:
-            region = self.scenario.region(surface)
-        except MmrfError:
-            return (), surface
-        inside = tuple(
-            n
-            for n, (p, _) in state.poses.items()
-            if n != st.args[0] and region.contains(p[0], p[1])
-        )
-        return inside, surface
-
 
 def start_state(numeric: NumericState, logic: frozenset[Fact]) -> PlanState:
     """chi_curr for planning: measured poses and joints, the held block's grasp as measured."""
@@ -441,68 +327,6 @@ def _with_solver_facts(logic: frozenset[Fact], scenario: Scenario) -> frozenset[
     clear = {Fact("clear", (b.name,)) for b in scenario.blocks if b.name not in covered | held}
     clear |= {Fact("clear", (r.name,)) for r in scenario.regions}
     return frozenset(logic | clear)
-
-
-def _param_groups(skeleton: Sequence[Subtask]) -> list[tuple[tuple[str, int] | None, ...]]:
-    """For each subtask, the keys of the grasp and placement it shares with its neighbours.
-
-    A holding episode (move_free b, pick b, move_hold b s..., place b s) shares one grasp; a
-    move_hold b s right before place b s shares its placement.
-    """
-    out: list[tuple[tuple[str, int] | None, ...]] = []
-    last_pick: dict[str, int] = {}
-    for i, st in enumerate(skeleton):
-        b = st.args[0]
-        gkey: tuple[str, int] | None
-        pkey: tuple[str, int] | None = None
-        if st.type is SubtaskType.MOVE_FREE:
-            nxt = next(
-                (
-                    j
-                    for j in range(i + 1, len(skeleton))
-                    if skeleton[j].type in (SubtaskType.MOVE_FREE, SubtaskType.PICK)
-                ),
-                None,
-            )
-            same = (
-                nxt is not None
-                and skeleton[nxt].type is SubtaskType.PICK
-                and skeleton[nxt].args[0] == b
-            )
-            gkey = ("grasp", nxt if same else i)  # type: ignore[assignment]
-        elif st.type is SubtaskType.PICK:
-            gkey = ("grasp", i)
-            last_pick[b] = i
-        else:
-            gkey = ("grasp", last_pick.get(b, -1))
-            if st.type is SubtaskType.MOVE_HOLD:
-                nxt_st = skeleton[i + 1] if i + 1 < len(skeleton) else None
-                same = (
-                    nxt_st is not None
-                    and nxt_st.type is SubtaskType.PLACE
-                    and nxt_st.args == st.args
-                )
-                pkey = ("placement", i + 1 if same else i)
-            else:
-                pkey = ("placement", i)
-        out.append((gkey, pkey))
-    return out
-
-
-def _chain_first(first: object, rest: Iterator[object]) -> Iterator[object]:
-    yield first
-    yield from rest
-
-
-def _stands_on(
-    scenario: Scenario, p: tuple[float, ...], q: tuple[float, ...], top: str, bottom: str
-) -> bool:
-    size_t, size_b = scenario.block(top).size, scenario.block(bottom).size
-    return (
-        abs(p[0] - q[0]) < (size_t + size_b) / 2
-        and abs(p[1] - q[1]) < (size_t + size_b) / 2
-        and p[2] > q[2]
-    )
 
 
 @dataclass(frozen=True, eq=False)

@@ -157,7 +157,7 @@ class Skills:
         problem = self._check(subtask, start)
         if problem:
             return SkillResult(SkillStatus.INVALID, reason=problem)
-        self._set_scene(start)
+        self.set_scene(start)
         return self._target(subtask, start)
 
     def motion(
@@ -173,7 +173,7 @@ class Skills:
     def _motion(
         self, st: Subtask, start: PlanState, target: Target, previous: Motion | None, t0: float
     ) -> SkillResult:
-        self._set_scene(start)
+        self.set_scene(start)
         if st.type in (SubtaskType.MOVE_FREE, SubtaskType.MOVE_HOLD):
             result = self._transit(st, start, target, previous)
         else:
@@ -203,7 +203,8 @@ class Skills:
             return f"{subtask}: the gripper already holds {start.held.block}"
         return ""
 
-    def _set_scene(self, start: PlanState) -> None:
+    def set_scene(self, start: PlanState) -> None:
+        """Puts the planning world's blocks where ``start`` has them (the held one travels)."""
         held = start.held.block if start.held is not None else None
         for name, (pos, orn) in start.poses.items():
             if name != held:
@@ -231,10 +232,9 @@ class Skills:
             return Target(q, PlanState({**start.poses, block: carried}, q0, grasp))
         assert placement is not None
         pose = placement_pose(self.scenario, placement, start.poses)
-        in_way = obstructions(self.scenario, block, placement, start.poses)
-        if in_way:
-            return _obstructed(st, in_way, "its placement")
         if st.type is SubtaskType.MOVE_HOLD:
+            # Only the approach pose matters here: a block lying on the placement makes the
+            # place infeasible, not the move above it (as in the paper's heavy interference).
             q, why = self._ik_at(_gripper_pose(pose, grasp, APPROACH), start.q)
             if q is None:
                 return SkillResult(SkillStatus.NO_TARGET, reason=f"{st}: approach pose {why}")
@@ -245,6 +245,9 @@ class Skills:
             return Target(
                 q, PlanState({**start.poses, block: carried}, tuple(map(float, q)), grasp)
             )
+        in_way = obstructions(self.scenario, block, placement, start.poses)
+        if in_way:
+            return _obstructed(st, in_way, "its placement")
         q, why = self._ik_at(_gripper_pose(pose, grasp, 0.0), start.q)
         if q is None:
             return SkillResult(SkillStatus.NO_TARGET, reason=f"{st}: placement pose {why}")

@@ -123,7 +123,7 @@ class TampSolver:
         self.world = world
         self.search = search
         self.seed = seed
-        self.domain_text, self.domain = _read_domain(scenario.domain)
+        self.domain_text, self.domain = read_domain(scenario.domain)
         self.motion = MotionPlanner(world, seed=seed)
         self.skills = Skills(scenario, world, self.motion, planner=planner, budget=motion_budget)
         self.binder = Binder(scenario, self.skills, np.random.default_rng(seed))
@@ -302,7 +302,8 @@ def start_state(numeric: NumericState, logic: frozenset[Fact]) -> PlanState:
     return PlanState(poses, tuple(map(float, numeric.q)), grasp)  # type: ignore[arg-type]
 
 
-def _read_domain(path: Path) -> tuple[str, Domain]:
+def read_domain(path: Path) -> tuple[str, Domain]:
+    """The text and the parsed model of a PDDL domain; PddlError with the findings if invalid."""
     from mmrf_cli.pddl.parser import parse
 
     try:

@@ -161,12 +161,13 @@ class Binder:
             if key is not None:
                 values[key] = next(samplers[key], None)
             if key is None or values[key] is None:
-                blocks = tuple(sorted(in_way.get(key, ()))) if key is not None else ()
                 surface = (
                     st.args[-1]
                     if st.type in (SubtaskType.MOVE_HOLD, SubtaskType.PLACE)
                     else st.args[0]
                 )
+                found = in_way.get(key, set()) if key is not None else set()
+                blocks = tuple(sorted(found - {surface, st.args[0]}))
                 return BindFailure(
                     i, result.reason, blocks, surface if blocks else "", result.status
                 )

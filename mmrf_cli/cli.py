@@ -162,5 +162,100 @@ def plan(
     sys.exit(0 if made.result.solved else 1)
 
 
+FRAMEWORKS = ("mmrf",)  # RC and RLDS come with `mmrf compare`
+
+
+@main.command()
+@click.argument("scenario", type=click.Path(path_type=Path, dir_okay=False))
+@click.option(
+    "--framework",
+    type=click.Choice(FRAMEWORKS),
+    default="mmrf",
+    show_default=True,
+    help="Which framework runs the task.",
+)
+@click.option(
+    "--seed", type=int, default=None, help="World and sampler seed [default: the scenario's]."
+)
+@click.option(
+    "--clock",
+    "clock_mode",
+    type=click.Choice(["measured", "model"]),
+    default=None,
+    help="How thinking is charged on the simulated clock [default: the scenario's].",
+)
+@click.option(
+    "--workers",
+    type=click.IntRange(min=0),
+    default=0,
+    show_default=True,
+    help="Subtask Planner worker processes.",
+)
+@click.option(
+    "--json",
+    "json_file",
+    type=click.Path(path_type=Path, dir_okay=False),
+    help="Write the result, every event included, as JSON to this file.",
+)
+def run(
+    scenario: Path,
+    framework: str,
+    seed: int | None,
+    clock_mode: str | None,
+    workers: int,
+    json_file: Path | None,
+) -> None:
+    """Run a scenario with the full MMRF loop in headless PyBullet.
+
+    Shows the nominal plan against the actual plan live (plain event lines when the output is
+    not a terminal), then a summary. Exit status: 0 goal reached, 1 the run failed (the reason
+    says why; the JSON is still written), 2 bad input.
+    """
+    import json
+
+    from rich.console import Console
+    from rich.live import Live
+
+    from mmrf_cli.clock import ThinkingClock
+    from mmrf_cli.errors import MmrfError
+    from mmrf_cli.executive import Episode
+    from mmrf_cli.run_view import event_line, live, summary
+    from mmrf_cli.scenario import Clock
+
+    sc = _load_scenario_or_exit(scenario)
+    clock = ThinkingClock(Clock(clock_mode) if clock_mode else sc.clock, sc.compute_scale)
+    console = Console()
+    title = f"{sc.name}: {framework}"
+    try:
+        if console.is_terminal:
+            with Live(console=console, refresh_per_second=8, transient=False) as screen:
+                episode = Episode(
+                    sc,
+                    seed=seed,
+                    clock=clock,
+                    workers=workers,
+                    observer=lambda view: screen.update(live(view, title)),
+                )
+                result = episode.run()
+        else:
+            printed = 0
+
+            def plain(view) -> None:
+                nonlocal printed
+                for event in view.events[printed:]:
+                    click.echo(event_line(event))
+                printed = len(view.events)
+
+            result = Episode(sc, seed=seed, clock=clock, workers=workers, observer=plain).run()
+    except MmrfError as e:
+        click.echo(f"error: {e}", err=True)
+        sys.exit(2)
+    for line in summary(result):
+        console.print(line, highlight=False)
+    if json_file is not None:
+        json_file.write_text(json.dumps(result.to_dict(), indent=1))
+    sys.exit(0 if result.success else 1)
+
+
 if __name__ == "__main__":
     main()

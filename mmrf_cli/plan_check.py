@@ -151,13 +151,16 @@ def _symbolic(
         except MmrfError as e:
             problems.append(f"{_name(i, subtask)}: {e}")
             return problems
-        if subtask.pre != expected.pre or subtask.eff != expected.eff:
+        # A recorded L_P may hold more than the action's own: what the rest of the plan needs
+        # from before the subtask (subtask_logic.regress_preconditions); all of it must hold.
+        if not subtask.pre >= expected.pre or subtask.eff != expected.eff:
             problems.append(
                 f"{_name(i, subtask)}: records L_P {{{_facts(subtask.pre)}}}, L_E "
                 f"{{{_facts(subtask.eff)}}} but the domain's {action.name} gives L_P "
                 f"{{{_facts(expected.pre)}}}, L_E {{{_facts(expected.eff)}}}"
             )
-        missing = [f for f in expected.pre if (spell.get(f.predicate), *f.args) not in state]
+        required = subtask.pre | expected.pre
+        missing = [f for f in required if (spell.get(f.predicate), *f.args) not in state]
         if missing:
             after = f"after subtask {i}" if i else "at the start"
             problems.append(f"{_name(i, subtask)}: L_P not met: {_facts(missing)} false {after}")

@@ -20,12 +20,14 @@ by :class:`mmrf_cli.pddl.evaluate.World`, the semantics ``mmrf validate`` replay
 from __future__ import annotations
 
 from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import replace
 from typing import NamedTuple
 
 from mmrf_cli.errors import MmrfError, UnknownNameError
 from mmrf_cli.pddl.evaluate import World
 from mmrf_cli.pddl.model import And, Atom, Domain, Formula, Problem, TypedName
 from mmrf_cli.pddl.readiness import subtask_type_of
+from mmrf_cli.predicates import PREDICATE_SIGNATURES, normalize_predicate
 from mmrf_cli.problem import Vocabulary, vocabulary
 from mmrf_cli.scenario.records import Fact
 from mmrf_cli.subtask import SUBTASK_TYPES, Subtask, SubtaskType
@@ -281,3 +283,58 @@ def apply_symbolic(
     if objects is None:
         objects = infer_objects(domain, facts, (action,))
     return SymbolicReplay(domain, objects).apply(facts, action)
+
+
+def regress_preconditions(
+    domain: Domain,
+    plan: Sequence[Subtask],
+    goal: Iterable[Fact],
+    start: Iterable[Fact] | None = None,
+) -> tuple[Subtask, ...]:
+    """Each subtask's L_P within its plan: its own L_P and what the rest needs from before it.
+
+    Goal regression from the end: K_n+1 = the goal, K_i = L_P(own, i) | (K_i+1 - L_E(i)). With
+    these, the Subtask Scheduler's add-only Algorithm 1 picks the subtask nearest the goal that
+    can run now and keeps the plan's order when nothing interferes; a fact an earlier subtask
+    made and a later one needs (``on green red`` before ``place blue green``) is part of the
+    later subtask's L_P, so undoing it brings the earlier subtasks back. The paper's example,
+    ``place green red`` with L_P = {holding green, gripper-on red}, is what this gives for the
+    stack plan.
+
+    Given the plan's ``start`` facts (the problem's init, solver facts included), where the plan
+    leaves every block it moves (its ``on``, ``in`` and ``on-table`` facts at the end that were
+    not true at the start) is regressed as if it were goal too: a block moved only because it
+    was in the way (stack_heavy's yellow, known to the solver by ``clear`` and ``obstructs``,
+    which no sensor gives) then stays in the plan for the scheduler, and must stay moved.
+
+    Args:
+        domain: the domain (for each action's own L_P and the full successor states).
+        plan: the subtasks, in order.
+        goal: the goal facts (State Evaluator predicates).
+        start: the facts the plan starts from, or None to regress the goal alone.
+
+    Returns:
+        The subtasks with ``pre`` replaced by K_i.
+    """
+    needed = {
+        Fact(normalize_predicate(f.predicate), f.args)
+        for f in goal
+        if normalize_predicate(f.predicate) in PREDICATE_SIGNATURES
+    }
+    if start is not None and plan:
+        first = frozenset(start)
+        state = first
+        for st in plan:
+            state = apply_symbolic(domain, state, GroundAction(st.action, st.args))
+        needed |= {f for f in state - first if f.predicate in _RESTING}
+    out: list[Subtask] = []
+    k = frozenset(needed)
+    for st in reversed(plan):
+        own = subtask_of(domain, GroundAction(st.action, st.args)).pre
+        k = own | (k - st.eff)
+        out.append(replace(st, pre=k))
+    return tuple(reversed(out))
+
+
+#: Facts that say where a block rests.
+_RESTING = frozenset({"on", "in", "on-table"})

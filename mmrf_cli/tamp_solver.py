@@ -38,7 +38,7 @@ from mmrf_cli.problem import make_problem
 from mmrf_cli.scenario import Fact
 from mmrf_cli.skills import Skills
 from mmrf_cli.subtask import PlanState, Subtask
-from mmrf_cli.subtask_logic import apply_symbolic, subtasks_of
+from mmrf_cli.subtask_logic import apply_symbolic, regress_preconditions, subtasks_of
 
 if TYPE_CHECKING:
     from mmrf_cli.pddl.model import Domain
@@ -170,6 +170,7 @@ class TampSolver:
         solver_facts: set[Fact] = set()
         search_time, searches = 0.0, 0
         skeleton = self._reusable_skeleton(logic, goal, previous)
+        problem_init = _with_solver_facts(logic, self.scenario)
         last = "no plan"
         while True:
             left = budget - (time.perf_counter() - t0)
@@ -195,6 +196,7 @@ class TampSolver:
                     goal,
                     frozenset(solver_facts),
                 )
+                problem_init = problem.init
                 found = symbolic.solve(
                     self.domain_text, problem.to_pddl(), search=self.search, timeout=max(left, 0.5)
                 )
@@ -228,11 +230,8 @@ class TampSolver:
                 solver_facts |= new
                 skeleton = None
                 continue
-            plan, reused_params, reused_motions = (
-                bound.plan,
-                bound.reused_params,
-                bound.reused_motions,
-            )
+            plan = regress_preconditions(self.domain, bound.plan, goal, problem_init)
+            reused_params, reused_motions = bound.reused_params, bound.reused_motions
             check = check_plan(self.domain, plan, logic, goal, world=self.world, start=start)
             if not check.ok:
                 return self._fail(

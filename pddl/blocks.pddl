@@ -6,7 +6,9 @@
 ; subtask deliberately leaves out "nothing stands on the target", and the geometry (the Subtask
 ; Planner) must find that. The solver states clear for every surface nothing is known to stand on,
 ; and obstructs when a sampler finds a block in the way of a grasp or a placement, so the next
-; search plans to move that block first.
+; search plans to move that block first. A place adds no gripper-on for the block it leaves
+; the gripper above: the Subtask Scheduler's add-only update would take it for the next
+; move_hold's effect.
 (define (domain mmrf-blocks)
   (:requirements :strips :typing :equality :negative-preconditions
                  :universal-preconditions :conditional-effects)
@@ -47,17 +49,17 @@
   (:action place
     :parameters (?b - block ?s - block)
     :precondition (and (holding ?b) (gripper-on ?s) (clear ?s) (not (= ?b ?s)))
-    :effect (and (on ?b ?s) (not (clear ?s)) (hand-empty) (not (holding ?b))
-                 (not (gripper-on ?s)) (gripper-on ?b)))
+    :effect (and (on ?b ?s) (not (clear ?s)) (clear ?b) (hand-empty) (not (holding ?b))
+                 (not (gripper-on ?s))))
 
   (:action place_in
     :parameters (?b - block ?r - region)
     :precondition (and (holding ?b) (gripper-on ?r) (clear ?r))
-    :effect (and (in ?b ?r) (on-table ?b) (hand-empty) (not (holding ?b))
-                 (not (gripper-on ?r)) (gripper-on ?b)))
+    :effect (and (in ?b ?r) (on-table ?b) (clear ?b) (hand-empty) (not (holding ?b))
+                 (not (gripper-on ?r))))
 
   (:action place_on_table
     :parameters (?b - block ?t - table)
     :precondition (and (holding ?b) (gripper-on ?t))
-    :effect (and (on-table ?b) (hand-empty) (not (holding ?b))
-                 (not (gripper-on ?t)) (gripper-on ?b))))
+    :effect (and (on-table ?b) (clear ?b) (hand-empty) (not (holding ?b))
+                 (not (gripper-on ?t)))))

@@ -1,0 +1,417 @@
+"""The executive: the MMRF loop on one simulated clock (paper, Section III; DESIGN.md "Time").
+
+Physics steps at 240 Hz. Thinking costs simulated time (:mod:`mmrf_cli.clock`): while the
+executive blocks on planning, the robot holds still and the world, interference included, goes
+on. The Subtask Planner runs beside execution: while the controller executes a subtask, a cycle
+verifies the rest of the actual plan from that subtask's end state, and its result is usable
+once its cost has elapsed; a result made from a state that has changed since is planned again
+from the new state before use. The TAMP Solver replans when the Subtask Scheduler finds no
+actual plan for ``scheduler_patience`` seconds, or the Subtask Planner finds a subtask
+infeasible for ``planner_patience`` seconds. Completion time counts from the start of
+execution; the initial TAMP planning is not counted, as in the paper.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from mmrf_cli.clock import ThinkingClock
+from mmrf_cli.planning_world import PlanningWorld
+from mmrf_cli.robot_controller import ControllerStatus, RobotController
+from mmrf_cli.scenario import Fact, Scenario
+from mmrf_cli.state_evaluator import StateEvaluator, goal_reached
+from mmrf_cli.subtask import PlanState, Subtask
+from mmrf_cli.subtask_planner import CycleResult, SubtaskPlanner
+from mmrf_cli.subtask_scheduler import refine_paper
+from mmrf_cli.tamp_solver import TampResult, TampSolver, start_state
+from mmrf_cli.timeline import Timeline
+from mmrf_cli.world import World
+
+#: Blocks that moved less than this since a cycle's start state leave its result usable [m].
+SAME_POSE = 0.003
+#: How long the executive holds still between two attempts while it waits [s].
+HOLD = 0.25
+
+
+@dataclass(frozen=True)
+class Event:
+    """One line of the event log.
+
+    Attributes:
+        t: simulated seconds since execution started.
+        level: interference, execution, motion, logic or tamp.
+        detail: what happened.
+    """
+
+    t: float
+    level: str
+    detail: str
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready."""
+        return {"t": round(self.t, 3), "level": self.level, "detail": self.detail}
+
+
+@dataclass
+class EpisodeResult:
+    """The record of one run (SCENARIO_FORMAT.md, "Results")."""
+
+    scenario: str
+    framework: str
+    seed: int
+    success: bool = False
+    completion_time: float | None = None
+    failure_reason: str | None = None
+    subtasks_executed: int = 0
+    tamp_replans: int = 0
+    planning_pause: float = 0.0
+    wall_time: float = 0.0
+    initial_planning_time: float = 0.0
+    clock: str = "measured"
+    executed: list[str] = field(default_factory=list)
+    events: list[Event] = field(default_factory=list)
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready, every event included."""
+        return {
+            "scenario": self.scenario,
+            "framework": self.framework,
+            "seed": self.seed,
+            "success": self.success,
+            "completion_time": None
+            if self.completion_time is None
+            else round(self.completion_time, 3),
+            "failure_reason": self.failure_reason,
+            "subtasks_executed": self.subtasks_executed,
+            "tamp_replans": self.tamp_replans,
+            "planning_pause": round(self.planning_pause, 3),
+            "wall_time": round(self.wall_time, 3),
+            "initial_planning_time": round(self.initial_planning_time, 3),
+            "clock": self.clock,
+            "executed": list(self.executed),
+            "events": [e.to_dict() for e in self.events],
+        }
+
+
+@dataclass
+class View:
+    """What a live display shows, updated as the run goes.
+
+    Attributes:
+        nominal: the current nominal plan P_n.
+        status: per nominal subtask: pending, current, done, dropped.
+        added: written forms of subtasks that came with a TAMP replan.
+        actual: the current actual plan P_a, in its order.
+        motion: per written subtask: planned, verified or infeasible, with path length.
+        events: the log so far.
+        t: simulated time [s]; wall: wall time since execution started [s].
+    """
+
+    nominal: tuple[Subtask, ...] = ()
+    status: dict[int, str] = field(default_factory=dict)
+    added: set[str] = field(default_factory=set)
+    actual: tuple[str, ...] = ()
+    motion: dict[str, str] = field(default_factory=dict)
+    events: list[Event] = field(default_factory=list)
+    t: float = 0.0
+    wall: float = 0.0
+
+
+Observer = Callable[[View], None]
+
+
+class Episode:
+    """One run of the MMRF framework on a scenario.
+
+    Args:
+        scenario: the scenario.
+        seed: seed of the world (layout jitter, sensor noise) and of every sampler.
+        clock: how thinking is charged (default: the scenario's clock and compute scale).
+        observer: called with the :class:`View` whenever something changes.
+        workers: Subtask Planner worker processes.
+    """
+
+    def __init__(
+        self,
+        scenario: Scenario,
+        *,
+        seed: int | None = None,
+        clock: ThinkingClock | None = None,
+        observer: Observer | None = None,
+        workers: int = 0,
+    ) -> None:
+        self.scenario = scenario
+        self.seed = scenario.seed if seed is None else seed
+        self.clock = clock or ThinkingClock(scenario.clock, scenario.compute_scale)
+        self.observer = observer
+        self.workers = workers
+        self.view = View()
+        self.result = EpisodeResult(scenario.name, "mmrf", self.seed, clock=self.clock.mode.value)
+        self.goal = tuple(scenario.goal)
+        self.evaluator = StateEvaluator()
+
+    # -- the run ---------------------------------------------------------------------------
+
+    def run(self) -> EpisodeResult:
+        """Runs the episode to the goal, a failure or the time limit; never raises on failure."""
+        wall0 = time.perf_counter()
+        sc = self.scenario
+        with World(sc, seed=self.seed) as world, PlanningWorld(sc, seed=self.seed) as pw:
+            self.world, self.pw = world, pw
+            world.run(0.25)  # the blocks settle before anything is measured
+            self.t0 = world.time
+            self.solver = TampSolver(sc, pw, seed=self.seed)
+            with SubtaskPlanner(sc, pw, seed=self.seed, workers=self.workers) as planner:
+                self.planner = planner
+                with RobotController(world, kinematics=pw.kinematics) as controller:
+                    self.controller = controller
+                    self._loop(wall0)
+        self.result.wall_time = time.perf_counter() - wall0
+        return self.result
+
+    @property
+    def t(self) -> float:
+        """Simulated seconds since execution started."""
+        return self.world.time - self.t0
+
+    def _loop(self, wall0: float) -> None:
+        limits = self.scenario.limits
+        current, logic = self._measure()
+        initial = self.solver.solve(current, logic, self.goal)
+        self.result.initial_planning_time = initial.time
+        if not initial.solved:
+            self._fail(f"initial TAMP plan: {initial.reason}")
+            return
+        self._new_nominal(initial, replan=False)
+        self.timeline = Timeline(self.scenario.interference)
+        for ev in self.timeline.at_start():
+            self._interfere(ev.do)
+        self.wall0 = wall0
+        beside: CycleResult | None = None  # the cycle run beside the current subtask
+        beside_from: PlanState | None = None
+        stuck_since: float | None = None
+        infeasible_since: float | None = None
+        memory: tuple[Subtask, ...] = self.nominal  # P_a with the planner's kept params, paths
+        while self.t < limits.time:
+            current, logic = self._measure()
+            if goal_reached(self.goal, logic):
+                self.result.success = True
+                self.result.completion_time = self.t
+                self._log("logic", "goal reached")
+                return
+            actual = self._schedule(logic)
+            if actual is None:
+                stuck_since = self.t if stuck_since is None else stuck_since
+                if self.t - stuck_since >= limits.scheduler_patience:
+                    self._log("tamp", "no actual plan from P_n: replanning")
+                    if not self._replan(current, logic, ()):
+                        return
+                    stuck_since, memory = None, self.nominal
+                else:
+                    self._hold(HOLD)
+                continue
+            stuck_since = None
+            if not actual:
+                self._hold(HOLD)  # the scheduler sees the goal; the evaluator will too
+                continue
+            chain = _remember(actual, memory)
+            if (
+                beside is not None
+                and beside_from is not None
+                and [st.ref for st in beside.plan] == [st.ref for st in chain]
+                and _same(beside_from, current)
+            ):
+                cycle = beside  # verified beside the last subtask, from this very state
+            else:
+                cycle = self._cycle(chain, current, blocking=True)
+            beside = beside_from = None
+            if not cycle.feasible:
+                assert cycle.infeasible is not None
+                bad = chain[cycle.infeasible]
+                infeasible_since = self.t if infeasible_since is None else infeasible_since
+                self._set_motion(bad, "infeasible")
+                if self.t - infeasible_since >= limits.planner_patience:
+                    self._log(
+                        "tamp", f"{bad} infeasible at motion level ({cycle.reason}): replanning"
+                    )
+                    if not self._replan(current, logic, chain):
+                        return
+                    infeasible_since, memory = None, self.nominal
+                else:
+                    self._hold(HOLD)
+                continue
+            infeasible_since = None
+            memory = cycle.plan
+            first = cycle.plan[0]
+            due = self.timeline.before(first.ref)
+            if due:
+                # A person acts the moment the subtask would start: measure and schedule again.
+                for ev in due:
+                    self._interfere(ev.do)
+                continue
+            beside, beside_from = self._execute(first, cycle.plan[1:])
+
+    # -- the components --------------------------------------------------------------------
+
+    def _measure(self) -> tuple[PlanState, frozenset[Fact]]:
+        numeric = self.world.numeric_state()
+        logic = self.evaluator.evaluate(numeric)
+        return start_state(numeric, logic), logic
+
+    def _schedule(self, logic: frozenset[Fact]) -> tuple[Subtask, ...] | None:
+        actual = refine_paper(logic, self.goal, self.nominal)
+        if actual is None:
+            if self.view.actual:
+                self._log("logic", "the scheduler finds no actual plan in P_n")
+            self.view.actual = ()
+        else:
+            order = tuple(str(st) for st in actual)
+            if order != self.view.actual and self.view.actual:
+                self._log("logic", "actual plan: " + ", ".join(order) if order else "goal")
+            self.view.actual = order
+        self._notify()
+        return actual
+
+    def _cycle(
+        self, chain: tuple[Subtask, ...], current: PlanState, *, blocking: bool
+    ) -> CycleResult:
+        result = self.planner.cycle(chain, current)
+        cost = self.clock.cost(result.time, cycle=len(chain))
+        if blocking:
+            self._pause(cost)
+        for st in result.plan:
+            length = st.motion.length if st.motion else 0.0
+            self._set_motion(st, f"verified {length:.2f} rad")
+        return result
+
+    def _execute(
+        self, subtask: Subtask, rest: tuple[Subtask, ...]
+    ) -> tuple[CycleResult | None, PlanState | None]:
+        """Runs one subtask to its end; meanwhile a cycle verifies the rest from its end state."""
+        self._mark(subtask, "current")
+        self.controller.start(subtask)
+        beside: CycleResult | None = None
+        ready_at = None
+        if rest and subtask.end is not None:
+            beside = self.planner.cycle(rest, subtask.end)
+            ready_at = self.t + self.clock.cost(beside.time, cycle=len(rest))
+        while True:
+            for ev in self.timeline.due(self.t):
+                self._interfere(ev.do)
+            status = self.controller.step()
+            if status is not ControllerStatus.RUNNING:
+                break
+            self.world.step()
+        outcome = self.controller.result
+        assert outcome is not None
+        self.result.subtasks_executed += 1
+        self.result.executed.append(str(subtask))
+        if outcome.ok:
+            self._mark(subtask, "done")
+            self._log("execution", f"{subtask} done ({outcome.duration:.1f} s)")
+        else:
+            self._mark(subtask, "pending")
+            self._log("execution", f"{subtask} failed: {outcome.reason}; it will be tried again")
+        for ev in self.timeline.after(subtask.ref):
+            self._interfere(ev.do)
+        if not outcome.ok or beside is None or ready_at is None:
+            return None, None
+        if self.t < ready_at:
+            self._pause(ready_at - self.t)  # the cycle beside has not finished yet
+        return beside, subtask.end
+
+    def _replan(
+        self, current: PlanState, logic: frozenset[Fact], previous: tuple[Subtask, ...]
+    ) -> bool:
+        found = self.solver.solve(current, logic, self.goal, previous)
+        self._pause(self.clock.cost(found.time, search=found.searches, bind=len(found.plan)))
+        self.result.tamp_replans += 1
+        if not found.solved:
+            self._fail(f"TAMP replanning after {self.t:.1f} s: {found.reason}")
+            return False
+        self._new_nominal(found, replan=True)
+        return True
+
+    # -- bookkeeping -----------------------------------------------------------------------
+
+    def _new_nominal(self, found: TampResult, *, replan: bool) -> None:
+        old = {str(st) for st in getattr(self, "nominal", ())}
+        if replan:
+            for i, state in self.view.status.items():
+                if state != "done":
+                    self.view.status[i] = "dropped"
+        self.nominal = found.plan
+        self.view.nominal = found.plan
+        self.view.status = {i: "pending" for i in range(len(found.plan))}
+        self.view.added = {str(st) for st in found.plan} - old if replan else set()
+        what = "replanned" if replan else "initial plan"
+        self._log(
+            "tamp",
+            f"{what}: {len(found.plan)} subtasks in {found.time:.2f} s "
+            f"({found.searches} search{'es' if found.searches != 1 else ''})",
+        )
+
+    def _mark(self, subtask: Subtask, state: str) -> None:
+        for i, st in enumerate(self.nominal):
+            if st.ref == subtask.ref and self.view.status.get(i) != "done":
+                self.view.status[i] = state
+                break
+        self._notify()
+
+    def _set_motion(self, subtask: Subtask, what: str) -> None:
+        self.view.motion[str(subtask)] = what
+
+    def _interfere(self, action: Any) -> None:
+        detail = self.world.apply(action, settle=0.0)
+        self._log("interference", detail)
+
+    def _hold(self, duration: float) -> None:
+        """The robot holds still while the world goes on."""
+        steps = max(1, round(duration / self.world.time_step))
+        for _ in range(steps):
+            for ev in self.timeline.due(self.t):
+                self._interfere(ev.do)
+            self.world.step()
+
+    def _pause(self, duration: float) -> None:
+        """Thinking: charged to the clock, the robot holding still."""
+        if duration <= 0:
+            return
+        self.result.planning_pause += duration
+        self._hold(duration)
+
+    def _log(self, level: str, detail: str) -> None:
+        event = Event(self.t if hasattr(self, "t0") else 0.0, level, detail)
+        self.result.events.append(event)
+        self.view.events.append(event)
+        self._notify()
+
+    def _fail(self, reason: str) -> None:
+        self.result.failure_reason = reason
+        self._log("tamp", f"failed: {reason}")
+
+    def _notify(self) -> None:
+        if self.observer is not None:
+            self.view.t = self.t if hasattr(self, "t0") else 0.0
+            self.view.wall = time.perf_counter() - getattr(self, "wall0", time.perf_counter())
+            self.observer(self.view)
+
+
+def _remember(actual: tuple[Subtask, ...], memory: tuple[Subtask, ...]) -> tuple[Subtask, ...]:
+    """The actual plan with each subtask's last verified version (params, path) where known."""
+    known = {(st.type, st.args): st for st in memory}
+    return tuple(known.get((st.type, st.args), st) for st in actual)
+
+
+def _same(a: PlanState, b: PlanState) -> bool:
+    """Whether two states agree on what the held block is and where every block is."""
+    if (a.held is None) != (b.held is None) or (a.held and b.held and a.held.block != b.held.block):
+        return False
+    return all(
+        np.linalg.norm(np.subtract(a.poses[n][0], b.poses[n][0])) < SAME_POSE for n in a.poses
+    )

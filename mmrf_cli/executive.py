@@ -340,25 +340,25 @@ class Episode:
     # -- bookkeeping -----------------------------------------------------------------------
 
     def _new_nominal(self, found: TampResult, *, replan: bool) -> None:
+        cost = self.clock.cost(found.time, search=found.searches, bind=len(found.plan))
+        history: list[tuple[Subtask, str]] = []
+        if replan:  # the old plan stays in view: what was done, and what the replan dropped
+            for i, st in enumerate(self.view.nominal):
+                done = self.view.status.get(i) == "done"
+                history.append((st, "done" if done else "dropped"))
         old = {str(st) for st in getattr(self, "nominal", ())}
-        if replan:
-            for i, state in self.view.status.items():
-                if state != "done":
-                    self.view.status[i] = "dropped"
         self.nominal = found.plan
-        self.view.nominal = found.plan
-        self.view.status = {i: "pending" for i in range(len(found.plan))}
+        self.view.nominal = tuple(st for st, _ in history) + found.plan
+        self.view.status = {i: state for i, (_, state) in enumerate(history)}
+        self.view.status.update({len(history) + j: "pending" for j in range(len(found.plan))})
         self.view.added = {str(st) for st in found.plan} - old if replan else set()
         what = "replanned" if replan else "initial plan"
-        self._log(
-            "tamp",
-            f"{what}: {len(found.plan)} subtasks in {found.time:.2f} s "
-            f"({found.searches} search{'es' if found.searches != 1 else ''})",
-        )
+        searches = f"{found.searches} search{'es' if found.searches != 1 else ''}"
+        self._log("tamp", f"{what}: {len(found.plan)} subtasks ({searches}, {cost:.2f} s)")
 
     def _mark(self, subtask: Subtask, state: str) -> None:
-        for i, st in enumerate(self.nominal):
-            if st.ref == subtask.ref and self.view.status.get(i) != "done":
+        for i, st in enumerate(self.view.nominal):
+            if st.ref == subtask.ref and self.view.status.get(i) not in ("done", "dropped"):
                 self.view.status[i] = state
                 break
         self._notify()

@@ -1,0 +1,130 @@
+"""The MMRF loop end to end: real physics, real planners, the simulated clock."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+from mmrf_cli.clock import ThinkingClock
+from mmrf_cli.executive import Episode
+from mmrf_cli.scenario import Clock
+from mmrf_cli.scenario.loader import load_scenario
+from tests.conftest import SCENARIOS
+
+PAPER = [
+    f"{d}_{lvl}" for d in ("stack", "rearrange") for lvl in ("none", "slight", "middle", "heavy")
+]
+
+
+def run(name: str, seed: int = 0, clock: Clock | None = None):
+    scenario = load_scenario(SCENARIOS / f"{name}.yaml")
+    thinking = ThinkingClock(clock, 1.0) if clock else None
+    return Episode(scenario, seed=seed, clock=thinking).run()
+
+
+def test_without_interference_the_nominal_plan_is_executed_in_order():
+    result = run("stack_none")
+    assert result.success, result.failure_reason
+    assert result.executed == [
+        "move_free green",
+        "pick green",
+        "move_hold green red",
+        "place green red",
+        "move_free blue",
+        "pick blue",
+        "move_hold blue green",
+        "place blue green",
+    ]
+    assert result.tamp_replans == 0
+    assert 5.0 < result.completion_time < 60.0
+    assert result.events[0].level == "tamp"  # the initial plan is logged first
+
+
+def test_heavy_stack_replans_at_tamp_level_before_picking_green():
+    result = run("stack_heavy")
+    assert result.success, result.failure_reason
+    assert result.tamp_replans >= 1
+    details = [(e.level, e.detail) for e in result.events]
+    replan = next(i for i, (lvl, d) in enumerate(details) if lvl == "tamp" and "replanned" in d)
+    first_green = next(
+        i for i, (lvl, d) in enumerate(details) if lvl == "execution" and d.startswith("pick green")
+    )
+    assert replan < first_green
+    assert "pick green" not in result.executed[: result.executed.index("pick yellow")]
+
+
+def test_middle_interference_backtracks_without_tamp_replanning():
+    result = run("stack_middle")
+    assert result.success, result.failure_reason
+    assert result.tamp_replans == 0
+    assert result.executed.count("place green red") == 2  # green re-picked and re-placed
+
+
+def test_the_model_clock_repeats_a_run_exactly():
+    a = run("stack_slight", seed=1, clock=Clock.MODEL)
+    b = run("stack_slight", seed=1, clock=Clock.MODEL)
+    assert a.success and b.success
+    assert [e.to_dict() for e in a.events] == [e.to_dict() for e in b.events]
+    assert a.completion_time == b.completion_time
+    assert a.clock == "model"
+
+
+def test_mmrf_run_cli_prints_events_and_writes_the_result(tmp_path):
+    out = tmp_path / "run.json"
+    proc = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "mmrf_cli.cli",
+            "run",
+            str(SCENARIOS / "stack_none.yaml"),
+            "--clock",
+            "model",
+            "--json",
+            str(out),
+        ],
+        capture_output=True,
+        text=True,
+        check=False,
+        timeout=300,
+    )
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    assert "goal reached" in proc.stdout and "Traceback" not in proc.stderr
+    record = json.loads(out.read_text())
+    assert record["success"] and record["framework"] == "mmrf" and record["clock"] == "model"
+    assert record["events"] and {"t", "level", "detail"} <= set(record["events"][0])
+
+
+def test_a_run_that_cannot_reach_its_goal_exits_1_with_the_reason(tmp_path):
+    bad = tmp_path / "crowded.yaml"
+    bad.write_text(
+        "blocks:\n"
+        "  red:   {size: 0.05, color: red,   position: [0.45, -0.20]}\n"
+        "  green: {size: 0.05, color: green, position: [0.55, -0.20]}\n"
+        "regions:\n"
+        "  small: {center: [0.45, 0.30], size: [0.07, 0.07]}\n"
+        "goal:\n  - in red small\n  - in green small\n"
+    )
+    out = tmp_path / "r.json"
+    proc = subprocess.run(
+        [sys.executable, "-m", "mmrf_cli.cli", "run", str(bad), "--json", str(out)],
+        capture_output=True,
+        text=True,
+        check=False,
+        timeout=300,
+    )
+    assert proc.returncode == 1, proc.stdout + proc.stderr
+    record = json.loads(out.read_text())
+    assert not record["success"] and "small" in record["failure_reason"]
+    assert "failed" in proc.stdout
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("seed", [0, 1, 2])
+@pytest.mark.parametrize("name", PAPER)
+def test_mmrf_reaches_the_goal_in_every_paper_scenario(name, seed):
+    result = run(name, seed=seed)
+    assert result.success, result.failure_reason

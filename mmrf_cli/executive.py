@@ -36,6 +36,8 @@ from mmrf_cli.world import World
 SAME_POSE = 0.003
 #: How long the executive holds still between two attempts while it waits [s].
 HOLD = 0.25
+#: How often an infeasible actual plan is verified again while the planner's patience lasts [s].
+RECHECK = 2.0
 
 
 @dataclass(frozen=True)
@@ -233,9 +235,12 @@ class Episode:
             if not cycle.feasible:
                 assert cycle.infeasible is not None
                 bad = chain[cycle.infeasible]
-                infeasible_since = self.t if infeasible_since is None else infeasible_since
+                if infeasible_since is None:
+                    infeasible_since = self.t
+                    self._log("motion", f"{bad} infeasible at motion level: {cycle.reason}")
                 self._set_motion(bad, "infeasible")
-                if self.t - infeasible_since >= limits.planner_patience:
+                waited = self.t - infeasible_since
+                if waited >= limits.planner_patience:
                     self._log(
                         "tamp", f"{bad} infeasible at motion level ({cycle.reason}): replanning"
                     )
@@ -243,7 +248,9 @@ class Episode:
                         return
                     infeasible_since, memory = None, self.nominal
                 else:
-                    self._hold(HOLD)
+                    # The scene may still change by itself (a person's hand going away): look
+                    # again now and then until the patience runs out.
+                    self._hold(min(RECHECK, limits.planner_patience - waited))
                 continue
             infeasible_since = None
             memory = cycle.plan

@@ -251,7 +251,7 @@ def run(
         click.echo(f"error: {e}", err=True)
         sys.exit(2)
     for line in summary(result):
-        console.print(line, highlight=False)
+        click.echo(line)
     if json_file is not None:
         json_file.write_text(json.dumps(result.to_dict(), indent=1))
     sys.exit(0 if result.success else 1)

@@ -1,4 +1,4 @@
-"""Subtask Planner: full re-verification of a stack plan's remaining subtasks, cycles per second.
+"""Subtask Planner: re-verification of a stack plan's remaining subtasks, cycles per second.
 
 Run: python benchmarks/bench_subtask_planner.py [--cycles N]
 Target: >= 10 Hz with 2 worker processes.
@@ -35,25 +35,35 @@ def main() -> None:
         numeric = world.numeric_state()
     current = start_state(numeric, StateEvaluator().evaluate(numeric))
     print(f"stack_none, {len(plan)} subtasks, seed {args.seed}, median over {args.cycles} cycles")
-    for workers in (0, 2):
-        with (
-            PlanningWorld(scenario, seed=args.seed) as pw,
-            SubtaskPlanner(scenario, pw, seed=args.seed, workers=workers) as planner,
-        ):
-            chain = planner.cycle(plan, current).plan  # warm-up (and worker start-up)
-            times = []
-            for _ in range(args.cycles):
-                t0 = time.perf_counter()
-                result = planner.cycle(chain, current)
-                times.append(time.perf_counter() - t0)
-                chain = result.plan
-        med = float(np.median(times))
-        label = "sequential" if workers == 0 else f"{workers} workers"
-        target = " (target >= 10 Hz)" if workers == 2 else ""
+    for moving in (False, True):
         print(
-            f"{label:<11} {med * 1e3:6.1f} ms/cycle = {1 / med:5.1f} Hz{target}; "
-            f"kept motions {result.reused_motions}, feasible {result.feasible}"
+            "scene moving a little every cycle (every motion checked again):"
+            if moving
+            else "static scene (verdicts remembered between cycles):"
         )
+        for workers in (0, 2):
+            with (
+                PlanningWorld(scenario, seed=args.seed) as pw,
+                SubtaskPlanner(scenario, pw, seed=args.seed, workers=workers) as planner,
+            ):
+                chain = planner.cycle(plan, current).plan  # warm-up (and worker start-up)
+                times = []
+                for k in range(args.cycles):
+                    state = current
+                    if moving:  # yellow, which no subtask touches, shifts by 0.2 mm
+                        (x, y, z), orn = current.poses["yellow"]
+                        state = current.moved("yellow", ((x + 2e-4 * (k + 1), y, z), orn))
+                    t0 = time.perf_counter()
+                    result = planner.cycle(chain, state)
+                    times.append(time.perf_counter() - t0)
+                    chain = result.plan
+            med = float(np.median(times))
+            label = "sequential" if workers == 0 else f"{workers} workers"
+            target = " (target >= 10 Hz)" if workers == 2 and moving else ""
+            print(
+                f"  {label:<11} {med * 1e3:6.1f} ms/cycle = {1 / med:6.1f} Hz{target}; "
+                f"kept motions {result.reused_motions}, feasible {result.feasible}"
+            )
 
 
 if __name__ == "__main__":

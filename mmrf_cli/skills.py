@@ -44,6 +44,10 @@ APPROACH = 0.10
 STRAIGHT_RESOLUTION = 0.01
 #: Two configurations closer than this are the same for reuse [rad].
 SAME_Q = 1e-3
+#: Resolution at which two scenes count as the same for a verified motion [m, rad].
+MEMO_RESOLUTION = 1e-4
+#: Verified motions remembered at most.
+MEMO_SIZE = 512
 
 
 class SkillStatus(str, Enum):
@@ -124,6 +128,7 @@ class Skills:
         self.motion_planner = motion
         self.planner = planner
         self.budget = budget
+        self._verified: dict[tuple[object, ...], SkillResult] = {}
 
     def plan(
         self, subtask: Subtask, start: PlanState, previous: Motion | None = None
@@ -171,6 +176,25 @@ class Skills:
         return self._motion(subtask, start, target, previous, time.perf_counter())
 
     def _motion(
+        self, st: Subtask, start: PlanState, target: Target, previous: Motion | None, t0: float
+    ) -> SkillResult:
+        # The same subtask from the same scene to the same target was verified before: the
+        # verdict cannot have changed (the Subtask Planner asks this every cycle).
+        key = _memo_key(st, start, target)
+        known = self._verified.get(key)
+        if known is not None:
+            pinned = _pin(known.motion, np.asarray(start.q, dtype=float), target.q)
+            return replace(
+                known, motion=pinned, end=target.end, reused=True, time=time.perf_counter() - t0
+            )
+        result = self._plan_motion(st, start, target, previous, t0)
+        if result.ok:
+            if len(self._verified) >= MEMO_SIZE:
+                self._verified.clear()
+            self._verified[key] = result
+        return result
+
+    def _plan_motion(
         self, st: Subtask, start: PlanState, target: Target, previous: Motion | None, t0: float
     ) -> SkillResult:
         self.set_scene(start)
@@ -360,6 +384,32 @@ class Skills:
             path = result.path
         motion = Motion((Segment(path, held),))
         return SkillResult(SkillStatus.OK, motion, target.end, reused=reused)
+
+
+def _memo_key(st: Subtask, start: PlanState, target: Target) -> tuple[object, ...]:
+    def r(values: object) -> tuple[int, ...]:
+        return tuple(
+            np.round(np.asarray(values, dtype=float).ravel() / MEMO_RESOLUTION).astype(int)
+        )
+
+    scene = tuple((n, r(p[0]), r(p[1])) for n, p in sorted(start.poses.items()))
+    held = start.held.block if start.held is not None else ""
+    return (st.type, st.args, st.params, scene, held, r(start.q), r(target.q))
+
+
+def _pin(motion: Motion | None, q0: np.ndarray, q: np.ndarray) -> Motion | None:
+    """A remembered motion with its ends set exactly to this start and target."""
+    if motion is None:
+        return None
+    segments = []
+    for i, seg in enumerate(motion.segments):
+        path = np.array(seg.path, dtype=float)
+        if i == 0:  # a transit, or the descent of a pick or place
+            path[0], path[-1] = q0, q
+        else:  # the ascent, back along the descent
+            path[0], path[-1] = q, q0
+        segments.append(replace(seg, path=path))
+    return Motion(tuple(segments), motion.planning_time)
 
 
 def _name(held: Grasp | None) -> str:

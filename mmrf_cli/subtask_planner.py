@@ -262,6 +262,8 @@ def _anytime(
     ):
         return motion, 0.0
     seg = motion.segments[0]
+    if len(seg.path) <= 2:
+        return motion, 0.0  # a straight line is as short as it gets
     skills.set_scene(start)
     shorter = skills.motion_planner.shorten(seg.path, held=seg.held, budget=SHORTEN_BUDGET)
     gain = seg.length - Segment(shorter).length

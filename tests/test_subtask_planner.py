@@ -58,7 +58,7 @@ def test_kept_paths_are_reused_and_never_get_longer(stack):
         first = planner.cycle(plan, current)
         second = planner.cycle(first.plan, current)
     transits = sum(st.type in (SubtaskType.MOVE_FREE, SubtaskType.MOVE_HOLD) for st in plan)
-    assert second.reused_motions == transits
+    assert second.reused_motions >= transits  # all, here: nothing moved between the cycles
     assert second.reused_params == 4  # two grasps, two placements: all kept
     for a, b in zip(first.plan, second.plan, strict=True):
         assert b.motion.length <= a.motion.length + 1e-9

@@ -192,6 +192,13 @@ FRAMEWORKS = ("mmrf",)  # RC and RLDS come with `mmrf compare`
     help="Subtask Planner worker processes.",
 )
 @click.option(
+    "--control",
+    type=click.Choice(_choices("mmrf_cli.control_laws", "CONTROL_MODES")),
+    default="impedance",
+    show_default=True,
+    help="Robot Controller tracking: joint impedance (computed torque) or position control.",
+)
+@click.option(
     "--json",
     "json_file",
     type=click.Path(path_type=Path, dir_okay=False),
@@ -203,6 +210,7 @@ def run(
     seed: int | None,
     clock_mode: str | None,
     workers: int,
+    control: str,
     json_file: Path | None,
 ) -> None:
     """Run a scenario with the full MMRF loop in headless PyBullet.
@@ -246,7 +254,9 @@ def run(
                     click.echo(event_line(event))
                 printed = len(view.events)
 
-            result = Episode(sc, seed=seed, clock=clock, workers=workers, observer=plain).run()
+            result = Episode(
+                sc, seed=seed, clock=clock, workers=workers, control=control, observer=plain
+            ).run()
     except MmrfError as e:
         click.echo(f"error: {e}", err=True)
         sys.exit(2)

@@ -136,6 +136,7 @@ class Episode:
         clock: how thinking is charged (default: the scenario's clock and compute scale).
         observer: called with the :class:`View` whenever something changes.
         workers: Subtask Planner worker processes.
+        control: the Robot Controller's tracking law (impedance or position).
     """
 
     def __init__(
@@ -146,12 +147,14 @@ class Episode:
         clock: ThinkingClock | None = None,
         observer: Observer | None = None,
         workers: int = 0,
+        control: str = "impedance",
     ) -> None:
         self.scenario = scenario
         self.seed = scenario.seed if seed is None else seed
         self.clock = clock or ThinkingClock(scenario.clock, scenario.compute_scale)
         self.observer = observer
         self.workers = workers
+        self.control = control
         self.view = View()
         self.result = EpisodeResult(scenario.name, "mmrf", self.seed, clock=self.clock.mode.value)
         self.goal = tuple(scenario.goal)
@@ -170,7 +173,9 @@ class Episode:
             self.solver = TampSolver(sc, pw, seed=self.seed)
             with SubtaskPlanner(sc, pw, seed=self.seed, workers=self.workers) as planner:
                 self.planner = planner
-                with RobotController(world, kinematics=pw.kinematics) as controller:
+                with RobotController(
+                    world, mode=self.control, kinematics=pw.kinematics
+                ) as controller:
                     self.controller = controller
                     self._loop(wall0)
         self.result.wall_time = time.perf_counter() - wall0

@@ -57,13 +57,13 @@ def test_the_papers_place_example() -> None:
             "place_in blue r1",
             SubtaskType.PLACE,
             {"holding blue", "gripper-on r1"},
-            {"in blue r1", "on-table blue", "hand-empty", "gripper-on blue"},
+            {"in blue r1", "on-table blue", "hand-empty"},
         ),
         (
             "place_on_table blue table",
             SubtaskType.PLACE,
             {"holding blue", "gripper-on table"},
-            {"on-table blue", "hand-empty", "gripper-on blue"},
+            {"on-table blue", "hand-empty"},
         ),
     ],
 )
@@ -242,3 +242,51 @@ def test_walks_keep_the_logic_laws(tower: list[int], data: st.DataObject) -> Non
         for b in BLOCKS:
             supports = [f for f in state if f.predicate in ("on", "on-table") and f.args[0] == b]
             assert len(supports) == (0 if Fact("holding", (b,)) in state else 1), (b, state)
+
+
+# -- preconditions within a plan -------------------------------------------------------------
+
+STACK_PLAN = [
+    "move_free green",
+    "pick green",
+    "move_hold green red",
+    "place green red",
+    "move_free blue",
+    "pick blue",
+    "move_hold blue green",
+    "place blue green",
+]
+
+
+def test_regressed_preconditions_give_the_papers_example_and_the_order():
+    from mmrf_cli.subtask_logic import regress_preconditions
+
+    plan = subtasks_of(DOMAIN, [act(a) for a in STACK_PLAN])
+    goal = facts("on green red", "on blue green")
+    got = {str(s): s.pre for s in regress_preconditions(DOMAIN, plan, goal)}
+    assert got["place green red"] == facts("holding green", "gripper-on red")  # the paper's
+    assert got["place blue green"] == facts("holding blue", "gripper-on green", "on green red")
+    assert got["move_free blue"] == facts("hand-empty", "on green red")
+    assert got["move_free green"] == facts("hand-empty")
+
+
+def test_where_a_moved_block_rests_is_kept_as_a_precondition():
+    """yellow is moved off red only because it is in the way (a solver fact): the plan's
+    later subtasks need it to stay moved, so the scheduler keeps its subtasks."""
+    from mmrf_cli.subtask_logic import regress_preconditions
+
+    yellow = [
+        "move_free yellow",
+        "pick yellow",
+        "move_hold yellow table",
+        "place_on_table yellow table",
+    ]
+    plan = subtasks_of(DOMAIN, [act(a) for a in yellow + STACK_PLAN])
+    goal = facts("on green red", "on blue green")
+    logic = facts("hand-empty", "on-table red", "on-table green", "on-table blue", "on yellow red")
+    start = make_problem(
+        DOMAIN, ("red", "green", "blue", "yellow"), (), logic, sorted(goal, key=str)
+    ).init
+    got = {str(s): s.pre for s in regress_preconditions(DOMAIN, plan, goal, start)}
+    assert Fact("on-table", ("yellow",)) in got["place green red"]
+    assert Fact("on-table", ("yellow",)) not in got["pick yellow"]

@@ -18,6 +18,18 @@ def _shared_dir() -> Path:
     return Path(os.environ.get("MMRF_SHARED", REPO_ROOT.parent / "shared"))
 
 
+#: The paper's stack plan: green onto red, then blue onto green, each in four subtasks.
+STACK_PLAN = [
+    "move_free green",
+    "pick green",
+    "move_hold green red",
+    "place green red",
+    "move_free blue",
+    "pick blue",
+    "move_hold blue green",
+    "place blue green",
+]
+
 SHARED = _shared_dir()
 IPC_CORPUS = SHARED / "corpus" / "ipc"
 

@@ -7,12 +7,12 @@ import subprocess
 import sys
 
 import pytest
+from conftest import SCENARIOS, STACK_PLAN
 
 from mmrf_cli.clock import ThinkingClock
 from mmrf_cli.executive import Episode
 from mmrf_cli.scenario import Clock
 from mmrf_cli.scenario.loader import load_scenario
-from tests.conftest import SCENARIOS
 
 PAPER = [
     f"{d}_{lvl}" for d in ("stack", "rearrange") for lvl in ("none", "slight", "middle", "heavy")
@@ -28,16 +28,7 @@ def run(name: str, seed: int = 0, clock: Clock | None = None):
 def test_without_interference_the_nominal_plan_is_executed_in_order():
     result = run("stack_none")
     assert result.success, result.failure_reason
-    assert result.executed == [
-        "move_free green",
-        "pick green",
-        "move_hold green red",
-        "place green red",
-        "move_free blue",
-        "pick blue",
-        "move_hold blue green",
-        "place blue green",
-    ]
+    assert result.executed == STACK_PLAN
     assert result.tamp_replans == 0
     assert 5.0 < result.completion_time < 60.0
     assert result.events[0].level == "tamp"  # the initial plan is logged first

@@ -5,7 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
-from conftest import PDDL_DIR
+from conftest import PDDL_DIR, STACK_PLAN
 
 from mmrf_cli.errors import MmrfError, UnknownNameError
 from mmrf_cli.pddl.checker import check_problem
@@ -159,16 +159,7 @@ def test_stack_from_the_table() -> None:
         DOMAIN, STACK, (), on_table(*STACK), facts("on green red", "on blue green")
     )
     roundtrip(problem)
-    assert plan_of(problem) == [
-        "move_free green",
-        "pick green",
-        "move_hold green red",
-        "place green red",
-        "move_free blue",
-        "pick blue",
-        "move_hold blue green",
-        "place blue green",
-    ]
+    assert plan_of(problem) == STACK_PLAN
 
 
 def test_stack_with_yellow_on_red_moves_yellow_first() -> None:

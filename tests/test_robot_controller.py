@@ -6,6 +6,7 @@ from collections.abc import Callable, Iterator
 
 import numpy as np
 import pytest
+from conftest import SCENARIOS
 
 from mmrf_cli.errors import MmrfError, UnknownNameError
 from mmrf_cli.interference import HAND_GAP
@@ -19,7 +20,6 @@ from mmrf_cli.subtask import Subtask
 from mmrf_cli.tamp_solver import plan_scenario
 from mmrf_cli.trajectory import for_motion
 from mmrf_cli.world import World
-from tests.conftest import SCENARIOS
 
 MODES = ("impedance", "position")
 OPEN_WIDTH = 2 * FINGER_OPEN

@@ -7,6 +7,7 @@ from itertools import islice
 
 import numpy as np
 import pytest
+from conftest import SCENARIOS
 
 from mmrf_cli.kinematics import compose_pose, quaternion_yaw, top_down_orientation, yaw_quaternion
 from mmrf_cli.samplers import (
@@ -18,7 +19,6 @@ from mmrf_cli.samplers import (
     placements,
 )
 from mmrf_cli.scenario.loader import load_scenario
-from tests.conftest import SCENARIOS
 
 STACK = load_scenario(SCENARIOS / "stack_none.yaml")
 REARRANGE = load_scenario(SCENARIOS / "rearrange_none.yaml")

@@ -10,6 +10,7 @@ from dataclasses import replace
 from pathlib import Path
 
 import pytest
+from conftest import REPO_ROOT, SCENARIOS
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -33,7 +34,6 @@ from mmrf_cli.scenario import (
 )
 from mmrf_cli.scenario.loader import DEFAULT_DOMAIN, dump_scenario, load_scenario, parse_scenario
 from mmrf_cli.subtask import SubtaskRef, SubtaskType
-from tests.conftest import REPO_ROOT, SCENARIOS
 
 PATH = Path("scenarios/x.yaml")
 SCENARIO_FILES = sorted(SCENARIOS.glob("*.yaml"))

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from conftest import SCENARIOS
 
 from mmrf_cli.motion import MotionPlanner
 from mmrf_cli.planning_world import PlanningWorld
@@ -11,7 +12,6 @@ from mmrf_cli.scenario.loader import load_scenario
 from mmrf_cli.skills import APPROACH, Skills, SkillStatus, Target
 from mmrf_cli.subtask import GripperCommand
 from mmrf_cli.tamp_solver import plan_scenario
-from tests.conftest import SCENARIOS
 
 SCENARIO = load_scenario(SCENARIOS / "stack_none.yaml")
 

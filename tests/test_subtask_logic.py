@@ -6,7 +6,7 @@ from __future__ import annotations
 import itertools
 
 import pytest
-from conftest import PDDL_DIR
+from conftest import PDDL_DIR, STACK_PLAN
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -245,17 +245,6 @@ def test_walks_keep_the_logic_laws(tower: list[int], data: st.DataObject) -> Non
 
 
 # -- preconditions within a plan -------------------------------------------------------------
-
-STACK_PLAN = [
-    "move_free green",
-    "pick green",
-    "move_hold green red",
-    "place green red",
-    "move_free blue",
-    "pick blue",
-    "move_hold blue green",
-    "place blue green",
-]
 
 
 def test_regressed_preconditions_give_the_papers_example_and_the_order():

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from conftest import SCENARIOS
 
 from mmrf_cli.plan_check import check_plan
 from mmrf_cli.planning_world import PlanningWorld
@@ -13,7 +14,6 @@ from mmrf_cli.subtask import PlanState, SubtaskType
 from mmrf_cli.subtask_planner import CycleStatus, SubtaskPlanner
 from mmrf_cli.tamp_solver import plan_scenario, read_domain, start_state
 from mmrf_cli.world import World
-from tests.conftest import SCENARIOS
 
 STACK = load_scenario(SCENARIOS / "stack_none.yaml")
 REARRANGE = load_scenario(SCENARIOS / "rearrange_none.yaml")

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from conftest import SCENARIOS, STACK_PLAN
 
 from mmrf_cli.plan_check import check_plan
 from mmrf_cli.planning_world import PlanningWorld
@@ -13,7 +14,6 @@ from mmrf_cli.state_evaluator import StateEvaluator
 from mmrf_cli.subtask import SubtaskType
 from mmrf_cli.tamp_solver import TampSolver, TampStatus, plan_scenario, start_state
 from mmrf_cli.world import World
-from tests.conftest import SCENARIOS
 
 #: The four problems of the issue: (scenario, apply its start interference first).
 PROBLEMS = {
@@ -90,16 +90,7 @@ def test_stack_plan_is_the_paper_plan():
     scenario = load_scenario(SCENARIOS / "stack_none.yaml")
     numeric, logic = measured(scenario)
     result = solve(scenario, numeric, logic)
-    assert written(result) == [
-        "move_free green",
-        "pick green",
-        "move_hold green red",
-        "place green red",
-        "move_free blue",
-        "pick blue",
-        "move_hold blue green",
-        "place blue green",
-    ]
+    assert written(result) == STACK_PLAN
     place = result.plan[3]
     assert place.pre == {Fact("holding", ("green",)), Fact("gripper-on", ("red",))}
     assert Fact("on", ("green", "red")) in place.eff

@@ -109,7 +109,7 @@ class View:
         status: per nominal subtask: pending, current, done, dropped.
         added: written forms of subtasks that came with a TAMP replan.
         actual: the current actual plan P_a, in its order.
-        motion: per written subtask: planned, verified or infeasible, with path length.
+        motion: per row of ``nominal``: planned, verified or infeasible, with path length.
         events: the log so far.
         t: simulated time [s]; wall: wall time since execution started [s].
     """
@@ -118,7 +118,7 @@ class View:
     status: dict[int, str] = field(default_factory=dict)
     added: set[str] = field(default_factory=set)
     actual: tuple[str, ...] = ()
-    motion: dict[str, str] = field(default_factory=dict)
+    motion: dict[int, str] = field(default_factory=dict)
     events: list[Event] = field(default_factory=list)
     t: float = 0.0
     wall: float = 0.0
@@ -376,7 +376,10 @@ class Episode:
         self._notify()
 
     def _set_motion(self, subtask: Subtask, what: str) -> None:
-        self.view.motion[str(subtask)] = what
+        for i, st in enumerate(self.view.nominal):
+            if st.ref == subtask.ref and self.view.status.get(i) not in ("done", "dropped"):
+                self.view.motion[i] = what
+                break
 
     def _interfere(self, action: Any) -> None:
         detail = self.world.apply(action, settle=0.0)

@@ -34,7 +34,7 @@ def live(view: View, title: str, tail: int = 8) -> Group:
             str(i + 1),
             Text(name, style=_STYLE.get(state, "")),
             state,
-            view.motion.get(str(st), "planned"),
+            view.motion.get(i, "planned"),
         )
     rtf = view.t / view.wall if view.wall > 0 else 0.0
     header = Text(f"t = {view.t:7.2f} s simulated, {rtf:5.1f}x real time", style="bold")

@@ -21,13 +21,14 @@ from typing import Any
 import numpy as np
 
 from mmrf_cli.clock import ThinkingClock
+from mmrf_cli.plan_check import check_plan
 from mmrf_cli.planning_world import PlanningWorld
 from mmrf_cli.robot_controller import ControllerStatus, RobotController
 from mmrf_cli.scenario import Fact, Scenario
 from mmrf_cli.state_evaluator import StateEvaluator, goal_reached
 from mmrf_cli.subtask import PlanState, Subtask
 from mmrf_cli.subtask_planner import CycleResult, SubtaskPlanner
-from mmrf_cli.subtask_scheduler import refine_paper
+from mmrf_cli.subtask_scheduler import refine_optimal, refine_paper
 from mmrf_cli.tamp_solver import TampResult, TampSolver, start_state
 from mmrf_cli.timeline import Timeline
 from mmrf_cli.world import World
@@ -267,6 +268,8 @@ class Episode:
                     self._interfere(ev.do)
                 continue
             beside, beside_from = self._execute(first, cycle.plan[1:])
+        last = next((e.detail for e in reversed(self.result.events) if e.level != "logic"), "")
+        self._fail(f"time limit of {limits.time:g} s reached" + (f"; last: {last}" if last else ""))
 
     # -- the components --------------------------------------------------------------------
 
@@ -277,6 +280,19 @@ class Episode:
 
     def _schedule(self, logic: frozenset[Fact]) -> tuple[Subtask, ...] | None:
         actual = refine_paper(logic, self.goal, self.nominal)
+        if actual and not check_plan(self.solver.domain, actual, logic, self.goal).ok:
+            # Algorithm 1's add-only look-ahead can order subtasks that do not follow one
+            # another once deletes count; the Subtask Planner would then verify a chain that
+            # cannot happen. The shortest plan from P_n that is valid with deletes is used.
+            valid = refine_optimal(logic, self.goal, self.nominal, domain=self.solver.domain)
+            if valid:
+                if [st.ref for st in valid] != [st.ref for st in actual]:
+                    self._log(
+                        "logic",
+                        "Algorithm 1's plan breaks with delete effects: "
+                        "the shortest valid one from P_n is used",
+                    )
+                actual = valid
         if actual is None:
             if self.view.actual:
                 self._log("logic", "the scheduler finds no actual plan in P_n")

@@ -291,12 +291,18 @@ class TampSolver:
 
 
 def start_state(numeric: NumericState, logic: frozenset[Fact]) -> PlanState:
-    """chi_curr for planning: measured poses and joints, the held block's grasp as measured."""
-    poses = {
-        name: (tuple(map(float, numeric.positions[i])), tuple(map(float, numeric.orientations[i])))
-        for i, name in enumerate(numeric.blocks)
-    }
+    """chi_curr for planning: measured poses and joints, the held block's grasp as measured.
+
+    A block measured below the table top (sensor noise) is lifted onto it: no block can be
+    inside the table, and planning from such a pose would reject every grasp of it.
+    """
     held = next((f.args[0] for f in logic if f.predicate == "holding"), None)
+    poses = {}
+    for i, name in enumerate(numeric.blocks):
+        x, y, z = map(float, numeric.positions[i])
+        if name != held:
+            z = max(z, float(numeric.sizes[i]) / 2)
+        poses[name] = ((x, y, z), tuple(map(float, numeric.orientations[i])))
     grasp = Grasp.from_state(numeric, held) if held is not None else None
     return PlanState(poses, tuple(map(float, numeric.q)), grasp)  # type: ignore[arg-type]
 

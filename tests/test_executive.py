@@ -119,3 +119,24 @@ def test_a_run_that_cannot_reach_its_goal_exits_1_with_the_reason(tmp_path):
 def test_mmrf_reaches_the_goal_in_every_paper_scenario(name, seed):
     result = run(name, seed=seed)
     assert result.success, result.failure_reason
+
+
+EXAMPLES = sorted(p.stem for p in SCENARIOS.glob("*.yaml") if p.stem not in PAPER)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", EXAMPLES)
+def test_every_example_scenario_reaches_its_goal(name):
+    result = run(name, clock=Clock.MODEL)
+    assert result.success, result.failure_reason
+
+
+def test_the_time_limit_ends_a_run_with_the_reason():
+    from dataclasses import replace
+
+    scenario = load_scenario(SCENARIOS / "stack_none.yaml")
+    short = replace(scenario, limits=replace(scenario.limits, time=3.0))
+    result = Episode(short, clock=ThinkingClock(Clock.MODEL)).run()
+    assert not result.success and result.completion_time is None
+    assert result.failure_reason.startswith("time limit of 3 s reached")
+    assert result.executed  # it was working when time ran out

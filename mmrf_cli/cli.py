@@ -162,17 +162,14 @@ def plan(
     sys.exit(0 if made.result.solved else 1)
 
 
-FRAMEWORKS = ("mmrf",)  # RC and RLDS come with `mmrf compare`
-
-
 @main.command()
 @click.argument("scenario", type=click.Path(path_type=Path, dir_okay=False))
 @click.option(
     "--framework",
-    type=click.Choice(FRAMEWORKS),
+    type=click.Choice(_choices("mmrf_cli.frameworks", "FRAMEWORKS")),
     default="mmrf",
     show_default=True,
-    help="Which framework runs the task.",
+    help="Which framework runs the task: the paper's mmrf, rlds and rc, or an ablation.",
 )
 @click.option(
     "--seed", type=int, default=None, help="World and sampler seed [default: the scenario's]."
@@ -239,6 +236,7 @@ def run(
             with Live(console=console, refresh_per_second=8, transient=False) as screen:
                 episode = Episode(
                     sc,
+                    framework=framework,
                     seed=seed,
                     clock=clock,
                     workers=workers,
@@ -255,7 +253,13 @@ def run(
                 printed = len(view.events)
 
             result = Episode(
-                sc, seed=seed, clock=clock, workers=workers, control=control, observer=plain
+                sc,
+                framework=framework,
+                seed=seed,
+                clock=clock,
+                workers=workers,
+                control=control,
+                observer=plain,
             ).run()
     except MmrfError as e:
         click.echo(f"error: {e}", err=True)

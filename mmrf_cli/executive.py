@@ -15,12 +15,14 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
 
 from mmrf_cli.clock import ThinkingClock
+from mmrf_cli.errors import UnknownNameError
+from mmrf_cli.frameworks import DEFAULT_FRAMEWORK, FRAMEWORKS
 from mmrf_cli.plan_check import check_plan
 from mmrf_cli.planning_world import PlanningWorld
 from mmrf_cli.robot_controller import ControllerStatus, RobotController
@@ -129,7 +131,7 @@ Observer = Callable[[View], None]
 
 
 class Episode:
-    """One run of the MMRF framework on a scenario.
+    """One run of a framework (MMRF by default) on a scenario.
 
     Args:
         scenario: the scenario.
@@ -138,6 +140,7 @@ class Episode:
         observer: called with the :class:`View` whenever something changes.
         workers: Subtask Planner worker processes.
         control: the Robot Controller's tracking law (impedance or position).
+        framework: a key of :data:`mmrf_cli.frameworks.FRAMEWORKS`.
     """
 
     def __init__(
@@ -149,7 +152,11 @@ class Episode:
         observer: Observer | None = None,
         workers: int = 0,
         control: str = "impedance",
+        framework: str = DEFAULT_FRAMEWORK,
     ) -> None:
+        if framework not in FRAMEWORKS:
+            raise UnknownNameError("framework", framework, FRAMEWORKS)
+        self.fw = FRAMEWORKS[framework]
         self.scenario = scenario
         self.seed = scenario.seed if seed is None else seed
         self.clock = clock or ThinkingClock(scenario.clock, scenario.compute_scale)
@@ -157,7 +164,9 @@ class Episode:
         self.workers = workers
         self.control = control
         self.view = View()
-        self.result = EpisodeResult(scenario.name, "mmrf", self.seed, clock=self.clock.mode.value)
+        self.result = EpisodeResult(
+            scenario.name, framework, self.seed, clock=self.clock.mode.value
+        )
         self.goal = tuple(scenario.goal)
         self.evaluator = StateEvaluator()
 
@@ -172,7 +181,10 @@ class Episode:
             world.run(0.25)  # the blocks settle before anything is measured
             self.t0 = world.time
             self.solver = TampSolver(sc, pw, seed=self.seed)
-            with SubtaskPlanner(sc, pw, seed=self.seed, workers=self.workers) as planner:
+            optimize = self.fw.optimize or self.fw.shorten_once
+            with SubtaskPlanner(
+                sc, pw, seed=self.seed, workers=self.workers, optimize=optimize
+            ) as planner:
                 self.planner = planner
                 with RobotController(
                     world, mode=self.control, kinematics=pw.kinematics
@@ -205,6 +217,7 @@ class Episode:
         stuck_since: float | None = None
         infeasible_since: float | None = None
         memory: tuple[Subtask, ...] = self.nominal  # P_a with the planner's kept params, paths
+        self._next = 0  # RC: the nominal subtask to run next
         while self.t < limits.time:
             current, logic = self._measure()
             if goal_reached(self.goal, logic):
@@ -212,10 +225,10 @@ class Episode:
                 self.result.completion_time = self.t
                 self._log("logic", "goal reached")
                 return
-            actual = self._schedule(logic)
+            actual = self._schedule(logic) if self.fw.scheduler else self.nominal[self._next :]
             if actual is None:
                 stuck_since = self.t if stuck_since is None else stuck_since
-                if self.t - stuck_since >= limits.scheduler_patience:
+                if self.fw.tamp_replanning and self.t - stuck_since >= limits.scheduler_patience:
                     self._log("tamp", "no actual plan from P_n: replanning")
                     if not self._replan(current, logic, ()):
                         return
@@ -228,6 +241,9 @@ class Episode:
                 self._hold(HOLD)  # the scheduler sees the goal; the evaluator will too
                 continue
             chain = _remember(actual, memory)
+            if not self.fw.look_ahead:
+                # Only the subtask about to start is planned, afresh, while the robot waits.
+                chain = (replace(chain[0], motion=None),)
             if (
                 beside is not None
                 and beside_from is not None
@@ -246,7 +262,10 @@ class Episode:
                     self._log("motion", f"{bad} infeasible at motion level: {cycle.reason}")
                 self._set_motion(bad, "infeasible")
                 waited = self.t - infeasible_since
-                if waited >= limits.planner_patience:
+                patience = 0.0 if self.fw.replan_at_once else limits.planner_patience
+                if not self.fw.tamp_replanning:
+                    self._hold(RECHECK)  # RC: plan and try the same subtask again
+                elif waited >= patience:
                     self._log(
                         "tamp", f"{bad} infeasible at motion level ({cycle.reason}): replanning"
                     )
@@ -267,9 +286,25 @@ class Episode:
                 for ev in due:
                     self._interfere(ev.do)
                 continue
-            beside, beside_from = self._execute(first, cycle.plan[1:])
+            rest = cycle.plan[1:] if self.fw.look_ahead else ()
+            beside, beside_from = self._execute(first, rest)
+            if not self.fw.scheduler:
+                self._advance(first)
         last = next((e.detail for e in reversed(self.result.events) if e.level != "logic"), "")
         self._fail(f"time limit of {limits.time:g} s reached" + (f"; last: {last}" if last else ""))
+
+    def _advance(self, done: Subtask) -> None:
+        """RC's rule: the next nominal subtask when its L_P holds now, else the same again."""
+        outcome = self.controller.result
+        nxt = self._next + 1
+        if outcome is not None and outcome.ok and nxt < len(self.nominal):
+            _, logic = self._measure()
+            if self.nominal[nxt].pre <= logic:
+                self._next = nxt
+            else:
+                self._log("logic", f"{self.nominal[nxt]}: L_P does not hold; {done} again")
+        elif outcome is not None and outcome.ok:
+            self._next = nxt  # the plan is through; the goal check decides
 
     # -- the components --------------------------------------------------------------------
 

@@ -1,0 +1,78 @@
+"""The frameworks the paper compares (Section IV-C), and ablations: short policies over the
+same components, by name.
+
+- ``rc``: no scheduler (P_n in order: the next subtask when its L_P holds, else the current one
+  again), no TAMP replanning; each subtask's motion planned when it starts.
+- ``rlds``: the scheduler and TAMP replanning (on scheduler failure after its patience, on a
+  motion failure at once); each subtask's motion planned once, when it starts.
+- ``mmrf``: the scheduler, the Subtask Planner over the whole P_a every cycle beside execution,
+  optimizing, and TAMP replanning after the scheduler's (20 s) or the planner's (10 s) patience.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class Framework:
+    """A framework as the switches of the shared loop.
+
+    Attributes:
+        name: registry key.
+        summary: one line for help texts.
+        scheduler: the Subtask Scheduler rebuilds P_a (False: P_n runs in order, RC's rule).
+        tamp_replanning: the TAMP Solver replans when the scheduler or planner is stuck.
+        look_ahead: the Subtask Planner verifies the whole actual plan, beside execution
+            (False: each subtask's motion is planned when it starts, the robot pausing).
+        optimize: kept paths are shortened further every cycle (anytime).
+        shorten_once: a path planned when its subtask starts is shortened once.
+        replan_at_once: a motion-level failure replans at TAMP level without waiting.
+    """
+
+    name: str
+    summary: str
+    scheduler: bool = True
+    tamp_replanning: bool = True
+    look_ahead: bool = True
+    optimize: bool = True
+    shorten_once: bool = False
+    replan_at_once: bool = False
+
+
+FRAMEWORKS: dict[str, Framework] = {
+    f.name: f
+    for f in (
+        Framework("mmrf", "MMRF: scheduler, look-ahead planner with online optimization, TAMP"),
+        Framework(
+            "rlds",
+            "RLDS + TAMP Solver: scheduler, each motion planned once when its subtask starts",
+            look_ahead=False,
+            optimize=False,
+            replan_at_once=True,
+        ),
+        Framework(
+            "rc",
+            "Reactive Control: the nominal plan in order, no scheduler, no TAMP replanning",
+            scheduler=False,
+            tamp_replanning=False,
+            look_ahead=False,
+            optimize=False,
+        ),
+        Framework("mmrf-noopt", "MMRF without path optimization", optimize=False),
+        Framework(
+            "mmrf-nolookahead",
+            "MMRF without look-ahead: each motion planned when its subtask starts",
+            look_ahead=False,
+        ),
+        Framework(
+            "rlds-shorten",
+            "RLDS with the one-shot path shortening MMRF's first cycle uses",
+            look_ahead=False,
+            optimize=False,
+            shorten_once=True,
+            replan_at_once=True,
+        ),
+    )
+}
+DEFAULT_FRAMEWORK = "mmrf"

@@ -38,15 +38,20 @@ class Finding:
     column: int = 0
     code: str = ""
 
-    def __str__(self) -> str:
+    @property
+    def location(self) -> str:
+        """``path:line:column``, line and column where known."""
         where = str(self.path) if self.path is not None else "<input>"
         if self.line:
             where += f":{self.line}"
             if self.column:
                 where += f":{self.column}"
+        return where
+
+    def __str__(self) -> str:
         key = f" {self.key}:" if self.key else ""
         prefix = "" if self.severity == "error" else f" {self.severity}:"
-        return f"{where}:{prefix}{key} {self.message}"
+        return f"{self.location}:{prefix}{key} {self.message}"
 
     def to_dict(self) -> dict[str, object]:
         """Returns the finding as JSON-ready data."""

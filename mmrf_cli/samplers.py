@@ -119,7 +119,7 @@ def placements(
         for i in range(tries):
             yaw = 0.0 if i == 0 else float(rng.uniform(-math.pi / 4, math.pi / 4))
             candidate = Placement(surface, (0.0, 0.0, lift), yaw_quaternion(yaw))
-            if _fits(scenario, block, candidate, poses, others):
+            if _fits(scenario, block, candidate, poses):
                 yield candidate
         return
     z = size / 2 + PLACE_GAP
@@ -139,7 +139,7 @@ def placements(
             else:
                 rel = (float(rng.uniform(-hx, hx)), float(rng.uniform(-hy, hy)), z)
         candidate = Placement(surface, rel, (0.0, 0.0, 0.0, 1.0))
-        if _fits(scenario, block, candidate, poses, others):
+        if _fits(scenario, block, candidate, poses):
             drawn.append(candidate)
     # Roomiest first: far from the other blocks, so fingers and later blocks find space.
     yield from sorted(drawn, key=lambda c: -_clearance(scenario, c, poses, others))
@@ -172,26 +172,9 @@ def _table_point(scenario: Scenario, size: float, rng: np.random.Generator) -> t
     return scenario.table.center
 
 
-def _fits(
-    scenario: Scenario,
-    block: str,
-    placement: Placement,
-    poses: Mapping[str, Pose],
-    others: list[tuple[str, Pose]],
-) -> bool:
+def _fits(scenario: Scenario, block: str, placement: Placement, poses: Mapping[str, Pose]) -> bool:
     """Whether the placed block keeps clear of every other block near its height."""
-    (x, y, z), orn = placement_pose(scenario, placement, poses)
-    size = scenario.block(block).size
-    fp = footprint(x, y, quaternion_yaw(orn), size)
-    for name, (opos, oorn) in others:
-        osize = scenario.block(name).size
-        if abs(opos[2] - z) >= (size + osize) / 2:
-            continue  # wholly above or below: no contact side by side
-        if overlap(
-            fp, footprint(opos[0], opos[1], quaternion_yaw(tuple(oorn)), osize), NEIGHBOUR_CLEARANCE
-        ):
-            return False
-    return True
+    return not _side_by_side(scenario, block, placement, poses, NEIGHBOUR_CLEARANCE)
 
 
 def obstructions(
@@ -201,6 +184,18 @@ def obstructions(
 
     Used to tell the symbolic search which block to move first when no placement fits.
     """
+    return _side_by_side(scenario, block, placement, poses, 0.0)
+
+
+def _side_by_side(
+    scenario: Scenario,
+    block: str,
+    placement: Placement,
+    poses: Mapping[str, Pose],
+    clearance: float,
+) -> tuple[str, ...]:
+    """Blocks (not ``block``, not its surface) at the placed block's height whose footprint
+    comes within ``clearance`` [m] of its footprint."""
     (x, y, z), orn = placement_pose(scenario, placement, poses)
     size = scenario.block(block).size
     fp = footprint(x, y, quaternion_yaw(orn), size)
@@ -210,7 +205,8 @@ def obstructions(
             continue
         osize = scenario.block(name).size
         if abs(opos[2] - z) >= (size + osize) / 2:
-            continue
-        if overlap(fp, footprint(opos[0], opos[1], quaternion_yaw(tuple(oorn)), osize)):
+            continue  # wholly above or below: no contact side by side
+        other = footprint(opos[0], opos[1], quaternion_yaw(tuple(oorn)), osize)
+        if overlap(fp, other, clearance):
             out.append(name)
     return tuple(out)

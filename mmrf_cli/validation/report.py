@@ -117,13 +117,8 @@ class ValidationReport:
 
 def format_finding(f: Finding) -> str:
     """``path:line:column: severity: key: message`` (line and column when known)."""
-    where = str(f.path) if f.path is not None else "<input>"
-    if f.line:
-        where += f":{f.line}"
-        if f.column:
-            where += f":{f.column}"
     key = f"{f.key}: " if f.key else ""
-    return f"{where}: {f.severity}: {key}{f.message}"
+    return f"{f.location}: {f.severity}: {key}{f.message}"
 
 
 def blocking(report: FileReport) -> bool:

@@ -240,6 +240,7 @@ def run(
                     seed=seed,
                     clock=clock,
                     workers=workers,
+                    control=control,
                     observer=lambda view: screen.update(live(view, title)),
                 )
                 result = episode.run()
@@ -269,6 +270,195 @@ def run(
     if json_file is not None:
         json_file.write_text(json.dumps(result.to_dict(), indent=1))
     sys.exit(0 if result.success else 1)
+
+
+@main.command()
+@click.argument(
+    "frameworks", nargs=-1, type=click.Choice(_choices("mmrf_cli.frameworks", "FRAMEWORKS"))
+)
+@click.option(
+    "--scenarios",
+    "patterns",
+    multiple=True,
+    metavar="GLOB",
+    help="Scenario files to run (a glob; repeatable) [default: the paper's six conditions, "
+    "scenarios/{stack,rearrange}_{slight,middle,heavy}.yaml].",
+)
+@click.option(
+    "--trials", type=click.IntRange(min=1), default=5, show_default=True, help="Trials per cell."
+)
+@click.option(
+    "--jobs",
+    type=click.IntRange(min=1),
+    default=None,
+    help="Episodes run at once, in worker processes [default: the cores available].",
+)
+@click.option(
+    "--out",
+    type=click.Path(path_type=Path, file_okay=False),
+    default=Path("results/compare"),
+    show_default=True,
+    help="Results folder: episodes.jsonl (resumed if present), table.csv, summary.json, "
+    "completion_times.png.",
+)
+@click.option(
+    "--clock",
+    "clock_mode",
+    type=click.Choice(["measured", "model"]),
+    default=None,
+    help="How thinking is charged on the simulated clock [default: each scenario's].",
+)
+@click.option(
+    "--compute-scale",
+    type=click.FloatRange(min=0, min_open=True),
+    default=None,
+    help="Factor on the price of thinking, to emulate a slower computer [default: each "
+    "scenario's].",
+)
+@click.option(
+    "--seed",
+    type=int,
+    default=None,
+    help="Base seed: trial i uses seed + i [default: each scenario's].",
+)
+def compare(
+    frameworks: tuple[str, ...],
+    patterns: tuple[str, ...],
+    trials: int,
+    jobs: int | None,
+    out: Path,
+    clock_mode: str | None,
+    compute_scale: float | None,
+    seed: int | None,
+) -> None:
+    """Run frameworks over scenarios and trials and print the paper's Table I as measured here.
+
+    FRAMEWORKS default to the paper's rc rlds mmrf. Every finished episode is appended to
+    OUT/episodes.jsonl; running the same command again runs only the episodes missing there, so
+    an interrupted comparison (Ctrl-C) resumes. Exit status: 0 done, 1 an episode crashed,
+    2 bad input, 130 interrupted.
+    """
+    import json
+    import time
+
+    from rich.console import Console
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeElapsedColumn
+
+    from mmrf_cli.compare import PAPER_FRAMEWORKS, Campaign, machine, paper_scenarios, run_campaign
+    from mmrf_cli.compare_view import episode_line, ratio_lines, tables
+    from mmrf_cli.completion_plot import plot_completion_times
+    from mmrf_cli.errors import MmrfError, ScenarioError
+    from mmrf_cli.results_table import summarize
+
+    console = Console()
+    try:
+        paths = _scenario_files(patterns) if patterns else paper_scenarios()
+        campaign = Campaign(
+            frameworks or PAPER_FRAMEWORKS, paths, trials, clock_mode, compute_scale, seed
+        )
+        campaign.jobs()  # every scenario checked before anything runs
+    except ScenarioError as e:
+        for finding in e.findings:
+            click.echo(str(finding), err=True)
+        sys.exit(2)
+    except MmrfError as e:
+        click.echo(f"error: {e}", err=True)
+        sys.exit(2)
+
+    progress = Progress(
+        "{task.description}",
+        BarColumn(),
+        MofNCompleteColumn(),
+        TimeElapsedColumn(),
+        console=console,
+        disable=not console.is_terminal,
+    )
+    task = progress.add_task("episodes", total=None)
+
+    def started(total: int, done: int) -> None:
+        progress.update(task, total=total, completed=done)
+        if done:
+            click.echo(f"resuming: {done} of {total} episodes found in {out}", err=True)
+
+    def finished(job, record) -> None:
+        progress.advance(task)
+        progress.update(task, description=f"{job.scenario} {job.framework} seed {job.seed}")
+        if not console.is_terminal:
+            click.echo(episode_line(job, record))
+
+    t0 = time.perf_counter()
+    try:
+        with progress:
+            done = run_campaign(campaign, out, jobs=jobs, on_start=started, on_record=finished)
+    except MmrfError as e:
+        click.echo(f"error: {e}", err=True)
+        sys.exit(2)
+    if done.unreadable:
+        click.echo(
+            f"warning: skipped {done.unreadable} unreadable line(s) of the episodes "
+            "file; those episodes ran again",
+            err=True,
+        )
+    if done.interrupted:
+        click.echo(
+            f"interrupted: {len(done.records)} of {len(campaign.jobs())} episodes are in "
+            f"{out / 'episodes.jsonl'}; run the same command again to resume",
+            err=True,
+        )
+        sys.exit(130)
+    summary = summarize(done.records, campaign.frameworks)
+    clocks = sorted({r["clock"] for r in done.records})
+    scales = sorted({r["compute_scale"] for r in done.records})
+    subtitle = f"clock {', '.join(clocks)}, compute scale {', '.join(f'{s:g}' for s in scales)}"
+    wide = Console(width=max(console.width, 120)) if not console.is_terminal else console
+    for table in tables(summary, subtitle):
+        wide.print(table)
+    for line in ratio_lines(summary):
+        click.echo(line)
+    (out / "table.csv").write_text(summary.to_csv())
+    report = {
+        "campaign": {
+            "frameworks": list(campaign.frameworks),
+            "scenarios": [str(p) for p in campaign.scenarios],
+            "trials": campaign.trials,
+            "clock": clocks,
+            "compute_scale": scales,
+            "seeds": sorted({r["seed"] for r in done.records}),
+        },
+        "machine": machine(),
+        "episodes": len(done.records),
+        "run_now": done.ran,
+        "wall_time": round(time.perf_counter() - t0, 1),
+        **summary.to_dict(),
+    }
+    (out / "summary.json").write_text(json.dumps(report, indent=1))
+    plot_completion_times(summary, out / "completion_times.png", title=subtitle)
+    click.echo(
+        f"{len(done.records)} episodes ({done.ran} run now, {done.reused} resumed) in "
+        f"{done.wall_time:.0f} s; wrote {out}/table.csv, summary.json, completion_times.png"
+    )
+    crashed = [r for r in done.records if r.get("crashed")]
+    for r in crashed:
+        click.echo(
+            f"error: {r['scenario']} {r['framework']} seed {r['seed']}: {r['failure_reason']}",
+            err=True,
+        )
+    sys.exit(1 if crashed else 0)
+
+
+def _scenario_files(patterns: tuple[str, ...]) -> tuple[Path, ...]:
+    """Files matching the globs, in order, each once; a glob matching nothing is an error."""
+    import glob
+
+    from mmrf_cli.errors import MmrfError
+
+    found: list[Path] = []
+    for pattern in patterns:
+        matches = sorted(Path(p) for p in glob.glob(pattern, recursive=True) if Path(p).is_file())
+        if not matches:
+            raise MmrfError(f"--scenarios {pattern!r} matches no file")
+        found.extend(m for m in matches if m not in found)
+    return tuple(found)
 
 
 if __name__ == "__main__":

@@ -1,8 +1,9 @@
 """The simulated clock's price of thinking (DESIGN.md, "Time").
 
 Physics and thinking share one simulated clock. Every planning call is charged in simulated
-seconds: with the ``measured`` clock, its wall time on this machine times ``compute_scale``;
-with the ``model`` clock, a fixed cost per unit of work, so that a seeded run repeats exactly.
+seconds: with the ``measured`` clock, its wall time on this machine; with the ``model`` clock, a
+fixed cost per unit of work, so that a seeded run repeats exactly. Either is multiplied by
+``compute_scale``, which emulates a slower computer (> 1) or a faster one.
 """
 
 from __future__ import annotations
@@ -13,8 +14,10 @@ from mmrf_cli.errors import MmrfError
 from mmrf_cli.scenario import Clock
 
 #: The model clock's costs [s]: of a symbolic search, of binding one subtask of a TAMP plan, of
-#: verifying one subtask in a Subtask Planner cycle, and of planning one subtask's motion when
-#: it starts (RC, RLDS). Of the order measured here (benchmarks/bench_tamp.py and friends).
+#: verifying one subtask in a Subtask Planner cycle (its target and kept path checked), and of
+#: each motion planned afresh in a cycle (RC and RLDS plan one whenever a subtask starts). A few
+#: times what benchmarks/bench_tamp.py and bench_subtask_planner.py measure here (a few ms per
+#: subtask), so that the model errs on the side of a slower computer.
 MODEL_COSTS: dict[str, float] = {
     "search": 0.15,
     "bind": 0.01,
@@ -29,7 +32,7 @@ class ThinkingClock:
 
     Attributes:
         mode: measured or model.
-        compute_scale: factor on measured wall time (a slower computer: > 1).
+        compute_scale: factor on every cost (a slower computer: > 1).
     """
 
     mode: Clock = Clock.MEASURED
@@ -54,4 +57,4 @@ class ThinkingClock:
             from mmrf_cli.errors import UnknownNameError
 
             raise UnknownNameError("cost kind", sorted(unknown)[0], MODEL_COSTS)
-        return sum(MODEL_COSTS[k] * n for k, n in units.items())
+        return self.compute_scale * sum(MODEL_COSTS[k] * n for k, n in units.items())

@@ -15,12 +15,13 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable
-from dataclasses import dataclass, field, replace
+from dataclasses import replace
 from typing import Any
 
 import numpy as np
 
 from mmrf_cli.clock import ThinkingClock
+from mmrf_cli.episode_record import EpisodeResult, Event, PathMeter, View
 from mmrf_cli.errors import UnknownNameError
 from mmrf_cli.frameworks import DEFAULT_FRAMEWORK, FRAMEWORKS
 from mmrf_cli.plan_check import check_plan
@@ -43,89 +44,7 @@ HOLD = 0.25
 RECHECK = 2.0
 
 
-@dataclass(frozen=True)
-class Event:
-    """One line of the event log.
-
-    Attributes:
-        t: simulated seconds since execution started.
-        level: interference, execution, motion, logic or tamp.
-        detail: what happened.
-    """
-
-    t: float
-    level: str
-    detail: str
-
-    def to_dict(self) -> dict[str, Any]:
-        """JSON-ready."""
-        return {"t": round(self.t, 3), "level": self.level, "detail": self.detail}
-
-
-@dataclass
-class EpisodeResult:
-    """The record of one run (SCENARIO_FORMAT.md, "Results")."""
-
-    scenario: str
-    framework: str
-    seed: int
-    success: bool = False
-    completion_time: float | None = None
-    failure_reason: str | None = None
-    subtasks_executed: int = 0
-    tamp_replans: int = 0
-    planning_pause: float = 0.0
-    wall_time: float = 0.0
-    initial_planning_time: float = 0.0
-    clock: str = "measured"
-    executed: list[str] = field(default_factory=list)
-    events: list[Event] = field(default_factory=list)
-
-    def to_dict(self) -> dict[str, Any]:
-        """JSON-ready, every event included."""
-        return {
-            "scenario": self.scenario,
-            "framework": self.framework,
-            "seed": self.seed,
-            "success": self.success,
-            "completion_time": None
-            if self.completion_time is None
-            else round(self.completion_time, 3),
-            "failure_reason": self.failure_reason,
-            "subtasks_executed": self.subtasks_executed,
-            "tamp_replans": self.tamp_replans,
-            "planning_pause": round(self.planning_pause, 3),
-            "wall_time": round(self.wall_time, 3),
-            "initial_planning_time": round(self.initial_planning_time, 3),
-            "clock": self.clock,
-            "executed": list(self.executed),
-            "events": [e.to_dict() for e in self.events],
-        }
-
-
-@dataclass
-class View:
-    """What a live display shows, updated as the run goes.
-
-    Attributes:
-        nominal: the current nominal plan P_n.
-        status: per nominal subtask: pending, current, done, dropped.
-        added: written forms of subtasks that came with a TAMP replan.
-        actual: the current actual plan P_a, in its order.
-        motion: per row of ``nominal``: planned, verified or infeasible, with path length.
-        events: the log so far.
-        t: simulated time [s]; wall: wall time since execution started [s].
-    """
-
-    nominal: tuple[Subtask, ...] = ()
-    status: dict[int, str] = field(default_factory=dict)
-    added: set[str] = field(default_factory=set)
-    actual: tuple[str, ...] = ()
-    motion: dict[int, str] = field(default_factory=dict)
-    events: list[Event] = field(default_factory=list)
-    t: float = 0.0
-    wall: float = 0.0
-
+__all__ = ["Episode", "EpisodeResult", "Event", "Observer", "View"]
 
 Observer = Callable[[View], None]
 
@@ -169,6 +88,7 @@ class Episode:
         )
         self.goal = tuple(scenario.goal)
         self.evaluator = StateEvaluator()
+        self.meter = PathMeter()
 
     # -- the run ---------------------------------------------------------------------------
 
@@ -344,7 +264,7 @@ class Episode:
         self, chain: tuple[Subtask, ...], current: PlanState, *, blocking: bool
     ) -> CycleResult:
         result = self.planner.cycle(chain, current)
-        cost = self.clock.cost(result.time, cycle=len(chain))
+        cost = self._cycle_cost(result, len(chain))
         if blocking:
             self._pause(cost)
         for st in result.plan:
@@ -362,7 +282,8 @@ class Episode:
         ready_at = None
         if rest and subtask.end is not None:
             beside = self.planner.cycle(rest, subtask.end)
-            ready_at = self.t + self.clock.cost(beside.time, cycle=len(rest))
+            ready_at = self.t + self._cycle_cost(beside, len(rest))
+        self._meter_sample()
         while True:
             for ev in self.timeline.due(self.t):
                 self._interfere(ev.do)
@@ -370,6 +291,9 @@ class Episode:
             if status is not ControllerStatus.RUNNING:
                 break
             self.world.step()
+            self._meter_sample()
+        self.result.path_length = self.meter.joint
+        self.result.ee_path_length = self.meter.grasp_point
         outcome = self.controller.result
         assert outcome is not None
         self.result.subtasks_executed += 1
@@ -387,6 +311,17 @@ class Episode:
         if self.t < ready_at:
             self._pause(ready_at - self.t)  # the cycle beside has not finished yet
         return beside, subtask.end
+
+    def _cycle_cost(self, result: CycleResult, verified: int) -> float:
+        """A cycle's price: per subtask verified, and per motion planned afresh in it.
+
+        An infeasible cycle is charged one motion: the search that failed.
+        """
+        fresh = len(result.plan) - result.reused_motions if result.feasible else 1
+        return self.clock.cost(result.time, cycle=verified, motion=max(0, fresh))
+
+    def _meter_sample(self) -> None:
+        self.meter.add(self.world.q, self.world.grasp_pose()[0])
 
     def _replan(
         self, current: PlanState, logic: frozenset[Fact], previous: tuple[Subtask, ...]

@@ -3,10 +3,16 @@ same components, by name.
 
 - ``rc``: no scheduler (P_n in order: the next subtask when its L_P holds, else the current one
   again), no TAMP replanning; each subtask's motion planned when it starts.
-- ``rlds``: the scheduler and TAMP replanning (on scheduler failure after its patience, on a
-  motion failure at once); each subtask's motion planned once, when it starts.
+- ``rlds``: the scheduler and TAMP replanning; each subtask's motion planned once, when it
+  starts, with no later optimization.
 - ``mmrf``: the scheduler, the Subtask Planner over the whole P_a every cycle beside execution,
-  optimizing, and TAMP replanning after the scheduler's (20 s) or the planner's (10 s) patience.
+  optimizing.
+
+The TAMP Solver's trigger is the same for every framework that has one, as in the paper's
+experiment setting (Section IV-B): it replans when the scheduler finds no actual plan for 20 s or
+motion planning finds no path for 10 s (the scenario's ``limits``), so that sensor noise does not
+cause a replan. For RLDS the motion planning is that of the subtask about to start. The
+``rlds-eager`` ablation replans the moment that planning fails.
 """
 
 from __future__ import annotations
@@ -27,7 +33,8 @@ class Framework:
             (False: each subtask's motion is planned when it starts, the robot pausing).
         optimize: kept paths are shortened further every cycle (anytime).
         shorten_once: a path planned when its subtask starts is shortened once.
-        replan_at_once: a motion-level failure replans at TAMP level without waiting.
+        replan_at_once: a motion-level failure replans at TAMP level without waiting out the
+            planner's patience.
     """
 
     name: str
@@ -49,7 +56,6 @@ FRAMEWORKS: dict[str, Framework] = {
             "RLDS + TAMP Solver: scheduler, each motion planned once when its subtask starts",
             look_ahead=False,
             optimize=False,
-            replan_at_once=True,
         ),
         Framework(
             "rc",
@@ -71,6 +77,12 @@ FRAMEWORKS: dict[str, Framework] = {
             look_ahead=False,
             optimize=False,
             shorten_once=True,
+        ),
+        Framework(
+            "rlds-eager",
+            "RLDS replanning at TAMP level the moment a subtask's motion planning fails",
+            look_ahead=False,
+            optimize=False,
             replan_at_once=True,
         ),
     )

@@ -9,7 +9,7 @@ from rich.console import Group
 from rich.table import Table
 from rich.text import Text
 
-from mmrf_cli.executive import EpisodeResult, Event, View
+from mmrf_cli.episode_record import EpisodeResult, Event, View
 
 _STYLE = {"done": "green", "current": "bold yellow", "pending": "", "dropped": "dim strike"}
 
@@ -53,5 +53,9 @@ def summary(result: EpisodeResult) -> list[str]:
         f"subtasks executed {result.subtasks_executed}, TAMP replans {result.tamp_replans}, "
         f"planning pause {result.planning_pause:.2f} s, wall time {result.wall_time:.1f} s, "
         f"clock {result.clock}"
+    )
+    lines.append(
+        f"executed path {result.path_length:.2f} rad in joint space, "
+        f"{result.ee_path_length:.2f} m at the grasp point"
     )
     return lines

@@ -6,11 +6,16 @@ import pytest
 from conftest import SCENARIOS
 
 from mmrf_cli.clock import ThinkingClock
+from mmrf_cli.compare import Campaign, paper_scenarios, run_campaign
 from mmrf_cli.errors import UnknownNameError
 from mmrf_cli.executive import Episode
 from mmrf_cli.frameworks import FRAMEWORKS
+from mmrf_cli.results_table import summarize
 from mmrf_cli.scenario import Clock
 from mmrf_cli.scenario.loader import load_scenario
+
+LEVELS = ("slight", "middle", "heavy")
+DOMAINS = ("stack", "rearrange")
 
 
 def run(name: str, framework: str, seed: int = 0):
@@ -19,12 +24,13 @@ def run(name: str, framework: str, seed: int = 0):
 
 
 def test_the_registry_holds_the_papers_frameworks_and_the_ablations():
-    assert {"mmrf", "rlds", "rc", "mmrf-noopt", "mmrf-nolookahead", "rlds-shorten"} <= set(
-        FRAMEWORKS
-    )
+    ablations = {"mmrf-noopt", "mmrf-nolookahead", "rlds-shorten", "rlds-eager"}
+    assert {"mmrf", "rlds", "rc"} | ablations <= set(FRAMEWORKS)
     rc, rlds = FRAMEWORKS["rc"], FRAMEWORKS["rlds"]
     assert not rc.scheduler and not rc.tamp_replanning and not rc.look_ahead
     assert rlds.scheduler and rlds.tamp_replanning and not rlds.look_ahead
+    # The TAMP Solver's trigger (the paper's 20 s and 10 s) is the same for RLDS as for MMRF.
+    assert not rlds.replan_at_once and FRAMEWORKS["rlds-eager"].replan_at_once
     with pytest.raises(UnknownNameError, match="did you mean 'rlds'"):
         Episode(load_scenario(SCENARIOS / "stack_none.yaml"), framework="rdls")
 
@@ -55,3 +61,54 @@ def test_under_heavy_interference_rlds_executes_more_subtasks_than_mmrf():
     before_replan = rlds.executed[: rlds.executed.index("pick yellow")]
     assert "pick green" in before_replan
     assert "pick green" not in mmrf.executed[: mmrf.executed.index("pick yellow")]
+
+
+@pytest.fixture(scope="module")
+def paper_experiment(tmp_path_factory):
+    """The paper's experiment with the model clock: 6 conditions x rc, rlds, mmrf x 3 trials."""
+    campaign = Campaign(("rc", "rlds", "mmrf"), paper_scenarios(), trials=3, clock="model")
+    done = run_campaign(campaign, tmp_path_factory.mktemp("paper"), jobs=2)
+    assert len(done.records) == 54 and not any(r.get("crashed") for r in done.records)
+    return summarize(done.records, campaign.frameworks)
+
+
+@pytest.mark.slow
+def test_rc_succeeds_under_slight_and_fails_under_middle_and_heavy(paper_experiment):
+    for domain in DOMAINS:
+        assert paper_experiment.cell(domain, "rc", "slight").success_rate == 1.0
+        for level in ("middle", "heavy"):
+            assert paper_experiment.cell(domain, "rc", level).completion == "n/a"
+
+
+@pytest.mark.slow
+def test_rlds_and_mmrf_succeed_in_all_six_conditions(paper_experiment):
+    for domain in DOMAINS:
+        for level in LEVELS:
+            for framework in ("rlds", "mmrf"):
+                cell = paper_experiment.cell(domain, framework, level)
+                assert cell.success_rate == 1.0, (domain, level, framework)
+
+
+@pytest.mark.slow
+def test_in_stack_heavy_mmrf_is_faster_and_executes_fewer_subtasks(paper_experiment):
+    """MMRF sees the infeasible place green red before picking green (the paper's Fig. 6)."""
+    mmrf = paper_experiment.cell("stack", "mmrf", "heavy")
+    rlds = paper_experiment.cell("stack", "rlds", "heavy")
+    assert mmrf.subtasks_executed < rlds.subtasks_executed
+    assert max(mmrf.completion_times) < min(rlds.completion_times)
+    assert paper_experiment.ratio("stack", "heavy") < 0.85  # the paper: 0.69
+    assert mmrf.path_length < rlds.path_length
+
+
+@pytest.mark.slow
+def test_elsewhere_mmrf_is_never_slower_than_rlds_by_more_than_3_percent(paper_experiment):
+    """Not the paper's finding (MMRF faster everywhere): here planning a motion takes
+    milliseconds and the straight line is free for nearly every subtask, so RLDS's pauses and
+    paths cost it little; docs/results.md has the numbers."""
+    for domain in DOMAINS:
+        for level in LEVELS:
+            ratio = paper_experiment.ratio(domain, level)
+            assert ratio is not None and ratio < 1.03, (domain, level, ratio)
+            mmrf = paper_experiment.cell(domain, "mmrf", level)
+            rlds = paper_experiment.cell(domain, "rlds", level)
+            assert mmrf.path_length <= rlds.path_length * 1.03, (domain, level)

@@ -338,21 +338,24 @@ def compare(
     an interrupted comparison (Ctrl-C) resumes. Exit status: 0 done, 1 an episode crashed,
     2 bad input, 130 interrupted.
     """
-    import json
-    import time
-
     from rich.console import Console
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeElapsedColumn
 
-    from mmrf_cli.compare import PAPER_FRAMEWORKS, Campaign, machine, paper_scenarios, run_campaign
+    from mmrf_cli.compare import (
+        PAPER_FRAMEWORKS,
+        Campaign,
+        paper_scenarios,
+        run_campaign,
+        scenario_files,
+    )
     from mmrf_cli.compare_view import episode_line, ratio_lines, tables
-    from mmrf_cli.completion_plot import plot_completion_times
     from mmrf_cli.errors import MmrfError, ScenarioError
+    from mmrf_cli.results_folder import settings, write_results
     from mmrf_cli.results_table import summarize
 
     console = Console()
     try:
-        paths = _scenario_files(patterns) if patterns else paper_scenarios()
+        paths = scenario_files(patterns) if patterns else paper_scenarios()
         campaign = Campaign(
             frameworks or PAPER_FRAMEWORKS, paths, trials, clock_mode, compute_scale, seed
         )
@@ -386,7 +389,6 @@ def compare(
         if not console.is_terminal:
             click.echo(episode_line(job, record))
 
-    t0 = time.perf_counter()
     try:
         with progress:
             done = run_campaign(campaign, out, jobs=jobs, on_start=started, on_record=finished)
@@ -399,6 +401,9 @@ def compare(
             "file; those episodes ran again",
             err=True,
         )
+    if done.error:
+        click.echo(f"error: {done.error}; run the same command again to resume", err=True)
+        sys.exit(1)
     if done.interrupted:
         click.echo(
             f"interrupted: {len(done.records)} of {len(campaign.jobs())} episodes are in "
@@ -407,35 +412,15 @@ def compare(
         )
         sys.exit(130)
     summary = summarize(done.records, campaign.frameworks)
-    clocks = sorted({r["clock"] for r in done.records})
-    scales = sorted({r["compute_scale"] for r in done.records})
-    subtitle = f"clock {', '.join(clocks)}, compute scale {', '.join(f'{s:g}' for s in scales)}"
     wide = Console(width=max(console.width, 120)) if not console.is_terminal else console
-    for table in tables(summary, subtitle):
+    for table in tables(summary, settings(done.records)):
         wide.print(table)
     for line in ratio_lines(summary):
         click.echo(line)
-    (out / "table.csv").write_text(summary.to_csv())
-    report = {
-        "campaign": {
-            "frameworks": list(campaign.frameworks),
-            "scenarios": [str(p) for p in campaign.scenarios],
-            "trials": campaign.trials,
-            "clock": clocks,
-            "compute_scale": scales,
-            "seeds": sorted({r["seed"] for r in done.records}),
-        },
-        "machine": machine(),
-        "episodes": len(done.records),
-        "run_now": done.ran,
-        "wall_time": round(time.perf_counter() - t0, 1),
-        **summary.to_dict(),
-    }
-    (out / "summary.json").write_text(json.dumps(report, indent=1))
-    plot_completion_times(summary, out / "completion_times.png", title=subtitle)
+    written = write_results(out, campaign, done, summary)
     click.echo(
         f"{len(done.records)} episodes ({done.ran} run now, {done.reused} resumed) in "
-        f"{done.wall_time:.0f} s; wrote {out}/table.csv, summary.json, completion_times.png"
+        f"{done.wall_time:.0f} s; wrote {', '.join(str(p) for p in written)}"
     )
     crashed = [r for r in done.records if r.get("crashed")]
     for r in crashed:
@@ -444,21 +429,6 @@ def compare(
             err=True,
         )
     sys.exit(1 if crashed else 0)
-
-
-def _scenario_files(patterns: tuple[str, ...]) -> tuple[Path, ...]:
-    """Files matching the globs, in order, each once; a glob matching nothing is an error."""
-    import glob
-
-    from mmrf_cli.errors import MmrfError
-
-    found: list[Path] = []
-    for pattern in patterns:
-        matches = sorted(Path(p) for p in glob.glob(pattern, recursive=True) if Path(p).is_file())
-        if not matches:
-            raise MmrfError(f"--scenarios {pattern!r} matches no file")
-        found.extend(m for m in matches if m not in found)
-    return tuple(found)
 
 
 if __name__ == "__main__":

@@ -18,6 +18,7 @@ import signal
 import time
 from collections.abc import Callable, Iterable, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
+from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, NamedTuple
@@ -202,6 +203,7 @@ class CampaignRun(NamedTuple):
         unreadable: lines of the episodes file that could not be read.
         interrupted: whether Ctrl-C stopped the campaign.
         wall_time: wall seconds of this call [s].
+        error: why the campaign stopped early otherwise (a worker process died), or None.
     """
 
     records: list[dict[str, Any]]
@@ -210,6 +212,7 @@ class CampaignRun(NamedTuple):
     unreadable: int
     interrupted: bool
     wall_time: float
+    error: str | None = None
 
 
 OnRecord = Callable[[Job, dict[str, Any]], None]
@@ -249,7 +252,7 @@ def run_campaign(
     if on_start is not None:
         on_start(len(todo), len(todo) - len(missing))
     fresh: dict[tuple[str, str, int, str, float], dict[str, Any]] = {}
-    interrupted = False
+    interrupted, error = False, None
     with episodes.open("a") as sink:
 
         def keep(job: Job, record: dict[str, Any]) -> None:
@@ -267,6 +270,9 @@ def run_campaign(
                 _run_pool(missing, min(workers, len(missing)), keep)
         except KeyboardInterrupt:
             interrupted = True
+        except BrokenProcessPool as e:
+            # A worker killed from outside (out of memory, a signal) takes its episode along.
+            error = f"a worker process died ({e}); the finished episodes are kept"
     everything = {**done, **fresh}
     records = [everything[job.key] for job in todo if job.key in everything]
     return CampaignRun(
@@ -276,6 +282,7 @@ def run_campaign(
         unreadable,
         interrupted,
         time.perf_counter() - t0,
+        error,
     )
 
 
@@ -367,21 +374,18 @@ def run_job(job: Job) -> dict[str, Any]:
     return record
 
 
-def machine() -> dict[str, Any]:
-    """The computer the episodes ran on, for the report."""
-    import platform
+def scenario_files(patterns: Sequence[str]) -> tuple[Path, ...]:
+    """Files matching the globs, in order, each once.
 
-    cpu = platform.processor() or platform.machine()
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                cpu = line.split(":", 1)[1].strip()
-                break
-    except OSError:
-        pass
-    return {
-        "cpu": cpu,
-        "cores": available_cores(),
-        "platform": platform.platform(),
-        "python": platform.python_version(),
-    }
+    Raises:
+        MmrfError: a glob matches no file.
+    """
+    import glob
+
+    found: list[Path] = []
+    for pattern in patterns:
+        matches = sorted(Path(p) for p in glob.glob(pattern, recursive=True) if Path(p).is_file())
+        if not matches:
+            raise MmrfError(f"--scenarios {pattern!r} matches no file")
+        found.extend(m for m in matches if m not in found)
+    return tuple(found)

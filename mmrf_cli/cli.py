@@ -412,7 +412,8 @@ def compare(
         )
         sys.exit(130)
     summary = summarize(done.records, campaign.frameworks)
-    wide = Console(width=max(console.width, 120)) if not console.is_terminal else console
+    # Into a file or a pipe: wide enough that no column is cut.
+    wide = Console(width=max(console.width, 200)) if not console.is_terminal else console
     for table in tables(summary, settings(done.records)):
         wide.print(table)
     for line in ratio_lines(summary):

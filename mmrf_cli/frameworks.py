@@ -12,7 +12,7 @@ The TAMP Solver's trigger is the same for every framework that has one, as in th
 experiment setting (Section IV-B): it replans when the scheduler finds no actual plan for 20 s or
 motion planning finds no path for 10 s (the scenario's ``limits``), so that sensor noise does not
 cause a replan. For RLDS the motion planning is that of the subtask about to start. The
-``rlds-eager`` ablation replans the moment that planning fails.
+``mmrf-eager`` and ``rlds-eager`` ablations replan the moment motion planning fails.
 """
 
 from __future__ import annotations
@@ -77,6 +77,11 @@ FRAMEWORKS: dict[str, Framework] = {
             look_ahead=False,
             optimize=False,
             shorten_once=True,
+        ),
+        Framework(
+            "mmrf-eager",
+            "MMRF replanning at TAMP level the moment the Subtask Planner finds P_a infeasible",
+            replan_at_once=True,
         ),
         Framework(
             "rlds-eager",

@@ -24,7 +24,7 @@ def run(name: str, framework: str, seed: int = 0):
 
 
 def test_the_registry_holds_the_papers_frameworks_and_the_ablations():
-    ablations = {"mmrf-noopt", "mmrf-nolookahead", "rlds-shorten", "rlds-eager"}
+    ablations = {"mmrf-noopt", "mmrf-nolookahead", "mmrf-eager", "rlds-shorten", "rlds-eager"}
     assert {"mmrf", "rlds", "rc"} | ablations <= set(FRAMEWORKS)
     rc, rlds = FRAMEWORKS["rc"], FRAMEWORKS["rlds"]
     assert not rc.scheduler and not rc.tamp_replanning and not rc.look_ahead

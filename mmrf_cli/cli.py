@@ -298,8 +298,8 @@ def run(
     type=click.Path(path_type=Path, file_okay=False),
     default=Path("results/compare"),
     show_default=True,
-    help="Results folder: episodes.jsonl (resumed if present), table.csv, summary.json, "
-    "completion_times.png.",
+    help="Results folder: episodes.jsonl (resumed if present), table.csv, table.md, "
+    "summary.json, completion_times.png.",
 )
 @click.option(
     "--clock",

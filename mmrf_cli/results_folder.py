@@ -1,5 +1,5 @@
-"""A comparison's results folder: ``table.csv``, ``summary.json`` and ``completion_times.png``
-beside the ``episodes.jsonl`` the campaign appends to."""
+"""A comparison's results folder: ``table.csv``, ``table.md``, ``summary.json`` and
+``completion_times.png`` beside the ``episodes.jsonl`` the campaign appends to."""
 
 from __future__ import annotations
 
@@ -8,9 +8,10 @@ from pathlib import Path
 from typing import Any
 
 from mmrf_cli.compare import Campaign, CampaignRun, available_cores
-from mmrf_cli.results_table import Summary
+from mmrf_cli.results_table import Summary, markdown
 
 TABLE_FILE = "table.csv"
+MARKDOWN_FILE = "table.md"
 SUMMARY_FILE = "summary.json"
 PLOT_FILE = "completion_times.png"
 
@@ -23,7 +24,8 @@ def settings(records: list[dict[str, Any]]) -> str:
 
 
 def write_results(out: Path, campaign: Campaign, run: CampaignRun, summary: Summary) -> list[Path]:
-    """Writes the table, the summary (campaign, machine, every cell) and the plot.
+    """Writes the table (CSV and Markdown), the summary (campaign, machine, every cell) and the
+    plot.
 
     Returns:
         The files written.
@@ -33,6 +35,8 @@ def write_results(out: Path, campaign: Campaign, run: CampaignRun, summary: Summ
     records = run.records
     table = out / TABLE_FILE
     table.write_text(summary.to_csv())
+    md = out / MARKDOWN_FILE
+    md.write_text(markdown(summary, settings(records)))
     report = {
         "campaign": {
             "frameworks": list(campaign.frameworks),
@@ -51,7 +55,7 @@ def write_results(out: Path, campaign: Campaign, run: CampaignRun, summary: Summ
     summary_file = out / SUMMARY_FILE
     summary_file.write_text(json.dumps(report, indent=1))
     plot = plot_completion_times(summary, out / PLOT_FILE, title=settings(records))
-    return [table, summary_file, plot]
+    return [table, md, summary_file, plot]
 
 
 def machine() -> dict[str, Any]:

@@ -312,3 +312,21 @@ def paper_ratio(domain: str, level: str) -> float | None:
     a = PAPER_TABLE_I.get((domain, "mmrf", level))
     b = PAPER_TABLE_I.get((domain, "rlds", level))
     return None if a is None or b is None else a[0] / b[0]
+
+
+def markdown(summary: Summary, subtitle: str) -> str:
+    """The printed tables as Markdown (``table.md``), for a report or a paper's draft."""
+
+    def table(header: list[str], rows: list[list[str]]) -> list[str]:
+        lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+        return lines + ["| " + " | ".join(row) + " |" for row in rows]
+
+    out = [f"Completion time [s], mean ± std over successful trials ({subtitle})", ""]
+    out += table(*table_rows(summary))
+    out += ["", "Per cell: success and means over all trials", ""]
+    out += table(*detail_rows(summary))
+    header, rows = paper_rows(summary)
+    if rows:
+        out += ["", "Here against the paper's Table I", ""]
+        out += table(header, rows)
+    return "\n".join(out) + "\n"

@@ -167,7 +167,7 @@ def parse_table(text: str, title: str) -> list[list[str]]:
     return rows
 
 
-def test_the_printed_tables_agree_with_table_csv_and_summary_json(tmp_path):
+def test_the_printed_tables_agree_with_the_csv_markdown_and_json_files(tmp_path):
     args = ["compare", "rc", "mmrf", "--scenarios", str(SLIGHT), "--trials", "2"]
     args += ["--clock", "model"]
     args += ["--jobs", "1", "--out", str(tmp_path)]
@@ -189,5 +189,26 @@ def test_the_printed_tables_agree_with_table_csv_and_summary_json(tmp_path):
         assert row[7] == f"{cell['path_length']:.2f}"
     assert summary["campaign"]["clock"] == ["model"] and summary["episodes"] == 4
     assert summary["machine"]["cores"] >= 1
+    md = (tmp_path / "table.md").read_text().splitlines()
+    assert [[c.strip() for c in line.strip("|").split("|")] for line in md[4:6]] == table
     png = (tmp_path / "completion_times.png").read_bytes()
     assert png[:8] == b"\x89PNG\r\n\x1a\n" and len(png) > 5000
+
+
+@pytest.mark.slow
+def test_a_worker_killed_from_outside_ends_the_campaign_with_its_episodes_kept(tmp_path):
+    import multiprocessing
+
+    campaign = Campaign(("rc",), (SLIGHT,), trials=6, clock="model")
+
+    def kill_workers(job, record):
+        for child in multiprocessing.active_children():
+            os.kill(child.pid, signal.SIGKILL)
+
+    done = run_campaign(campaign, tmp_path, jobs=2, on_record=kill_workers)
+    assert done.error is not None and "worker process died" in done.error
+    assert not done.interrupted and 1 <= len(done.records) < 6
+    kept, bad = load_records(tmp_path / EPISODES_FILE)
+    assert bad == 0 and len(kept) == len(done.records)
+    again = run_campaign(campaign, tmp_path, jobs=2)
+    assert again.error is None and again.ran == 6 - len(kept) and len(again.records) == 6

@@ -23,6 +23,14 @@ def settings(records: list[dict[str, Any]]) -> str:
     return f"clock {', '.join(clocks)}, compute scale {', '.join(f'{s:g}' for s in scales)}"
 
 
+def _shown(path: Path) -> str:
+    """A path relative to the working folder when it lies inside it, else as given."""
+    try:
+        return str(Path(path).resolve().relative_to(Path.cwd().resolve()))
+    except ValueError:
+        return str(path)
+
+
 def write_results(out: Path, campaign: Campaign, run: CampaignRun, summary: Summary) -> list[Path]:
     """Writes the table (CSV and Markdown), the summary (campaign, machine, every cell) and the
     plot.
@@ -40,7 +48,7 @@ def write_results(out: Path, campaign: Campaign, run: CampaignRun, summary: Summ
     report = {
         "campaign": {
             "frameworks": list(campaign.frameworks),
-            "scenarios": [str(p) for p in campaign.scenarios],
+            "scenarios": [_shown(p) for p in campaign.scenarios],
             "trials": campaign.trials,
             "clock": sorted({r["clock"] for r in records}),
             "compute_scale": sorted({r["compute_scale"] for r in records}),

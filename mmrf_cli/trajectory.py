@@ -100,10 +100,12 @@ class Trajectory:
         safe = np.where(big > 0, big, 1.0)
         tau = np.where(big > 0, (t - self._starts[i]) / safe, 1.0)[:, None]
         s = tau**3 * (10.0 + tau * (-15.0 + 6.0 * tau))
-        ds = 30.0 * tau**2 * (1.0 - tau) ** 2 / safe[:, None]
-        dds = 60.0 * tau * (1.0 - tau) * (1.0 - 2.0 * tau) / (safe**2)[:, None]
+        ds = 30.0 * tau**2 * (1.0 - tau) ** 2
+        dds = 60.0 * tau * (1.0 - tau) * (1.0 - 2.0 * tau)
         d = self.waypoints[i + 1] - self.waypoints[i]
-        return self.waypoints[i] + d * s, d * ds, d * dds
+        # d / T, then / T again: a tiny segment has T ~ sqrt(d), and T**2 alone underflows.
+        rate = d / safe[:, None]
+        return self.waypoints[i] + d * s, rate * ds, (rate / safe[:, None]) * dds
 
 
 def segment_durations(path: np.ndarray, speed: float) -> np.ndarray:

@@ -50,6 +50,16 @@ def test_limits_hold_everywhere(path: np.ndarray, speed: float) -> None:
     assert np.all(np.abs(qdd) <= speed * QDDOT_MAX * tol + 1e-12)
 
 
+def test_a_vanishing_segment_keeps_finite_limits():
+    """A segment of 1e-311 rad (subnormal) once gave inf and nan accelerations."""
+    path = np.array([HOME_Q, HOME_Q + 2.2e-311])
+    tr = time_parameterize(path, 1.0)
+    assert 0 < tr.duration < 1e-150
+    _, qd, qdd = tr.sample_many(np.linspace(0.0, tr.duration, 11))
+    assert np.all(np.isfinite(qd)) and np.all(np.isfinite(qdd))
+    assert np.all(np.abs(qdd) <= QDDOT_MAX * (1 + 1e-6))
+
+
 @settings(max_examples=60, deadline=None)
 @given(paths, speeds)
 def test_passes_every_waypoint_at_rest(path: np.ndarray, speed: float) -> None:

@@ -49,20 +49,18 @@ def main() -> None:
         f"\n{'condition':<18}{'MMRF s':>9}{'RLDS s':>9}{'ratio':>7}{'paper':>7}"
         f"{'MMRF rad':>10}{'RLDS rad':>10}{'MMRF m':>8}{'RLDS m':>8}"
     )
-    for domain in s.domains:
-        for level in s.levels:
-            m, r = s.cell(domain, "mmrf", level), s.cell(domain, "rlds", level)
-            if m is None or r is None:
-                continue
-            ratio = s.ratio(domain, level)
-            theirs = paper_ratio(domain, level)
-            name = f"{domain} {level}"
-            print(
-                f"{name:<18}{_num(m.completion_mean):>9}{_num(r.completion_mean):>9}"
-                f"{_num(ratio, 2):>7}{_num(theirs, 2):>7}"
-                f"{m.path_length:>10.2f}{r.path_length:>10.2f}"
-                f"{m.ee_path_length:>8.2f}{r.ee_path_length:>8.2f}"
-            )
+    for domain, level in s.compared():
+        m, r = s.cell(domain, "mmrf", level), s.cell(domain, "rlds", level)
+        assert m is not None and r is not None
+        ratio = s.ratio(domain, level)
+        theirs = paper_ratio(domain, level)
+        name = f"{domain} {level}"
+        print(
+            f"{name:<18}{_num(m.completion_mean):>9}{_num(r.completion_mean):>9}"
+            f"{_num(ratio, 2):>7}{_num(theirs, 2):>7}"
+            f"{m.path_length:>10.2f}{r.path_length:>10.2f}"
+            f"{m.ee_path_length:>8.2f}{r.ee_path_length:>8.2f}"
+        )
 
 
 def _num(x: float | None, digits: int = 1) -> str:

@@ -162,6 +162,17 @@ def plan(
     sys.exit(0 if made.result.solved else 1)
 
 
+def _clock_option(default: str):
+    """``--clock``: how thinking is charged, defaulting to ``default`` (words for the help)."""
+    return click.option(
+        "--clock",
+        "clock_mode",
+        type=click.Choice(["measured", "model"]),
+        default=None,
+        help=f"How thinking is charged on the simulated clock [default: {default}].",
+    )
+
+
 @main.command()
 @click.argument("scenario", type=click.Path(path_type=Path, dir_okay=False))
 @click.option(
@@ -174,13 +185,7 @@ def plan(
 @click.option(
     "--seed", type=int, default=None, help="World and sampler seed [default: the scenario's]."
 )
-@click.option(
-    "--clock",
-    "clock_mode",
-    type=click.Choice(["measured", "model"]),
-    default=None,
-    help="How thinking is charged on the simulated clock [default: the scenario's].",
-)
+@_clock_option("the scenario's")
 @click.option(
     "--workers",
     type=click.IntRange(min=0),
@@ -301,13 +306,7 @@ def run(
     help="Results folder: episodes.jsonl (resumed if present), table.csv, table.md, "
     "summary.json, completion_times.png.",
 )
-@click.option(
-    "--clock",
-    "clock_mode",
-    type=click.Choice(["measured", "model"]),
-    default=None,
-    help="How thinking is charged on the simulated clock [default: each scenario's].",
-)
+@_clock_option("each scenario's")
 @click.option(
     "--compute-scale",
     type=click.FloatRange(min=0, min_open=True),
@@ -365,11 +364,6 @@ def compare(
         campaign = Campaign(
             frameworks or PAPER_FRAMEWORKS, paths, trials, clock_mode, compute_scale, seed
         )
-        campaign.jobs()  # every scenario checked before anything runs
-    except ScenarioError as e:
-        for finding in e.findings:
-            click.echo(str(finding), err=True)
-        sys.exit(2)
     except MmrfError as e:
         click.echo(f"error: {e}", err=True)
         sys.exit(2)
@@ -399,6 +393,10 @@ def compare(
     try:
         with progress:
             done = run_campaign(campaign, out, jobs=jobs, on_start=started, on_record=finished)
+    except ScenarioError as e:  # found before anything ran
+        for finding in e.findings:
+            click.echo(str(finding), err=True)
+        sys.exit(2)
     except MmrfError as e:
         click.echo(f"error: {e}", err=True)
         sys.exit(2)
@@ -413,7 +411,7 @@ def compare(
         sys.exit(1)
     if done.interrupted:
         click.echo(
-            f"interrupted: {len(done.records)} of {len(campaign.jobs())} episodes are in "
+            f"interrupted: {len(done.records)} of {done.total} episodes are in "
             f"{out / 'episodes.jsonl'}; run the same command again to resume",
             err=True,
         )

@@ -11,12 +11,13 @@ scenario or changing the clock runs its episodes again.
 from __future__ import annotations
 
 import hashlib
+import itertools
 import json
 import multiprocessing
 import os
 import signal
 import time
-from collections.abc import Callable, Iterable, Sequence
+from collections.abc import Callable, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass
@@ -25,6 +26,7 @@ from typing import Any, NamedTuple
 
 from mmrf_cli.errors import MmrfError, UnknownNameError
 from mmrf_cli.frameworks import FRAMEWORKS
+from mmrf_cli.scenario import Clock
 
 #: The paper's experiment (Section IV): two domains x three interference levels.
 PAPER_CONDITIONS: tuple[str, ...] = tuple(
@@ -122,8 +124,9 @@ class Campaign:
             raise MmrfError("a campaign needs at least one scenario")
         if self.trials < 1:
             raise MmrfError(f"trials must be >= 1, got {self.trials}")
-        if self.clock not in (None, "measured", "model"):
-            raise UnknownNameError("clock", str(self.clock), ("measured", "model"))
+        clocks = [c.value for c in Clock]
+        if self.clock is not None and self.clock not in clocks:
+            raise UnknownNameError("clock", str(self.clock), clocks)
         if self.compute_scale is not None and not self.compute_scale > 0:
             raise MmrfError(f"compute_scale must be > 0, got {self.compute_scale!r}")
 
@@ -198,6 +201,7 @@ class CampaignRun(NamedTuple):
 
     Attributes:
         records: the campaign's records, one per job (fewer when interrupted), in job order.
+        total: the campaign's episodes, done or not.
         reused: episodes found in the episodes file and not run again.
         ran: episodes run now.
         unreadable: lines of the episodes file that could not be read.
@@ -207,6 +211,7 @@ class CampaignRun(NamedTuple):
     """
 
     records: list[dict[str, Any]]
+    total: int
     reused: int
     ran: int
     unreadable: int
@@ -238,6 +243,9 @@ def run_campaign(
     Returns:
         The records and counts. Ctrl-C ends it early with ``interrupted`` set; every record
         finished by then is in the file.
+
+    Raises:
+        ScenarioError: a scenario file is invalid; found before anything runs or is written.
     """
     t0 = time.perf_counter()
     workers = available_cores() if jobs is None else jobs
@@ -277,6 +285,7 @@ def run_campaign(
     records = [everything[job.key] for job in todo if job.key in everything]
     return CampaignRun(
         records,
+        len(todo),
         len(todo) - len(missing),
         len(fresh),
         unreadable,
@@ -295,13 +304,13 @@ def _run_pool(missing: Sequence[Job], workers: int, keep: Callable[[Job, dict], 
     pending: dict[Future, Job] = {}
     queue = iter(missing)
     try:
-        for job in _take(queue, 2 * workers):
+        for job in itertools.islice(queue, 2 * workers):
             pending[pool.submit(run_job, job)] = job
         while pending:
             finished, _ = wait(pending, return_when=FIRST_COMPLETED)
             for future in finished:
                 keep(pending.pop(future), future.result())
-            for job in _take(queue, 2 * workers - len(pending)):
+            for job in itertools.islice(queue, 2 * workers - len(pending)):
                 pending[pool.submit(run_job, job)] = job
     except BaseException:
         for future in pending:
@@ -311,15 +320,6 @@ def _run_pool(missing: Sequence[Job], workers: int, keep: Callable[[Job, dict], 
         pool.shutdown(wait=False, cancel_futures=True)
         raise
     pool.shutdown()
-
-
-def _take(queue: Iterable[Job], n: int) -> list[Job]:
-    out = []
-    for job in queue:
-        out.append(job)
-        if len(out) >= n:
-            break
-    return out
 
 
 def _ignore_sigint() -> None:
@@ -342,8 +342,8 @@ def run_job(job: Job) -> dict[str, Any]:
     a later one runs it again.
     """
     from mmrf_cli.clock import ThinkingClock
+    from mmrf_cli.episode_record import EpisodeResult
     from mmrf_cli.executive import Episode
-    from mmrf_cli.scenario import Clock
     from mmrf_cli.scenario.loader import load_scenario
 
     identity = {
@@ -358,17 +358,15 @@ def run_job(job: Job) -> dict[str, Any]:
         clock = ThinkingClock(Clock(job.clock), job.compute_scale)
         result = Episode(scenario, seed=job.seed, framework=job.framework, clock=clock).run()
     except Exception as e:  # a bug, not an outcome: recorded, reported, run again next time
-        return {
-            "scenario": job.scenario,
-            "framework": job.framework,
-            "seed": job.seed,
-            "clock": job.clock,
-            "success": False,
-            "crashed": True,
-            "failure_reason": f"crashed: {type(e).__name__}: {e}",
-            "wall_time": round(time.perf_counter() - t0, 3),
-            **identity,
-        }
+        result = EpisodeResult(
+            job.scenario,
+            job.framework,
+            job.seed,
+            failure_reason=f"crashed: {type(e).__name__}: {e}",
+            wall_time=time.perf_counter() - t0,
+            clock=job.clock,
+        )
+        identity["crashed"] = True
     record = result.to_dict()
     record.update(identity)
     return record

@@ -51,15 +51,14 @@ def tables(summary: Summary, subtitle: str) -> list[Group]:
 def ratio_lines(summary: Summary) -> list[str]:
     """MMRF's mean completion time over RLDS's, per condition, with the paper's."""
     lines = []
-    for domain in summary.domains:
-        for level in summary.levels:
-            ours = summary.ratio(domain, level)
-            if ours is None:
-                continue
-            theirs = paper_ratio(domain, level)
-            paper = f" (paper {theirs:.2f})" if theirs is not None else ""
-            name = f"{domain} {level}".strip()
-            lines.append(f"MMRF / RLDS completion time, {name}: {ours:.2f}{paper}")
+    for domain, level in summary.compared():
+        ours = summary.ratio(domain, level)
+        if ours is None:
+            continue
+        theirs = paper_ratio(domain, level)
+        paper = f" (paper {theirs:.2f})" if theirs is not None else ""
+        name = f"{domain} {level}".strip()
+        lines.append(f"MMRF / RLDS completion time, {name}: {ours:.2f}{paper}")
     return lines
 
 

@@ -111,6 +111,8 @@ class Episode:
                 ) as controller:
                     self.controller = controller
                     self._loop(wall0)
+        self.result.path_length = self.meter.joint
+        self.result.ee_path_length = self.meter.grasp_point
         self.result.wall_time = time.perf_counter() - wall0
         return self.result
 
@@ -292,8 +294,6 @@ class Episode:
                 break
             self.world.step()
             self._meter_sample()
-        self.result.path_length = self.meter.joint
-        self.result.ee_path_length = self.meter.grasp_point
         outcome = self.controller.result
         assert outcome is not None
         self.result.subtasks_executed += 1

@@ -16,10 +16,14 @@ SUMMARY_FILE = "summary.json"
 PLOT_FILE = "completion_times.png"
 
 
+def _clocks(records: list[dict[str, Any]]) -> tuple[list[str], list[float]]:
+    """The clocks and the compute scales the records were made with, each sorted."""
+    return sorted({r["clock"] for r in records}), sorted({r["compute_scale"] for r in records})
+
+
 def settings(records: list[dict[str, Any]]) -> str:
     """The clocks and compute scales the records were made with, in a few words."""
-    clocks = sorted({r["clock"] for r in records})
-    scales = sorted({r["compute_scale"] for r in records})
+    clocks, scales = _clocks(records)
     return f"clock {', '.join(clocks)}, compute scale {', '.join(f'{s:g}' for s in scales)}"
 
 
@@ -41,6 +45,7 @@ def write_results(out: Path, campaign: Campaign, run: CampaignRun, summary: Summ
     from mmrf_cli.completion_plot import plot_completion_times
 
     records = run.records
+    clocks, scales = _clocks(records)
     table = out / TABLE_FILE
     table.write_text(summary.to_csv())
     md = out / MARKDOWN_FILE
@@ -50,8 +55,8 @@ def write_results(out: Path, campaign: Campaign, run: CampaignRun, summary: Summ
             "frameworks": list(campaign.frameworks),
             "scenarios": [_shown(p) for p in campaign.scenarios],
             "trials": campaign.trials,
-            "clock": sorted({r["clock"] for r in records}),
-            "compute_scale": sorted({r["compute_scale"] for r in records}),
+            "clock": clocks,
+            "compute_scale": scales,
             "seeds": sorted({r["seed"] for r in records}),
         },
         "machine": machine(),

@@ -15,7 +15,7 @@ from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
-from mmrf_cli.compare import LEVELS, condition_of
+from mmrf_cli.compare import LEVELS, PAPER_CONDITIONS, PAPER_FRAMEWORKS, condition_of
 
 #: The paper's Table I [s]: (domain, framework, level) -> (mean, std); RC's n/a cells left out.
 PAPER_TABLE_I: dict[tuple[str, str, str], tuple[float, float]] = {
@@ -37,10 +37,7 @@ PAPER_TABLE_I: dict[tuple[str, str, str], tuple[float, float]] = {
 
 #: Every cell of the paper's Table I, the n/a ones included.
 PAPER_CELLS = frozenset(
-    (d, f, lv)
-    for d in ("stack", "rearrange")
-    for f in ("rc", "rlds", "mmrf")
-    for lv in ("slight", "middle", "heavy")
+    (d, f, lv) for d, lv in map(condition_of, PAPER_CONDITIONS) for f in PAPER_FRAMEWORKS
 )
 
 CSV_COLUMNS = (
@@ -145,6 +142,15 @@ class Summary:
         """The cell, or None if no episode fell in it."""
         return self.cells.get((domain, framework, level))
 
+    def compared(self, a: str = "mmrf", b: str = "rlds") -> list[tuple[str, str]]:
+        """The (domain, level) conditions in which both frameworks ran, in table order."""
+        return [
+            (d, lv)
+            for d in self.domains
+            for lv in self.levels
+            if self.cell(d, a, lv) is not None and self.cell(d, b, lv) is not None
+        ]
+
     def ratio(self, domain: str, level: str, a: str = "mmrf", b: str = "rlds") -> float | None:
         """Mean completion time of framework ``a`` over that of ``b`` in one condition."""
         ca, cb = self.cell(domain, a, level), self.cell(domain, b, level)
@@ -155,10 +161,7 @@ class Summary:
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready: every cell (with its completion times) and the MMRF/RLDS ratios."""
         ratios = {
-            f"{d}_{lv}" if lv else d: _round(self.ratio(d, lv), 3)
-            for d in self.domains
-            for lv in self.levels
-            if self.cell(d, "mmrf", lv) and self.cell(d, "rlds", lv)
+            f"{d}_{lv}" if lv else d: _round(self.ratio(d, lv), 3) for d, lv in self.compared()
         }
         return {
             "domains": list(self.domains),

@@ -22,6 +22,7 @@ from mmrf_cli.compare import (
     load_records,
     paper_scenarios,
     run_campaign,
+    run_job,
 )
 from mmrf_cli.errors import MmrfError, ScenarioError, UnknownNameError
 
@@ -94,6 +95,19 @@ def test_resume_runs_only_the_missing_episodes(tmp_path):
     assert all(r["success"] for r in second.records)
     third = run_campaign(campaign, tmp_path, jobs=1)
     assert (third.ran, third.reused) == (0, 2)
+
+
+def test_an_episode_that_raises_is_recorded_as_crashed_and_runs_again(tmp_path):
+    campaign = Campaign(("rc",), (SLIGHT,), trials=1, clock="model")
+    job = campaign.jobs()[0]
+    crashed = run_job(job._replace(path=str(tmp_path / "gone.yaml")))
+    assert crashed["crashed"] and not crashed["success"]
+    assert crashed["failure_reason"].startswith("crashed: ScenarioError")
+    assert crashed["completion_time"] is None and crashed["subtasks_executed"] == 0
+    (tmp_path / EPISODES_FILE).write_text(json.dumps(crashed) + "\n")
+    done = run_campaign(campaign, tmp_path, jobs=1)
+    assert (done.ran, done.reused, done.total) == (1, 0, 1)
+    assert done.records[0]["success"] and "crashed" not in done.records[0]
 
 
 def compare_cli(*args: str) -> subprocess.Popen:

@@ -15,17 +15,12 @@ from pathlib import Path
 
 import numpy as np
 
-from mmrf_cli.kinematics import (
-    HOME_Q,
-    Q_LOWER,
-    Q_UPPER,
-    grasp_yaw,
-    gripper_yaw,
-    top_down_orientation,
-)
-from mmrf_cli.planning_world import Grasp, PlanningWorld
+from mmrf_cli.core.geometry import grasp_yaw, gripper_yaw, top_down_orientation
+from mmrf_cli.core.panda import HOME_Q, Q_LOWER, Q_UPPER
+from mmrf_cli.core.subtask import Grasp
 from mmrf_cli.scenario import COLORS, Block, Scenario
-from mmrf_cli.world import World
+from mmrf_cli.sim.planning_world import PlanningWorld
+from mmrf_cli.sim.world import World
 
 SCENE = Scenario(
     name="bench",

@@ -14,8 +14,8 @@ import argparse
 import tempfile
 from pathlib import Path
 
-from mmrf_cli.compare import Campaign, paper_scenarios, run_campaign
-from mmrf_cli.results_table import paper_ratio, summarize
+from mmrf_cli.experiments.campaign import Campaign, paper_scenarios, run_campaign
+from mmrf_cli.experiments.results_table import paper_ratio, summarize
 
 TARGET = 600.0  # [s]
 

@@ -16,12 +16,12 @@ from pathlib import Path
 
 import numpy as np
 
-from mmrf_cli.kinematics import Kinematics
-from mmrf_cli.planning_world import PlanningWorld
-from mmrf_cli.robot_controller import RobotController
+from mmrf_cli.components.robot_controller import RobotController
+from mmrf_cli.components.tamp_solver import plan_scenario
 from mmrf_cli.scenario.loader import load_scenario
-from mmrf_cli.tamp_solver import plan_scenario
-from mmrf_cli.world import World
+from mmrf_cli.sim.kinematics import Kinematics
+from mmrf_cli.sim.planning_world import PlanningWorld
+from mmrf_cli.sim.world import World
 
 SCENARIOS = Path(__file__).resolve().parent.parent / "scenarios"
 

@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-from mmrf_cli.executive import Episode
+from mmrf_cli.loop.episode import Episode
 from mmrf_cli.scenario.loader import load_scenario
 
 ROOT = Path(__file__).resolve().parent.parent

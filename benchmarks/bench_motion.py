@@ -23,12 +23,15 @@ from pathlib import Path
 
 import numpy as np
 
-from mmrf_cli.kinematics import HOME_Q, top_down_orientation
-from mmrf_cli.motion import DEFAULT_PLANNER, PLANNERS, MotionPlanner, interpolate
-from mmrf_cli.planning_world import Grasp, PlanningWorld
+from mmrf_cli.core.geometry import top_down_orientation
+from mmrf_cli.core.panda import HOME_Q
+from mmrf_cli.core.subtask import Grasp
+from mmrf_cli.motion.motion_planner import MotionPlanner, interpolate
+from mmrf_cli.motion.planners import DEFAULT_PLANNER, PLANNERS
+from mmrf_cli.motion.trajectory import time_parameterize
 from mmrf_cli.scenario import Block
 from mmrf_cli.scenario.loader import load_scenario
-from mmrf_cli.trajectory import time_parameterize
+from mmrf_cli.sim.planning_world import PlanningWorld
 
 SCENARIO = Path(__file__).resolve().parent.parent / "scenarios" / "stack_none.yaml"
 HEIGHT = 0.1  # [m] of the grasp target above a block's top

@@ -20,16 +20,11 @@ from pathlib import Path
 
 import numpy as np
 
+from mmrf_cli.components.subtask_scheduler import DEFAULT_MAX_NODES, SubtaskScheduler, refine_paper
+from mmrf_cli.core.predicates import PREDICATE_SIGNATURES, Fact
+from mmrf_cli.logic.subtask_logic import SymbolicReplay, subtasks_of
+from mmrf_cli.logic.symbolic import GroundAction
 from mmrf_cli.pddl.parser import parse
-from mmrf_cli.predicates import PREDICATE_SIGNATURES
-from mmrf_cli.scenario.records import Fact
-from mmrf_cli.subtask_logic import SymbolicReplay, subtasks_of
-from mmrf_cli.subtask_scheduler import (
-    DEFAULT_MAX_NODES,
-    SubtaskScheduler,
-    refine_paper,
-)
-from mmrf_cli.symbolic import GroundAction
 
 DOMAIN = parse((Path(__file__).resolve().parent.parent / "pddl" / "blocks.pddl").read_text()).domain
 PAPER_SIZES = (10, 100, 1000)

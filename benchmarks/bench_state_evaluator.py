@@ -11,8 +11,8 @@ import time
 
 import numpy as np
 
-from mmrf_cli.state import NumericState
-from mmrf_cli.state_evaluator import StateEvaluator
+from mmrf_cli.components.state_evaluator import StateEvaluator
+from mmrf_cli.core.state import NumericState
 
 SIZES = (5, 10, 20, 50, 100)
 

@@ -13,12 +13,12 @@ from pathlib import Path
 
 import numpy as np
 
-from mmrf_cli.planning_world import PlanningWorld
+from mmrf_cli.components.state_evaluator import StateEvaluator
+from mmrf_cli.components.tamp_solver import TampSolver, start_state
 from mmrf_cli.scenario import TriggerKind
 from mmrf_cli.scenario.loader import load_scenario
-from mmrf_cli.state_evaluator import StateEvaluator
-from mmrf_cli.tamp_solver import TampSolver, start_state
-from mmrf_cli.world import World
+from mmrf_cli.sim.planning_world import PlanningWorld
+from mmrf_cli.sim.world import World
 
 ROOT = Path(__file__).resolve().parent.parent
 

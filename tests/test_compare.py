@@ -14,7 +14,8 @@ from click.testing import CliRunner
 from conftest import REPO_ROOT, SCENARIOS
 
 from mmrf_cli.cli import main
-from mmrf_cli.compare import (
+from mmrf_cli.errors import MmrfError, ScenarioError, UnknownNameError
+from mmrf_cli.experiments.campaign import (
     EPISODES_FILE,
     PAPER_CONDITIONS,
     Campaign,
@@ -24,7 +25,6 @@ from mmrf_cli.compare import (
     run_campaign,
     run_job,
 )
-from mmrf_cli.errors import MmrfError, ScenarioError, UnknownNameError
 
 SLIGHT = SCENARIOS / "stack_slight.yaml"
 

@@ -10,9 +10,9 @@ from conftest import SCENARIOS
 from hypothesis import given
 from hypothesis import strategies as st
 
-from mmrf_cli.clock import ThinkingClock
-from mmrf_cli.episode_record import EpisodeResult, Event, PathMeter
-from mmrf_cli.executive import Episode
+from mmrf_cli.loop.clock import ThinkingClock
+from mmrf_cli.loop.episode import Episode
+from mmrf_cli.loop.episode_record import EpisodeResult, Event, PathMeter
 from mmrf_cli.scenario import Clock
 from mmrf_cli.scenario.loader import load_scenario
 

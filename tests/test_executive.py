@@ -9,8 +9,8 @@ import sys
 import pytest
 from conftest import SCENARIOS, STACK_PLAN
 
-from mmrf_cli.clock import ThinkingClock
-from mmrf_cli.executive import Episode
+from mmrf_cli.loop.clock import ThinkingClock
+from mmrf_cli.loop.episode import Episode
 from mmrf_cli.scenario import Clock
 from mmrf_cli.scenario.loader import load_scenario
 

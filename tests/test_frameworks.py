@@ -5,12 +5,12 @@ from __future__ import annotations
 import pytest
 from conftest import SCENARIOS
 
-from mmrf_cli.clock import ThinkingClock
-from mmrf_cli.compare import Campaign, paper_scenarios, run_campaign
 from mmrf_cli.errors import UnknownNameError
-from mmrf_cli.executive import Episode
-from mmrf_cli.frameworks import FRAMEWORKS
-from mmrf_cli.results_table import summarize
+from mmrf_cli.experiments.campaign import Campaign, paper_scenarios, run_campaign
+from mmrf_cli.experiments.results_table import summarize
+from mmrf_cli.loop.clock import ThinkingClock
+from mmrf_cli.loop.episode import Episode
+from mmrf_cli.loop.frameworks import FRAMEWORKS
 from mmrf_cli.scenario import Clock
 from mmrf_cli.scenario.loader import load_scenario
 

@@ -1,4 +1,4 @@
-"""Tests of mmrf_cli.interference: each action changes the physics scene as a person would."""
+"""Tests of mmrf_cli.sim.interference: each action changes the physics scene as a person would."""
 
 from __future__ import annotations
 
@@ -8,12 +8,19 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from mmrf_cli.core.geometry import (
+    footprint,
+    grasp_yaw,
+    gripper_yaw,
+    overlap,
+    quaternion_yaw,
+    top_down_orientation,
+)
 from mmrf_cli.errors import MmrfError, UnknownNameError
-from mmrf_cli.interference import apply_interference, footprint, overlap
-from mmrf_cli.kinematics import grasp_yaw, gripper_yaw, quaternion_yaw, top_down_orientation
-from mmrf_cli.planning_world import PlanningWorld
 from mmrf_cli.scenario import COLORS, Action, ActionKind, Block, Region, Scenario
-from mmrf_cli.world import World
+from mmrf_cli.sim.interference import apply_interference
+from mmrf_cli.sim.planning_world import PlanningWorld
+from mmrf_cli.sim.world import World
 
 SCENE = Scenario(
     name="table",

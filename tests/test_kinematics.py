@@ -1,4 +1,4 @@
-"""Tests of mmrf_cli.kinematics: limits, FK, IK round trips, top-down grasp frames."""
+"""Tests of mmrf_cli.sim.kinematics: limits, FK, IK round trips, top-down grasp frames."""
 
 from __future__ import annotations
 
@@ -9,16 +9,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from mmrf_cli.errors import MmrfError
-from mmrf_cli.kinematics import (
-    HOME_Q,
-    IK_TOLERANCE,
-    Q_LOWER,
-    Q_UPPER,
-    QDDOT_MAX,
-    QDOT_MAX,
-    IKStatus,
-    Kinematics,
+from mmrf_cli.core.geometry import (
     compose_pose,
     grasp_orientation,
     grasp_yaw,
@@ -28,12 +19,15 @@ from mmrf_cli.kinematics import (
     quaternion_yaw,
     relative_pose,
     top_down_orientation,
-    within_limits,
     wrap_angle,
     yaw_quaternion,
 )
+from mmrf_cli.core.panda import HOME_Q, Q_LOWER, Q_UPPER, QDDOT_MAX, QDOT_MAX, within_limits
+from mmrf_cli.errors import MmrfError
 from mmrf_cli.scenario import Robot
-from mmrf_cli.scene import add_robot, bullet, connect
+from mmrf_cli.sim.client import bullet, connect
+from mmrf_cli.sim.kinematics import IK_TOLERANCE, IKStatus, Kinematics
+from mmrf_cli.sim.scene import add_robot
 
 angles = st.floats(-10.0, 10.0, allow_nan=False)
 unit = st.floats(-1.0, 1.0, allow_nan=False)

@@ -1,5 +1,5 @@
-"""Tests of mmrf_cli.motion: straight lines, OMPL searches around towers, dense validity,
-held blocks, statuses, shortening, still_valid, every registered planner, seeding."""
+"""Tests of mmrf_cli.motion.motion_planner: straight lines, OMPL searches around towers, dense
+validity, held blocks, statuses, shortening, still_valid, every registered planner, seeding."""
 
 from __future__ import annotations
 
@@ -17,19 +17,21 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
+from mmrf_cli.core.geometry import top_down_orientation
+from mmrf_cli.core.panda import HOME_Q, Q_UPPER
+from mmrf_cli.core.path import path_length
+from mmrf_cli.core.subtask import Grasp
 from mmrf_cli.errors import MmrfError, UnknownNameError
-from mmrf_cli.kinematics import HOME_Q, Q_UPPER, top_down_orientation
-from mmrf_cli.motion import (
-    PLANNERS,
+from mmrf_cli.motion.motion_planner import (
     MotionPlanner,
     MotionStatus,
     interpolate,
-    path_length,
     refinement_order,
 )
-from mmrf_cli.planning_world import Grasp, PlanningWorld
+from mmrf_cli.motion.planners import PLANNERS
 from mmrf_cli.scenario import COLORS, Block, Scenario
 from mmrf_cli.scenario.loader import load_scenario
+from mmrf_cli.sim.planning_world import PlanningWorld
 
 FINE = 0.005  # [rad] joint step of the re-checks: four times finer than the search's
 UPRIGHT = (0.0, 0.0, 0.0, 1.0)
@@ -277,7 +279,7 @@ def test_registry_names_are_plain_and_the_classes_exist() -> None:
 
 
 def test_importing_motion_leaves_ompl_unloaded() -> None:
-    code = "import sys, mmrf_cli.motion; print('ompl' in sys.modules)"
+    code = "import sys, mmrf_cli.motion.motion_planner; print('ompl' in sys.modules)"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "False"
 

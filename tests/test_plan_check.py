@@ -1,5 +1,5 @@
-"""Tests of mmrf_cli.plan_check: plans checked at the logic level and, in a real planning world,
-at the motion level."""
+"""Tests of mmrf_cli.skills.plan_check: plans checked at the logic level and, in a real planning
+world, at the motion level."""
 
 from __future__ import annotations
 
@@ -9,18 +9,19 @@ import numpy as np
 import pytest
 from conftest import PDDL_DIR, SCENARIOS
 
+from mmrf_cli.core.geometry import compose_pose, relative_pose, top_down_orientation
+from mmrf_cli.core.panda import HOME_Q
+from mmrf_cli.core.predicates import Fact
+from mmrf_cli.core.subtask import Grasp, GripperCommand, Motion, PlanState, Segment, Subtask
 from mmrf_cli.errors import MmrfError
-from mmrf_cli.kinematics import HOME_Q, compose_pose, relative_pose, top_down_orientation
+from mmrf_cli.logic.problem import make_problem
+from mmrf_cli.logic.subtask_logic import subtask_of, subtasks_of
+from mmrf_cli.logic.symbolic import GroundAction, solve
 from mmrf_cli.pddl.parser import parse
-from mmrf_cli.plan_check import check_plan
-from mmrf_cli.planning_world import Grasp, PlanningWorld
-from mmrf_cli.problem import make_problem
 from mmrf_cli.scenario.loader import load_scenario
-from mmrf_cli.scenario.records import Fact
-from mmrf_cli.scene import start_poses
-from mmrf_cli.subtask import GripperCommand, Motion, PlanState, Segment, Subtask
-from mmrf_cli.subtask_logic import subtask_of, subtasks_of
-from mmrf_cli.symbolic import GroundAction, solve
+from mmrf_cli.sim.planning_world import PlanningWorld
+from mmrf_cli.sim.scene import start_poses
+from mmrf_cli.skills.plan_check import check_plan
 
 DOMAIN_TEXT = (PDDL_DIR / "blocks.pddl").read_text()
 DOMAIN = parse(DOMAIN_TEXT).domain

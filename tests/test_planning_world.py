@@ -1,4 +1,4 @@
-"""Tests of mmrf_cli.planning_world: collision verdicts, held blocks, agreement with
+"""Tests of mmrf_cli.sim.planning_world: collision verdicts, held blocks, agreement with
 getClosestPoints."""
 
 from __future__ import annotations
@@ -8,19 +8,13 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from mmrf_cli.core.geometry import top_down_orientation
+from mmrf_cli.core.panda import FINGER_JOINTS, HAND_LINK, HOME_Q, Q_LOWER, Q_UPPER, WRIST_LINK
+from mmrf_cli.core.subtask import Grasp
 from mmrf_cli.errors import MmrfError, UnknownNameError
-from mmrf_cli.kinematics import (
-    FINGER_JOINTS,
-    HAND_LINK,
-    HOME_Q,
-    Q_LOWER,
-    Q_UPPER,
-    WRIST_LINK,
-    top_down_orientation,
-)
-from mmrf_cli.planning_world import Grasp, PlanningWorld
 from mmrf_cli.scenario import COLORS, Block, Scenario
-from mmrf_cli.world import World
+from mmrf_cli.sim.planning_world import PlanningWorld
+from mmrf_cli.sim.world import World
 
 #: Five cubes near the robot, two of them stacked, one larger and one turned.
 SCENE = Scenario(

@@ -1,4 +1,4 @@
-"""Tests of mmrf_cli.problem: problems from the logic state, solved by real Fast Downward."""
+"""Tests of mmrf_cli.logic.problem: problems from the logic state, solved by real Fast Downward."""
 
 from __future__ import annotations
 
@@ -7,13 +7,13 @@ from pathlib import Path
 import pytest
 from conftest import PDDL_DIR, STACK_PLAN
 
+from mmrf_cli.core.predicates import Fact
 from mmrf_cli.errors import MmrfError, UnknownNameError
+from mmrf_cli.logic.problem import ProblemError, SymbolicProblem, make_problem
+from mmrf_cli.logic.symbolic import SearchStatus, solve
 from mmrf_cli.pddl.checker import check_problem
 from mmrf_cli.pddl.parser import parse
 from mmrf_cli.pddl.plan import PlanStep, ReplayStatus, replay
-from mmrf_cli.problem import ProblemError, SymbolicProblem, make_problem
-from mmrf_cli.scenario.records import Fact
-from mmrf_cli.symbolic import SearchStatus, solve
 
 DOMAIN_TEXT = (PDDL_DIR / "blocks.pddl").read_text()
 DOMAIN = parse(DOMAIN_TEXT, PDDL_DIR / "blocks.pddl").domain

@@ -10,7 +10,7 @@ import statistics
 from hypothesis import given
 from hypothesis import strategies as st
 
-from mmrf_cli.results_table import (
+from mmrf_cli.experiments.results_table import (
     CSV_COLUMNS,
     PAPER_TABLE_I,
     detail_rows,

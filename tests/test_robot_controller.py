@@ -8,18 +8,20 @@ import numpy as np
 import pytest
 from conftest import SCENARIOS
 
+from mmrf_cli.components.robot_controller import ControllerStatus, ExecutionResult, RobotController
+from mmrf_cli.components.state_evaluator import StateEvaluator
+from mmrf_cli.components.tamp_solver import plan_scenario
+from mmrf_cli.core.geometry import quaternion_yaw, yaw_quaternion
+from mmrf_cli.core.panda import FINGER_OPEN
+from mmrf_cli.core.predicates import Fact
+from mmrf_cli.core.subtask import Subtask
 from mmrf_cli.errors import MmrfError, UnknownNameError
-from mmrf_cli.interference import HAND_GAP
-from mmrf_cli.kinematics import FINGER_OPEN, quaternion_yaw, yaw_quaternion
-from mmrf_cli.planning_world import PlanningWorld
-from mmrf_cli.robot_controller import ControllerStatus, ExecutionResult, RobotController
-from mmrf_cli.scenario import Fact, Scenario
+from mmrf_cli.motion.trajectory import for_motion
+from mmrf_cli.scenario import Scenario
 from mmrf_cli.scenario.loader import load_scenario
-from mmrf_cli.state_evaluator import StateEvaluator
-from mmrf_cli.subtask import Subtask
-from mmrf_cli.tamp_solver import plan_scenario
-from mmrf_cli.trajectory import for_motion
-from mmrf_cli.world import World
+from mmrf_cli.sim.interference import HAND_GAP
+from mmrf_cli.sim.planning_world import PlanningWorld
+from mmrf_cli.sim.world import World
 
 MODES = ("impedance", "position")
 OPEN_WIDTH = 2 * FINGER_OPEN

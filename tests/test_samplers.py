@@ -9,8 +9,14 @@ import numpy as np
 import pytest
 from conftest import SCENARIOS
 
-from mmrf_cli.kinematics import compose_pose, quaternion_yaw, top_down_orientation, yaw_quaternion
-from mmrf_cli.samplers import (
+from mmrf_cli.core.geometry import (
+    compose_pose,
+    quaternion_yaw,
+    top_down_orientation,
+    yaw_quaternion,
+)
+from mmrf_cli.scenario.loader import load_scenario
+from mmrf_cli.skills.samplers import (
     NEIGHBOUR_CLEARANCE,
     PLACE_GAP,
     grasps,
@@ -18,7 +24,6 @@ from mmrf_cli.samplers import (
     placement_pose,
     placements,
 )
-from mmrf_cli.scenario.loader import load_scenario
 
 STACK = load_scenario(SCENARIOS / "stack_none.yaml")
 REARRANGE = load_scenario(SCENARIOS / "rearrange_none.yaml")
@@ -110,7 +115,7 @@ def test_an_occupied_block_yields_no_placement_and_names_the_obstruction():
     rx, ry, rz = poses["red"][0]
     poses["yellow"] = ((rx, ry, rz + 0.05), yaw_quaternion(0.0))  # yellow lies on red
     assert list(placements(STACK, "green", "red", poses, np.random.default_rng(0))) == []
-    from mmrf_cli.subtask import Placement
+    from mmrf_cli.core.subtask import Placement
 
     centred = Placement("red", (0.0, 0.0, 0.05 + PLACE_GAP), (0.0, 0.0, 0.0, 1.0))
     assert obstructions(STACK, "green", centred, poses) == ("yellow",)

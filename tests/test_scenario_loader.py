@@ -14,6 +14,8 @@ from conftest import REPO_ROOT, SCENARIOS
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from mmrf_cli.core.predicates import Fact
+from mmrf_cli.core.subtask import SubtaskRef, SubtaskType
 from mmrf_cli.errors import Finding, ScenarioError
 from mmrf_cli.scenario import (
     COLORS,
@@ -21,7 +23,6 @@ from mmrf_cli.scenario import (
     ActionKind,
     Block,
     Clock,
-    Fact,
     Interference,
     Limits,
     Region,
@@ -32,8 +33,8 @@ from mmrf_cli.scenario import (
     Trigger,
     TriggerKind,
 )
-from mmrf_cli.scenario.loader import DEFAULT_DOMAIN, dump_scenario, load_scenario, parse_scenario
-from mmrf_cli.subtask import SubtaskRef, SubtaskType
+from mmrf_cli.scenario.loader import dump_scenario, load_scenario, parse_scenario
+from mmrf_cli.scenario.records import DEFAULT_DOMAIN
 
 PATH = Path("scenarios/x.yaml")
 SCENARIO_FILES = sorted(SCENARIOS.glob("*.yaml"))

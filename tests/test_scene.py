@@ -1,4 +1,4 @@
-"""Tests of mmrf_cli.scene: the shared scene construction and the quiet pybullet import."""
+"""Tests of mmrf_cli.sim.scene: the shared scene construction and the quiet pybullet import."""
 
 from __future__ import annotations
 
@@ -9,15 +9,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from mmrf_cli.kinematics import FINGER_JOINTS, FINGER_OPEN, HOME_Q, quaternion_yaw
+from mmrf_cli.core.geometry import quaternion_yaw
+from mmrf_cli.core.panda import FINGER_JOINTS, FINGER_OPEN, HOME_Q
 from mmrf_cli.scenario import Block, Region, Scenario
-from mmrf_cli.scene import (
-    TABLE_THICKNESS,
-    build_scene,
-    bullet,
-    connect,
-    start_poses,
-)
+from mmrf_cli.sim.client import bullet, connect
+from mmrf_cli.sim.scene import TABLE_THICKNESS, build_scene, start_poses
 
 SCENE = Scenario(
     name="s",
@@ -39,14 +35,14 @@ def _run(code: str) -> subprocess.CompletedProcess[str]:
 
 
 def test_pybullet_imports_without_its_banner() -> None:
-    out = _run("from mmrf_cli.scene import bullet; p = bullet(); print(p.DIRECT)")
+    out = _run("from mmrf_cli.sim.scene import bullet; p = bullet(); print(p.DIRECT)")
     assert "build time" not in out.stderr + out.stdout
     assert out.stderr == ""
 
 
 def test_importing_the_worlds_does_not_load_pybullet() -> None:
     out = _run(
-        "import sys, mmrf_cli.world, mmrf_cli.planning_world, mmrf_cli.interference; "
+        "import sys, mmrf_cli.sim.world, mmrf_cli.sim.planning_world, mmrf_cli.sim.interference; "
         "print('pybullet' in sys.modules)"
     )
     assert out.stdout.strip() == "False"

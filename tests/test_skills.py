@@ -6,12 +6,12 @@ import numpy as np
 import pytest
 from conftest import SCENARIOS
 
-from mmrf_cli.motion import MotionPlanner
-from mmrf_cli.planning_world import PlanningWorld
+from mmrf_cli.components.tamp_solver import plan_scenario
+from mmrf_cli.core.subtask import GripperCommand
+from mmrf_cli.motion.motion_planner import MotionPlanner
 from mmrf_cli.scenario.loader import load_scenario
-from mmrf_cli.skills import APPROACH, Skills, SkillStatus, Target
-from mmrf_cli.subtask import GripperCommand
-from mmrf_cli.tamp_solver import plan_scenario
+from mmrf_cli.sim.planning_world import PlanningWorld
+from mmrf_cli.skills.skill_set import APPROACH, Skills, SkillStatus, Target
 
 SCENARIO = load_scenario(SCENARIOS / "stack_none.yaml")
 
@@ -71,7 +71,7 @@ def test_previous_motion_is_reused_while_valid_and_replanned_when_blocked(nomina
         **start.poses,
         "yellow": ((float(mid[0]), float(mid[1]), float(mid[2])), (0, 0, 0, 1)),
     }
-    from mmrf_cli.subtask import PlanState
+    from mmrf_cli.core.subtask import PlanState
 
     changed = PlanState(blocked, start.q, start.held)
     result = skills.plan(move, changed, previous=move.motion)
@@ -83,7 +83,7 @@ def test_a_block_on_the_target_is_named(nominal, skills):
     start = nominal[2].end
     rx, ry, rz = start.poses["red"][0]
     crowded = {**start.poses, "yellow": ((rx, ry, rz + 0.05), (0, 0, 0, 1))}
-    from mmrf_cli.subtask import PlanState
+    from mmrf_cli.core.subtask import PlanState
 
     result = skills.plan(place, PlanState(crowded, start.q, start.held))
     assert result.status is SkillStatus.OBSTRUCTED

@@ -1,4 +1,4 @@
-"""Tests of mmrf_cli.snapshot: snapshots are frozen, picklable values."""
+"""Tests of mmrf_cli.core.snapshot: snapshots are frozen, picklable values."""
 
 from __future__ import annotations
 
@@ -8,10 +8,10 @@ from pathlib import Path
 
 import pytest
 
+from mmrf_cli.core.snapshot import Obstacle, WorldSnapshot
 from mmrf_cli.errors import UnknownNameError
 from mmrf_cli.scenario import Block, Scenario
-from mmrf_cli.snapshot import Obstacle, WorldSnapshot
-from mmrf_cli.world import World
+from mmrf_cli.sim.world import World
 
 SCENE = Scenario(name="s", domain=Path("blocks.pddl"), blocks=(Block("a", position=(0.5, 0.0)),))
 

@@ -7,11 +7,10 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from mmrf_cli.components.state_evaluator import StateEvaluator, Tolerances, goal_reached
+from mmrf_cli.core.predicates import PREDICATE_SIGNATURES, Fact, normalize_predicate
+from mmrf_cli.core.state import NumericState
 from mmrf_cli.errors import MmrfError, UnknownNameError
-from mmrf_cli.predicates import PREDICATE_SIGNATURES, normalize_predicate
-from mmrf_cli.scenario import Fact
-from mmrf_cli.state import NumericState
-from mmrf_cli.state_evaluator import StateEvaluator, Tolerances, goal_reached
 
 S = 0.05  # block edge [m]
 TOL = Tolerances()

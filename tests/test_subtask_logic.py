@@ -1,4 +1,4 @@
-"""Tests of mmrf_cli.subtask_logic: ground actions -> subtasks with L_P and L_E, and the full
+"""Tests of mmrf_cli.logic.subtask_logic: ground actions -> subtasks with L_P and L_E, and the full
 PDDL successor."""
 
 from __future__ import annotations
@@ -10,16 +10,15 @@ from conftest import PDDL_DIR, STACK_PLAN
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from mmrf_cli.core.predicates import PREDICATE_SIGNATURES, Fact
+from mmrf_cli.core.subtask import SubtaskType
 from mmrf_cli.errors import MmrfError, UnknownNameError
-from mmrf_cli.pddl.evaluate import World
+from mmrf_cli.logic.problem import make_problem
+from mmrf_cli.logic.subtask_logic import apply_symbolic, infer_objects, subtask_of, subtasks_of
+from mmrf_cli.logic.symbolic import GroundAction
+from mmrf_cli.pddl.evaluate import Interpretation
 from mmrf_cli.pddl.parser import parse
 from mmrf_cli.pddl.signature import Signature
-from mmrf_cli.predicates import PREDICATE_SIGNATURES
-from mmrf_cli.problem import make_problem
-from mmrf_cli.scenario.records import Fact
-from mmrf_cli.subtask import SubtaskType
-from mmrf_cli.subtask_logic import apply_symbolic, infer_objects, subtask_of, subtasks_of
-from mmrf_cli.symbolic import GroundAction
 
 DOMAIN = parse((PDDL_DIR / "blocks.pddl").read_text()).domain
 
@@ -202,7 +201,7 @@ def _start(tower: list[int]) -> frozenset[Fact]:
     return frozenset(out)
 
 
-def _applicable(world: World, state: frozenset) -> list[GroundAction]:
+def _applicable(world: Interpretation, state: frozenset) -> list[GroundAction]:
     names = (*BLOCKS, *REGIONS, "table")
     found = []
     for a in DOMAIN.actions:
@@ -227,7 +226,7 @@ def test_walks_keep_the_logic_laws(tower: list[int], data: st.DataObject) -> Non
     problem = make_problem(DOMAIN, BLOCKS, REGIONS, logic, ())
     parsed = parse(problem.to_pddl()).problem
     assert parsed is not None
-    world = World(Signature.of(DOMAIN), parsed)
+    world = Interpretation(Signature.of(DOMAIN), parsed)
     state = problem.init
     for _ in range(10):
         atoms = frozenset((f.predicate, *f.args) for f in state)
@@ -248,7 +247,7 @@ def test_walks_keep_the_logic_laws(tower: list[int], data: st.DataObject) -> Non
 
 
 def test_regressed_preconditions_give_the_papers_example_and_the_order():
-    from mmrf_cli.subtask_logic import regress_preconditions
+    from mmrf_cli.logic.subtask_logic import regress_preconditions
 
     plan = subtasks_of(DOMAIN, [act(a) for a in STACK_PLAN])
     goal = facts("on green red", "on blue green")
@@ -262,7 +261,7 @@ def test_regressed_preconditions_give_the_papers_example_and_the_order():
 def test_where_a_moved_block_rests_is_kept_as_a_precondition():
     """yellow is moved off red only because it is in the way (a solver fact): the plan's
     later subtasks need it to stay moved, so the scheduler keeps its subtasks."""
-    from mmrf_cli.subtask_logic import regress_preconditions
+    from mmrf_cli.logic.subtask_logic import regress_preconditions
 
     yellow = [
         "move_free yellow",

@@ -6,14 +6,14 @@ import numpy as np
 import pytest
 from conftest import SCENARIOS
 
-from mmrf_cli.plan_check import check_plan
-from mmrf_cli.planning_world import PlanningWorld
+from mmrf_cli.components.state_evaluator import StateEvaluator
+from mmrf_cli.components.subtask_planner import CycleStatus, SubtaskPlanner
+from mmrf_cli.components.tamp_solver import plan_scenario, read_domain, start_state
+from mmrf_cli.core.subtask import PlanState, SubtaskType
 from mmrf_cli.scenario.loader import load_scenario
-from mmrf_cli.state_evaluator import StateEvaluator
-from mmrf_cli.subtask import PlanState, SubtaskType
-from mmrf_cli.subtask_planner import CycleStatus, SubtaskPlanner
-from mmrf_cli.tamp_solver import plan_scenario, read_domain, start_state
-from mmrf_cli.world import World
+from mmrf_cli.sim.planning_world import PlanningWorld
+from mmrf_cli.sim.world import World
+from mmrf_cli.skills.plan_check import check_plan
 
 STACK = load_scenario(SCENARIOS / "stack_none.yaml")
 REARRANGE = load_scenario(SCENARIOS / "rearrange_none.yaml")

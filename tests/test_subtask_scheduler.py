@@ -1,4 +1,5 @@
-"""Tests of mmrf_cli.subtask_scheduler: Algorithm 1 exactly, and the shortest plan with deletes.
+"""Tests of mmrf_cli.components.subtask_scheduler: Algorithm 1 exactly, and the shortest plan with
+deletes.
 
 Nominal plans come from real Fast Downward (search "optimal") on the paper's stack (4 blocks)
 and rearrange (5 blocks, 2 regions) tasks; validity with delete effects is checked here on its
@@ -14,22 +15,21 @@ from conftest import PDDL_DIR, SCENARIOS
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from mmrf_cli import symbolic
-from mmrf_cli.errors import MmrfError, UnknownNameError
-from mmrf_cli.pddl.parser import parse
-from mmrf_cli.predicates import PREDICATE_SIGNATURES
-from mmrf_cli.problem import make_problem
-from mmrf_cli.scenario.records import Fact
-from mmrf_cli.subtask import Subtask, SubtaskType
-from mmrf_cli.subtask_logic import apply_symbolic, subtasks_of
-from mmrf_cli.subtask_scheduler import (
+from mmrf_cli.components.subtask_scheduler import (
     SCHEDULERS,
     ScheduleStatus,
     SubtaskScheduler,
     refine_optimal,
     refine_paper,
 )
-from mmrf_cli.symbolic import GroundAction
+from mmrf_cli.core.predicates import PREDICATE_SIGNATURES, Fact
+from mmrf_cli.core.subtask import Subtask, SubtaskType
+from mmrf_cli.errors import MmrfError, UnknownNameError
+from mmrf_cli.logic import symbolic
+from mmrf_cli.logic.problem import make_problem
+from mmrf_cli.logic.subtask_logic import apply_symbolic, subtasks_of
+from mmrf_cli.logic.symbolic import GroundAction
+from mmrf_cli.pddl.parser import parse
 
 DOMAIN_TEXT = (PDDL_DIR / "blocks.pddl").read_text()
 DOMAIN = parse(DOMAIN_TEXT).domain
@@ -283,10 +283,10 @@ def test_after_a_restore_in_rearrange_the_block_goes_back_in(rearrange: Task) ->
 
 
 def test_slight_interference_leaves_the_plan_unchanged() -> None:
+    from mmrf_cli.components.state_evaluator import StateEvaluator
     from mmrf_cli.scenario import TriggerKind
     from mmrf_cli.scenario.loader import load_scenario
-    from mmrf_cli.state_evaluator import StateEvaluator
-    from mmrf_cli.world import World
+    from mmrf_cli.sim.world import World
 
     scenario = load_scenario(SCENARIOS / "stack_slight.yaml")
     (event,) = [e for e in scenario.interference if e.when.kind is TriggerKind.BEFORE]
@@ -523,7 +523,7 @@ def test_optimal_follows_adds_that_l_e_leaves_out() -> None:
 
 
 def regressed(task: Task) -> tuple[Subtask, ...]:
-    from mmrf_cli.subtask_logic import regress_preconditions
+    from mmrf_cli.logic.subtask_logic import regress_preconditions
 
     return regress_preconditions(DOMAIN, task.nominal, task.goal, task.full(task.start))
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 
 from mmrf_cli.errors import MmrfError, UnknownNameError
-from mmrf_cli.symbolic import SEARCHES, GroundAction, SearchStatus, parse_plan, solve
+from mmrf_cli.logic.symbolic import SEARCHES, GroundAction, SearchStatus, parse_plan, solve
 
 DOMAIN = """
 (define (domain tower)

@@ -6,14 +6,15 @@ import numpy as np
 import pytest
 from conftest import SCENARIOS, STACK_PLAN
 
-from mmrf_cli.plan_check import check_plan
-from mmrf_cli.planning_world import PlanningWorld
-from mmrf_cli.scenario import Fact, TriggerKind
+from mmrf_cli.components.state_evaluator import StateEvaluator
+from mmrf_cli.components.tamp_solver import TampSolver, TampStatus, plan_scenario, start_state
+from mmrf_cli.core.predicates import Fact
+from mmrf_cli.core.subtask import SubtaskType
+from mmrf_cli.scenario import TriggerKind
 from mmrf_cli.scenario.loader import load_scenario, parse_scenario
-from mmrf_cli.state_evaluator import StateEvaluator
-from mmrf_cli.subtask import SubtaskType
-from mmrf_cli.tamp_solver import TampSolver, TampStatus, plan_scenario, start_state
-from mmrf_cli.world import World
+from mmrf_cli.sim.planning_world import PlanningWorld
+from mmrf_cli.sim.world import World
+from mmrf_cli.skills.plan_check import check_plan
 
 #: The four problems of the issue: (scenario, apply its start interference first).
 PROBLEMS = {

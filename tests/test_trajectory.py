@@ -1,4 +1,4 @@
-"""Tests of mmrf_cli.trajectory: quintic time parameterization within the joint limits."""
+"""Tests of mmrf_cli.motion.trajectory: quintic time parameterization within the joint limits."""
 
 from __future__ import annotations
 
@@ -10,10 +10,10 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
+from mmrf_cli.core.panda import HOME_Q, QDDOT_MAX, QDOT_MAX
+from mmrf_cli.core.subtask import GripperCommand, Motion, Segment
 from mmrf_cli.errors import MmrfError
-from mmrf_cli.kinematics import HOME_Q, QDDOT_MAX, QDOT_MAX
-from mmrf_cli.subtask import GripperCommand, Motion, Segment
-from mmrf_cli.trajectory import (
+from mmrf_cli.motion.trajectory import (
     GRIPPER_TIME,
     Trajectory,
     for_motion,

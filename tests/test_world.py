@@ -1,4 +1,4 @@
-"""Tests of mmrf_cli.world: resting blocks, measuring, snapshots, friction grasps."""
+"""Tests of mmrf_cli.sim.world: resting blocks, measuring, snapshots, friction grasps."""
 
 from __future__ import annotations
 
@@ -10,20 +10,15 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-import mmrf_cli.state_evaluator as state_evaluator
+import mmrf_cli.components.state_evaluator as state_evaluator
+from mmrf_cli.core.geometry import grasp_yaw, gripper_yaw, quaternion_yaw, top_down_orientation
+from mmrf_cli.core.panda import FINGER_OPEN, HOME_Q
+from mmrf_cli.core.predicates import Fact
 from mmrf_cli.errors import MmrfError, UnknownNameError
-from mmrf_cli.kinematics import (
-    FINGER_OPEN,
-    HOME_Q,
-    grasp_yaw,
-    gripper_yaw,
-    quaternion_yaw,
-    top_down_orientation,
-)
-from mmrf_cli.planning_world import PlanningWorld
-from mmrf_cli.scenario import COLORS, Block, Fact, Region, Scenario, Sensing
-from mmrf_cli.scene import bullet
-from mmrf_cli.world import World
+from mmrf_cli.scenario import COLORS, Block, Region, Scenario, Sensing
+from mmrf_cli.sim.client import bullet
+from mmrf_cli.sim.planning_world import PlanningWorld
+from mmrf_cli.sim.world import World
 
 STACK = Scenario(
     name="stack",

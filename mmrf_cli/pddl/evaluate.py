@@ -34,7 +34,7 @@ State = frozenset[GroundAtom]
 Binding = Mapping[str, str]
 
 
-class World:
+class Interpretation:
     """The objects of a problem and the rules to evaluate formulas over them.
 
     Args:

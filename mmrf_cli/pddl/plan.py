@@ -16,7 +16,7 @@ from pathlib import Path
 from typing import NamedTuple
 
 from mmrf_cli.errors import Finding, did_you_mean
-from mmrf_cli.pddl.evaluate import World
+from mmrf_cli.pddl.evaluate import Interpretation
 from mmrf_cli.pddl.model import Domain, Problem
 from mmrf_cli.pddl.signature import Signature
 
@@ -135,7 +135,7 @@ def replay(
         The outcome; never raises.
     """
     sig = signature or Signature.of(domain)
-    world = World(sig, problem)
+    world = Interpretation(sig, problem)
     actions = {a.name: a for a in domain.actions}
     uses_costs = any(f.name == "total-cost" for f in domain.functions)
     state = world.initial_state(problem)

@@ -12,10 +12,10 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from mmrf_cli.core.predicates import PREDICATE_SIGNATURES, SOLVER_PREDICATES, normalize_predicate
+from mmrf_cli.core.subtask import SUBTASK_TYPES
 from mmrf_cli.errors import Finding
 from mmrf_cli.pddl.model import Domain
-from mmrf_cli.predicates import PREDICATE_SIGNATURES, SOLVER_PREDICATES, normalize_predicate
-from mmrf_cli.subtask import SUBTASK_TYPES
 
 
 def subtask_type_of(action: str) -> str | None:

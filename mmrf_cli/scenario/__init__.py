@@ -4,6 +4,7 @@
 ``from mmrf_cli.scenario.loader import load_scenario`` to read a file.
 """
 
+from mmrf_cli.core.predicates import Fact
 from mmrf_cli.scenario.records import (
     COLORS,
     ROBOT_MODELS,
@@ -11,7 +12,6 @@ from mmrf_cli.scenario.records import (
     ActionKind,
     Block,
     Clock,
-    Fact,
     Interference,
     Limits,
     Region,

@@ -122,7 +122,7 @@ def dump_scenario(scenario: Scenario, *, base: Path | None = None) -> str:
     Returns:
         The YAML text; ``source`` is not part of it (it is where a text was read from).
     """
-    from mmrf_cli.scenario.loader import DEFAULT_DOMAIN
+    from mmrf_cli.scenario.records import DEFAULT_DOMAIN
 
     s = scenario
     if base is None and s.source is not None:

@@ -8,9 +8,8 @@ Goal predicates are the State Evaluator's (:data:`PREDICATE_SIGNATURES`), writte
 
 from __future__ import annotations
 
+from mmrf_cli.core.predicates import PREDICATE_SIGNATURES, Fact, normalize_predicate
 from mmrf_cli.errors import did_you_mean
-from mmrf_cli.predicates import PREDICATE_SIGNATURES, normalize_predicate
-from mmrf_cli.scenario import Fact
 from mmrf_cli.scenario.names import Names, form
 from mmrf_cli.scenario.yaml_lines import Fields, describe
 

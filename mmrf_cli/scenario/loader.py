@@ -25,13 +25,12 @@ from mmrf_cli.scenario.geometry import off_table
 from mmrf_cli.scenario.goal import GoalReader
 from mmrf_cli.scenario.layout import LayoutReader
 from mmrf_cli.scenario.names import Names
-from mmrf_cli.scenario.timeline import TimelineReader
+from mmrf_cli.scenario.records import DEFAULT_DOMAIN
+from mmrf_cli.scenario.timeline_reader import TimelineReader
 from mmrf_cli.scenario.yaml_lines import Fields, YamlDocument, read_yaml
 
 __all__ = ["DEFAULT_DOMAIN", "dump_scenario", "load_scenario", "parse_scenario"]
 
-#: The project's blocks domain (the file is written with the PDDL domains; it may not exist yet).
-DEFAULT_DOMAIN: Path = Path(__file__).resolve().parents[2] / "pddl" / "blocks.pddl"
 
 TOP_KEYS = (
     "name",

@@ -9,9 +9,9 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
+from mmrf_cli.core.subtask import SUBTASK_TYPES, SubtaskRef, SubtaskType
 from mmrf_cli.errors import did_you_mean
 from mmrf_cli.scenario.yaml_lines import Fields, describe
-from mmrf_cli.subtask import SUBTASK_TYPES, SubtaskRef, SubtaskType
 
 #: The table as a surface a subtask or predicate may name.
 TABLE = "table"

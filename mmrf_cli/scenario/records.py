@@ -11,7 +11,8 @@ from dataclasses import dataclass, field
 from enum import Enum
 from pathlib import Path
 
-from mmrf_cli.subtask import SubtaskRef
+from mmrf_cli.core.predicates import Fact
+from mmrf_cli.core.subtask import SubtaskRef
 
 #: Named colours a block or region may use, as RGBA in [0, 1].
 COLORS: dict[str, tuple[float, float, float, float]] = {
@@ -118,17 +119,6 @@ class Region:
         """Whether (x, y) lies inside the region, at least ``margin`` [m] inside its edge."""
         hx, hy = self.size[0] / 2 - margin, self.size[1] / 2 - margin
         return abs(x - self.center[0]) <= hx and abs(y - self.center[1]) <= hy
-
-
-@dataclass(frozen=True)
-class Fact:
-    """A ground logic fact, e.g. ``on green red`` is ``Fact("on", ("green", "red"))``."""
-
-    predicate: str
-    args: tuple[str, ...] = ()
-
-    def __str__(self) -> str:
-        return " ".join((self.predicate, *self.args))
 
 
 class TriggerKind(str, Enum):
@@ -311,3 +301,7 @@ class Scenario:
                 x, y, z = out[below.name]
                 out[b.name] = (x, y, z + below.size / 2 + b.size / 2)
         return out
+
+
+#: The project's blocks domain (the file is written with the PDDL domains; it may not exist yet).
+DEFAULT_DOMAIN: Path = Path(__file__).resolve().parents[2] / "pddl" / "blocks.pddl"

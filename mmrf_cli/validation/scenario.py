@@ -5,8 +5,8 @@ from __future__ import annotations
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from mmrf_cli.core.predicates import normalize_predicate
 from mmrf_cli.errors import Finding, ScenarioError, did_you_mean
-from mmrf_cli.predicates import normalize_predicate
 from mmrf_cli.scenario.loader import load_scenario
 from mmrf_cli.validation.report import FileReport, blocking
 

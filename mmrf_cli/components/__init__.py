@@ -1,0 +1,3 @@
+"""The paper's five components: TAMP Solver, Subtask Scheduler, Subtask Planner, Robot Controller
+and State Evaluator.
+"""

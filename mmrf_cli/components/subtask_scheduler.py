@@ -1,0 +1,432 @@
+"""Subtask Scheduler (paper, Section III-B): (L_curr, L_goal, P_n) -> actual plan P_a or None.
+
+An actual plan ``P_a = (t_1, ..., t_m)`` draws its subtasks from the nominal plan ``P_n``, each
+at most once, and satisfies the paper's constraint (5): ``L_P`` of ``t_{i+1}`` is a subset of
+``L_curr`` united with ``L_E`` of ``t_1..t_i``, and ``L_goal`` a subset of the union over the
+whole plan. Two schedulers are registered in :data:`SCHEDULERS`:
+
+- ``paper``: Algorithm 1 exactly (:func:`refine_paper`). It scans ``P_n`` from its end for the
+  first subtask whose ``L_P`` holds in the cumulative state, takes it, adds its ``L_E`` (add-only:
+  nothing is ever deleted) and scans again. Fast, but not the shortest plan in general, and its
+  plan need not run in order: add-only, ``hand-empty`` stays true after a ``pick``. With the
+  ``L_P`` of :mod:`mmrf_cli.logic.subtask_logic` (``move_free b`` needs only ``hand-empty``) it
+  starts with the last block of ``P_n`` even when nothing interfered.
+- ``optimal`` (beyond the paper: its future work): the shortest plan drawn from ``P_n`` that is
+  valid with delete effects (:func:`refine_optimal`): each ``L_P`` holds in the state the full
+  PDDL successor (:func:`~mmrf_cli.logic.subtask_logic.apply_symbolic`) of the subtasks before it
+  leaves, starting from ``L_curr`` plus the ``clear`` facts the TAMP Solver would state. Like
+  Algorithm 1 it uses each nominal subtask at most once: ``P_a`` hands the Subtask Planner the
+  very records of ``P_n`` (their params and motions), and one record twice would be ambiguous.
+  Among plans of one length it keeps the rest of ``P_n`` (so with no interference ``P_a`` is
+  ``P_n``, and after k subtasks ``P_n[k:]``). The search is bounded: past its node limit it
+  returns the best valid plan it knows (the rest of ``P_n`` or Algorithm 1's plan, when valid),
+  else Algorithm 1's plan, and says so (:attr:`ScheduleResult.fallback`).
+
+Relation of the two. When the paper's plan is valid with deletes, the optimal one is never
+longer: the paper's plan bounds the search. When it is not valid, Algorithm 1 counted as done
+what deletes undo (a ``move_hold`` moved the gripper away, a ``pick`` emptied the hand), so the
+optimal plan may be longer, or None when no order of ``P_n``'s subtasks reaches the goal with
+deletes (the TAMP Solver must replan). When Algorithm 1 finds no plan, neither does the optimal
+scheduler: deletes only make less reachable. Both check only ``L_P`` (State Evaluator
+predicates), never ``clear``: the geometry must find what stands on a target, as the paper's
+heavy interference needs. ``full_preconditions=True`` makes the optimal scheduler check the
+actions' whole PDDL preconditions instead.
+"""
+
+from __future__ import annotations
+
+import heapq
+import math
+import time
+from collections.abc import Callable, Collection, Iterable, Mapping, Sequence
+from dataclasses import dataclass
+from enum import Enum
+from typing import TYPE_CHECKING, Any, NamedTuple
+
+from mmrf_cli.core.predicates import (
+    PREDICATE_SIGNATURES,
+    SOLVER_PREDICATES,
+    Fact,
+    normalize_predicate,
+)
+from mmrf_cli.core.subtask import Subtask
+from mmrf_cli.errors import MmrfError, UnknownNameError
+from mmrf_cli.logic.schedule_search import DeleteSearch
+
+if TYPE_CHECKING:
+    from mmrf_cli.pddl.model import Domain
+
+#: Nodes the optimal search expands at most (about 40 ms at 20 subtasks, 3 s at 100).
+DEFAULT_MAX_NODES = 1000
+DEFAULT_SCHEDULER = "paper"
+
+
+class ScheduleStatus(str, Enum):
+    """Outcome of a refine."""
+
+    FOUND = "found"  # a non-empty actual plan
+    GOAL_REACHED = "goal-reached"  # the goal holds already: the plan is empty
+    STUCK = "stuck"  # no plan from P_n reaches the goal: the TAMP Solver must replan
+
+
+@dataclass(frozen=True, eq=False)
+class ScheduleResult:
+    """What a refine returned.
+
+    Attributes:
+        status: the outcome.
+        plan: the actual plan P_a, records of P_n in execution order; None when STUCK.
+        time: wall time of the refine [s].
+        scheduler: the name of the scheduler used.
+        missing: for STUCK, the goal facts no plan from P_n reaches, sorted.
+        reason: for STUCK or a fallback, why, for the log.
+        nodes: search nodes expanded (``optimal``; 0 for ``paper``).
+        fallback: the optimal search stopped at its node limit; the plan is the best it knew
+            (``reason`` says which), maybe not the shortest.
+    """
+
+    status: ScheduleStatus
+    plan: tuple[Subtask, ...] | None
+    time: float
+    scheduler: str
+    missing: tuple[Fact, ...] = ()
+    reason: str = ""
+    nodes: int = 0
+    fallback: bool = False
+
+
+class Schedule(NamedTuple):
+    """What a scheduler function computes: the result without status and timing."""
+
+    plan: tuple[Subtask, ...] | None
+    missing: frozenset[Fact] = frozenset()
+    reason: str = ""
+    nodes: int = 0
+    fallback: bool = False
+
+
+#: (checked L_curr, checked L_goal, P_n, domain or None, options) -> schedule.
+SchedulerFunction = Callable[
+    [frozenset[Fact], frozenset[Fact], tuple[Subtask, ...], "Domain | None", Mapping[str, Any]],
+    Schedule,
+]
+
+
+@dataclass(frozen=True)
+class SchedulerSpec:
+    """A registered scheduler.
+
+    Attributes:
+        run: computes the schedule from checked input.
+        needs_domain: whether it needs the parsed PDDL domain.
+        summary: one line for help texts and logs.
+    """
+
+    run: SchedulerFunction
+    needs_domain: bool
+    summary: str
+
+
+# -- input checks ------------------------------------------------------------------------------
+
+
+def _facts(facts: Iterable[Fact], what: str) -> frozenset[Fact]:
+    """``facts`` with canonical predicate names, each a State Evaluator predicate of its arity."""
+    out = []
+    for f in facts:
+        if not isinstance(f, Fact):
+            raise MmrfError(f"{what} holds {f!r}, not a Fact (e.g. Fact('on', ('green', 'red')))")
+        name = f.predicate
+        if name not in PREDICATE_SIGNATURES:
+            name = normalize_predicate(name)
+            if name in SOLVER_PREDICATES:
+                raise MmrfError(
+                    f"{f} in {what}: {name!r} is the solver's own predicate; give State "
+                    f"Evaluator facts only (valid: {', '.join(sorted(PREDICATE_SIGNATURES))})"
+                )
+            if name not in PREDICATE_SIGNATURES:
+                error = UnknownNameError("predicate", f.predicate, PREDICATE_SIGNATURES)
+                raise MmrfError(f"{f} in {what}: {error}")
+            f = Fact(name, tuple(f.args))
+        params = PREDICATE_SIGNATURES[name]
+        if len(f.args) != len(params):
+            shape = " ".join(f"<{t}>" for t in params) or "no arguments"
+            raise MmrfError(
+                f"{f} in {what}: {name} takes {len(params)} argument(s) ({shape}), "
+                f"got {len(f.args)}"
+            )
+        out.append(f)
+    return frozenset(out)
+
+
+def _check(
+    current: Iterable[Fact], goal: Collection[Fact], nominal: Sequence[Subtask]
+) -> tuple[frozenset[Fact], frozenset[Fact], tuple[Subtask, ...]]:
+    plan = tuple(nominal)
+    seen: set[int] = set()
+    for i, st in enumerate(plan, start=1):
+        if not isinstance(st, Subtask):
+            raise MmrfError(f"nominal plan step {i} is {st!r}, not a Subtask")
+        if id(st) in seen:
+            raise MmrfError(
+                f"nominal plan step {i} ({st}) is the same record as an earlier step; give "
+                "each step its own Subtask (as subtasks_of does)"
+            )
+        seen.add(id(st))
+    return _facts(current, "L_curr"), _facts(goal, "the goal"), plan
+
+
+def _options(max_nodes: int, full_preconditions: bool) -> dict[str, Any]:
+    if isinstance(max_nodes, bool) or not isinstance(max_nodes, int) or max_nodes < 1:
+        raise MmrfError(f"max_nodes must be a whole number >= 1, got {max_nodes!r}")
+    return {"max_nodes": max_nodes, "full_preconditions": bool(full_preconditions)}
+
+
+# -- Algorithm 1 ---------------------------------------------------------------------------------
+
+
+def refine_paper(
+    current: Iterable[Fact], goal: Collection[Fact], nominal: Sequence[Subtask]
+) -> tuple[Subtask, ...] | None:
+    """The paper's Algorithm 1: an actual plan from ``nominal``, or None.
+
+    Args:
+        current: L_curr, State Evaluator facts.
+        goal: L_goal (predicate names in any spelling ``normalize_predicate`` accepts).
+        nominal: P_n, in order.
+
+    Returns:
+        The actual plan (records of ``nominal``), empty when the goal holds already, None when
+        a scan finds no subtask whose L_P holds before the goal does.
+
+    Raises:
+        MmrfError: a fact of an unknown predicate or of the wrong arity, or a bad nominal plan.
+    """
+    return _paper(*_check(current, goal, nominal))[0]
+
+
+def _paper(
+    current: frozenset[Fact], goal: frozenset[Fact], nominal: tuple[Subtask, ...]
+) -> tuple[tuple[Subtask, ...] | None, set[Fact]]:
+    """Algorithm 1 and its last L_cumu.
+
+    A scan of P_temp (P_n reversed, taken subtasks removed) stops at the untaken subtask of
+    highest index whose L_P holds. Each subtask counts its L_P facts not yet in L_cumu, and a
+    max-heap holds the indices whose count is 0; L_cumu only grows, so a subtask once ready
+    stays ready, and popping the heap is the scan. O((n + sum |L_P|) log n) instead of O(n^2).
+    """
+    cumu = set(current)
+    need = set(goal - cumu)
+    if not need:
+        return (), cumu
+    missing = [0] * len(nominal)
+    waiting: dict[Fact, list[int]] = {}
+    ready = []
+    for i, st in enumerate(nominal):
+        m = 0
+        for f in st.pre:
+            if f not in cumu:
+                m += 1
+                waiting.setdefault(f, []).append(i)
+        missing[i] = m
+        if not m:
+            ready.append(-i)
+    heapq.heapify(ready)
+    plan = []
+    while ready:
+        st = nominal[-heapq.heappop(ready)]
+        plan.append(st)
+        for f in st.eff:
+            if f in cumu:
+                continue
+            cumu.add(f)
+            need.discard(f)
+            for j in waiting.pop(f, ()):
+                missing[j] -= 1
+                if not missing[j]:
+                    heapq.heappush(ready, -j)
+        if not need:
+            return tuple(plan), cumu
+    return None, cumu
+
+
+def _run_paper(
+    current: frozenset[Fact],
+    goal: frozenset[Fact],
+    nominal: tuple[Subtask, ...],
+    domain: Domain | None,
+    options: Mapping[str, Any],
+) -> Schedule:
+    plan, cumu = _paper(current, goal, nominal)
+    if plan is None:
+        return Schedule(None, goal - cumu, _unreached(goal - cumu))
+    return Schedule(plan)
+
+
+def _unreached(missing: frozenset[Fact]) -> str:
+    return (
+        f"no subtask of the nominal plan makes {', '.join(sorted(map(str, missing)))} hold "
+        "from the current state"
+    )
+
+
+# -- the shortest plan valid with deletes ------------------------------------------------------
+
+
+def refine_optimal(
+    current: Iterable[Fact],
+    goal: Collection[Fact],
+    nominal: Sequence[Subtask],
+    *,
+    domain: Domain,
+    max_nodes: int = DEFAULT_MAX_NODES,
+    full_preconditions: bool = False,
+) -> tuple[Subtask, ...] | None:
+    """The shortest actual plan from ``nominal`` that is valid with delete effects, or None.
+
+    Args:
+        current: L_curr, State Evaluator facts.
+        goal: L_goal.
+        nominal: P_n, in order; its L_P and L_E those of ``domain`` (as ``subtasks_of`` makes).
+        domain: the parsed PDDL domain the subtasks ground.
+        max_nodes: search nodes to expand at most; past it the best valid plan known is
+            returned (the rest of ``nominal`` or Algorithm 1's plan), else Algorithm 1's plan
+            (:class:`SubtaskScheduler` says so in its result).
+        full_preconditions: check each action's whole PDDL precondition (``clear`` included)
+            instead of its L_P alone.
+
+    Raises:
+        MmrfError: bad facts, a bad nominal plan or a bad ``max_nodes``.
+    """
+    checked = _check(current, goal, nominal)
+    return _run_optimal(*checked, domain, _options(max_nodes, full_preconditions)).plan
+
+
+def _run_optimal(
+    current: frozenset[Fact],
+    goal: frozenset[Fact],
+    nominal: tuple[Subtask, ...],
+    domain: Domain | None,
+    options: Mapping[str, Any],
+) -> Schedule:
+    if domain is None:
+        raise MmrfError("the optimal scheduler needs the PDDL domain (domain=parse(text).domain)")
+    paper, cumu = _paper(current, goal, nominal)
+    if paper == ():
+        return Schedule(())
+    search = DeleteSearch(domain, current, goal, nominal, options["full_preconditions"])
+    if paper is None and search.relaxation_is_sound:
+        # Algorithm 1 fails only when the add-only closure misses the goal; deletes reach less.
+        return Schedule(None, goal - cumu, _unreached(goal - cumu))
+    # The best valid plan known: the rest of P_n (preferred on ties), or Algorithm 1's.
+    known = [("the rest of the nominal plan", search.nominal_suffix())]
+    if paper is not None and search.is_valid(paper):
+        known.append(("Algorithm 1's plan", paper))
+    known = [(what, plan) for what, plan in known if plan is not None]
+    best = min(known, key=lambda k: len(k[1])) if known else None
+    found = search.run(len(best[1]) - 1 if best else math.inf, options["max_nodes"])
+    if found.plan is not None:
+        return Schedule(found.plan, nodes=found.nodes)
+    if not found.overflow:
+        if best is not None:
+            return Schedule(best[1], nodes=found.nodes)
+        together = ", ".join(sorted(map(str, found.missing)))
+        return Schedule(
+            None,
+            found.missing,
+            "no order of the nominal plan's subtasks reaches the goal with delete effects"
+            + (f" ({together} never holds)" if together else ""),
+            found.nodes,
+        )
+    why = f"the search stopped at its limit of {found.nodes} nodes"
+    if best is not None:
+        why += f"; the plan is {best[0]}, valid with delete effects but maybe not the shortest"
+        return Schedule(best[1], reason=why, nodes=found.nodes, fallback=True)
+    if paper is None:
+        return Schedule(None, found.missing, why, found.nodes)
+    why += "; the plan is Algorithm 1's, though it is not valid with delete effects"
+    return Schedule(paper, reason=why, nodes=found.nodes, fallback=True)
+
+
+SCHEDULERS: dict[str, SchedulerSpec] = {
+    "paper": SchedulerSpec(_run_paper, False, "Algorithm 1 of the paper (add-only, fast)"),
+    "optimal": SchedulerSpec(
+        _run_optimal, True, "shortest plan from P_n valid with delete effects (bounded search)"
+    ),
+}
+
+
+class SubtaskScheduler:
+    """Refines actual plans from nominal ones with a registered scheduler.
+
+    Args:
+        name: a key of :data:`SCHEDULERS`.
+        domain: the parsed PDDL domain (needed by ``optimal``).
+        max_nodes: the optimal search's node limit.
+        full_preconditions: whether ``optimal`` checks whole PDDL preconditions, not only L_P.
+
+    Raises:
+        UnknownNameError: an unknown scheduler name.
+        MmrfError: a scheduler that needs the domain without one, or a bad ``max_nodes``.
+    """
+
+    def __init__(
+        self,
+        name: str = DEFAULT_SCHEDULER,
+        *,
+        domain: Domain | None = None,
+        max_nodes: int = DEFAULT_MAX_NODES,
+        full_preconditions: bool = False,
+    ) -> None:
+        spec = SCHEDULERS.get(name)
+        if spec is None:
+            raise UnknownNameError("scheduler", name, SCHEDULERS)
+        if spec.needs_domain and domain is None:
+            raise MmrfError(
+                f"scheduler {name!r} needs the PDDL domain (pass domain=parse(text).domain)"
+            )
+        self.name = name
+        self.domain = domain
+        self._spec = spec
+        self._options = _options(max_nodes, full_preconditions)
+        self._last: tuple[tuple[object, ...], Schedule] | None = None
+
+    def refine(
+        self, current: Iterable[Fact], goal: Collection[Fact], nominal: Sequence[Subtask]
+    ) -> ScheduleResult:
+        """Refines the actual plan P_a.
+
+        Args:
+            current: L_curr, State Evaluator facts.
+            goal: L_goal.
+            nominal: P_n, in order.
+
+        Returns:
+            The result; STUCK (the TAMP Solver should replan) is a status, not an exception.
+
+        Raises:
+            MmrfError: a fact of an unknown predicate or of the wrong arity, or a bad nominal
+                plan.
+        """
+        t0 = time.perf_counter()
+        checked = _check(current, goal, nominal)
+        # Called every control cycle, mostly with an unchanged logic state: keep the last answer.
+        if self._last is not None and self._last[0] == checked:
+            s = self._last[1]
+        else:
+            s = self._spec.run(*checked, self.domain, self._options)
+            self._last = (checked, s)
+        if s.plan is None:
+            status = ScheduleStatus.STUCK
+        else:
+            status = ScheduleStatus.FOUND if s.plan else ScheduleStatus.GOAL_REACHED
+        return ScheduleResult(
+            status,
+            s.plan,
+            time.perf_counter() - t0,
+            self.name,
+            tuple(sorted(s.missing, key=lambda f: (f.predicate, f.args))),
+            s.reason,
+            s.nodes,
+            s.fallback,
+        )

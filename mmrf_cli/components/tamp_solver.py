@@ -1,0 +1,393 @@
+"""TAMP Solver (paper, Section III-A): (state, goal, previous plan) -> nominal plan P_n.
+
+A stream-based solver in the spirit of PDDLStream, on Fast Downward and OMPL:
+
+1. Symbolic search (Fast Downward) from the current logic state plus the solver's own facts
+   (``clear``, ``obstructs``) gives a skeleton of ground actions, turned into subtasks with
+   their L_P and L_E.
+2. Binding samples each subtask's object-centric params (grasps, relative placements) and
+   plans its target, motion and end state in order, each start the end of the one before
+   (the same f_target and pi_n the Subtask Planner uses). A failed sample is resampled; a
+   subtask whose geometry finds another block in the way feeds back into the search: the fact
+   ``obstructs x s`` is added and the next search plans to move x first.
+3. The plan is checked independently (:mod:`mmrf_cli.skills.plan_check`) before it is returned.
+
+Given the previous plan, the solver first reuses its skeleton when it still reaches the goal
+from the current logic state (no search at all), and its params and still-valid motions
+(Garrett et al. 2020), so replanning after a slight displacement is much cheaper than cold.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass, replace
+from enum import Enum
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from mmrf_cli.core.predicates import Fact
+from mmrf_cli.core.subtask import Grasp, PlanState, Subtask
+from mmrf_cli.errors import MmrfError, PddlError
+from mmrf_cli.logic import symbolic
+from mmrf_cli.logic.problem import make_problem
+from mmrf_cli.logic.subtask_logic import apply_symbolic, regress_preconditions, subtasks_of
+from mmrf_cli.motion.motion_planner import MotionPlanner
+from mmrf_cli.sim.planning_world import PlanningWorld
+from mmrf_cli.skills.binding import Binder, BindFailure
+from mmrf_cli.skills.plan_check import PlanCheck, check_plan
+from mmrf_cli.skills.skill_set import Skills
+
+if TYPE_CHECKING:
+    from mmrf_cli.core.state import NumericState
+    from mmrf_cli.pddl.model import Domain
+    from mmrf_cli.scenario import Scenario
+
+#: Searches of one solve at most (each adds what the geometry found in the way).
+MAX_SEARCHES = 8
+
+
+class TampStatus(str, Enum):
+    """Outcome of a TAMP solve."""
+
+    SOLVED = "solved"
+    UNREACHABLE = "unreachable"  # no symbolic plan reaches the goal
+    INFEASIBLE = "infeasible"  # plans exist symbolically but none could be bound geometrically
+    TIMEOUT = "timeout"
+    ERROR = "error"  # the symbolic planner failed (Fast Downward's reason in ``reason``)
+
+
+@dataclass(frozen=True, eq=False)
+class TampResult:
+    """What a TAMP solve returned.
+
+    Attributes:
+        status: the outcome.
+        plan: the nominal plan P_n, every subtask with params, motion and end state (SOLVED).
+        reason: for a failure, why, naming the subtask and the level.
+        time: wall time of the solve [s].
+        search_time: of it, time in symbolic search [s].
+        searches: symbolic searches run (0 when the previous skeleton was reused).
+        solver_facts: the facts the geometry added (``obstructs x s``).
+        reused_params: subtasks whose params came from the previous plan.
+        reused_motions: subtasks whose motion came from the previous plan.
+        check: the independent check of the returned plan.
+    """
+
+    status: TampStatus
+    plan: tuple[Subtask, ...] = ()
+    reason: str = ""
+    time: float = 0.0
+    search_time: float = 0.0
+    searches: int = 0
+    solver_facts: frozenset[Fact] = frozenset()
+    reused_params: int = 0
+    reused_motions: int = 0
+    check: PlanCheck | None = None
+
+    @property
+    def solved(self) -> bool:
+        """Whether a plan was found."""
+        return self.status is TampStatus.SOLVED
+
+
+class TampSolver:
+    """Plans nominal subtask plans for one scenario.
+
+    Args:
+        scenario: the scene and its domain.
+        world: the planning world to check geometry in.
+        search: Fast Downward configuration (a key of :data:`mmrf_cli.logic.symbolic.SEARCHES`).
+        planner: OMPL planner for the motions.
+        seed: seed of every sampler.
+        motion_budget: time budget of one motion [s].
+    """
+
+    def __init__(
+        self,
+        scenario: Scenario,
+        world: PlanningWorld,
+        *,
+        search: str = "optimal",
+        planner: str = "rrtconnect",
+        seed: int = 0,
+        motion_budget: float = 1.0,
+    ) -> None:
+        if search not in symbolic.SEARCHES:
+            from mmrf_cli.errors import UnknownNameError
+
+            raise UnknownNameError("search configuration", search, symbolic.SEARCHES)
+        self.scenario = scenario
+        self.world = world
+        self.search = search
+        self.seed = seed
+        self.domain_text, self.domain = read_domain(scenario.domain)
+        self.motion = MotionPlanner(world, seed=seed)
+        self.skills = Skills(scenario, world, self.motion, planner=planner, budget=motion_budget)
+        self.binder = Binder(scenario, self.skills, np.random.default_rng(seed))
+
+    def solve(
+        self,
+        start: PlanState,
+        logic: frozenset[Fact],
+        goal: Sequence[Fact] | None = None,
+        previous: Sequence[Subtask] = (),
+        *,
+        budget: float = 20.0,
+    ) -> TampResult:
+        """Plans from ``start`` to ``goal``.
+
+        Args:
+            start: the numeric state chi_curr as planning sees it.
+            logic: the logic state L_curr (State Evaluator facts).
+            goal: the goal facts (default: the scenario's).
+            previous: the previous plan's remaining subtasks, to reuse.
+            budget: wall-clock limit [s].
+
+        Returns:
+            The result; failures are statuses with a reason, not exceptions.
+        """
+        if not budget > 0:
+            raise MmrfError(f"budget must be > 0 s, got {budget!r}")
+        missing = set(self.scenario.start_positions()) - set(start.poses)
+        if missing:
+            raise MmrfError(f"start state lacks the pose of {', '.join(sorted(missing))}")
+        return self._solve(start, logic, tuple(goal or self.scenario.goal), tuple(previous), budget)
+
+    # -- the loop --------------------------------------------------------------------------
+
+    def _solve(
+        self,
+        start: PlanState,
+        logic: frozenset[Fact],
+        goal: tuple[Fact, ...],
+        previous: tuple[Subtask, ...],
+        budget: float,
+    ) -> TampResult:
+        t0 = time.perf_counter()
+        solver_facts: set[Fact] = set()
+        search_time, searches = 0.0, 0
+        skeleton = self._reusable_skeleton(logic, goal, previous)
+        problem_init = _with_solver_facts(logic, self.scenario)
+        last = "no plan"
+        while True:
+            left = budget - (time.perf_counter() - t0)
+            if left <= 0:
+                return TampResult(
+                    TampStatus.TIMEOUT,
+                    reason=f"no plan within {budget:g} s: {last}",
+                    time=time.perf_counter() - t0,
+                    search_time=search_time,
+                    searches=searches,
+                    solver_facts=frozenset(solver_facts),
+                )
+            if skeleton is None:
+                if searches >= MAX_SEARCHES:
+                    return self._fail(
+                        TampStatus.INFEASIBLE, last, t0, search_time, searches, solver_facts
+                    )
+                problem = make_problem(
+                    self.domain,
+                    [b.name for b in self.scenario.blocks],
+                    [r.name for r in self.scenario.regions],
+                    logic,
+                    goal,
+                    frozenset(solver_facts),
+                )
+                problem_init = problem.init
+                found = symbolic.solve(
+                    self.domain_text, problem.to_pddl(), search=self.search, timeout=max(left, 0.5)
+                )
+                search_time += found.time
+                searches += 1
+                if not found.solved:
+                    status = {
+                        symbolic.SearchStatus.UNSOLVABLE: TampStatus.UNREACHABLE,
+                        symbolic.SearchStatus.TIMEOUT: TampStatus.TIMEOUT,
+                    }.get(found.status, TampStatus.ERROR)
+                    why = found.reason
+                    if solver_facts:
+                        why += " (given " + ", ".join(sorted(map(str, solver_facts))) + ")"
+                    return self._fail(
+                        status, f"symbolic level: {why}", t0, search_time, searches, solver_facts
+                    )
+                skeleton = subtasks_of(self.domain, found.plan)
+            old = {(st.type, st.args): st for st in previous}
+            priors = [old.get((st.type, st.args)) for st in skeleton]
+            bound = self.binder.bind(skeleton, start, priors, t0 + budget)
+            if isinstance(bound, BindFailure):
+                st = skeleton[bound.index] if bound.index < len(skeleton) else None
+                last = (
+                    f"subtask {bound.index + 1} ({st}) infeasible at motion level: {bound.reason}"
+                )
+                new = {Fact("obstructs", (x, bound.surface)) for x in bound.obstructing}
+                if not new or new <= solver_facts:
+                    return self._fail(
+                        TampStatus.INFEASIBLE, last, t0, search_time, searches, solver_facts
+                    )
+                solver_facts |= new
+                skeleton = None
+                continue
+            plan = regress_preconditions(self.domain, bound.plan, goal, problem_init)
+            reused_params, reused_motions = bound.reused_params, bound.reused_motions
+            check = check_plan(self.domain, plan, logic, goal, world=self.world, start=start)
+            if not check.ok:
+                return self._fail(
+                    TampStatus.ERROR,
+                    "the plan failed its independent check: " + "; ".join(check.problems),
+                    t0,
+                    search_time,
+                    searches,
+                    solver_facts,
+                )
+            return TampResult(
+                TampStatus.SOLVED,
+                plan,
+                "",
+                time.perf_counter() - t0,
+                search_time,
+                searches,
+                frozenset(solver_facts),
+                reused_params,
+                reused_motions,
+                check,
+            )
+
+    def _fail(
+        self,
+        status: TampStatus,
+        reason: str,
+        t0: float,
+        search_time: float,
+        searches: int,
+        solver_facts: set[Fact],
+    ) -> TampResult:
+        return TampResult(
+            status,
+            (),
+            reason,
+            time.perf_counter() - t0,
+            search_time,
+            searches,
+            frozenset(solver_facts),
+        )
+
+    def _reusable_skeleton(
+        self, logic: frozenset[Fact], goal: tuple[Fact, ...], previous: tuple[Subtask, ...]
+    ) -> tuple[Subtask, ...] | None:
+        """The previous subtasks when they still reach the goal from ``logic``, else None."""
+        if not previous:
+            return None
+        facts = _with_solver_facts(logic, self.scenario)
+        for st in previous:
+            if not st.pre <= facts:
+                return None
+            facts = apply_symbolic(self.domain, facts, _ground(st))
+        if all(g in facts for g in goal):
+            return tuple(replace(st, motion=None, end=None) for st in previous)
+        return None
+
+
+def start_state(numeric: NumericState, logic: frozenset[Fact]) -> PlanState:
+    """chi_curr for planning: measured poses and joints, the held block's grasp as measured.
+
+    A block measured below the table top (sensor noise) is lifted onto it: no block can be
+    inside the table, and planning from such a pose would reject every grasp of it.
+    """
+    held = next((f.args[0] for f in logic if f.predicate == "holding"), None)
+    poses = {}
+    for i, name in enumerate(numeric.blocks):
+        x, y, z = map(float, numeric.positions[i])
+        if name != held:
+            z = max(z, float(numeric.sizes[i]) / 2)
+        poses[name] = ((x, y, z), tuple(map(float, numeric.orientations[i])))
+    grasp = Grasp.from_state(numeric, held) if held is not None else None
+    return PlanState(poses, tuple(map(float, numeric.q)), grasp)  # type: ignore[arg-type]
+
+
+def read_domain(path: Path) -> tuple[str, Domain]:
+    """The text and the parsed model of a PDDL domain; PddlError with the findings if invalid."""
+    from mmrf_cli.pddl.parser import parse
+
+    try:
+        text = Path(path).read_text()
+    except OSError as exc:
+        raise MmrfError(f"cannot read domain {path}: {exc.strerror}") from None
+    parsed = parse(text, Path(path))
+    errors = [f for f in parsed.findings if f.severity == "error"]
+    if parsed.domain is None or errors:
+        raise PddlError(errors or [])
+    return text, parsed.domain
+
+
+def _ground(st: Subtask) -> symbolic.GroundAction:
+    return symbolic.GroundAction(st.action, st.args)
+
+
+def _with_solver_facts(logic: frozenset[Fact], scenario: Scenario) -> frozenset[Fact]:
+    """``logic`` plus the ``clear`` facts the problem generator would state."""
+    covered = {f.args[1] for f in logic if f.predicate == "on"}
+    held = {f.args[0] for f in logic if f.predicate == "holding"}
+    clear = {Fact("clear", (b.name,)) for b in scenario.blocks if b.name not in covered | held}
+    clear |= {Fact("clear", (r.name,)) for r in scenario.regions}
+    return frozenset(logic | clear)
+
+
+@dataclass(frozen=True, eq=False)
+class ScenarioPlan:
+    """A nominal plan made for a scenario from its measured start.
+
+    Attributes:
+        result: the solver's result.
+        logic: the logic state it planned from.
+        events: descriptions of the interference applied before planning.
+        seed: the seed of the world (layout jitter, noise) and of the samplers.
+    """
+
+    result: TampResult
+    logic: frozenset[Fact]
+    events: tuple[str, ...]
+    seed: int
+
+
+def plan_scenario(
+    scenario: Scenario,
+    *,
+    seed: int | None = None,
+    search: str = "optimal",
+    planner: str = "rrtconnect",
+    start_events: bool = False,
+    budget: float = 20.0,
+) -> ScenarioPlan:
+    """Builds the scenario's world, measures its start state and plans from it.
+
+    Args:
+        scenario: the scenario.
+        seed: world and sampler seed (default: the scenario's).
+        search: Fast Downward configuration.
+        planner: OMPL planner.
+        start_events: apply the ``when: start`` interference before planning (so the plan
+            sees, e.g., stack_heavy's yellow block on red).
+        budget: the solve's wall-clock limit [s].
+    """
+    from mmrf_cli.components.state_evaluator import StateEvaluator
+    from mmrf_cli.scenario import TriggerKind
+    from mmrf_cli.sim.world import World
+
+    seed = scenario.seed if seed is None else seed
+    events: list[str] = []
+    with World(scenario, seed=seed) as world:
+        world.run(0.25)  # let the blocks settle on the table
+        if start_events:
+            for event in scenario.interference:
+                if event.when.kind is TriggerKind.START:
+                    events.append(world.apply(event.do))
+        numeric = world.numeric_state()
+    logic = StateEvaluator().evaluate(numeric)
+    with PlanningWorld(scenario, seed=seed) as pw:
+        pw.set_state(numeric)
+        solver = TampSolver(scenario, pw, search=search, planner=planner, seed=seed)
+        result = solver.solve(start_state(numeric, logic), logic, budget=budget)
+    return ScenarioPlan(result, logic, tuple(events), seed)

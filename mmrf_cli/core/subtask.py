@@ -1,0 +1,233 @@
+"""The subtask (paper, Section III-A): its types, its written form and its records.
+
+A subtask tau = (type, params, L_P, L_E, f_target, pi_n, u_n, chi_end). Here it is plain data:
+``Subtask`` holds type, objects, object-centric ``params``, ``pre`` (L_P), ``eff`` (L_E), the
+motion ``u_n`` and the end state ``chi_end`` (a ``PlanState``); f_target and pi_n are functions
+chosen by type (:mod:`mmrf_cli.skills.skill_set`). A subtask is written as its type and arguments,
+``pick blue`` or ``place green red``, in scenario triggers, tables and logs alike.
+
+This module imports neither numpy nor pybullet at run time, so loading scenarios stays light.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field, replace
+from enum import Enum
+from typing import TYPE_CHECKING, NamedTuple
+
+if TYPE_CHECKING:
+    import numpy as np
+
+    from mmrf_cli.core.geometry import Pose
+    from mmrf_cli.core.predicates import Fact
+    from mmrf_cli.core.state import NumericState
+
+
+class SubtaskType(str, Enum):
+    """The four subtask types shared by the stack and rearrange domains."""
+
+    MOVE_FREE = "move_free"
+    PICK = "pick"
+    MOVE_HOLD = "move_hold"
+    PLACE = "place"
+
+    @property
+    def arity(self) -> int:
+        """Number of object arguments in the written form (``place green red``: 2)."""
+        return _ARITY[self]
+
+
+_ARITY = {
+    SubtaskType.MOVE_FREE: 1,
+    SubtaskType.PICK: 1,
+    SubtaskType.MOVE_HOLD: 2,
+    SubtaskType.PLACE: 2,
+}
+
+SUBTASK_TYPES: tuple[str, ...] = tuple(t.value for t in SubtaskType)
+
+
+class SubtaskRef(NamedTuple):
+    """A subtask named by type and object arguments, e.g. ``place green red``."""
+
+    type: SubtaskType
+    args: tuple[str, ...]
+
+    def __str__(self) -> str:
+        return " ".join((self.type.value, *self.args))
+
+
+class Placement(NamedTuple):
+    """Where a block goes, relative to the surface it goes onto (^S T_B, object-centric).
+
+    The frame of a block surface is the block's own pose; that of a region its centre on the
+    table top, axes as the world's; that of the table its centre, likewise.
+
+    Attributes:
+        surface: a block, a region or ``table``.
+        position: (3,) block centre in the surface frame [m].
+        orientation: (4,) block orientation in the surface frame, quaternion (x, y, z, w).
+    """
+
+    surface: str
+    position: tuple[float, float, float]
+    orientation: tuple[float, float, float, float]
+
+
+@dataclass(frozen=True)
+class SubtaskParams:
+    """The object-centric numbers of a subtask: they stay right when objects move.
+
+    Attributes:
+        grasp: how the block sits in the gripper (pick, move_hold, place; and move_free, whose
+            approach pose is the grasp's, raised).
+        placement: where the block goes on its surface (move_hold, place).
+    """
+
+    grasp: Grasp | None = None
+    placement: Placement | None = None
+
+
+@dataclass(frozen=True, eq=False)
+class PlanState:
+    """The numeric state chi as planning sees it: a start or end state of a subtask.
+
+    Attributes:
+        poses: block name -> pose, every block of the scene.
+        q: (7,) arm joint angles [rad].
+        held: the block in the gripper and how it sits there, or None.
+    """
+
+    poses: Mapping[str, Pose]
+    q: tuple[float, ...]
+    held: Grasp | None = None
+
+    def moved(self, block: str, pose: Pose) -> PlanState:
+        """A copy with ``block`` at ``pose``."""
+        return replace(self, poses={**self.poses, block: pose})
+
+
+class GripperCommand(str, Enum):
+    """What the gripper does at the end of a motion segment."""
+
+    OPEN = "open"
+    CLOSE = "close"
+
+
+@dataclass(frozen=True, eq=False)
+class Segment:
+    """One joint-space path of a motion, the same block held all along.
+
+    Attributes:
+        path: (K, 7) waypoints [rad], K >= 2; straight joint-space lines join them.
+        held: the block carried along it, or None.
+        gripper: the gripper command at its end, or None.
+        kind: what the segment is for: "transit", "approach" or "retreat".
+    """
+
+    path: np.ndarray
+    held: Grasp | None = None
+    gripper: GripperCommand | None = None
+    kind: str = "transit"
+
+    @property
+    def length(self) -> float:
+        """Joint-space length: sum of the Euclidean waypoint distances [rad]."""
+        from mmrf_cli.core.path import path_length
+
+        return path_length(self.path)
+
+
+@dataclass(frozen=True, eq=False)
+class Motion:
+    """The nominal motion u_n of a subtask: its segments, in order.
+
+    Attributes:
+        segments: the joint paths, each with its held block and gripper command.
+        planning_time: wall time spent finding it [s].
+    """
+
+    segments: tuple[Segment, ...]
+    planning_time: float = 0.0
+
+    @property
+    def length(self) -> float:
+        """Joint-space length of all segments [rad]."""
+        return sum(s.length for s in self.segments)
+
+    @property
+    def start(self) -> np.ndarray:
+        """(7,) first configuration [rad]."""
+        return self.segments[0].path[0]
+
+    @property
+    def end(self) -> np.ndarray:
+        """(7,) last configuration [rad]."""
+        return self.segments[-1].path[-1]
+
+
+@dataclass(frozen=True, eq=False)
+class Subtask:
+    """A subtask of a plan.
+
+    Attributes:
+        type: one of the four subtask types.
+        args: its objects, e.g. ("green", "red") for ``place green red``.
+        action: the PDDL action it grounds (``place_in`` is a form of ``place``).
+        pre: L_P, the facts that must hold before it (State Evaluator predicates only).
+        eff: L_E, the facts it makes hold.
+        params: its object-centric numbers.
+        motion: u_n, once planned.
+        end: chi_end, the state it leaves, once planned.
+    """
+
+    type: SubtaskType
+    args: tuple[str, ...]
+    action: str
+    pre: frozenset[Fact] = frozenset()
+    eff: frozenset[Fact] = frozenset()
+    params: SubtaskParams = field(default_factory=SubtaskParams)
+    motion: Motion | None = None
+    end: PlanState | None = None
+
+    @property
+    def ref(self) -> SubtaskRef:
+        """The subtask's written form, ``place green red``."""
+        return SubtaskRef(self.type, self.args)
+
+    def __str__(self) -> str:
+        return str(self.ref)
+
+
+class Grasp(NamedTuple):
+    """How a held block sits in the gripper: its pose in the grasp-target (link 11) frame.
+
+    Attributes:
+        block: the held block.
+        position: (3,) block centre in the grasp-target frame [m].
+        orientation: (4,) block orientation in that frame, quaternion.
+    """
+
+    block: str
+    position: tuple[float, float, float]
+    orientation: tuple[float, float, float, float]
+
+    @classmethod
+    def from_state(cls, state: NumericState, block: str) -> Grasp:
+        """The grasp that holds ``block`` where ``state`` measures it relative to the gripper."""
+        from mmrf_cli.core.geometry import relative_pose
+
+        i = state.index(block)
+        pos, orn = relative_pose(
+            state.gripper_position,
+            state.gripper_orientation,
+            state.positions[i],
+            state.orientations[i],
+        )
+        return cls(block, tuple(map(float, pos)), tuple(map(float, orn)))  # type: ignore[arg-type]
+
+    @classmethod
+    def centered(cls, block: str) -> Grasp:
+        """A top-down grasp at the block's centre, its faces aligned with the fingers."""
+        return cls(block, (0.0, 0.0, 0.0), (1.0, 0.0, 0.0, 0.0))

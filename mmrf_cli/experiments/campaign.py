@@ -1,0 +1,389 @@
+"""Campaigns: frameworks x scenarios x trials, run as independent episodes (DESIGN.md).
+
+An episode is a pure job, (scenario, framework, seed) -> result record. A campaign runs its jobs
+in a local process pool and appends each finished record as one JSON line to
+``DIR/episodes.jsonl``; a campaign started again over the same directory runs only the episodes
+it does not find there, so an interrupted one resumes where it stopped. A record matches a job
+when the scenario file's content, the framework, the seed and the clock are the same: editing a
+scenario or changing the clock runs its episodes again.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import itertools
+import json
+import multiprocessing
+import os
+import signal
+import time
+from collections.abc import Callable, Sequence
+from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
+from concurrent.futures.process import BrokenProcessPool
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, NamedTuple
+
+from mmrf_cli.errors import MmrfError, UnknownNameError
+from mmrf_cli.loop.frameworks import FRAMEWORKS
+from mmrf_cli.scenario import Clock
+
+#: The paper's experiment (Section IV): two domains x three interference levels.
+PAPER_CONDITIONS: tuple[str, ...] = tuple(
+    f"{domain}_{level}"
+    for domain in ("stack", "rearrange")
+    for level in ("slight", "middle", "heavy")
+)
+#: The frameworks of the paper's Table I.
+PAPER_FRAMEWORKS: tuple[str, ...] = ("rc", "rlds", "mmrf")
+#: Trials per cell in the paper.
+PAPER_TRIALS = 5
+#: The project's scenario folder.
+SCENARIO_DIR: Path = Path(__file__).resolve().parents[2] / "scenarios"
+#: Interference levels, in the order of the table's columns.
+LEVELS: tuple[str, ...] = ("none", "slight", "middle", "heavy")
+EPISODES_FILE = "episodes.jsonl"
+
+
+class Job(NamedTuple):
+    """One episode to run.
+
+    Attributes:
+        path: the scenario file.
+        digest: the first 16 hex digits of the file's SHA-256.
+        scenario: the scenario's name.
+        framework: a key of :data:`~mmrf_cli.loop.frameworks.FRAMEWORKS`.
+        trial: 0-based trial number.
+        seed: the scenario's seed plus ``trial``.
+        clock: measured or model.
+        compute_scale: factor on the price of thinking.
+    """
+
+    path: str
+    digest: str
+    scenario: str
+    framework: str
+    trial: int
+    seed: int
+    clock: str
+    compute_scale: float
+
+    @property
+    def key(self) -> tuple[str, str, int, str, float]:
+        """What a stored record must agree on to stand for this job."""
+        return (self.digest, self.framework, self.seed, self.clock, self.compute_scale)
+
+
+def record_key(record: dict[str, Any]) -> tuple[str, str, int, str, float]:
+    """The :attr:`Job.key` a stored record was made for."""
+    return (
+        record["scenario_digest"],
+        record["framework"],
+        record["seed"],
+        record["clock"],
+        record["compute_scale"],
+    )
+
+
+def condition_of(scenario: str) -> tuple[str, str]:
+    """(domain, interference level) of a scenario named ``<domain>_<level>``.
+
+    A name without one of :data:`LEVELS` as its last part is a domain of its own, level "".
+    """
+    domain, _, level = scenario.rpartition("_")
+    return (domain, level) if domain and level in LEVELS else (scenario, "")
+
+
+@dataclass(frozen=True)
+class Campaign:
+    """Which episodes a comparison runs.
+
+    Attributes:
+        frameworks: framework keys, in the table's row order.
+        scenarios: scenario files.
+        trials: trials per (scenario, framework); trial i uses the scenario's seed + i.
+        clock: measured or model; None: each scenario's own.
+        compute_scale: factor on the price of thinking; None: each scenario's own.
+        seed: base seed instead of each scenario's.
+    """
+
+    frameworks: tuple[str, ...] = PAPER_FRAMEWORKS
+    scenarios: tuple[Path, ...] = ()
+    trials: int = PAPER_TRIALS
+    clock: str | None = None
+    compute_scale: float | None = None
+    seed: int | None = None
+
+    def __post_init__(self) -> None:
+        for name in self.frameworks:
+            if name not in FRAMEWORKS:
+                raise UnknownNameError("framework", name, FRAMEWORKS)
+        if not self.frameworks:
+            raise MmrfError("a campaign needs at least one framework")
+        if not self.scenarios:
+            raise MmrfError("a campaign needs at least one scenario")
+        if self.trials < 1:
+            raise MmrfError(f"trials must be >= 1, got {self.trials}")
+        clocks = [c.value for c in Clock]
+        if self.clock is not None and self.clock not in clocks:
+            raise UnknownNameError("clock", str(self.clock), clocks)
+        if self.compute_scale is not None and not self.compute_scale > 0:
+            raise MmrfError(f"compute_scale must be > 0, got {self.compute_scale!r}")
+
+    def jobs(self) -> list[Job]:
+        """Every episode, scenario by scenario, trial by trial, framework by framework.
+
+        Raises:
+            ScenarioError: a scenario file is invalid (every finding named).
+        """
+        from mmrf_cli.scenario.loader import load_scenario
+
+        jobs: list[Job] = []
+        for path in self.scenarios:
+            scenario = load_scenario(path)
+            digest = hashlib.sha256(Path(path).read_bytes()).hexdigest()[:16]
+            clock = self.clock or scenario.clock.value
+            scale = scenario.compute_scale if self.compute_scale is None else self.compute_scale
+            base = scenario.seed if self.seed is None else self.seed
+            for trial in range(self.trials):
+                for framework in self.frameworks:
+                    jobs.append(
+                        Job(
+                            str(path),
+                            digest,
+                            scenario.name,
+                            framework,
+                            trial,
+                            base + trial,
+                            clock,
+                            float(scale),
+                        )
+                    )
+        return jobs
+
+
+def paper_scenarios(folder: Path = SCENARIO_DIR) -> tuple[Path, ...]:
+    """The six scenario files of the paper's experiment.
+
+    Raises:
+        MmrfError: one of them is missing from ``folder``.
+    """
+    paths = tuple(folder / f"{name}.yaml" for name in PAPER_CONDITIONS)
+    missing = [str(p) for p in paths if not p.is_file()]
+    if missing:
+        raise MmrfError(f"the paper's scenarios are missing: {', '.join(missing)}")
+    return paths
+
+
+def load_records(path: Path) -> tuple[list[dict[str, Any]], int]:
+    """The records of an episodes file, and how many of its lines could not be read.
+
+    A line cut short by a hard stop (power, ``kill -9``) is skipped, and its episode runs again.
+    """
+    if not path.is_file():
+        return [], 0
+    records, bad = [], 0
+    for line in path.read_text().splitlines():
+        if not line.strip():
+            continue
+        try:
+            record = json.loads(line)
+            record_key(record)
+        except (json.JSONDecodeError, KeyError, TypeError):
+            bad += 1
+            continue
+        records.append(record)
+    return records, bad
+
+
+class CampaignRun(NamedTuple):
+    """What :func:`run_campaign` did.
+
+    Attributes:
+        records: the campaign's records, one per job (fewer when interrupted), in job order.
+        total: the campaign's episodes, done or not.
+        reused: episodes found in the episodes file and not run again.
+        ran: episodes run now.
+        unreadable: lines of the episodes file that could not be read.
+        interrupted: whether Ctrl-C stopped the campaign.
+        wall_time: wall seconds of this call [s].
+        error: why the campaign stopped early otherwise (a worker process died), or None.
+    """
+
+    records: list[dict[str, Any]]
+    total: int
+    reused: int
+    ran: int
+    unreadable: int
+    interrupted: bool
+    wall_time: float
+    error: str | None = None
+
+
+OnRecord = Callable[[Job, dict[str, Any]], None]
+
+
+def run_campaign(
+    campaign: Campaign,
+    out: Path,
+    *,
+    jobs: int | None = None,
+    on_start: Callable[[int, int], None] | None = None,
+    on_record: OnRecord | None = None,
+) -> CampaignRun:
+    """Runs the episodes of ``campaign`` that ``out/episodes.jsonl`` does not hold yet.
+
+    Args:
+        campaign: what to run.
+        out: the results folder (made if missing).
+        jobs: worker processes (default: the cores available; 1 runs here, in this process).
+        on_start: called once with (episodes in all, episodes already done).
+        on_record: called with each job and its record as it finishes.
+
+    Returns:
+        The records and counts. Ctrl-C ends it early with ``interrupted`` set; every record
+        finished by then is in the file.
+
+    Raises:
+        ScenarioError: a scenario file is invalid; found before anything runs or is written.
+    """
+    t0 = time.perf_counter()
+    workers = available_cores() if jobs is None else jobs
+    if workers < 1:
+        raise MmrfError(f"jobs must be >= 1, got {workers}")
+    todo = campaign.jobs()
+    out.mkdir(parents=True, exist_ok=True)
+    episodes = out / EPISODES_FILE
+    stored, unreadable = load_records(episodes)
+    done = {record_key(r): r for r in stored if not r.get("crashed")}
+    missing = [job for job in todo if job.key not in done]
+    if on_start is not None:
+        on_start(len(todo), len(todo) - len(missing))
+    fresh: dict[tuple[str, str, int, str, float], dict[str, Any]] = {}
+    interrupted, error = False, None
+    with episodes.open("a") as sink:
+
+        def keep(job: Job, record: dict[str, Any]) -> None:
+            sink.write(json.dumps(record) + "\n")  # one write per line: no torn records
+            sink.flush()
+            fresh[job.key] = record
+            if on_record is not None:
+                on_record(job, record)
+
+        try:
+            if workers == 1 or len(missing) <= 1:
+                for job in missing:
+                    keep(job, run_job(job))
+            else:
+                _run_pool(missing, min(workers, len(missing)), keep)
+        except KeyboardInterrupt:
+            interrupted = True
+        except BrokenProcessPool as e:
+            # A worker killed from outside (out of memory, a signal) takes its episode along.
+            error = f"a worker process died ({e}); the finished episodes are kept"
+    everything = {**done, **fresh}
+    records = [everything[job.key] for job in todo if job.key in everything]
+    return CampaignRun(
+        records,
+        len(todo),
+        len(todo) - len(missing),
+        len(fresh),
+        unreadable,
+        interrupted,
+        time.perf_counter() - t0,
+        error,
+    )
+
+
+def _run_pool(missing: Sequence[Job], workers: int, keep: Callable[[Job, dict], None]) -> None:
+    """Runs jobs in worker processes, at most ``workers`` in flight; Ctrl-C cancels the rest."""
+    # spawn: each worker starts its own pybullet and OMPL from nothing.
+    pool = ProcessPoolExecutor(
+        workers, mp_context=multiprocessing.get_context("spawn"), initializer=_ignore_sigint
+    )
+    pending: dict[Future, Job] = {}
+    queue = iter(missing)
+    try:
+        for job in itertools.islice(queue, 2 * workers):
+            pending[pool.submit(run_job, job)] = job
+        while pending:
+            finished, _ = wait(pending, return_when=FIRST_COMPLETED)
+            for future in finished:
+                keep(pending.pop(future), future.result())
+            for job in itertools.islice(queue, 2 * workers - len(pending)):
+                pending[pool.submit(run_job, job)] = job
+    except BaseException:
+        for future in pending:
+            future.cancel()
+        for process in list(getattr(pool, "_processes", {}).values()):
+            process.terminate()  # an episode can take minutes; its partial run is worthless
+        pool.shutdown(wait=False, cancel_futures=True)
+        raise
+    pool.shutdown()
+
+
+def _ignore_sigint() -> None:
+    # Ctrl-C reaches the whole process group; the parent alone decides what stops.
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+def available_cores() -> int:
+    """Cores this process may run on."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # not on Linux
+        return os.cpu_count() or 1
+
+
+def run_job(job: Job) -> dict[str, Any]:
+    """Runs one episode and returns its record (the result plus the job's identity).
+
+    An episode that raises is recorded as crashed, with the error, so the campaign goes on and
+    a later one runs it again.
+    """
+    from mmrf_cli.loop.clock import ThinkingClock
+    from mmrf_cli.loop.episode import Episode
+    from mmrf_cli.loop.episode_record import EpisodeResult
+    from mmrf_cli.scenario.loader import load_scenario
+
+    identity = {
+        "scenario_path": job.path,
+        "scenario_digest": job.digest,
+        "trial": job.trial,
+        "compute_scale": job.compute_scale,
+    }
+    t0 = time.perf_counter()
+    try:
+        scenario = load_scenario(job.path)
+        clock = ThinkingClock(Clock(job.clock), job.compute_scale)
+        result = Episode(scenario, seed=job.seed, framework=job.framework, clock=clock).run()
+    except Exception as e:  # a bug, not an outcome: recorded, reported, run again next time
+        result = EpisodeResult(
+            job.scenario,
+            job.framework,
+            job.seed,
+            failure_reason=f"crashed: {type(e).__name__}: {e}",
+            wall_time=time.perf_counter() - t0,
+            clock=job.clock,
+        )
+        identity["crashed"] = True
+    record = result.to_dict()
+    record.update(identity)
+    return record
+
+
+def scenario_files(patterns: Sequence[str]) -> tuple[Path, ...]:
+    """Files matching the globs, in order, each once.
+
+    Raises:
+        MmrfError: a glob matches no file.
+    """
+    import glob
+
+    found: list[Path] = []
+    for pattern in patterns:
+        matches = sorted(Path(p) for p in glob.glob(pattern, recursive=True) if Path(p).is_file())
+        if not matches:
+            raise MmrfError(f"--scenarios {pattern!r} matches no file")
+        found.extend(m for m in matches if m not in found)
+    return tuple(found)

@@ -1,0 +1,296 @@
+"""Joint tracking laws of the Robot Controller: how a reference (q, qdot, qddot) becomes motor
+commands for the next physics step.
+
+- ``impedance`` (the default, as in the paper): joint impedance by computed torque,
+  tau = M(q) (qddot_d + wn^2 e + 2 wn edot) + h(q, qdot), one ``calculateInverseDynamics`` call
+  per step (the acceleration passed is the bracket; pybullet adds the Coriolis and gravity terms
+  h), clipped to the Panda's torque limits. Needs the URDF inertia, which the scene loads.
+  pybullet's default joint motors are switched off (VELOCITY_CONTROL, force 0) on every command,
+  not only once: :meth:`mmrf_cli.sim.world.World.restore` re-sends the world's position targets and
+  so switches them back on, and an applied torque lasts one physics step only.
+- ``position``: pybullet's POSITION_CONTROL through :meth:`mmrf_cli.sim.world.World.set_arm_target`
+  (position gain 0.3, velocity gain 1, the world's), so a world snapshot keeps the targets.
+
+Both act on the reference at the present instant: the velocity feed-forward of the position
+motor and the acceleration feed-forward of the computed torque carry the arm to the next
+sample, and aiming at the next sample instead puts it one step ahead (3e-3 rad at 0.7 rad/s).
+Measured on a real transit at speed 0.3 (``benchmarks/bench_controller.py``): max error about
+1e-4 rad (impedance, wn 40) and 3e-5 rad (position).
+
+A :class:`Tracker` follows joint paths with a law: rest-to-rest quintics from the measured
+configuration (a small offset between plan and arm never jerks), then a hold of the end until
+the arm settles; it keeps the tracking figures. A law hands the arm back with
+:meth:`TrackingLaw.release`: the world's position motors then hold it, so the world can be
+stepped with no controller in the loop.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Generator
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from mmrf_cli.core.panda import ARM_JOINTS, ARM_MAX_FORCE
+from mmrf_cli.errors import MmrfError, UnknownNameError
+from mmrf_cli.motion.trajectory import time_parameterize
+from mmrf_cli.sim.client import bullet
+
+if TYPE_CHECKING:
+    from mmrf_cli.sim.world import World
+
+#: Default natural frequency of the joint impedance [rad/s] (20-60 track within 3e-4 rad).
+NATURAL_FREQUENCY = 40.0
+#: wn dt above this makes the discrete closed loop ring or diverge at the physics step.
+MAX_WN_DT = 0.3
+#: A motion is over once the arm is this close to its end [rad] ...
+SETTLE_TOLERANCE = 1e-3
+#: ... or this many steps after its reference ended.
+SETTLE_STEPS = 60
+
+
+class TrackingLaw:
+    """Turns a joint reference into motor commands for one physics step.
+
+    Args:
+        world: the physics world whose arm it drives.
+    """
+
+    name = ""
+
+    def __init__(self, world: World) -> None:
+        self.world = world
+
+    def command(
+        self,
+        positions: np.ndarray,
+        velocities: np.ndarray,
+        q_ref: np.ndarray,
+        qd_ref: np.ndarray,
+        qdd_ref: np.ndarray,
+    ) -> None:
+        """Sets the arm's commands for the next physics step.
+
+        Args:
+            positions: (9,) measured positions of the movable joints (7 arm [rad], 2 fingers [m]).
+            velocities: (9,) their velocities [rad/s, m/s].
+            q_ref: (7,) reference joint angles at the present instant [rad].
+            qd_ref: (7,) reference velocities [rad/s].
+            qdd_ref: (7,) reference accelerations [rad/s^2].
+        """
+        raise NotImplementedError
+
+    def release(self, q_hold: np.ndarray) -> None:
+        """Hands the arm back to the world's position motors, holding (7,) ``q_hold`` [rad]."""
+        self.world.set_arm_target(q_hold)
+
+
+class PositionLaw(TrackingLaw):
+    """pybullet's position motors following the reference (targets kept by the World)."""
+
+    name = "position"
+
+    def command(
+        self,
+        positions: np.ndarray,
+        velocities: np.ndarray,
+        q_ref: np.ndarray,
+        qd_ref: np.ndarray,
+        qdd_ref: np.ndarray,
+    ) -> None:
+        self.world.set_arm_target(q_ref, qd_ref)
+
+
+class ImpedanceLaw(TrackingLaw):
+    """Joint impedance by computed torque, critically damped.
+
+    Args:
+        world: the physics world.
+        natural_frequency: wn of the error dynamics [rad/s]; stiffness wn^2, damping 2 wn.
+    """
+
+    name = "impedance"
+
+    def __init__(self, world: World, natural_frequency: float = NATURAL_FREQUENCY) -> None:
+        super().__init__(world)
+        limit = MAX_WN_DT / world.time_step
+        if not 0.0 < natural_frequency <= limit:
+            raise MmrfError(
+                f"natural_frequency must be in (0, {limit:.0f}] rad/s at a {world.time_step:.5f} s "
+                f"step, got {natural_frequency}"
+            )
+        self.kp = natural_frequency**2
+        self.kd = 2.0 * natural_frequency
+        self._limit = np.array(ARM_MAX_FORCE)
+        self._p = bullet()
+        self._zero = [0.0] * len(ARM_JOINTS)
+        self._fingers = [0.0, 0.0]
+
+    def _motors_off(self) -> None:
+        w = self.world
+        self._p.setJointMotorControlArray(
+            w.bodies.robot,
+            ARM_JOINTS,
+            self._p.VELOCITY_CONTROL,
+            targetVelocities=self._zero,
+            forces=self._zero,
+            physicsClientId=w.client,
+        )
+
+    def command(
+        self,
+        positions: np.ndarray,
+        velocities: np.ndarray,
+        q_ref: np.ndarray,
+        qd_ref: np.ndarray,
+        qdd_ref: np.ndarray,
+    ) -> None:
+        p, w = self._p, self.world
+        accel = qdd_ref + self.kp * (q_ref - positions[:7]) + self.kd * (qd_ref - velocities[:7])
+        # Python lists of all 9 movable joints: numpy arrays crash it, 7 values are refused.
+        tau = p.calculateInverseDynamics(
+            w.bodies.robot,
+            positions.tolist(),
+            velocities.tolist(),
+            accel.tolist() + self._fingers,
+            physicsClientId=w.client,
+        )
+        tau = np.minimum(np.maximum(np.array(tau[:7]), -self._limit), self._limit)
+        self._motors_off()
+        p.setJointMotorControlArray(
+            w.bodies.robot,
+            ARM_JOINTS,
+            p.TORQUE_CONTROL,
+            forces=tau.tolist(),
+            physicsClientId=w.client,
+        )
+
+
+#: Control mode name -> tracking law.
+CONTROL_MODES: dict[str, type[TrackingLaw]] = {
+    ImpedanceLaw.name: ImpedanceLaw,
+    PositionLaw.name: PositionLaw,
+}
+
+
+def make_law(
+    mode: str, world: World, *, natural_frequency: float = NATURAL_FREQUENCY
+) -> TrackingLaw:
+    """The tracking law named ``mode`` (a key of :data:`CONTROL_MODES`) on ``world``.
+
+    Args:
+        mode: "impedance" or "position".
+        world: the physics world.
+        natural_frequency: wn of the impedance law [rad/s] (ignored by the position law).
+    """
+    if mode not in CONTROL_MODES:
+        raise UnknownNameError("control mode", mode, CONTROL_MODES)
+    if mode == ImpedanceLaw.name:
+        return ImpedanceLaw(world, natural_frequency)
+    return CONTROL_MODES[mode](world)
+
+
+class Tracker:
+    """Follows joint paths with a tracking law, one physics step per ``yield``.
+
+    Each of its generators sets the commands of one physics step before each ``yield``; one
+    that returns without a last ``yield`` leaves the present step's commands to whatever runs
+    next (another motion, or :meth:`release`).
+
+    Args:
+        world: the physics world.
+        law: the tracking law.
+        speed: fraction of the Panda's velocity and acceleration limits, in (0, 1].
+    """
+
+    def __init__(self, world: World, law: TrackingLaw, speed: float) -> None:
+        self.world = world
+        self.law = law
+        self.speed = speed
+        self.reset()
+
+    def reset(self) -> None:
+        """Zeroes the figures; the reference becomes the arm's present configuration."""
+        self.hold_q = self.world.q
+        self._last_q = self.hold_q
+        self.max_error = 0.0
+        self._error_sum = 0.0
+        self._ticks = 0
+        self.path_length = 0.0
+
+    @property
+    def mean_error(self) -> float:
+        """Mean over steps of the largest joint error since :meth:`reset` [rad]."""
+        return self._error_sum / max(self._ticks, 1)
+
+    def stop(self) -> None:
+        """Makes the present configuration the reference to hold (e.g. when blocked)."""
+        self.hold_q = self.world.q
+
+    def release(self) -> None:
+        """Hands the arm to the world's position motors, holding the last reference."""
+        self.law.release(self.hold_q)
+
+    def follow(
+        self, path: np.ndarray, *, stall: float | None = None
+    ) -> Generator[None, None, None]:
+        """Tracks the quintic trajectory through ``path`` from the measured configuration,
+        then holds its end until the arm is within SETTLE_TOLERANCE or SETTLE_STEPS passed.
+
+        Args:
+            path: (K, 7) waypoints [rad]; the first is replaced by the measured q.
+            stall: a tracking error above this [rad] means the arm is blocked: the motion
+                stops there, leaving the present step's commands unset; None: never.
+
+        Returns (as the generator's value): the tracking error [rad] that stopped the motion,
+        or None when it ran to its end.
+        """
+        positions, velocities = self.world.joint_state()
+        path = np.array(path, dtype=float)
+        path[0] = positions[:7]
+        dt = self.world.time_step
+        traj = time_parameterize(path, self.speed)
+        n = math.ceil(traj.duration / dt - 1e-9)
+        refs_q, refs_qd, refs_qdd = traj.sample_many(np.arange(n + 1) * dt)
+        for k in range(n + SETTLE_STEPS + 1):
+            if k > 0:
+                positions, velocities = self.world.joint_state()
+            j = min(k, n)
+            error = self._record(positions[:7], refs_q[j])
+            if stall is not None and error > stall:
+                return error
+            if k >= n and error < SETTLE_TOLERANCE:
+                return None
+            self.law.command(positions, velocities, refs_q[j], refs_qd[j], refs_qdd[j])
+            self.hold_q = refs_q[j]
+            yield
+        return None
+
+    def hold(
+        self, steps: int, until: Callable[[np.ndarray], bool] | None = None
+    ) -> Generator[None, None, bool]:
+        """Holds the last reference for up to ``steps`` steps, or until ``until(positions)``
+        ((9,) joint positions) is true.
+
+        Returns (as the generator's value): whether ``until`` was met (True without one).
+        """
+        q_ref, zero = self.hold_q, np.zeros(7)
+        for _ in range(steps):
+            positions, velocities = self.world.joint_state()
+            self._record(positions[:7], q_ref)
+            if until is not None and until(positions):
+                return True
+            self.law.command(positions, velocities, q_ref, zero, zero)
+            yield
+        return until is None or until(self.world.joint_state()[0])
+
+    def _record(self, q: np.ndarray, q_ref: np.ndarray) -> float:
+        error = float(np.abs(q_ref - q).max())
+        self.max_error = max(self.max_error, error)
+        self._error_sum += error
+        self._ticks += 1
+        moved = q - self._last_q
+        self.path_length += math.sqrt(float(moved @ moved))
+        self._last_q = q
+        return error

@@ -1,0 +1,427 @@
+"""The physics world: the scenario's scene in a headless pybullet client at 240 Hz.
+
+Blocks are real rigid bodies with their mass and friction; the Panda is torque-capable
+(inertia from the URDF) and position-controlled here; grasps hold by friction alone. The world
+keeps the simulated clock, measures the numeric state, and can be snapshotted and restored
+exactly (see :meth:`World.snapshot`). Interference actions are applied with :meth:`World.apply`.
+"""
+
+from __future__ import annotations
+
+import copy
+import itertools
+import math
+import os
+import weakref
+from collections.abc import Sequence
+
+import numpy as np
+
+from mmrf_cli.core.geometry import Pose
+from mmrf_cli.core.panda import (
+    ARM_JOINTS,
+    ARM_MAX_FORCE,
+    FINGER_JOINTS,
+    FINGER_MAX_FORCE,
+    FINGER_OPEN,
+    GRASP_LINK,
+    GRIP_FORCE,
+    HOME_Q,
+    MOVABLE_JOINTS,
+)
+from mmrf_cli.core.snapshot import BodyState, MotorCommand, Obstacle, Vec3, WorldSnapshot
+from mmrf_cli.core.state import NumericState
+from mmrf_cli.errors import MmrfError
+from mmrf_cli.scenario import Action, Scenario
+from mmrf_cli.sim.client import ClientOwner, bullet
+from mmrf_cli.sim.scene import SceneBodies, add_box, build_scene, parking_spot, start_poses
+
+TIME_STEP = 1.0 / 240.0  # [s]
+_SERIALS = itertools.count(1)
+GRAVITY = -9.81  # [m/s^2]
+POSITION_GAIN = 0.3
+VELOCITY_GAIN = 1.0
+#: Thickness of the "hand" box that blocks a grasp [m].
+HAND_THICKNESS = 0.03
+
+
+class World(ClientOwner):
+    """The physics world of one scenario trial.
+
+    Args:
+        scenario: what to build.
+        seed: seed of the layout jitter and of the sensor noise.
+        time_step: physics step [s].
+
+    Example:
+        >>> with World(scenario, seed=3) as world:
+        ...     world.step(240)
+        ...     state = world.numeric_state()
+    """
+
+    def __init__(self, scenario: Scenario, seed: int = 0, *, time_step: float = TIME_STEP) -> None:
+        self._p = bullet()
+        self.scenario = scenario
+        self.seed = seed
+        self.time_step = time_step
+        layout_seq, noise_seq = np.random.SeedSequence(seed).spawn(2)
+        self._noise = np.random.default_rng(noise_seq)
+        self.start_poses: dict[str, Pose] = start_poses(scenario, np.random.default_rng(layout_seq))
+        p, cid = self._p, self._open_client()
+        p.setGravity(0, 0, GRAVITY, physicsClientId=cid)
+        p.setPhysicsEngineParameter(
+            fixedTimeStep=time_step, deterministicOverlappingPairs=1, physicsClientId=cid
+        )
+        self.bodies: SceneBodies = build_scene(cid, scenario, self.start_poses, planning=False)
+        size = max((b.size for b in scenario.blocks), default=0.05)
+        self.hand_half_extents: Vec3 = (size / 2 + 0.03, size / 2 + 0.03, HAND_THICKNESS / 2)
+        self._hands = [add_box(cid, self.hand_half_extents) for _ in scenario.blocks or (0,)]
+        self._obstacles: dict[int, Obstacle] = {}
+        self._next_expiry = math.inf
+        self._steps = 0
+        self._motors = MotorCommand(tuple(HOME_Q), (0.0,) * 7, FINGER_OPEN, FINGER_MAX_FORCE)
+        self._send_motors()
+        self._origin = (os.getpid(), next(_SERIALS))
+
+    # ----- clock ----------------------------------------------------------------------------
+    @property
+    def time(self) -> float:
+        """Simulated time since the world was built [s]."""
+        return self._steps * self.time_step
+
+    @property
+    def steps(self) -> int:
+        """Physics steps taken since the world was built."""
+        return self._steps
+
+    def step(self, n: int = 1) -> None:
+        """Advances physics by ``n`` steps; temporary obstacles whose time is up disappear.
+
+        Args:
+            n: number of steps (>= 0).
+        """
+        if n < 0:
+            raise MmrfError(f"cannot step a negative number of times ({n})")
+        step, cid = self._p.stepSimulation, self.client
+        for _ in range(n):
+            step(physicsClientId=cid)
+            self._steps += 1
+            if self.time >= self._next_expiry:
+                self._expire_obstacles()
+
+    def run(self, duration: float) -> None:
+        """Advances physics by ``duration`` [s], rounded to whole steps."""
+        self.step(round(duration / self.time_step))
+
+    # ----- measuring ------------------------------------------------------------------------
+    def block_names(self) -> tuple[str, ...]:
+        """Block names, in scenario order."""
+        return tuple(self.bodies.blocks)
+
+    def block_id(self, name: str) -> int:
+        """Body id of block ``name``; raises UnknownNameError otherwise."""
+        try:
+            return self.bodies.blocks[name]
+        except KeyError:
+            self.scenario.block(name)  # raises UnknownNameError with the choices
+            raise
+
+    def block_pose(self, name: str) -> Pose:
+        """True ((x, y, z) [m], quaternion) of block ``name``."""
+        pos, orn = self._p.getBasePositionAndOrientation(
+            self.block_id(name), physicsClientId=self.client
+        )
+        return tuple(pos), tuple(orn)  # type: ignore[return-value]
+
+    def block_aabb(self, name: str) -> tuple[Vec3, Vec3]:
+        """Axis-aligned bounds ((x, y, z) low, (x, y, z) high) of block ``name`` [m]."""
+        lo, hi = self._p.getAABB(self.block_id(name), physicsClientId=self.client)
+        return tuple(lo), tuple(hi)  # type: ignore[return-value]
+
+    def joint_state(self) -> tuple[np.ndarray, np.ndarray]:
+        """(9,) positions and (9,) velocities of the movable joints (7 arm, 2 fingers)."""
+        states = self._p.getJointStates(
+            self.bodies.robot, MOVABLE_JOINTS, physicsClientId=self.client
+        )
+        return np.array([s[0] for s in states]), np.array([s[1] for s in states])
+
+    @property
+    def q(self) -> np.ndarray:
+        """(7,) arm joint angles [rad]."""
+        return self.joint_state()[0][:7]
+
+    @property
+    def gripper_width(self) -> float:
+        """Distance between the fingers: the sum of the two finger joints [m]."""
+        return float(self.joint_state()[0][7:].sum())
+
+    def grasp_pose(self) -> tuple[np.ndarray, np.ndarray]:
+        """(3,) position [m] and (4,) quaternion of the grasp target (link 11)."""
+        s = self._p.getLinkState(
+            self.bodies.robot, GRASP_LINK, computeForwardKinematics=1, physicsClientId=self.client
+        )
+        return np.array(s[4]), np.array(s[5])
+
+    def numeric_state(self, *, noise: bool = True) -> NumericState:
+        """Measures the numeric state.
+
+        Args:
+            noise: add the scenario's Gaussian sensor noise (std
+                ``scenario.sensing.position_noise`` [m]) to the measured block positions;
+                joint readings are exact.
+
+        Returns:
+            The state at the present simulated time.
+        """
+        names = self.block_names()
+        poses = [self.block_pose(n) for n in names]
+        positions = np.array([pp for pp, _ in poses], dtype=float).reshape(-1, 3)
+        std = self.scenario.sensing.position_noise
+        if noise and std > 0:
+            positions = positions + self._noise.normal(0.0, std, positions.shape)
+        joints, _ = self.joint_state()
+        gpos, gorn = self.grasp_pose()
+        regions = self.scenario.regions
+        return NumericState(
+            blocks=names,
+            positions=positions,
+            orientations=np.array([o for _, o in poses], dtype=float).reshape(-1, 4),
+            sizes=np.array([self.scenario.block(n).size for n in names], dtype=float),
+            q=joints[:7].copy(),
+            gripper_position=gpos,
+            gripper_orientation=gorn,
+            gripper_width=float(joints[7:].sum()),
+            regions=tuple(r.name for r in regions),
+            region_centers=np.array([r.center for r in regions], dtype=float).reshape(-1, 2),
+            region_sizes=np.array([r.size for r in regions], dtype=float).reshape(-1, 2),
+            table_center=np.array(self.scenario.table.center, dtype=float),
+            table_size=np.array(self.scenario.table.size, dtype=float),
+            time=self.time,
+        )
+
+    # ----- commanding the robot -------------------------------------------------------------
+    def set_arm_target(self, q: Sequence[float], qdot: Sequence[float] | None = None) -> None:
+        """Sets the arm's joint position (and velocity) targets, held until changed.
+
+        Args:
+            q: (7,) target joint angles [rad].
+            qdot: (7,) target joint velocities [rad/s]; default zero.
+        """
+        q = tuple(float(v) for v in q)
+        qd = (0.0,) * 7 if qdot is None else tuple(float(v) for v in qdot)
+        if len(q) != 7 or len(qd) != 7:
+            raise MmrfError(f"arm targets need 7 values, got {len(q)} and {len(qd)}")
+        m = self._motors
+        self._motors = MotorCommand(q, qd, m.finger_target, m.finger_force)
+        self._send_motors()
+
+    def open_gripper(self) -> None:
+        """Opens the fingers (0.04 m each)."""
+        m = self._motors
+        self._motors = MotorCommand(m.arm_q, m.arm_qdot, FINGER_OPEN, FINGER_MAX_FORCE)
+        self._send_motors()
+
+    def close_gripper(self, force: float = GRIP_FORCE) -> None:
+        """Closes the fingers towards 0 with ``force`` [N] each; whatever is between is gripped."""
+        if not force > 0:
+            raise MmrfError(f"the grip force must be > 0 N, got {force}")
+        m = self._motors
+        self._motors = MotorCommand(m.arm_q, m.arm_qdot, 0.0, float(force))
+        self._send_motors()
+
+    def _send_motors(self) -> None:
+        p, m, robot, cid = self._p, self._motors, self.bodies.robot, self.client
+        p.setJointMotorControlArray(
+            robot,
+            ARM_JOINTS,
+            p.POSITION_CONTROL,
+            targetPositions=m.arm_q,
+            targetVelocities=m.arm_qdot,
+            forces=ARM_MAX_FORCE,
+            positionGains=(POSITION_GAIN,) * 7,
+            velocityGains=(VELOCITY_GAIN,) * 7,
+            physicsClientId=cid,
+        )
+        p.setJointMotorControlArray(
+            robot,
+            FINGER_JOINTS,
+            p.POSITION_CONTROL,
+            targetPositions=(m.finger_target,) * 2,
+            forces=(m.finger_force,) * 2,
+            physicsClientId=cid,
+        )
+
+    def move_to(self, q_target: Sequence[float], duration: float) -> None:
+        """Moves the arm to ``q_target`` along a quintic joint interpolation, stepping physics.
+
+        A plain helper for scripted motions and tests; the Robot Controller does the real job.
+
+        Args:
+            q_target: (7,) joint angles [rad].
+            duration: time of the motion [s] (> 0).
+        """
+        if duration <= 0:
+            raise MmrfError(f"duration must be > 0 s, got {duration}")
+        q0 = np.array(self._motors.arm_q)
+        dq = np.asarray(q_target, dtype=float) - q0
+        n = max(1, round(duration / self.time_step))
+        for i in range(1, n + 1):
+            s = i / n
+            blend = s**3 * (10 - 15 * s + 6 * s**2)
+            rate = 30 * s**2 * (1 - s) ** 2 / duration
+            self.set_arm_target(q0 + blend * dq, rate * dq)
+            self.step()
+
+    # ----- changing the scene ---------------------------------------------------------------
+    def set_block_pose(
+        self, name: str, position: Sequence[float], orientation: Sequence[float]
+    ) -> None:
+        """Teleports block ``name`` to a pose, at rest.
+
+        Args:
+            name: the block.
+            position: (3,) centre [m].
+            orientation: (4,) quaternion.
+        """
+        body, p, cid = self.block_id(name), self._p, self.client
+        p.resetBasePositionAndOrientation(
+            body, list(position), list(orientation), physicsClientId=cid
+        )
+        p.resetBaseVelocity(body, (0, 0, 0), (0, 0, 0), physicsClientId=cid)
+
+    @property
+    def obstacles(self) -> tuple[Obstacle, ...]:
+        """The temporary obstacles present now."""
+        return tuple(self._obstacles.values())
+
+    def add_obstacle(self, block: str, position: Sequence[float], duration: float) -> Obstacle:
+        """Holds a static "hand" box (:attr:`hand_half_extents`) at ``position`` for ``duration``.
+
+        One hand per block: a new one over the same block replaces the old one.
+
+        Args:
+            block: the block it is held over.
+            position: (3,) centre of the box [m].
+            duration: how long it stays [s] (> 0); :meth:`step` removes it afterwards.
+
+        Returns:
+            The obstacle.
+        """
+        self.block_id(block)
+        if not duration > 0:
+            raise MmrfError(f"an obstacle needs a duration > 0 s, got {duration}")
+        slot = self.block_names().index(block) if self.scenario.blocks else 0
+        x, y, z = (float(v) for v in position)
+        ob = Obstacle(block, (x, y, z), self.hand_half_extents, self.time + duration)
+        self._place_obstacle(slot, ob)
+        return ob
+
+    def _place_obstacle(self, slot: int, ob: Obstacle | None) -> None:
+        p, cid = self._p, self.client
+        hand = self._hands[slot]
+        pos = parking_spot(hand) if ob is None else ob.position
+        p.resetBasePositionAndOrientation(hand, pos, (0, 0, 0, 1), physicsClientId=cid)
+        if ob is None:
+            self._obstacles.pop(slot, None)
+        else:
+            self._obstacles[slot] = ob
+        self._next_expiry = min((o.until for o in self._obstacles.values()), default=math.inf)
+
+    def _expire_obstacles(self) -> None:
+        for slot, ob in list(self._obstacles.items()):
+            if ob.until <= self.time:
+                self._place_obstacle(slot, None)
+
+    def apply(self, action: Action, *, settle: float = 0.2) -> str:
+        """Applies an interference action as a person would (see :mod:`mmrf_cli.sim.interference`).
+
+        Args:
+            action: what to do.
+            settle: physics time to let the scene settle afterwards [s]; it advances the clock.
+
+        Returns:
+            A short description for the event log.
+        """
+        from mmrf_cli.sim.interference import apply_interference
+
+        return apply_interference(self, action, settle=settle)
+
+    # ----- snapshots ------------------------------------------------------------------------
+    def snapshot(self, *, exact: bool = True) -> WorldSnapshot:
+        """Copies everything that evolves: bodies, joints, motors, obstacles, clock, noise.
+
+        Args:
+            exact: also keep pybullet's in-memory state (contact caches included), so that a
+                :meth:`restore` in this world is bit for bit the state of the snapshot, and
+                physics continues bit for bit as it did after it. Costs ~2 ms. Without it
+                (or in another world) a restore matches to ~1e-16 (quaternions pass through
+                rotation matrices) and the continuation to ~1e-13 (solver warm starts).
+
+        Returns:
+            The snapshot; a plain value, also usable in another World of the same scenario.
+        """
+        p, cid = self._p, self.client
+        blocks = []
+        for name, body in self.bodies.blocks.items():
+            pos, orn = p.getBasePositionAndOrientation(body, physicsClientId=cid)
+            lin, ang = p.getBaseVelocity(body, physicsClientId=cid)
+            blocks.append((name, BodyState(tuple(pos), tuple(orn), tuple(lin), tuple(ang))))
+        jp, jv = self.joint_state()
+        state_id = p.saveState(physicsClientId=cid) if exact else -1
+        snap = WorldSnapshot(
+            steps=self._steps,
+            time=self.time,
+            blocks=tuple(blocks),
+            joint_positions=tuple(float(v) for v in jp),
+            joint_velocities=tuple(float(v) for v in jv),
+            gripper_width=float(jp[7:].sum()),
+            obstacles=tuple(sorted(self._obstacles.items())),
+            motors=self._motors,
+            noise_state=copy.deepcopy(self._noise.bit_generator.state),
+            state_id=state_id,
+            origin=self._origin,
+        )
+        if exact:
+            weakref.finalize(snap, _release_state, weakref.ref(self), state_id)
+        return snap
+
+    def restore(self, snapshot: WorldSnapshot) -> None:
+        """Puts the world back exactly into the state of ``snapshot``.
+
+        Args:
+            snapshot: from :meth:`snapshot` of this world or of one of the same scenario.
+        """
+        if tuple(n for n, _ in snapshot.blocks) != self.block_names():
+            raise MmrfError(
+                f"snapshot has blocks {[n for n, _ in snapshot.blocks]}, "
+                f"this world {list(self.block_names())}"
+            )
+        p, cid = self._p, self.client
+        if snapshot.state_id >= 0 and snapshot.origin == self._origin:
+            p.restoreState(snapshot.state_id, physicsClientId=cid)
+        else:
+            for name, s in snapshot.blocks:
+                body = self.bodies.blocks[name]
+                p.resetBasePositionAndOrientation(
+                    body, s.position, s.orientation, physicsClientId=cid
+                )
+                p.resetBaseVelocity(body, s.linear, s.angular, physicsClientId=cid)
+            for j, qj, vj in zip(
+                MOVABLE_JOINTS, snapshot.joint_positions, snapshot.joint_velocities, strict=True
+            ):
+                p.resetJointState(self.bodies.robot, j, qj, vj, physicsClientId=cid)
+        for slot in list(self._obstacles):
+            self._place_obstacle(slot, None)
+        for slot, ob in snapshot.obstacles:
+            self._place_obstacle(slot, ob)
+        self._steps = snapshot.steps
+        self._motors = snapshot.motors
+        self._send_motors()
+        self._noise.bit_generator.state = copy.deepcopy(snapshot.noise_state)
+
+
+def _release_state(world_ref: weakref.ref[World], state_id: int) -> None:
+    """Frees a snapshot's pybullet state once the snapshot is gone, if its world is still open."""
+    world = world_ref()
+    if world is not None and not world._closed:
+        world._p.removeState(state_id, physicsClientId=world.client)

@@ -1,0 +1,266 @@
+"""Binding a subtask chain to geometry: params, targets, motions and end states, in order.
+
+Shared by the TAMP Solver (binding a fresh skeleton) and the Subtask Planner (Algorithm 2:
+re-verifying the actual plan every cycle). Each subtask starts where the one before ends. Params
+come from the subtask's prior version first (kept while they work) and from the samplers after;
+a holding episode (move_free b, pick b, move_hold b s, place b s) shares one grasp, and a
+move_hold b s right before place b s shares its placement, so a resampled param restarts the
+chain at its first user. Blocks found in the way are reported only once no sample avoids them.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Iterator, Sequence
+from dataclasses import dataclass, replace
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from mmrf_cli.core.geometry import gripper_yaw
+from mmrf_cli.core.subtask import PlanState, Subtask, SubtaskParams, SubtaskType
+from mmrf_cli.errors import MmrfError
+from mmrf_cli.skills.samplers import grasps, placements
+from mmrf_cli.skills.skill_set import Skills, SkillStatus, Target
+
+if TYPE_CHECKING:
+    from mmrf_cli.scenario import Scenario
+
+#: Subtask plannings of one chain at most before it is given up.
+MAX_BINDINGS = 60
+
+_Key = tuple[str, int]
+
+
+@dataclass(frozen=True, eq=False)
+class Binding:
+    """A chain bound to geometry.
+
+    Attributes:
+        plan: the subtasks with params, end states and (when motions were planned) motions.
+        targets: each subtask's target, as f_target gave it.
+        reused_params: params kept from the priors.
+        reused_motions: motions kept from the priors.
+    """
+
+    plan: tuple[Subtask, ...]
+    targets: tuple[Target, ...]
+    reused_params: int = 0
+    reused_motions: int = 0
+
+
+@dataclass(frozen=True, eq=False)
+class BindFailure:
+    """Why a chain could not be bound.
+
+    Attributes:
+        index: the first subtask that failed (0-based).
+        reason: what went wrong there.
+        obstructing: blocks found in the way of every sample tried.
+        surface: what they are in the way of (a block, region or ``table``).
+        status: the failing subtask's last skill status.
+    """
+
+    index: int
+    reason: str
+    obstructing: tuple[str, ...] = ()
+    surface: str = ""
+    status: SkillStatus = SkillStatus.NO_TARGET
+
+
+class Binder:
+    """Binds chains of subtasks in one planning world.
+
+    Args:
+        scenario: the scene's geometry.
+        skills: f_target and pi_n in the planning world.
+        rng: draws the samples.
+    """
+
+    def __init__(self, scenario: Scenario, skills: Skills, rng: np.random.Generator) -> None:
+        self.scenario = scenario
+        self.skills = skills
+        self.rng = rng
+
+    def bind(
+        self,
+        chain: Sequence[Subtask],
+        start: PlanState,
+        priors: Sequence[Subtask | None],
+        deadline: float,
+        *,
+        motions: bool = True,
+    ) -> Binding | BindFailure:
+        """Binds ``chain`` from ``start``.
+
+        Args:
+            chain: the subtasks, in order.
+            start: chi_start of the first.
+            priors: for each subtask, its previous version (params and motion to keep), or None.
+            deadline: ``time.perf_counter()`` value to give up at.
+            motions: plan the motions too; False gives targets and end states only (the
+                motions may then be planned apart, e.g. in parallel).
+
+        Returns:
+            The binding, or the first subtask that could not be bound and why.
+        """
+        if len(priors) != len(chain):
+            raise MmrfError(f"{len(priors)} priors for {len(chain)} subtasks")
+        groups = _param_groups(chain)
+        values: dict[_Key, object] = {}
+        samplers: dict[_Key, Iterator[object]] = {}
+        in_way: dict[_Key, set[str]] = {}
+        reused_params = 0
+        states = [start]
+        out: list[Subtask] = []
+        targets: list[Target] = []
+        reused: list[bool] = []
+        i, bindings = 0, 0
+        while i < len(chain):
+            if time.perf_counter() > deadline:
+                return BindFailure(i, "out of time while binding")
+            bindings += 1
+            if bindings > MAX_BINDINGS:
+                return BindFailure(i, "no params found that make it feasible")
+            st, state, prior = chain[i], states[i], priors[i]
+            gkey, pkey = groups[i]
+            for key, kind in ((gkey, "grasp"), (pkey, "placement")):
+                if key is None or key in values:
+                    continue
+                prior_value = getattr(prior.params, kind) if prior is not None else None
+                samplers[key] = self._sampler(kind, st, state, prior_value)
+                values[key] = next(samplers[key], None)
+                if prior_value is not None and values[key] is prior_value:
+                    reused_params += 1
+                if values[key] is None:
+                    return BindFailure(i, f"no {kind} for {st}", *self._in_way(st, state, kind))
+            params = SubtaskParams(
+                grasp=values[gkey] if gkey else None,  # type: ignore[arg-type]
+                placement=values[pkey] if pkey else None,  # type: ignore[arg-type]
+            )
+            st = replace(st, params=params)
+            target = self.skills.target(st, state)
+            if not isinstance(target, Target):
+                result = target
+            elif motions:
+                result = self.skills.motion(st, state, target, prior.motion if prior else None)
+            else:
+                result = None
+            if result is None or result.ok:
+                assert isinstance(target, Target)
+                motion = result.motion if result is not None else None
+                out[i:] = [replace(st, motion=motion, end=target.end)]
+                targets[i:] = [target]
+                reused[i:] = [bool(result is not None and result.reused)]
+                states[i + 1 :] = [target.end]
+                i += 1
+                continue
+            key = pkey if pkey is not None else gkey
+            if result.status is SkillStatus.OBSTRUCTED and key is not None:
+                in_way.setdefault(key, set()).update(result.obstructing)
+            if key is not None:
+                values[key] = next(samplers[key], None)
+            if key is None or values[key] is None:
+                surface = (
+                    st.args[-1]
+                    if st.type in (SubtaskType.MOVE_HOLD, SubtaskType.PLACE)
+                    else st.args[0]
+                )
+                found = in_way.get(key, set()) if key is not None else set()
+                blocks = tuple(sorted(found - {surface, st.args[0]}))
+                return BindFailure(
+                    i, result.reason, blocks, surface if blocks else "", result.status
+                )
+            i = min(j for j, g in enumerate(groups) if key in g)
+        return Binding(tuple(out), tuple(targets), reused_params, sum(reused[: len(out)]))
+
+    def _sampler(self, kind: str, st: Subtask, state: PlanState, prior: object) -> Iterator[object]:
+        block = st.args[0]
+        if kind == "grasp":
+            if state.held is not None and state.held.block == block:
+                fresh: Iterator[object] = iter([state.held])
+            else:
+                q = np.asarray(state.q, dtype=float)
+                yaw = gripper_yaw(self.skills.world.kinematics.fk(q)[1])
+                fresh = grasps(block, state.poses[block], yaw, self.rng)
+        else:
+            fresh = placements(self.scenario, block, st.args[1], state.poses, self.rng)
+        if prior is None:
+            return fresh
+        return _chain_first(prior, fresh)
+
+    def _in_way(self, st: Subtask, state: PlanState, kind: str) -> tuple[tuple[str, ...], str]:
+        """Blocks standing on a placement's surface when no placement fits there."""
+        if kind != "placement":
+            return (), ""
+        surface = st.args[1]
+        if surface in state.poses:
+            below = state.poses[surface][0]
+            on_it = tuple(
+                n
+                for n, (p, _) in state.poses.items()
+                if n not in (surface, st.args[0])
+                and _stands_on(self.scenario, p, below, n, surface)
+            )
+            return on_it, surface
+        try:
+            region = self.scenario.region(surface)
+        except MmrfError:
+            return (), surface
+        inside = tuple(
+            n
+            for n, (p, _) in state.poses.items()
+            if n != st.args[0] and region.contains(p[0], p[1])
+        )
+        return inside, surface
+
+
+def _param_groups(chain: Sequence[Subtask]) -> list[tuple[_Key | None, _Key | None]]:
+    """For each subtask, the keys of the grasp and placement it shares with its neighbours."""
+    out: list[tuple[_Key | None, _Key | None]] = []
+    last_pick: dict[str, int] = {}
+    for i, st in enumerate(chain):
+        b = st.args[0]
+        pkey: _Key | None = None
+        if st.type is SubtaskType.MOVE_FREE:
+            nxt = next(
+                (
+                    j
+                    for j in range(i + 1, len(chain))
+                    if chain[j].type in (SubtaskType.MOVE_FREE, SubtaskType.PICK)
+                ),
+                None,
+            )
+            same = (
+                nxt is not None and chain[nxt].type is SubtaskType.PICK and chain[nxt].args[0] == b
+            )
+            gkey: _Key = ("grasp", nxt if same and nxt is not None else i)
+        elif st.type is SubtaskType.PICK:
+            gkey = ("grasp", i)
+            last_pick[b] = i
+        else:
+            gkey = ("grasp", last_pick.get(b, -1))
+            if st.type is SubtaskType.MOVE_HOLD:
+                nxt_st = chain[i + 1] if i + 1 < len(chain) else None
+                same = (
+                    nxt_st is not None
+                    and nxt_st.type is SubtaskType.PLACE
+                    and nxt_st.args == st.args
+                )
+                pkey = ("placement", i + 1 if same else i)
+            else:
+                pkey = ("placement", i)
+        out.append((gkey, pkey))
+    return out
+
+
+def _chain_first(first: object, rest: Iterator[object]) -> Iterator[object]:
+    yield first
+    yield from rest
+
+
+def _stands_on(
+    scenario: Scenario, p: tuple[float, ...], q: tuple[float, ...], top: str, bottom: str
+) -> bool:
+    reach = (scenario.block(top).size + scenario.block(bottom).size) / 2
+    return abs(p[0] - q[0]) < reach and abs(p[1] - q[1]) < reach and p[2] > q[2]

@@ -1,0 +1,213 @@
+"""Samplers of the TAMP Solver (PDDLStream's streams): grasps and relative placements.
+
+Every sampler draws from a numpy Generator the caller seeds, and yields object-centric
+parameters: a grasp is the block's pose in the gripper frame, a placement the block's pose in
+its surface's frame, so both stay right when the objects move. IK and motions are sampled by
+:mod:`mmrf_cli.skills.skill_set` from these.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterator, Mapping
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from mmrf_cli.core.geometry import (
+    Pose,
+    compose_pose,
+    footprint,
+    overlap,
+    quaternion_yaw,
+    relative_pose,
+    top_down_orientation,
+    wrap_angle,
+    yaw_quaternion,
+)
+from mmrf_cli.core.subtask import Grasp, Placement
+
+if TYPE_CHECKING:
+    from mmrf_cli.scenario import Scenario
+
+#: Gap left under a placed block: it is released this far above its support [m].
+PLACE_GAP = 0.002
+#: Clearance kept between a placed block and its neighbours [m].
+NEIGHBOUR_CLEARANCE = 0.01
+#: Table placements stay within this distance band from the robot base [m].
+TABLE_REACH = (0.35, 0.65)
+TABLE = "table"
+
+
+def grasps(
+    block: str, pose: Pose, current_yaw: float, rng: np.random.Generator, tries: int = 8
+) -> Iterator[Grasp]:
+    """Top-down grasps of a cube at its centre, fingers on two opposite faces.
+
+    The four face-aligned yaws come first, the one nearest the gripper's current yaw first
+    (least wrist rotation); after them, the same yaws slightly perturbed.
+
+    Args:
+        block: its name.
+        pose: its current pose (the grasp is computed relative to it).
+        current_yaw: the gripper's current yaw about z [rad].
+        rng: draws the perturbations.
+        tries: grasps yielded at most.
+    """
+    pos, orn = np.asarray(pose[0], dtype=float), np.asarray(pose[1], dtype=float)
+    block_yaw = quaternion_yaw(tuple(orn))
+    yaws = [wrap_angle(block_yaw + k * math.pi / 2) for k in range(4)]
+    yaws.sort(key=lambda y: abs(wrap_angle(y - current_yaw)))
+
+    def grasp_at(yaw: float) -> Grasp:
+        rel_pos, rel_orn = relative_pose(pos, top_down_orientation(yaw), pos, orn)
+        return Grasp(block, tuple(map(float, rel_pos)), tuple(map(float, rel_orn)))  # type: ignore[arg-type]
+
+    for i in range(tries):
+        if i < 4:
+            yield grasp_at(yaws[i])
+        else:
+            yield grasp_at(yaws[int(rng.integers(4))] + float(rng.normal(0.0, 0.15)))
+
+
+def surface_frame(scenario: Scenario, surface: str, poses: Mapping[str, Pose]) -> Pose:
+    """Pose of a surface's frame: a block's pose, a region's centre or the table's centre."""
+    if surface in poses:
+        return poses[surface]
+    if surface == TABLE:
+        cx, cy = scenario.table.center
+    else:
+        cx, cy = scenario.region(surface).center
+    return ((cx, cy, 0.0), (0.0, 0.0, 0.0, 1.0))
+
+
+def placement_pose(scenario: Scenario, placement: Placement, poses: Mapping[str, Pose]) -> Pose:
+    """World pose of a block placed by ``placement`` with the surface where ``poses`` has it."""
+    frame = surface_frame(scenario, placement.surface, poses)
+    pos, orn = compose_pose(
+        np.asarray(frame[0]), np.asarray(frame[1]), placement.position, placement.orientation
+    )
+    return (tuple(map(float, pos)), tuple(map(float, orn)))  # type: ignore[return-value]
+
+
+def placements(
+    scenario: Scenario,
+    block: str,
+    surface: str,
+    poses: Mapping[str, Pose],
+    rng: np.random.Generator,
+    tries: int = 40,
+) -> Iterator[Placement]:
+    """Relative placements of ``block`` onto ``surface``, collision-free in the current scene.
+
+    On a block: centred on it, aligned with it first, then turned by random yaws. In a region:
+    its centre first, then uniform points whose footprint lies wholly inside. On the table:
+    uniform points within reach, outside every region. Candidates whose footprint comes within
+    :data:`NEIGHBOUR_CLEARANCE` of another block at the same height are skipped.
+
+    Args:
+        scenario: the scene's geometry.
+        block: the block to place.
+        surface: a block, a region or ``table``.
+        poses: where every block is now (``block`` itself is ignored).
+        rng: draws the candidates.
+        tries: candidates drawn at most; the fitting ones among them are yielded.
+    """
+    size = scenario.block(block).size
+    others = [(n, p) for n, p in poses.items() if n not in (block, surface)]
+    if surface in poses:
+        lift = (scenario.block(surface).size + size) / 2 + PLACE_GAP
+        for i in range(tries):
+            yaw = 0.0 if i == 0 else float(rng.uniform(-math.pi / 4, math.pi / 4))
+            candidate = Placement(surface, (0.0, 0.0, lift), yaw_quaternion(yaw))
+            if _fits(scenario, block, candidate, poses):
+                yield candidate
+        return
+    z = size / 2 + PLACE_GAP
+    drawn: list[Placement] = []
+    for i in range(tries):
+        if surface == TABLE:
+            x, y = _table_point(scenario, size, rng)
+            cx, cy = scenario.table.center
+            rel = (x - cx, y - cy, z)
+        else:
+            region = scenario.region(surface)
+            hx, hy = region.size[0] / 2 - size / 2, region.size[1] / 2 - size / 2
+            if hx < 0 or hy < 0:
+                return  # the block cannot fit inside the region at all
+            if i == 0:
+                rel = (0.0, 0.0, z)
+            else:
+                rel = (float(rng.uniform(-hx, hx)), float(rng.uniform(-hy, hy)), z)
+        candidate = Placement(surface, rel, (0.0, 0.0, 0.0, 1.0))
+        if _fits(scenario, block, candidate, poses):
+            drawn.append(candidate)
+    # Roomiest first: far from the other blocks, so fingers and later blocks find space.
+    yield from sorted(drawn, key=lambda c: -_clearance(scenario, c, poses, others))
+
+
+def _clearance(
+    scenario: Scenario,
+    placement: Placement,
+    poses: Mapping[str, Pose],
+    others: list[tuple[str, Pose]],
+) -> float:
+    """Horizontal distance [m] from a placed block to the nearest other block (capped)."""
+    (x, y, _), _ = placement_pose(scenario, placement, poses)
+    gaps = [math.hypot(p[0] - x, p[1] - y) for _, (p, _) in others]
+    return min([0.15, *gaps])
+
+
+def _table_point(scenario: Scenario, size: float, rng: np.random.Generator) -> tuple[float, float]:
+    """A uniform point of the reachable band of the table, outside every region."""
+    bx, by = scenario.robot.base
+    for _ in range(1000):
+        r = float(rng.uniform(*TABLE_REACH))
+        a = float(rng.uniform(-math.pi / 2.5, math.pi / 2.5))
+        x, y = bx + r * math.cos(a), by + r * math.sin(a)
+        if not scenario.table.contains(x, y, margin=size):
+            continue
+        if any(reg.contains(x, y, margin=-size) for reg in scenario.regions):
+            continue
+        return x, y
+    return scenario.table.center
+
+
+def _fits(scenario: Scenario, block: str, placement: Placement, poses: Mapping[str, Pose]) -> bool:
+    """Whether the placed block keeps clear of every other block near its height."""
+    return not _side_by_side(scenario, block, placement, poses, NEIGHBOUR_CLEARANCE)
+
+
+def obstructions(
+    scenario: Scenario, block: str, placement: Placement, poses: Mapping[str, Pose]
+) -> tuple[str, ...]:
+    """Blocks in the way of ``placement``: those the placed block would overlap or stand in.
+
+    Used to tell the symbolic search which block to move first when no placement fits.
+    """
+    return _side_by_side(scenario, block, placement, poses, 0.0)
+
+
+def _side_by_side(
+    scenario: Scenario,
+    block: str,
+    placement: Placement,
+    poses: Mapping[str, Pose],
+    clearance: float,
+) -> tuple[str, ...]:
+    """Blocks (not ``block``, not its surface) at the placed block's height whose footprint
+    comes within ``clearance`` [m] of its footprint."""
+    (x, y, z), orn = placement_pose(scenario, placement, poses)
+    size = scenario.block(block).size
+    fp = footprint(x, y, quaternion_yaw(orn), size)
+    out = []
+    for name, (opos, oorn) in poses.items():
+        if name in (block, placement.surface):
+            continue
+        osize = scenario.block(name).size
+        if abs(opos[2] - z) >= (size + osize) / 2:
+            continue  # wholly above or below: no contact side by side
+        other = footprint(opos[0], opos[1], quaternion_yaw(tuple(oorn)), osize)
+        if overlap(fp, other, clearance):
+            out.append(name)
+    return tuple(out)

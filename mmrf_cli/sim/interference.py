@@ -9,16 +9,15 @@ Blocks standing on a moved block are left where they are and fall as physics has
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING
+from collections.abc import Mapping, Sequence
+from typing import Protocol
 
 import numpy as np
 
-from mmrf_cli.core.geometry import footprint, overlap, quaternion_yaw, yaw_quaternion
+from mmrf_cli.core.geometry import Pose, footprint, overlap, quaternion_yaw, yaw_quaternion
+from mmrf_cli.core.snapshot import Obstacle, Vec3
 from mmrf_cli.errors import MmrfError
-from mmrf_cli.scenario import Action, ActionKind, Region
-
-if TYPE_CHECKING:
-    from mmrf_cli.sim.world import World
+from mmrf_cli.scenario import Action, ActionKind, Region, Scenario
 
 DROP_GAP = 5e-4  # [m] a set-down block starts this far above its support
 HAND_GAP = 0.01  # [m] between a block's top and the hand held over it
@@ -26,7 +25,31 @@ REGION_CLEARANCE = 0.01  # [m] a block put in a region keeps this far from the o
 REGION_GRID = 0.005  # [m] spacing of the candidate spots in a region
 
 
-def apply_interference(world: World, action: Action, *, settle: float = 0.2) -> str:
+class Scene(Protocol):
+    """What a person's hand can see and do in the physics world
+    (:class:`mmrf_cli.sim.world.World`, whose :meth:`~mmrf_cli.sim.world.World.apply` calls
+    :func:`apply_interference`)."""
+
+    scenario: Scenario
+    start_poses: Mapping[str, Pose]
+    hand_half_extents: Vec3
+
+    def block_names(self) -> tuple[str, ...]: ...
+
+    def block_pose(self, name: str) -> Pose: ...
+
+    def block_aabb(self, name: str) -> tuple[Vec3, Vec3]: ...
+
+    def set_block_pose(
+        self, name: str, position: Sequence[float], orientation: Sequence[float]
+    ) -> None: ...
+
+    def add_obstacle(self, block: str, position: Sequence[float], duration: float) -> Obstacle: ...
+
+    def run(self, duration: float) -> None: ...
+
+
+def apply_interference(world: Scene, action: Action, *, settle: float = 0.2) -> str:
     """Applies an interference action to the physics world.
 
     Args:
@@ -73,7 +96,7 @@ def apply_interference(world: World, action: Action, *, settle: float = 0.2) -> 
     return str(action)
 
 
-def _validate(world: World, action: Action) -> None:
+def _validate(world: Scene, action: Action) -> None:
     scenario = world.scenario
     scenario.block(action.target)
     kind = action.kind
@@ -98,7 +121,7 @@ def _validate(world: World, action: Action) -> None:
             )
 
 
-def _others(world: World, name: str) -> list[str]:
+def _others(world: Scene, name: str) -> list[str]:
     """Blocks other than ``name`` and other than the ones standing on it (directly or not)."""
     pos, orn = world.block_pose(name)
     size = world.scenario.block(name).size
@@ -116,12 +139,12 @@ def _others(world: World, name: str) -> list[str]:
     return out
 
 
-def _top(world: World, name: str) -> float:
+def _top(world: Scene, name: str) -> float:
     """Highest z of block ``name`` [m]."""
     return world.block_aabb(name)[1][2]
 
 
-def support_height(world: World, name: str, x: float, y: float, yaw: float) -> float:
+def support_height(world: Scene, name: str, x: float, y: float, yaw: float) -> float:
     """Height [m] a block set down at (x, y, yaw) would rest on: the table (0) or a block top."""
     size = world.scenario.block(name).size
     fp = footprint(x, y, yaw, size)
@@ -134,7 +157,7 @@ def support_height(world: World, name: str, x: float, y: float, yaw: float) -> f
     return height
 
 
-def free_spot(world: World, name: str, region: Region, yaw: float) -> tuple[float, float]:
+def free_spot(world: Scene, name: str, region: Region, yaw: float) -> tuple[float, float]:
     """The spot in ``region`` nearest its centre where block ``name`` fits without touching
     another block (``REGION_CLEARANCE`` apart), wholly inside; the centre when none is free."""
     size = world.scenario.block(name).size
@@ -166,7 +189,7 @@ def free_spot(world: World, name: str, region: Region, yaw: float) -> tuple[floa
     return cx, cy
 
 
-def _set_down(world: World, name: str, x: float, y: float, yaw: float) -> None:
+def _set_down(world: Scene, name: str, x: float, y: float, yaw: float) -> None:
     """Teleports block ``name`` upright to (x, y, yaw), resting on what is under it."""
     size = world.scenario.block(name).size
     z = support_height(world, name, x, y, yaw) + size / 2 + DROP_GAP

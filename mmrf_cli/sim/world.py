@@ -34,6 +34,7 @@ from mmrf_cli.core.state import NumericState
 from mmrf_cli.errors import MmrfError
 from mmrf_cli.scenario import Action, Scenario
 from mmrf_cli.sim.client import ClientOwner, bullet
+from mmrf_cli.sim.interference import apply_interference
 from mmrf_cli.sim.scene import SceneBodies, add_box, build_scene, parking_spot, start_poses
 
 TIME_STEP = 1.0 / 240.0  # [s]
@@ -342,8 +343,6 @@ class World(ClientOwner):
         Returns:
             A short description for the event log.
         """
-        from mmrf_cli.sim.interference import apply_interference
-
         return apply_interference(self, action, settle=settle)
 
     # ----- snapshots ------------------------------------------------------------------------

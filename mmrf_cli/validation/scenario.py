@@ -3,18 +3,29 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import Protocol
 
 from mmrf_cli.core.predicates import normalize_predicate
 from mmrf_cli.errors import Finding, ScenarioError, did_you_mean
 from mmrf_cli.scenario.loader import load_scenario
 from mmrf_cli.validation.report import FileReport, blocking
-
-if TYPE_CHECKING:
-    from mmrf_cli.validation.validator import Validator
+from mmrf_cli.validation.source import Source
 
 
-def check_scenario(path: Path, validator: Validator) -> FileReport:
+class Domains(Protocol):
+    """Where a scenario's domain is read and judged, once for every file that names it
+    (:class:`~mmrf_cli.validation.validator.Validator`)."""
+
+    def source(self, path: Path) -> Source:
+        """The file at ``path``, read once."""
+        ...
+
+    def domain_report(self, path: Path) -> FileReport:
+        """The report on the domain file at ``path``."""
+        ...
+
+
+def check_scenario(path: Path, validator: Domains) -> FileReport:
     """Checks a scenario file with the scenario loader, then its goal predicates (name and
     arity) against its domain, naming the goal's line.
 

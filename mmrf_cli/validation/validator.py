@@ -13,54 +13,14 @@ from pathlib import Path
 
 from mmrf_cli.errors import Finding, MmrfError
 from mmrf_cli.pddl.checker import check_domain, check_problem
-from mmrf_cli.pddl.parser import Parsed, parse
 from mmrf_cli.pddl.plan import read_plan, replay, replay_findings
 from mmrf_cli.pddl.readiness import check_readiness
-from mmrf_cli.pddl.signature import Signature
 from mmrf_cli.validation.report import FileReport, ValidationReport, blocking, unreadable
+from mmrf_cli.validation.scenario import check_scenario
+from mmrf_cli.validation.source import Source
 
 PDDL_SUFFIXES = (".pddl",)
 SCENARIO_SUFFIXES = (".yaml", ".yml")
-
-
-class _Source:
-    """A file read once, parsed on demand."""
-
-    def __init__(self, path: Path) -> None:
-        self.path = path
-        self.text: str | None = None
-        self.problem = ""  # why it could not be read, if it could not
-        self._parsed: Parsed | None = None
-        self._signature: Signature | None = None
-        try:
-            data = path.read_bytes()
-        except OSError as e:
-            self.problem = f"cannot be read: {e.strerror or e}"
-            return
-        if b"\0" in data:
-            self.problem = "not a text file (binary data); expected PDDL text"
-        elif not data.strip():
-            self.problem = "empty file; expected (define (domain NAME) ...) or a problem"
-        else:
-            try:
-                self.text = data.decode("utf-8")
-            except UnicodeDecodeError:
-                self.text = data.decode("latin-1")
-
-    @property
-    def parsed(self) -> Parsed:
-        """The parse of the text (of "" when it could not be read)."""
-        if self._parsed is None:
-            self._parsed = parse(self.text or "", self.path)
-        return self._parsed
-
-    @property
-    def signature(self) -> Signature:
-        """The domain's signature; only for a parsed domain."""
-        if self._signature is None:
-            assert self.parsed.domain is not None
-            self._signature = Signature.of(self.parsed.domain)
-        return self._signature
 
 
 class Validator:
@@ -72,14 +32,14 @@ class Validator:
 
     def __init__(self, strict_mmrf: bool = False) -> None:
         self.strict_mmrf = strict_mmrf
-        self._sources: dict[Path, _Source] = {}
+        self._sources: dict[Path, Source] = {}
         self._domain_reports: dict[Path, FileReport] = {}
 
-    def source(self, path: Path) -> _Source:
+    def source(self, path: Path) -> Source:
         """The (cached) file at ``path``."""
         key = path.resolve()
         if key not in self._sources:
-            self._sources[key] = _Source(path)
+            self._sources[key] = Source(path)
         return self._sources[key]
 
     def validate(
@@ -143,8 +103,6 @@ class Validator:
 
     def _file(self, path: Path, domains_by_dir: dict[Path, list[Path]]) -> FileReport:
         if path.suffix.lower() in SCENARIO_SUFFIXES:
-            from mmrf_cli.validation.scenario import check_scenario
-
             return check_scenario(path, self)
         src = self.source(path)
         if src.text is None:

@@ -195,7 +195,7 @@ def _clock_option(default: str):
 )
 @click.option(
     "--control",
-    type=click.Choice(_choices("mmrf_cli.motion.control_laws", "CONTROL_MODES")),
+    type=click.Choice(_choices("mmrf_cli.motion.control_modes", "CONTROL_MODES")),
     default="impedance",
     show_default=True,
     help="Robot Controller tracking: joint impedance (computed torque) or position control.",

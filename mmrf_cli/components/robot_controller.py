@@ -70,7 +70,8 @@ from mmrf_cli.core.panda import FINGER_OPEN
 from mmrf_cli.core.state import NumericState
 from mmrf_cli.core.subtask import GripperCommand, Subtask, SubtaskType
 from mmrf_cli.errors import MmrfError
-from mmrf_cli.motion.control_laws import NATURAL_FREQUENCY, Tracker, make_law
+from mmrf_cli.motion.control_laws import NATURAL_FREQUENCY, Tracker
+from mmrf_cli.motion.control_modes import make_law
 from mmrf_cli.motion.trajectory import GRIPPER_TIME, for_motion
 from mmrf_cli.sim.client import ClientOwner
 from mmrf_cli.sim.kinematics import Kinematics
@@ -166,7 +167,7 @@ class RobotController:
 
     Args:
         world: the physics world.
-        mode: tracking law, a key of :data:`mmrf_cli.motion.control_laws.CONTROL_MODES`.
+        mode: tracking law, a key of :data:`mmrf_cli.motion.control_modes.CONTROL_MODES`.
         speed: fraction of the Panda's velocity and acceleration limits, in (0, 1]; default
             the scenario's ``robot.speed``.
         kinematics: IK for re-aimed descents, on a Panda of the same base in another client

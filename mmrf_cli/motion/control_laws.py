@@ -32,10 +32,9 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from mmrf_cli.core.panda import ARM_JOINTS, ARM_MAX_FORCE
-from mmrf_cli.errors import MmrfError, UnknownNameError
+from mmrf_cli.core.panda import ARM_MAX_FORCE
+from mmrf_cli.errors import MmrfError
 from mmrf_cli.motion.trajectory import time_parameterize
-from mmrf_cli.sim.client import bullet
 
 if TYPE_CHECKING:
     from mmrf_cli.sim.world import World
@@ -55,11 +54,12 @@ class TrackingLaw:
 
     Args:
         world: the physics world whose arm it drives.
+        natural_frequency: wn of a law with stiffness [rad/s]; others ignore it.
     """
 
     name = ""
 
-    def __init__(self, world: World) -> None:
+    def __init__(self, world: World, natural_frequency: float = NATURAL_FREQUENCY) -> None:
         self.world = world
 
     def command(
@@ -123,20 +123,6 @@ class ImpedanceLaw(TrackingLaw):
         self.kp = natural_frequency**2
         self.kd = 2.0 * natural_frequency
         self._limit = np.array(ARM_MAX_FORCE)
-        self._p = bullet()
-        self._zero = [0.0] * len(ARM_JOINTS)
-        self._fingers = [0.0, 0.0]
-
-    def _motors_off(self) -> None:
-        w = self.world
-        self._p.setJointMotorControlArray(
-            w.bodies.robot,
-            ARM_JOINTS,
-            self._p.VELOCITY_CONTROL,
-            targetVelocities=self._zero,
-            forces=self._zero,
-            physicsClientId=w.client,
-        )
 
     def command(
         self,
@@ -146,49 +132,9 @@ class ImpedanceLaw(TrackingLaw):
         qd_ref: np.ndarray,
         qdd_ref: np.ndarray,
     ) -> None:
-        p, w = self._p, self.world
         accel = qdd_ref + self.kp * (q_ref - positions[:7]) + self.kd * (qd_ref - velocities[:7])
-        # Python lists of all 9 movable joints: numpy arrays crash it, 7 values are refused.
-        tau = p.calculateInverseDynamics(
-            w.bodies.robot,
-            positions.tolist(),
-            velocities.tolist(),
-            accel.tolist() + self._fingers,
-            physicsClientId=w.client,
-        )
-        tau = np.minimum(np.maximum(np.array(tau[:7]), -self._limit), self._limit)
-        self._motors_off()
-        p.setJointMotorControlArray(
-            w.bodies.robot,
-            ARM_JOINTS,
-            p.TORQUE_CONTROL,
-            forces=tau.tolist(),
-            physicsClientId=w.client,
-        )
-
-
-#: Control mode name -> tracking law.
-CONTROL_MODES: dict[str, type[TrackingLaw]] = {
-    ImpedanceLaw.name: ImpedanceLaw,
-    PositionLaw.name: PositionLaw,
-}
-
-
-def make_law(
-    mode: str, world: World, *, natural_frequency: float = NATURAL_FREQUENCY
-) -> TrackingLaw:
-    """The tracking law named ``mode`` (a key of :data:`CONTROL_MODES`) on ``world``.
-
-    Args:
-        mode: "impedance" or "position".
-        world: the physics world.
-        natural_frequency: wn of the impedance law [rad/s] (ignored by the position law).
-    """
-    if mode not in CONTROL_MODES:
-        raise UnknownNameError("control mode", mode, CONTROL_MODES)
-    if mode == ImpedanceLaw.name:
-        return ImpedanceLaw(world, natural_frequency)
-    return CONTROL_MODES[mode](world)
+        tau = self.world.inverse_dynamics(positions, velocities, accel)
+        self.world.apply_arm_torques(np.minimum(np.maximum(tau, -self._limit), self._limit))
 
 
 class Tracker:

@@ -230,6 +230,49 @@ class World(ClientOwner):
         self._motors = MotorCommand(m.arm_q, m.arm_qdot, 0.0, float(force))
         self._send_motors()
 
+    def inverse_dynamics(
+        self, positions: np.ndarray, velocities: np.ndarray, arm_accel: np.ndarray
+    ) -> np.ndarray:
+        """Arm torques that give the arm an acceleration in its present state (the URDF inertia).
+
+        Args:
+            positions: (9,) positions of the movable joints (7 arm [rad], 2 fingers [m]).
+            velocities: (9,) their velocities [rad/s, m/s].
+            arm_accel: (7,) the arm's joint accelerations [rad/s^2] (the fingers' are 0).
+
+        Returns:
+            (7,) joint torques [N m], gravity and Coriolis terms included, not clipped.
+        """
+        # Python lists of all 9 movable joints: numpy arrays crash it, 7 values are refused.
+        tau = self._p.calculateInverseDynamics(
+            self.bodies.robot,
+            positions.tolist(),
+            velocities.tolist(),
+            [*arm_accel.tolist(), 0.0, 0.0],
+            physicsClientId=self.client,
+        )
+        return np.array(tau[:7])
+
+    def apply_arm_torques(self, tau: np.ndarray) -> None:
+        """Drives the arm by (7,) joint torques [N m] for the next physics step only.
+
+        The arm's position motors are switched off first, on every call: an applied torque
+        lasts one step, and :meth:`restore` re-sends the position targets.
+        """
+        p, robot, cid = self._p, self.bodies.robot, self.client
+        off = [0.0] * len(ARM_JOINTS)
+        p.setJointMotorControlArray(
+            robot,
+            ARM_JOINTS,
+            p.VELOCITY_CONTROL,
+            targetVelocities=off,
+            forces=off,
+            physicsClientId=cid,
+        )
+        p.setJointMotorControlArray(
+            robot, ARM_JOINTS, p.TORQUE_CONTROL, forces=tau.tolist(), physicsClientId=cid
+        )
+
     def _send_motors(self) -> None:
         p, m, robot, cid = self._p, self._motors, self.bodies.robot, self.client
         p.setJointMotorControlArray(

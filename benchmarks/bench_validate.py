@@ -24,7 +24,7 @@ sys.path.insert(0, str(REPO_ROOT / "tests"))
 
 from fd_agreement import agreement_counts, disagreements, load_verdicts  # noqa: E402
 
-DEFAULT_CORPUS = REPO_ROOT.parent / "shared" / "corpus" / "ipc"
+DEFAULT_CORPUS = REPO_ROOT / "tests" / "data" / "ipc"
 
 
 def main() -> None:

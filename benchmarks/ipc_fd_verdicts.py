@@ -22,7 +22,7 @@ import time
 from pathlib import Path
 
 REPO_ROOT = Path(__file__).resolve().parent.parent
-DEFAULT_CORPUS = REPO_ROOT.parent / "shared" / "corpus" / "ipc"
+DEFAULT_CORPUS = REPO_ROOT / "tests" / "data" / "ipc"
 DEFAULT_OUT = REPO_ROOT / "tests" / "data" / "ipc_fd_verdicts.json"
 
 #: Driver chatter that never explains a verdict.

@@ -1,6 +1,6 @@
 """How fast ``mmrf validate`` checks the IPC corpus, and how often it agrees with Fast Downward.
 
-Runs ``mmrf validate --json <corpus>`` as a subprocess several times (the whole command: start-up,
+Runs ``mmrf validate --json - <corpus>`` as a subprocess several times (the whole command: start-up,
 reading, parsing, checking, printing) and prints the median wall time, then compares the verdicts
 with ``tests/data/ipc_fd_verdicts.json`` (Fast Downward's translator on each domain and its first
 instance; regenerate with ``benchmarks/ipc_fd_verdicts.py``).
@@ -33,7 +33,7 @@ def main() -> None:
     parser.add_argument("--corpus", type=Path, default=DEFAULT_CORPUS)
     parser.add_argument("--runs", type=int, default=5)
     args = parser.parse_args()
-    command = [sys.executable, "-m", "mmrf_cli.cli", "validate", "--json", str(args.corpus)]
+    command = [sys.executable, "-m", "mmrf_cli.cli", "validate", "--json", "-", str(args.corpus)]
     times: list[float] = []
     output = ""
     for _ in range(args.runs):

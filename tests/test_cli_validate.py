@@ -74,7 +74,7 @@ def test_folder_input_pairs_problems_and_counts_files(tmp_path):
 def test_json_lists_every_file_with_its_findings(tmp_path):
     bad = tmp_path / "bad.pddl"
     bad.write_text("(define (domain d)\n  (:action a :effect (p)))\n")
-    result = _run("--json", BLOCKS, bad)
+    result = _run("--json", "-", BLOCKS, bad)
     assert result.exit_code == 1
     data = json.loads(result.output)
     assert data["valid"] is False
@@ -90,6 +90,33 @@ def test_json_lists_every_file_with_its_findings(tmp_path):
         "code": "undefined-predicate",
         "message": "undefined predicate 'p'",
     }
+
+
+def test_json_to_a_file_is_what_json_dash_prints(tmp_path):
+    bad = tmp_path / "bad.pddl"
+    bad.write_text("(define (domain d)\n  (:action a :effect (p)))\n")
+    printed = _run("--json", "-", BLOCKS, bad)
+    out = tmp_path / "out.json"
+    written = _run("--json", out, BLOCKS, bad)
+    assert written.exit_code == printed.exit_code == 1
+    assert out.read_text() == printed.stdout.rstrip("\n")
+    assert json.loads(out.read_text()) == json.loads(printed.stdout)
+    assert written.stdout.splitlines()[-1] == "2 files: 1 valid, 1 invalid"  # the text report
+
+
+@pytest.mark.parametrize("which", ["an input", "another pddl file"])
+def test_json_never_overwrites_a_domain(tmp_path, which):
+    domain = tmp_path / "domain.pddl"
+    shutil.copy(BLOCKS, domain)
+    other = tmp_path / "other.pddl"
+    shutil.copy(STACK, other)
+    target, inputs = (domain, [domain]) if which == "an input" else (other, [domain])
+    before = target.read_bytes()
+    result = _run("--json", target, *inputs)
+    assert result.exit_code == 2
+    assert "use --json - for standard output" in result.output
+    assert result.exception is None or isinstance(result.exception, SystemExit)
+    assert target.read_bytes() == before
 
 
 def test_problem_and_plan_replay(tmp_path):

@@ -1,0 +1,150 @@
+"""``mmrf compare``: frameworks over scenarios and trials, resumable, and the paper's Table I."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import click
+
+from mmrf_cli.cli.options import FRAMEWORK_NAMES, clock_option, seed_option
+
+
+@click.command()
+@click.argument("frameworks", nargs=-1, type=click.Choice(FRAMEWORK_NAMES))
+@click.option(
+    "--scenarios",
+    "patterns",
+    multiple=True,
+    metavar="GLOB",
+    help="Scenario files to run (a glob; repeatable) [default: the paper's six conditions, "
+    "scenarios/{stack,rearrange}_{slight,middle,heavy}.yaml].",
+)
+@click.option(
+    "--trials", type=click.IntRange(min=1), default=5, show_default=True, help="Trials per cell."
+)
+@click.option(
+    "--jobs",
+    type=click.IntRange(min=1),
+    default=None,
+    help="Episodes run at once, in worker processes [default: the cores available].",
+)
+@click.option(
+    "--out",
+    type=click.Path(path_type=Path, file_okay=False),
+    default=Path("results/compare"),
+    show_default=True,
+    help="Results folder: episodes.jsonl (resumed if present), table.csv, table.md, "
+    "summary.json, completion_times.png.",
+)
+@clock_option("each scenario's")
+@click.option(
+    "--compute-scale",
+    type=click.FloatRange(min=0, min_open=True),
+    default=None,
+    help="Factor on the price of thinking, to emulate a slower computer [default: each "
+    "scenario's].",
+)
+@seed_option()
+def compare(
+    frameworks: tuple[str, ...],
+    patterns: tuple[str, ...],
+    trials: int,
+    jobs: int | None,
+    out: Path,
+    clock_mode: str | None,
+    compute_scale: float | None,
+    seed: int | None,
+) -> None:
+    """Run frameworks over scenarios and trials and print the paper's Table I as measured here.
+
+    FRAMEWORKS default to the paper's rc rlds mmrf. Every finished episode is appended to
+    OUT/episodes.jsonl; running the same command again runs only the episodes missing there, so
+    an interrupted comparison (Ctrl-C) resumes. Exit status: 0 done, 1 an episode crashed,
+    2 bad input, 130 interrupted.
+    """
+    from rich.console import Console
+    from rich.progress import (
+        BarColumn,
+        MofNCompleteColumn,
+        Progress,
+        TimeElapsedColumn,
+        TimeRemainingColumn,
+    )
+
+    from mmrf_cli.cli.compare_view import episode_line, ratio_lines, tables
+    from mmrf_cli.experiments.campaign import (
+        PAPER_FRAMEWORKS,
+        Campaign,
+        paper_scenarios,
+        run_campaign,
+        scenario_files,
+    )
+    from mmrf_cli.experiments.results_folder import settings, write_results
+    from mmrf_cli.experiments.results_table import summarize
+
+    console = Console()
+    paths = scenario_files(patterns) if patterns else paper_scenarios()
+    campaign = Campaign(
+        frameworks or PAPER_FRAMEWORKS, paths, trials, clock_mode, compute_scale, seed
+    )
+
+    progress = Progress(
+        "{task.description}",
+        BarColumn(),
+        MofNCompleteColumn(),
+        TimeElapsedColumn(),
+        TimeRemainingColumn(),
+        console=console,
+        disable=not console.is_terminal,
+    )
+    task = progress.add_task("episodes", total=None)
+
+    def started(total: int, done: int) -> None:
+        progress.update(task, total=total, completed=done)
+        if done:
+            click.echo(f"resuming: {done} of {total} episodes found in {out}", err=True)
+
+    def finished(job, record) -> None:
+        progress.advance(task)
+        progress.update(task, description=f"{job.scenario} {job.framework} seed {job.seed}")
+        if not console.is_terminal:
+            click.echo(episode_line(job, record))
+
+    with progress:  # the scenarios are loaded first: a ScenarioError means nothing ran
+        done = run_campaign(campaign, out, jobs=jobs, on_start=started, on_record=finished)
+    if done.unreadable:
+        click.echo(
+            f"warning: skipped {done.unreadable} unreadable line(s) of the episodes "
+            "file; those episodes ran again",
+            err=True,
+        )
+    if done.error:
+        click.echo(f"error: {done.error}; run the same command again to resume", err=True)
+        sys.exit(1)
+    if done.interrupted:
+        click.echo(
+            f"interrupted: {len(done.records)} of {done.total} episodes are in "
+            f"{out / 'episodes.jsonl'}; run the same command again to resume",
+            err=True,
+        )
+        sys.exit(130)
+    summary = summarize(done.records, campaign.frameworks)
+    # Into a file or a pipe: wide enough that no column is cut.
+    wide = Console(width=max(console.width, 200)) if not console.is_terminal else console
+    for table in tables(summary, settings(done.records)):
+        wide.print(table)
+    for line in ratio_lines(summary):
+        click.echo(line)
+    written = write_results(out, campaign, done, summary)
+    click.echo(
+        f"{len(done.records)} episodes ({done.ran} run now, {done.reused} resumed) in "
+        f"{done.wall_time:.0f} s; wrote {', '.join(str(p) for p in written)}"
+    )
+    crashed = [r for r in done.records if r.get("crashed")]
+    for r in crashed:
+        click.echo(
+            f"error: {r['scenario']} {r['framework']} seed {r['seed']}: {r['failure_reason']}",
+            err=True,
+        )
+    sys.exit(1 if crashed else 0)

@@ -1,0 +1,110 @@
+"""``mmrf run``: one episode of a framework on a scenario, shown live or as event lines."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import click
+
+from mmrf_cli.cli.options import (
+    FRAMEWORK_NAMES,
+    clock_option,
+    json_option,
+    seed_option,
+    to_stdout,
+    write_json,
+)
+from mmrf_cli.loop.frameworks import DEFAULT_FRAMEWORK
+from mmrf_cli.motion.control_modes import CONTROL_MODES, DEFAULT_CONTROL_MODE
+
+
+@click.command()
+@click.argument("scenario", type=click.Path(path_type=Path, dir_okay=False))
+@click.option(
+    "--framework",
+    type=click.Choice(FRAMEWORK_NAMES),
+    default=DEFAULT_FRAMEWORK,
+    show_default=True,
+    help="Which framework runs the task: the paper's mmrf, rlds and rc, or an ablation.",
+)
+@seed_option()
+@clock_option("the scenario's")
+@click.option(
+    "--workers",
+    type=click.IntRange(min=0),
+    default=0,
+    show_default=True,
+    help="Subtask Planner worker processes.",
+)
+@click.option(
+    "--control",
+    type=click.Choice(sorted(CONTROL_MODES)),
+    default=DEFAULT_CONTROL_MODE,
+    show_default=True,
+    help="Robot Controller tracking: joint impedance (computed torque) or position control.",
+)
+@json_option("the result, every event included, as JSON", "the event lines and the summary")
+def run(
+    scenario: Path,
+    framework: str,
+    seed: int | None,
+    clock_mode: str | None,
+    workers: int,
+    control: str,
+    json_file: str | None,
+) -> None:
+    """Run a scenario with the full MMRF loop in headless PyBullet.
+
+    Shows the nominal plan against the actual plan live (plain event lines when the output is
+    not a terminal), then a summary. Exit status: 0 goal reached, 1 the run failed (the reason
+    says why; the JSON is still written), 2 bad input.
+    """
+    from contextlib import nullcontext
+
+    from rich.console import Console
+    from rich.live import Live
+
+    from mmrf_cli.cli.run_view import event_line, live, summary
+    from mmrf_cli.loop.clock import ThinkingClock
+    from mmrf_cli.loop.episode import Episode, View
+    from mmrf_cli.scenario import Clock
+    from mmrf_cli.scenario.loader import load_scenario
+
+    sc = load_scenario(scenario)
+    clock = ThinkingClock(Clock(clock_mode) if clock_mode else sc.clock, sc.compute_scale)
+    to_stderr = to_stdout(json_file)  # the JSON alone on stdout
+    console = Console(stderr=to_stderr)
+    title = f"{sc.name}: {framework}"
+    if console.is_terminal:
+        screen = Live(console=console, refresh_per_second=8, transient=False)
+
+        def observer(view: View) -> None:
+            screen.update(live(view, title))
+
+    else:
+        screen = nullcontext()
+        printed = 0
+
+        def observer(view: View) -> None:
+            nonlocal printed
+            for event in view.events[printed:]:
+                click.echo(event_line(event), err=to_stderr)
+            printed = len(view.events)
+
+    episode = Episode(
+        sc,
+        framework=framework,
+        seed=seed,
+        clock=clock,
+        workers=workers,
+        control=control,
+        observer=observer,
+    )
+    with screen:
+        result = episode.run()
+    for line in summary(result):
+        click.echo(line, err=to_stderr)
+    if json_file is not None:
+        write_json(json_file, result.to_dict())
+    sys.exit(0 if result.success else 1)

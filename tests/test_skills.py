@@ -11,7 +11,9 @@ from mmrf_cli.core.subtask import GripperCommand
 from mmrf_cli.motion.motion_planner import MotionPlanner
 from mmrf_cli.scenario.loader import load_scenario
 from mmrf_cli.sim.planning_world import PlanningWorld
-from mmrf_cli.skills.skill_set import APPROACH, Skills, SkillStatus, Target
+from mmrf_cli.skills.skill import APPROACH
+from mmrf_cli.skills.skill_result import SkillStatus, Target
+from mmrf_cli.skills.skill_set import Skills
 
 SCENARIO = load_scenario(SCENARIOS / "stack_none.yaml")
 

@@ -62,13 +62,12 @@ from mmrf_cli.core.geometry import (
     quat_conjugate,
     quat_multiply,
     quat_rotate,
-    relative_pose,
     wrap_angle,
     yaw_quaternion,
 )
 from mmrf_cli.core.panda import FINGER_OPEN
 from mmrf_cli.core.state import NumericState
-from mmrf_cli.core.subtask import GripperCommand, Subtask, SubtaskType
+from mmrf_cli.core.subtask import Subtask
 from mmrf_cli.errors import MmrfError
 from mmrf_cli.motion.control_laws import NATURAL_FREQUENCY, Tracker
 from mmrf_cli.motion.control_modes import make_law
@@ -77,7 +76,8 @@ from mmrf_cli.sim.client import ClientOwner
 from mmrf_cli.sim.kinematics import Kinematics
 from mmrf_cli.sim.scene import add_robot
 from mmrf_cli.sim.world import World
-from mmrf_cli.skills.samplers import PLACE_GAP, placement_pose
+from mmrf_cli.skills.execution import ExecutionFailure
+from mmrf_cli.skills.registry import skill_of
 
 #: A block (or surface) farther than this from where it was planned is not chased [m].
 RETARGET_LIMIT = 0.06
@@ -92,15 +92,6 @@ START_LIMIT = 0.1
 STALL_ERROR = 0.05
 #: The gripper tip within this of the target after a descent, or something is in the way [m].
 REACH_TOLERANCE = 0.01
-#: Gripper width within this of the block's size when it holds the block [m].
-GRIP_TOLERANCE = 0.01
-#: The held block's centre within this of the grasp point [m].
-GRASP_DISTANCE = 0.03
-#: The block rises at least this fraction of the gripper's rise when it was lifted.
-LIFT_FRACTION = 0.5
-#: A placed block rests within these of its placement, horizontally and vertically [m].
-PLACE_XY_TOLERANCE = 0.015
-PLACE_Z_TOLERANCE = 0.01
 #: The gripper counts as open within this of its full width [m].
 OPEN_TOLERANCE = 0.002
 #: Longest wait for the gripper to open [s].
@@ -141,16 +132,6 @@ class ExecutionResult:
     def ok(self) -> bool:
         """Whether the subtask was done."""
         return self.status is ControllerStatus.DONE
-
-
-class _Abort(Exception):
-    """Ends a subtask early: why, and how to leave the robot safe."""
-
-    def __init__(self, reason: str, safe_q: np.ndarray | None, open_gripper: bool) -> None:
-        super().__init__(reason)
-        self.reason = reason
-        self.safe_q = safe_q
-        self.open_gripper = open_gripper
 
 
 class _KinematicsModel(ClientOwner):
@@ -239,6 +220,7 @@ class RobotController:
         self._result = None
         self._reason = ""
         self._start_time = self.world.time
+        self._above: np.ndarray | None = None  # where a shifted descent left its straight line
         self._tracker.reset()
         self._program = self._run(subtask)
 
@@ -334,69 +316,13 @@ class RobotController:
     # ----- the program of a subtask: one yield per physics step ----------------------------
     def _run(self, st: Subtask) -> Iterator[None]:
         try:
-            yield from self._body(st)
-        except _Abort as abort:
-            self._reason = f"{st}: {abort.reason}"
+            yield from skill_of(st).execute(self, st)
+        except ExecutionFailure as failure:
+            self._reason = f"{st}: {failure.reason}"
             self._tracker.stop()
-            yield from self._recover(abort)
+            yield from self._recover(failure)
 
-    def _body(self, st: Subtask) -> Iterator[None]:
-        assert st.motion is not None
-        manipulate = st.type in (SubtaskType.PICK, SubtaskType.PLACE)
-        pick = st.type is SubtaskType.PICK
-        self._safe = self.world.q if manipulate else None
-        self._above: np.ndarray | None = None
-        if st.type is SubtaskType.PLACE:
-            self._check_held(st, "is not in the gripper", open_gripper=True)
-        for i, seg in enumerate(st.motion.segments):
-            path = np.array(seg.path, dtype=float)
-            if i == 0:
-                self._check_start(path[0])
-            blocked = ("on its way", False, False)  # where, go back to the start, open gripper
-            if manipulate and seg.kind == "approach":
-                path = self._aim(st, path)
-                blocked = ("on the way down", True, pick)
-            elif manipulate and seg.kind == "retreat":
-                if self._above is not None:
-                    path = np.vstack([path[:1], self._above, path[1:]])
-                if pick:
-                    self._lift_start = self._sense()
-                blocked = ("on the way up", False, False)
-            self._phase = seg.kind
-            yield from self._move(path, blocked)
-            if manipulate and seg.kind == "approach":
-                self._check_reach(pick)
-            if seg.gripper is GripperCommand.CLOSE:
-                self._phase = "close"
-                self.world.close_gripper()
-                yield from self._tracker.hold(round(GRIPPER_TIME / self.world.time_step))
-                self._check_grip(st)
-            elif seg.gripper is GripperCommand.OPEN:
-                self._phase = "open"
-                self.world.open_gripper()
-                if not (yield from self._tracker.hold(self._open_steps, until=_is_open)):
-                    width = self.world.gripper_width * 1e3
-                    raise _Abort(f"the gripper did not open (width {width:.1f} mm)", None, False)
-            if manipulate and seg.kind == "retreat":
-                if pick:
-                    self._check_lifted(st)
-                else:
-                    self._check_placed(st)
-            elif seg.held is not None and seg.kind == "transit":
-                self._check_held(st, "slipped out of the gripper", open_gripper=True)
-
-    def _move(self, path: np.ndarray, blocked: tuple[str, bool, bool]) -> Iterator[None]:
-        where, back, open_gripper = blocked
-        error = yield from self._tracker.follow(path, stall=STALL_ERROR)
-        if error is not None:
-            raise _Abort(
-                f"the arm is blocked {where} (tracking error {error:.3f} rad): "
-                "something is in the way",
-                self._safe if back else None,
-                open_gripper,
-            )
-
-    def _recover(self, abort: _Abort) -> Iterator[None]:
+    def _recover(self, abort: ExecutionFailure) -> Iterator[None]:
         self._phase = "recover"
         if abort.open_gripper:
             self.world.open_gripper()
@@ -408,10 +334,52 @@ class RobotController:
     def _open_steps(self) -> int:
         return round(OPEN_TIME / self.world.time_step)
 
-    def _check_start(self, q_start: np.ndarray) -> None:
+    # ----- the steps a skill's body composes (mmrf_cli.skills.execution.Executor) -----------
+    def sense(self) -> NumericState:
+        """The measured numeric state now (the State Evaluator's, noise included)."""
+        return self.world.numeric_state()
+
+    def follow(
+        self,
+        path: np.ndarray,
+        phase: str,
+        where: str,
+        *,
+        back: np.ndarray | None = None,
+        open_gripper: bool = False,
+    ) -> Iterator[None]:
+        """Tracks the (K, 7) ``path`` [rad] as ``phase``; a blocked arm fails the subtask
+        ("the arm is blocked ``where``"), leaving it ``back`` at a configuration (the gripper
+        opened first if ``open_gripper``) or, with no ``back``, where it is."""
+        self._phase = phase
+        error = yield from self._tracker.follow(path, stall=STALL_ERROR)
+        if error is not None:
+            raise ExecutionFailure(
+                f"the arm is blocked {where} (tracking error {error:.3f} rad): "
+                "something is in the way",
+                back,
+                open_gripper,
+            )
+
+    def close_gripper(self) -> Iterator[None]:
+        """Closes the gripper and holds while the grasp forms (:data:`GRIPPER_TIME`)."""
+        self._phase = "close"
+        self.world.close_gripper()
+        yield from self._tracker.hold(round(GRIPPER_TIME / self.world.time_step))
+
+    def open_gripper(self) -> Iterator[None]:
+        """Opens the gripper until it is open; fails the subtask after :data:`OPEN_TIME`."""
+        self._phase = "open"
+        self.world.open_gripper()
+        if not (yield from self._tracker.hold(self._open_steps, until=_is_open)):
+            width = self.world.gripper_width * 1e3
+            raise ExecutionFailure(f"the gripper did not open (width {width:.1f} mm)", None, False)
+
+    def check_start(self, q_start: np.ndarray) -> None:
+        """Fails the subtask when the arm is more than :data:`START_LIMIT` from ``q_start``."""
         offset = float(np.max(np.abs(q_start - self.world.q)))
         if offset > START_LIMIT:
-            raise _Abort(
+            raise ExecutionFailure(
                 f"the arm is {offset:.2f} rad from the start of the planned motion "
                 f"(more than {START_LIMIT} rad): plan it from where the arm is",
                 None,
@@ -425,46 +393,31 @@ class RobotController:
             self._kinematics = self._model.kinematics
         return self._kinematics
 
-    def _sense(self) -> NumericState:
-        return self.world.numeric_state()
-
-    def _aim(self, st: Subtask, path: np.ndarray) -> np.ndarray:
-        """The descent re-aimed at the live grasp (pick) or placement (place) pose."""
-        state = self._sense()
-        block = st.args[0]
-        poses = _poses(state)
-        if st.type is SubtaskType.PICK:
-            grasp = st.params.grasp
-            assert grasp is not None
-            held_pos, held_orn = grasp.position, grasp.orientation
-            target_block, what = poses[block], block
-        else:
-            placement = st.params.placement
-            assert placement is not None
-            # The grasp as it is now: a block that shifted in the fingers still lands right.
-            i = state.index(block)
-            held_pos, held_orn = relative_pose(
-                state.gripper_position,
-                state.gripper_orientation,
-                state.positions[i],
-                state.orientations[i],
-            )
-            target_block = placement_pose(self.world.scenario, placement, poses)
-            what = f"the placement on {placement.surface}"
+    def aim(
+        self,
+        path: np.ndarray,
+        held: tuple[np.ndarray, np.ndarray],
+        target: Pose,
+        what: str,
+    ) -> np.ndarray:
+        """The descent ``path`` re-aimed so that a block held as ``held`` ((3,) position and
+        (4,) orientation in the grasp-target frame) ends at ``target``, the live pose of
+        ``what``. A shift beyond :data:`SHIFT_ABOVE` is made at the approach height first
+        (:meth:`retreat` comes back the same way); beyond :data:`RETARGET_LIMIT` the subtask
+        fails. Re-aimed descents are not collision-checked."""
+        held_pos, held_orn = held
         inv_orn = quat_conjugate(np.asarray(held_orn, dtype=float))
         inv_pos = -quat_rotate(inv_orn, np.asarray(held_pos, dtype=float))
-        pos, orn = compose_pose(
-            np.asarray(target_block[0]), np.asarray(target_block[1]), inv_pos, inv_orn
-        )
+        pos, orn = compose_pose(np.asarray(target[0]), np.asarray(target[1]), inv_pos, inv_orn)
         kin = self._kin()
         plan_pos, plan_orn = kin.fk(path[-1])
-        pos, orn = _nearest_quarter_turn(pos, orn, np.asarray(target_block[0]), plan_orn)
+        pos, orn = _nearest_quarter_turn(pos, orn, np.asarray(target[0]), plan_orn)
         self._target = pos
         offset = float(np.linalg.norm(pos - plan_pos))
         if offset < SAME_TARGET and quat_angle(orn, plan_orn) < SAME_TURN:
             return path
         if offset > RETARGET_LIMIT:
-            raise _Abort(
+            raise ExecutionFailure(
                 f"{what} is {offset * 100:.1f} cm from where it was planned "
                 f"(more than {RETARGET_LIMIT * 100:.0f} cm): plan the subtask again",
                 None,
@@ -483,102 +436,34 @@ class RobotController:
     ) -> np.ndarray:
         result = kin.ik(pos, orn, seed)
         if not result.ok:
-            raise _Abort(
+            raise ExecutionFailure(
                 f"{what} is out of reach where it is now (IK error {result.error * 1e3:.1f} mm)",
                 None,
                 False,
             )
         return np.asarray(result.q, dtype=float)
 
-    # ----- execution failures ---------------------------------------------------------------
-    def _check_reach(self, pick: bool) -> None:
+    def retreat(self, path: np.ndarray) -> np.ndarray:
+        """The ascent ``path``, back through the approach-height point of a shifted descent."""
+        if self._above is None:
+            return path
+        return np.vstack([path[:1], self._above, path[1:]])
+
+    def check_reach(self, back: np.ndarray | None, open_gripper: bool) -> None:
+        """Fails the subtask when the gripper stopped more than :data:`REACH_TOLERANCE` short of
+        where :meth:`aim` aimed it (going ``back``, opening the gripper if asked)."""
         gap = float(np.linalg.norm(self.world.grasp_pose()[0] - self._target))
         if gap > REACH_TOLERANCE:
-            raise _Abort(
+            raise ExecutionFailure(
                 f"the gripper stopped {gap * 100:.1f} cm short of its target: "
                 "something is in the way",
-                self._safe,
-                pick,
-            )
-
-    def _check_grip(self, st: Subtask) -> None:
-        block = st.args[0]
-        size = self.world.scenario.block(block).size
-        state = self._sense()
-        width = state.gripper_width
-        if width < size - GRIP_TOLERANCE:
-            raise _Abort(
-                f"gripper closed on nothing (width {width * 1e3:.1f} mm)", self._safe, True
-            )
-        if width > size + GRIP_TOLERANCE:
-            raise _Abort(
-                f"the fingers stopped at {width * 1e3:.1f} mm, wider than {block} "
-                f"({size * 1e3:.0f} mm): something else is between them",
-                self._safe,
-                True,
-            )
-        gap = float(np.linalg.norm(state.position(block) - state.gripper_position))
-        if gap > GRASP_DISTANCE:
-            raise _Abort(
-                f"the fingers closed on something, but {block} is {gap * 100:.1f} cm away",
-                self._safe,
-                True,
-            )
-
-    def _check_lifted(self, st: Subtask) -> None:
-        block, before, now = st.args[0], self._lift_start, self._sense()
-        grip_rise = float(now.gripper_position[2] - before.gripper_position[2])
-        block_rise = float(now.position(block)[2] - before.position(block)[2])
-        gap = float(np.linalg.norm(now.position(block) - now.gripper_position))
-        if gap > GRASP_DISTANCE or block_rise < LIFT_FRACTION * grip_rise:
-            raise _Abort(
-                f"{block} did not rise with the gripper (rose {block_rise * 100:.1f} cm "
-                f"of {grip_rise * 100:.1f} cm)",
-                None,
-                True,
-            )
-
-    def _check_held(self, st: Subtask, what: str, *, open_gripper: bool) -> None:
-        block = st.args[0]
-        state = self._sense()
-        size = self.world.scenario.block(block).size
-        gap = float(np.linalg.norm(state.position(block) - state.gripper_position))
-        if gap > GRASP_DISTANCE or abs(state.gripper_width - size) > GRIP_TOLERANCE:
-            raise _Abort(
-                f"{block} {what} (width {state.gripper_width * 1e3:.1f} mm, "
-                f"{gap * 100:.1f} cm from the gripper)",
-                None,
+                back,
                 open_gripper,
-            )
-
-    def _check_placed(self, st: Subtask) -> None:
-        block, placement = st.args[0], st.params.placement
-        assert placement is not None
-        state = self._sense()
-        (x, y, z), _ = placement_pose(self.world.scenario, placement, _poses(state))
-        pos = state.position(block)
-        dxy = math.hypot(pos[0] - x, pos[1] - y)
-        dz = float(pos[2] - (z - PLACE_GAP))
-        if dxy > PLACE_XY_TOLERANCE or abs(dz) > PLACE_Z_TOLERANCE:
-            raise _Abort(
-                f"{block} came to rest {math.hypot(dxy, dz) * 100:.1f} cm from its placement "
-                f"on {placement.surface}",
-                None,
-                False,
             )
 
 
 def _is_open(positions: np.ndarray) -> bool:
     return float(positions[7:].sum()) >= 2 * FINGER_OPEN - OPEN_TOLERANCE
-
-
-def _poses(state: NumericState) -> dict[str, Pose]:
-    """Block name -> measured pose."""
-    out: dict[str, Pose] = {}
-    for i, name in enumerate(state.blocks):
-        (x, y, z), (qx, qy, qz, qw) = state.positions[i], state.orientations[i]
-        out[name] = ((float(x), float(y), float(z)), (float(qx), float(qy), float(qz), float(qw)))
-    return out
 
 
 def _nearest_quarter_turn(
@@ -597,7 +482,6 @@ def _check_subtask(st: Subtask, world: World) -> None:
     if st.motion is None or not st.motion.segments:
         raise MmrfError(f"{st}: no motion to execute; plan it first (Subtask Planner)")
     world.block_id(st.args[0])  # raises UnknownNameError with the choices
-    if st.type in (SubtaskType.PICK, SubtaskType.PLACE) and st.params.grasp is None:
-        raise MmrfError(f"{st}: no grasp bound; a {st.type.value} needs one")
-    if st.type is SubtaskType.PLACE and st.params.placement is None:
-        raise MmrfError(f"{st}: no placement bound; a place needs one")
+    problem = skill_of(st).check_executable(st)
+    if problem:
+        raise MmrfError(problem)

@@ -26,12 +26,14 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from mmrf_cli.core.subtask import Motion, PlanState, Segment, Subtask, SubtaskType
+from mmrf_cli.core.subtask import Motion, PlanState, Segment, Subtask
 from mmrf_cli.errors import MmrfError
 from mmrf_cli.motion.motion_planner import MotionPlanner
 from mmrf_cli.sim.planning_world import PlanningWorld
 from mmrf_cli.skills.binding import Binder, BindFailure, Binding
-from mmrf_cli.skills.skill_set import SkillResult, Skills, Target
+from mmrf_cli.skills.registry import skill_of
+from mmrf_cli.skills.skill_result import SkillResult, Target
+from mmrf_cli.skills.skill_set import Skills
 
 if TYPE_CHECKING:
     from mmrf_cli.scenario import Scenario
@@ -255,11 +257,7 @@ def _anytime(
     skills: Skills, st: Subtask, start: PlanState, motion: Motion | None
 ) -> tuple[Motion | None, float]:
     """A kept transit path shortened a little more (never made invalid); the length saved."""
-    if (
-        motion is None
-        or st.type not in (SubtaskType.MOVE_FREE, SubtaskType.MOVE_HOLD)
-        or len(motion.segments) != 1
-    ):
+    if motion is None or not skill_of(st).transit or len(motion.segments) != 1:
         return motion, 0.0
     seg = motion.segments[0]
     if len(seg.path) <= 2:

@@ -2,8 +2,8 @@
 
 A subtask tau = (type, params, L_P, L_E, f_target, pi_n, u_n, chi_end). Here it is plain data:
 ``Subtask`` holds type, objects, object-centric ``params``, ``pre`` (L_P), ``eff`` (L_E), the
-motion ``u_n`` and the end state ``chi_end`` (a ``PlanState``); f_target and pi_n are functions
-chosen by type (:mod:`mmrf_cli.skills.skill_set`). A subtask is written as its type and arguments,
+motion ``u_n`` and the end state ``chi_end`` (a ``PlanState``); f_target and pi_n are the
+type's skill (:mod:`mmrf_cli.skills`). A subtask is written as its type and arguments,
 ``pick blue`` or ``place green red``, in scenario triggers, tables and logs alike.
 
 This module imports neither numpy nor pybullet at run time, so loading scenarios stays light.
@@ -25,7 +25,13 @@ if TYPE_CHECKING:
 
 
 class SubtaskType(str, Enum):
-    """The four subtask types shared by the stack and rearrange domains."""
+    """The subtask types: the vocabulary of plans, triggers and logs.
+
+    What a type does (its f_target, pi_n, controller body and checks) is its skill, in
+    :mod:`mmrf_cli.skills` (one module per type, registered in
+    :data:`mmrf_cli.skills.registry.SKILLS`); here it is only a name and the kinds of its
+    arguments, so that reading scenarios and PDDL needs no physics.
+    """
 
     MOVE_FREE = "move_free"
     PICK = "pick"
@@ -33,16 +39,21 @@ class SubtaskType(str, Enum):
     PLACE = "place"
 
     @property
+    def signature(self) -> tuple[str, ...]:
+        """Argument kinds of the written form: ``place <block> <surface>`` is (block, surface)."""
+        return _SIGNATURES[self]
+
+    @property
     def arity(self) -> int:
         """Number of object arguments in the written form (``place green red``: 2)."""
-        return _ARITY[self]
+        return len(self.signature)
 
 
-_ARITY = {
-    SubtaskType.MOVE_FREE: 1,
-    SubtaskType.PICK: 1,
-    SubtaskType.MOVE_HOLD: 2,
-    SubtaskType.PLACE: 2,
+_SIGNATURES = {
+    SubtaskType.MOVE_FREE: ("block",),
+    SubtaskType.PICK: ("block",),
+    SubtaskType.MOVE_HOLD: ("block", "surface"),
+    SubtaskType.PLACE: ("block", "surface"),
 }
 
 SUBTASK_TYPES: tuple[str, ...] = tuple(t.value for t in SubtaskType)

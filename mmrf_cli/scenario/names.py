@@ -18,14 +18,6 @@ TABLE = "table"
 #: Names a block or region may not take: the table surface and YAML's special words.
 RESERVED_NAMES = ("false", "null", "table", "true")
 
-#: Argument kinds of each subtask type in its written form.
-SUBTASK_SIGNATURES: dict[SubtaskType, tuple[str, ...]] = {
-    SubtaskType.MOVE_FREE: ("block",),
-    SubtaskType.PICK: ("block",),
-    SubtaskType.MOVE_HOLD: ("block", "surface"),
-    SubtaskType.PLACE: ("block", "surface"),
-}
-
 
 def form(word: str, kinds: Sequence[str]) -> str:
     """The written form of a predicate or subtask: ``place <block> <surface>``."""
@@ -84,7 +76,7 @@ class Names:
 
     def subtask(self, value: object, key: str) -> SubtaskRef | None:
         """Reads a subtask written ``pick blue`` / ``place green red``."""
-        forms = ", ".join(repr(form(t.value, s)) for t, s in SUBTASK_SIGNATURES.items())
+        forms = ", ".join(repr(form(t.value, t.signature)) for t in SubtaskType)
         if not isinstance(value, str) or not value.split():
             self.f.error(
                 key, f"expected a subtask written as one of {forms}, got {describe(value)}", "type"
@@ -99,7 +91,7 @@ class Names:
             )
             return None
         kind = SubtaskType(word)
-        kinds = SUBTASK_SIGNATURES[kind]
+        kinds = kind.signature
         if len(args) != len(kinds):
             self.f.error(
                 key,

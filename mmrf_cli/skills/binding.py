@@ -18,10 +18,12 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from mmrf_cli.core.geometry import gripper_yaw
-from mmrf_cli.core.subtask import PlanState, Subtask, SubtaskParams, SubtaskType
+from mmrf_cli.core.subtask import PlanState, Subtask, SubtaskParams
 from mmrf_cli.errors import MmrfError
+from mmrf_cli.skills.registry import skill_of
 from mmrf_cli.skills.samplers import grasps, placements
-from mmrf_cli.skills.skill_set import Skills, SkillStatus, Target
+from mmrf_cli.skills.skill_result import SkillStatus, Target
+from mmrf_cli.skills.skill_set import Skills
 
 if TYPE_CHECKING:
     from mmrf_cli.scenario import Scenario
@@ -161,11 +163,7 @@ class Binder:
             if key is not None:
                 values[key] = next(samplers[key], None)
             if key is None or values[key] is None:
-                surface = (
-                    st.args[-1]
-                    if st.type in (SubtaskType.MOVE_HOLD, SubtaskType.PLACE)
-                    else st.args[0]
-                )
+                surface = st.args[-1] if skill_of(st).holding else st.args[0]
                 found = in_way.get(key, set()) if key is not None else set()
                 blocks = tuple(sorted(found - {surface, st.args[0]}))
                 return BindFailure(
@@ -216,37 +214,31 @@ class Binder:
 
 
 def _param_groups(chain: Sequence[Subtask]) -> list[tuple[_Key | None, _Key | None]]:
-    """For each subtask, the keys of the grasp and placement it shares with its neighbours."""
+    """For each subtask, the keys of the grasp and placement it shares with its neighbours.
+
+    A holding episode shares one grasp: the subtask that grasps a block owns it, the subtasks
+    holding the block after it use it, and a subtask that starts with the hand empty uses the
+    grasp of the next such subtask when that one grasps the same block. A subtask that carries
+    its block on shares its placement with a release of the same arguments right after it.
+    """
+    skills = [skill_of(st) for st in chain]
     out: list[tuple[_Key | None, _Key | None]] = []
-    last_pick: dict[str, int] = {}
-    for i, st in enumerate(chain):
+    last_grasp: dict[str, int] = {}
+    for i, (st, skill) in enumerate(zip(chain, skills, strict=True)):
         b = st.args[0]
         pkey: _Key | None = None
-        if st.type is SubtaskType.MOVE_FREE:
-            nxt = next(
-                (
-                    j
-                    for j in range(i + 1, len(chain))
-                    if chain[j].type in (SubtaskType.MOVE_FREE, SubtaskType.PICK)
-                ),
-                None,
-            )
-            same = (
-                nxt is not None and chain[nxt].type is SubtaskType.PICK and chain[nxt].args[0] == b
-            )
-            gkey: _Key = ("grasp", nxt if same and nxt is not None else i)
-        elif st.type is SubtaskType.PICK:
-            gkey = ("grasp", i)
-            last_pick[b] = i
+        if skill.grasps:
+            gkey: _Key = ("grasp", i)
+            last_grasp[b] = i
+        elif not skill.holding:
+            nxt = next((j for j in range(i + 1, len(chain)) if not skills[j].holding), None)
+            same = nxt is not None and skills[nxt].grasps and chain[nxt].args[0] == b
+            gkey = ("grasp", nxt if same and nxt is not None else i)
         else:
-            gkey = ("grasp", last_pick.get(b, -1))
-            if st.type is SubtaskType.MOVE_HOLD:
+            gkey = ("grasp", last_grasp.get(b, -1))
+            if skill.holds_after:
                 nxt_st = chain[i + 1] if i + 1 < len(chain) else None
-                same = (
-                    nxt_st is not None
-                    and nxt_st.type is SubtaskType.PLACE
-                    and nxt_st.args == st.args
-                )
+                same = nxt_st is not None and skills[i + 1].releases and nxt_st.args == st.args
                 pkey = ("placement", i + 1 if same else i)
             else:
                 pkey = ("placement", i)

@@ -33,11 +33,12 @@ import numpy as np
 
 from mmrf_cli.core.panda import within_limits
 from mmrf_cli.core.predicates import Fact, normalize_predicate
-from mmrf_cli.core.subtask import GripperCommand, PlanState, Segment, Subtask, SubtaskType
+from mmrf_cli.core.subtask import GripperCommand, PlanState, Segment, Subtask
 from mmrf_cli.errors import MmrfError
 from mmrf_cli.logic.subtask_logic import SymbolicReplay, infer_objects, subtask_of
 from mmrf_cli.logic.symbolic import GroundAction
 from mmrf_cli.pddl.model import Domain
+from mmrf_cli.skills.registry import skill_of
 
 if TYPE_CHECKING:
     from mmrf_cli.sim.planning_world import PlanningWorld
@@ -218,19 +219,11 @@ class _MotionReplay:
                 continue
             self.world.set_block_pose(block, position, orientation)
 
-    def _contact(self, subtask: Subtask) -> frozenset[str]:
-        """Blocks the approach and retreat segments of ``subtask`` may touch."""
-        if subtask.type is SubtaskType.PICK:
-            return frozenset(subtask.args[:1])
-        if subtask.type is SubtaskType.PLACE:
-            return frozenset(a for a in subtask.args if a in self.blocks)
-        return frozenset()
-
     def _motion(
         self, name: str, subtask: Subtask, q: np.ndarray | None, held: object, first: bool
     ) -> tuple[np.ndarray | None, object]:
         assert subtask.motion is not None
-        contact = self._contact(subtask)
+        contact = skill_of(subtask).may_touch(subtask, self.blocks)
         for j, seg in enumerate(subtask.motion.segments, start=1):
             where = f"{name}: segment {j} ({seg.kind})"
             path = np.asarray(seg.path, dtype=float)
@@ -294,7 +287,8 @@ class _MotionReplay:
     def _end(self, name: str, subtask: Subtask, end: PlanState) -> None:
         block = subtask.args[0] if subtask.args else None
         holding = end.held.block if end.held is not None else None
-        if subtask.type in (SubtaskType.PICK, SubtaskType.MOVE_HOLD):
+        skill = skill_of(subtask)
+        if skill.holds_after:
             if holding != block:
                 self.problems.append(
                     f"{name}: end state holds {holding or 'nothing'}, expected {block}"
@@ -307,7 +301,7 @@ class _MotionReplay:
                 self.problems.append(
                     f"{name}: end state's q is {jump:.3g} rad from the motion's end"
                 )
-        if subtask.type is SubtaskType.PLACE and len(subtask.args) == 2:
+        if skill.releases and len(subtask.args) == 2:
             reason = self._rest_problem(subtask.args[0], subtask.args[1], end)
             if reason:
                 self.problems.append(f"{name}: end state {reason}")

@@ -1,0 +1,40 @@
+"""``move_hold b s``: carrying b to the approach pose above its placement on s (paper,
+Section III-A)."""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+from mmrf_cli.core.subtask import PlanState, Subtask, SubtaskType
+from mmrf_cli.skills.primitives import gripper_pose, held_block_pose
+from mmrf_cli.skills.samplers import placement_pose
+from mmrf_cli.skills.skill import APPROACH
+from mmrf_cli.skills.skill_result import SkillResult, SkillStatus, Target
+from mmrf_cli.skills.transit import TransitSkill
+
+if TYPE_CHECKING:
+    from mmrf_cli.skills.primitives import Primitives
+
+
+class MoveHold(TransitSkill):
+    """A collision-free motion carrying the block to :data:`APPROACH` above its placement; the
+    block travels with the gripper and must still be in it at the end."""
+
+    type = SubtaskType.MOVE_HOLD
+    holding = True
+    holds_after = True
+
+    def target(self, tools: Primitives, st: Subtask, start: PlanState) -> Target | SkillResult:
+        block, grasp, placement = st.args[0], st.params.grasp, st.params.placement
+        assert grasp is not None and placement is not None
+        pose = placement_pose(tools.scenario, placement, start.poses)
+        # Only the approach pose matters here: a block lying on the placement makes the
+        # place infeasible, not the move above it (as in the paper's heavy interference).
+        q, why = tools.ik_at(gripper_pose(pose, grasp, APPROACH), start.q)
+        if q is None:
+            return SkillResult(SkillStatus.NO_TARGET, reason=f"{st}: approach pose {why}")
+        blocked = tools.blocking(q, grasp, ())
+        if blocked is not None:
+            return blocked
+        carried = held_block_pose(tools.world, q, grasp)
+        return Target(q, PlanState({**start.poses, block: carried}, tuple(map(float, q)), grasp))

@@ -1,0 +1,130 @@
+"""``place b s``: straight down to b's placement on s, open the gripper, straight back up; b
+stays there (paper, Section III-A). Its logic precondition leaves out "nothing is on s": the
+geometry finds a block in the way, as the paper's heavy interference needs."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Collection, Iterator
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from mmrf_cli.core.geometry import relative_pose
+from mmrf_cli.core.subtask import GripperCommand, Motion, PlanState, Segment, Subtask, SubtaskType
+from mmrf_cli.skills.execution import ExecutionFailure, check_held, measured_poses
+from mmrf_cli.skills.primitives import gripper_pose
+from mmrf_cli.skills.samplers import PLACE_GAP, obstructions, placement_pose
+from mmrf_cli.skills.skill import Skill, down_and_up_problem
+from mmrf_cli.skills.skill_result import SkillResult, SkillStatus, Target, obstructed
+
+if TYPE_CHECKING:
+    from mmrf_cli.skills.execution import Executor
+    from mmrf_cli.skills.primitives import Primitives
+
+#: A placed block rests within these of its placement, horizontally and vertically [m].
+PLACE_XY_TOLERANCE = 0.015
+PLACE_Z_TOLERANCE = 0.01
+
+
+class Place(Skill):
+    """Put the held block down at its placement: descend, open, lift.
+
+    Executed on the surface's live pose: the descent is re-aimed at the placement on the
+    surface where it is measured now, with the grasp as it is now (a block that shifted in the
+    fingers still lands right). Fails when the block is not in the gripper or does not come to
+    rest at its placement.
+    """
+
+    type = SubtaskType.PLACE
+    holding = True
+
+    def target(self, tools: Primitives, st: Subtask, start: PlanState) -> Target | SkillResult:
+        block, grasp, placement = st.args[0], st.params.grasp, st.params.placement
+        assert grasp is not None and placement is not None
+        q0 = tuple(map(float, start.q))
+        pose = placement_pose(tools.scenario, placement, start.poses)
+        in_way = obstructions(tools.scenario, block, placement, start.poses)
+        if in_way:
+            return obstructed(st, in_way, "its placement")
+        q, why = tools.ik_at(gripper_pose(pose, grasp, 0.0), start.q)
+        if q is None:
+            return SkillResult(SkillStatus.NO_TARGET, reason=f"{st}: placement pose {why}")
+        # Released a hair above its support, the block drops onto it.
+        (x, y, z), orn = pose
+        rest = ((x, y, z - PLACE_GAP), orn)
+        return Target(q, PlanState({**start.poses, block: rest}, q0, None), pose)
+
+    def motion(
+        self,
+        tools: Primitives,
+        st: Subtask,
+        start: PlanState,
+        target: Target,
+        previous: Motion | None,
+    ) -> SkillResult:
+        block, grasp = st.args[0], st.params.grasp
+        q0, q = np.asarray(start.q, dtype=float), target.q
+        down = tools.straight(st, q0, q, grasp, ())
+        if not isinstance(down, Segment):
+            return down
+        # The released block stays put: the retreating fingers may touch it, nothing else.
+        assert target.placed is not None
+        tools.world.set_block_pose(block, *target.placed)
+        up = tools.straight(st, q, q0, None, (block,), kind="retreat")
+        if not isinstance(up, Segment):
+            return up
+        down = Segment(down.path, grasp, GripperCommand.OPEN, "approach")
+        return SkillResult(SkillStatus.OK, Motion((down, up)), target.end)
+
+    def check_executable(self, st: Subtask) -> str:
+        if st.params.grasp is None:
+            return f"{st}: no grasp bound; a {st.type.value} needs one"
+        if st.params.placement is None:
+            return f"{st}: no placement bound; a place needs one"
+        return down_and_up_problem(st)
+
+    def execute(self, ctl: Executor, st: Subtask) -> Iterator[None]:
+        assert st.motion is not None and st.params.placement is not None
+        down, up = st.motion.segments
+        safe = ctl.world.q
+        check_held(ctl, st, "is not in the gripper", open_gripper=True)
+        path = np.array(down.path, dtype=float)
+        ctl.check_start(path[0])
+        block, placement = st.args[0], st.params.placement
+        state = ctl.sense()
+        i = state.index(block)
+        held = relative_pose(
+            state.gripper_position,
+            state.gripper_orientation,
+            state.positions[i],
+            state.orientations[i],
+        )
+        target = placement_pose(ctl.world.scenario, placement, measured_poses(state))
+        path = ctl.aim(path, held, target, f"the placement on {placement.surface}")
+        yield from ctl.follow(path, down.kind, "on the way down", back=safe)
+        ctl.check_reach(safe, open_gripper=False)
+        yield from ctl.open_gripper()
+        path = ctl.retreat(np.array(up.path, dtype=float))
+        yield from ctl.follow(path, up.kind, "on the way up")
+        self._check_placed(ctl, st)
+
+    def may_touch(self, st: Subtask, blocks: Collection[str]) -> frozenset[str]:
+        return frozenset(a for a in st.args if a in blocks)
+
+    @staticmethod
+    def _check_placed(ctl: Executor, st: Subtask) -> None:
+        block, placement = st.args[0], st.params.placement
+        assert placement is not None
+        state = ctl.sense()
+        (x, y, z), _ = placement_pose(ctl.world.scenario, placement, measured_poses(state))
+        pos = state.position(block)
+        dxy = math.hypot(pos[0] - x, pos[1] - y)
+        dz = float(pos[2] - (z - PLACE_GAP))
+        if dxy > PLACE_XY_TOLERANCE or abs(dz) > PLACE_Z_TOLERANCE:
+            raise ExecutionFailure(
+                f"{block} came to rest {math.hypot(dxy, dz) * 100:.1f} cm from its placement "
+                f"on {placement.surface}",
+                None,
+                False,
+            )

@@ -1,0 +1,154 @@
+"""What every skill plans with: one planning world, its motion planner, and the pieces of
+motion the subtask types share (IK at a pose, a collision verdict that names the blocks in the
+way, straight descents and ascents, transit motions that reuse a still-valid path)."""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from mmrf_cli.core.geometry import Pose, compose_pose, quat_conjugate, quat_rotate
+from mmrf_cli.core.subtask import Grasp, Motion, PlanState, Segment, Subtask
+from mmrf_cli.skills.skill_result import SkillResult, SkillStatus, Target, obstructed
+
+if TYPE_CHECKING:
+    from mmrf_cli.motion.motion_planner import MotionPlanner
+    from mmrf_cli.scenario import Scenario
+    from mmrf_cli.sim.planning_world import PlanningWorld
+
+#: Joint step of the straight descents and ascents' collision checks [rad].
+STRAIGHT_RESOLUTION = 0.01
+#: Two configurations closer than this are the same for reuse [rad].
+SAME_Q = 1e-3
+
+
+class Primitives:
+    """Plans pieces of subtask motions in a planning world.
+
+    Args:
+        scenario: the scene's geometry.
+        world: the planning world (its block poses are set from each start state).
+        motion: the motion planner on that world.
+        planner: OMPL planner name for free and holding motions.
+        budget: time budget of one motion [s].
+    """
+
+    def __init__(
+        self,
+        scenario: Scenario,
+        world: PlanningWorld,
+        motion: MotionPlanner,
+        *,
+        planner: str = "rrtconnect",
+        budget: float = 1.0,
+    ) -> None:
+        self.scenario = scenario
+        self.world = world
+        self.motion_planner = motion
+        self.planner = planner
+        self.budget = budget
+
+    def set_scene(self, start: PlanState) -> None:
+        """Puts the planning world's blocks where ``start`` has them (the held one travels)."""
+        held = start.held.block if start.held is not None else None
+        for name, (pos, orn) in start.poses.items():
+            if name != held:
+                self.world.set_block_pose(name, pos, orn)
+
+    def ik_at(self, pose: Pose, seed: tuple[float, ...]) -> tuple[np.ndarray | None, str]:
+        """(7,) configuration reaching a gripper pose, seeded at ``seed``; or None and why."""
+        result = self.world.kinematics.ik(
+            np.asarray(pose[0]), np.asarray(pose[1]), np.asarray(seed, dtype=float)
+        )
+        if not result.ok:
+            return None, f"unreachable (IK error {result.error * 1e3:.1f} mm)"
+        return np.asarray(result.q, dtype=float), ""
+
+    def blocking(
+        self, q: np.ndarray, held: Grasp | None, allowed: tuple[str, ...]
+    ) -> SkillResult | None:
+        """None when ``q`` is free, else why not (naming the blocks in the way)."""
+        if self.world.check(q, held, allowed):
+            return None
+        hits = self.world.collisions(q, held, allowed)
+        blocks = sorted({c.b for c in hits if c.b in self.world.bodies.blocks} - {_name(held)})
+        if blocks:
+            return SkillResult(
+                SkillStatus.OBSTRUCTED,
+                reason=f"target configuration collides with {', '.join(blocks)}",
+                obstructing=tuple(blocks),
+            )
+        what = ", ".join(sorted({f"{c.a}-{c.b}" for c in hits}))
+        return SkillResult(SkillStatus.NO_TARGET, reason=f"target configuration collides ({what})")
+
+    def straight(
+        self,
+        st: Subtask,
+        q_a: np.ndarray,
+        q_b: np.ndarray,
+        held: Grasp | None,
+        allowed: tuple[str, ...],
+        kind: str = "approach",
+    ) -> Segment | SkillResult:
+        """The straight joint-space line of a descent or an ascent, or why it collides."""
+        n = max(1, int(np.ceil(np.max(np.abs(q_b - q_a)) / STRAIGHT_RESOLUTION)))
+        for i in range(n + 1):
+            q = q_a + (q_b - q_a) * (i / n)
+            blocked = self.blocking(q, held, allowed)
+            if blocked is not None:
+                where = "descent" if kind == "approach" else "ascent"
+                if blocked.status is SkillStatus.OBSTRUCTED:
+                    return obstructed(st, blocked.obstructing, f"its {where}")
+                return SkillResult(blocked.status, reason=f"{st}: {where}: {blocked.reason}")
+        return Segment(np.array([q_a, q_b]), held, None, kind)
+
+    def transit(
+        self, st: Subtask, start: PlanState, target: Target, previous: Motion | None
+    ) -> SkillResult:
+        """A collision-free motion from start.q to the target, reusing ``previous`` if valid."""
+        q0, q_goal, held = np.asarray(start.q, dtype=float), target.q, start.held
+        path, reused = None, False
+        if previous is not None and len(previous.segments) == 1:
+            old = previous.segments[0].path
+            fits = np.allclose(old[0], q0, atol=SAME_Q) and np.allclose(
+                old[-1], q_goal, atol=SAME_Q
+            )
+            if fits:
+                # Pinned to this start and target exactly, so the chain stays continuous.
+                candidate = np.array(old, dtype=float)
+                candidate[0], candidate[-1] = q0, q_goal
+                if self.motion_planner.still_valid(candidate, held=held):
+                    path, reused = candidate, True
+        if path is None:
+            result = self.motion_planner.plan(
+                q0, q_goal, held=held, planner=self.planner, budget=self.budget
+            )
+            if result.path is None:
+                return SkillResult(
+                    SkillStatus.NO_MOTION,
+                    reason=f"{st}: no collision-free motion ({result.status.value})",
+                )
+            path = result.path
+        motion = Motion((Segment(path, held),))
+        return SkillResult(SkillStatus.OK, motion, target.end, reused=reused)
+
+
+def gripper_pose(block_pose: Pose, grasp: Grasp, lift: float) -> Pose:
+    """Gripper pose that holds a block at ``block_pose`` by ``grasp``, raised by ``lift`` [m]."""
+    inv_orn = quat_conjugate(np.asarray(grasp.orientation, dtype=float))
+    inv_pos = -quat_rotate(inv_orn, np.asarray(grasp.position, dtype=float))
+    pos, orn = compose_pose(np.asarray(block_pose[0]), np.asarray(block_pose[1]), inv_pos, inv_orn)
+    pos = pos + np.array([0.0, 0.0, lift])
+    return (tuple(map(float, pos)), tuple(map(float, orn)))  # type: ignore[return-value]
+
+
+def held_block_pose(world: PlanningWorld, q: np.ndarray, grasp: Grasp) -> Pose:
+    """Pose of a block held by ``grasp`` when the arm is at ``q``."""
+    gpos, gorn = world.kinematics.fk(q)
+    pos, orn = compose_pose(gpos, gorn, np.asarray(grasp.position), np.asarray(grasp.orientation))
+    return (tuple(map(float, pos)), tuple(map(float, orn)))  # type: ignore[return-value]
+
+
+def _name(held: Grasp | None) -> str:
+    return held.block if held is not None else ""

@@ -458,7 +458,7 @@ def test_at_its_node_limit_the_optimal_scheduler_falls_back(stack: Task) -> None
 
 
 def test_the_registry_and_the_result(stack: Task) -> None:
-    assert set(SCHEDULERS) == {"paper", "optimal"}
+    assert set(SCHEDULERS) == {"paper", "optimal", "paper-repaired"}
     assert SubtaskScheduler().name == "paper"
     result = SubtaskScheduler().refine(stack.start, stack.goal, stack.nominal)
     assert result.status is ScheduleStatus.FOUND and result.scheduler == "paper"

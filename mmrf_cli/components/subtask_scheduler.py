@@ -3,55 +3,49 @@
 An actual plan ``P_a = (t_1, ..., t_m)`` draws its subtasks from the nominal plan ``P_n``, each
 at most once, and satisfies the paper's constraint (5): ``L_P`` of ``t_{i+1}`` is a subset of
 ``L_curr`` united with ``L_E`` of ``t_1..t_i``, and ``L_goal`` a subset of the union over the
-whole plan. Two schedulers are registered in :data:`SCHEDULERS`:
+whole plan. The schedulers of :data:`SCHEDULERS`:
 
 - ``paper``: Algorithm 1 exactly (:func:`refine_paper`). It scans ``P_n`` from its end for the
   first subtask whose ``L_P`` holds in the cumulative state, takes it, adds its ``L_E`` (add-only:
   nothing is ever deleted) and scans again. Fast, but not the shortest plan in general, and its
-  plan need not run in order: add-only, ``hand-empty`` stays true after a ``pick``. With the
-  ``L_P`` of :mod:`mmrf_cli.logic.subtask_logic` (``move_free b`` needs only ``hand-empty``) it
-  starts with the last block of ``P_n`` even when nothing interfered.
+  plan need not run in order: add-only, ``hand-empty`` stays true after a ``pick``.
 - ``optimal`` (beyond the paper: its future work): the shortest plan drawn from ``P_n`` that is
   valid with delete effects (:func:`refine_optimal`): each ``L_P`` holds in the state the full
   PDDL successor (:func:`~mmrf_cli.logic.subtask_logic.apply_symbolic`) of the subtasks before it
-  leaves, starting from ``L_curr`` plus the ``clear`` facts the TAMP Solver would state. Like
-  Algorithm 1 it uses each nominal subtask at most once: ``P_a`` hands the Subtask Planner the
-  very records of ``P_n`` (their params and motions), and one record twice would be ambiguous.
-  Among plans of one length it keeps the rest of ``P_n`` (so with no interference ``P_a`` is
-  ``P_n``, and after k subtasks ``P_n[k:]``). The search is bounded: past its node limit it
-  returns the best valid plan it knows (the rest of ``P_n`` or Algorithm 1's plan, when valid),
-  else Algorithm 1's plan, and says so (:attr:`ScheduleResult.fallback`).
+  leaves, from ``L_curr`` plus the ``clear`` facts the TAMP Solver would state. Among plans of
+  one length it keeps the rest of ``P_n`` (with no interference ``P_a`` is ``P_n``). Past its
+  node limit it returns the best valid plan it knows (the rest of ``P_n`` or Algorithm 1's),
+  else Algorithm 1's, and says so (:attr:`ScheduleResult.fallback`).
+- ``paper-repaired`` (the MMRF loop's): Algorithm 1, its plan replayed with delete effects
+  (:func:`~mmrf_cli.skills.plan_check.check_plan`); when the replay breaks, the ``optimal`` plan
+  instead (:attr:`ScheduleResult.repaired`), so that the Subtask Planner never verifies a chain
+  that cannot run.
 
-Relation of the two. When the paper's plan is valid with deletes, the optimal one is never
-longer: the paper's plan bounds the search. When it is not valid, Algorithm 1 counted as done
-what deletes undo (a ``move_hold`` moved the gripper away, a ``pick`` emptied the hand), so the
-optimal plan may be longer, or None when no order of ``P_n``'s subtasks reaches the goal with
-deletes (the TAMP Solver must replan). When Algorithm 1 finds no plan, neither does the optimal
-scheduler: deletes only make less reachable. Both check only ``L_P`` (State Evaluator
+When the paper's plan is valid with deletes, the optimal one is never longer (the paper's plan
+bounds the search); when it is not, the optimal plan may be longer, or None when no order of
+``P_n``'s subtasks reaches the goal with deletes (the TAMP Solver must replan). When Algorithm 1
+finds no plan, neither does the optimal scheduler. All check only ``L_P`` (State Evaluator
 predicates), never ``clear``: the geometry must find what stands on a target, as the paper's
-heavy interference needs. ``full_preconditions=True`` makes the optimal scheduler check the
-actions' whole PDDL preconditions instead.
+heavy interference needs (``full_preconditions=True`` checks whole PDDL preconditions).
 """
 
 from __future__ import annotations
 
 import heapq
-import math
 import time
 from collections.abc import Callable, Collection, Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from enum import Enum
-from typing import TYPE_CHECKING, Any, NamedTuple
+from typing import TYPE_CHECKING, Any
 
 from mmrf_cli.core.predicates import (
-    PREDICATE_SIGNATURES,
-    SOLVER_PREDICATES,
     Fact,
-    normalize_predicate,
+    evaluator_facts,
 )
 from mmrf_cli.core.subtask import Subtask
 from mmrf_cli.errors import MmrfError, UnknownNameError
-from mmrf_cli.logic.schedule_search import DeleteSearch
+from mmrf_cli.logic.schedule_search import DeleteSearch, Schedule
+from mmrf_cli.skills.plan_check import check_plan
 
 if TYPE_CHECKING:
     from mmrf_cli.pddl.model import Domain
@@ -83,6 +77,8 @@ class ScheduleResult:
         nodes: search nodes expanded (``optimal``; 0 for ``paper``).
         fallback: the optimal search stopped at its node limit; the plan is the best it knew
             (``reason`` says which), maybe not the shortest.
+        repaired: (``paper-repaired``) Algorithm 1's plan broke with delete effects; the plan
+            is the shortest valid one from P_n, in another order.
     """
 
     status: ScheduleStatus
@@ -93,16 +89,7 @@ class ScheduleResult:
     reason: str = ""
     nodes: int = 0
     fallback: bool = False
-
-
-class Schedule(NamedTuple):
-    """What a scheduler function computes: the result without status and timing."""
-
-    plan: tuple[Subtask, ...] | None
-    missing: frozenset[Fact] = frozenset()
-    reason: str = ""
-    nodes: int = 0
-    fallback: bool = False
+    repaired: bool = False
 
 
 #: (checked L_curr, checked L_goal, P_n, domain or None, options) -> schedule.
@@ -130,35 +117,6 @@ class SchedulerSpec:
 # -- input checks ------------------------------------------------------------------------------
 
 
-def _facts(facts: Iterable[Fact], what: str) -> frozenset[Fact]:
-    """``facts`` with canonical predicate names, each a State Evaluator predicate of its arity."""
-    out = []
-    for f in facts:
-        if not isinstance(f, Fact):
-            raise MmrfError(f"{what} holds {f!r}, not a Fact (e.g. Fact('on', ('green', 'red')))")
-        name = f.predicate
-        if name not in PREDICATE_SIGNATURES:
-            name = normalize_predicate(name)
-            if name in SOLVER_PREDICATES:
-                raise MmrfError(
-                    f"{f} in {what}: {name!r} is the solver's own predicate; give State "
-                    f"Evaluator facts only (valid: {', '.join(sorted(PREDICATE_SIGNATURES))})"
-                )
-            if name not in PREDICATE_SIGNATURES:
-                error = UnknownNameError("predicate", f.predicate, PREDICATE_SIGNATURES)
-                raise MmrfError(f"{f} in {what}: {error}")
-            f = Fact(name, tuple(f.args))
-        params = PREDICATE_SIGNATURES[name]
-        if len(f.args) != len(params):
-            shape = " ".join(f"<{t}>" for t in params) or "no arguments"
-            raise MmrfError(
-                f"{f} in {what}: {name} takes {len(params)} argument(s) ({shape}), "
-                f"got {len(f.args)}"
-            )
-        out.append(f)
-    return frozenset(out)
-
-
 def _check(
     current: Iterable[Fact], goal: Collection[Fact], nominal: Sequence[Subtask]
 ) -> tuple[frozenset[Fact], frozenset[Fact], tuple[Subtask, ...]]:
@@ -173,7 +131,7 @@ def _check(
                 "each step its own Subtask (as subtasks_of does)"
             )
         seen.add(id(st))
-    return _facts(current, "L_curr"), _facts(goal, "the goal"), plan
+    return evaluator_facts(current, "L_curr"), evaluator_facts(goal, "the goal"), plan
 
 
 def _options(max_nodes: int, full_preconditions: bool) -> dict[str, Any]:
@@ -318,40 +276,45 @@ def _run_optimal(
     if paper is None and search.relaxation_is_sound:
         # Algorithm 1 fails only when the add-only closure misses the goal; deletes reach less.
         return Schedule(None, goal - cumu, _unreached(goal - cumu))
-    # The best valid plan known: the rest of P_n (preferred on ties), or Algorithm 1's.
-    known = [("the rest of the nominal plan", search.nominal_suffix())]
-    if paper is not None and search.is_valid(paper):
-        known.append(("Algorithm 1's plan", paper))
-    known = [(what, plan) for what, plan in known if plan is not None]
-    best = min(known, key=lambda k: len(k[1])) if known else None
-    found = search.run(len(best[1]) - 1 if best else math.inf, options["max_nodes"])
-    if found.plan is not None:
-        return Schedule(found.plan, nodes=found.nodes)
-    if not found.overflow:
-        if best is not None:
-            return Schedule(best[1], nodes=found.nodes)
-        together = ", ".join(sorted(map(str, found.missing)))
-        return Schedule(
-            None,
-            found.missing,
-            "no order of the nominal plan's subtasks reaches the goal with delete effects"
-            + (f" ({together} never holds)" if together else ""),
-            found.nodes,
-        )
-    why = f"the search stopped at its limit of {found.nodes} nodes"
-    if best is not None:
-        why += f"; the plan is {best[0]}, valid with delete effects but maybe not the shortest"
-        return Schedule(best[1], reason=why, nodes=found.nodes, fallback=True)
-    if paper is None:
-        return Schedule(None, found.missing, why, found.nodes)
-    why += "; the plan is Algorithm 1's, though it is not valid with delete effects"
-    return Schedule(paper, reason=why, nodes=found.nodes, fallback=True)
+    return search.shortest(paper, options["max_nodes"])
+
+
+# -- Algorithm 1, repaired where deletes break it (the loop's) --------------------------------
+
+
+def _run_repaired(
+    current: frozenset[Fact],
+    goal: frozenset[Fact],
+    nominal: tuple[Subtask, ...],
+    domain: Domain | None,
+    options: Mapping[str, Any],
+) -> Schedule:
+    """Algorithm 1, its plan replayed with delete effects; when the replay breaks, the shortest
+    valid plan from P_n instead (Algorithm 1's plan stays when there is none)."""
+    paper = _run_paper(current, goal, nominal, domain, options)
+    if not paper.plan:
+        return paper
+    assert domain is not None
+    if check_plan(domain, paper.plan, current, goal).ok:
+        return paper
+    # Algorithm 1's add-only look-ahead can order subtasks that do not follow one another once
+    # deletes count; the Subtask Planner would then verify a chain that cannot happen.
+    valid = _run_optimal(current, goal, nominal, domain, options)
+    if not valid.plan:
+        return paper
+    repaired = [st.ref for st in valid.plan] != [st.ref for st in paper.plan]
+    return valid._replace(repaired=repaired)
 
 
 SCHEDULERS: dict[str, SchedulerSpec] = {
     "paper": SchedulerSpec(_run_paper, False, "Algorithm 1 of the paper (add-only, fast)"),
     "optimal": SchedulerSpec(
         _run_optimal, True, "shortest plan from P_n valid with delete effects (bounded search)"
+    ),
+    "paper-repaired": SchedulerSpec(
+        _run_repaired,
+        True,
+        "Algorithm 1, and the shortest valid plan from P_n when deletes break its plan",
     ),
 }
 
@@ -429,4 +392,5 @@ class SubtaskScheduler:
             s.reason,
             s.nodes,
             s.fallback,
+            s.repaired,
         )

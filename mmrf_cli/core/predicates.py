@@ -5,7 +5,10 @@ Kept free of numpy and pybullet so that loading and validating files stays fast.
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from dataclasses import dataclass
+
+from mmrf_cli.errors import MmrfError, UnknownNameError
 
 #: Predicates the State Evaluator has a rule for, with their argument types
 #: (``surface`` is a block, a region or the ``table``).
@@ -45,3 +48,41 @@ class Fact:
 
     def __str__(self) -> str:
         return " ".join((self.predicate, *self.args))
+
+
+def evaluator_facts(facts: Iterable[Fact], what: str) -> frozenset[Fact]:
+    """``facts`` with canonical predicate names, each a State Evaluator predicate of its arity.
+
+    Args:
+        facts: the facts to check.
+        what: where they come from, for the messages ("L_curr", "the goal").
+
+    Raises:
+        MmrfError: a fact that is not a Fact, of a solver or unknown predicate, or of the
+            wrong arity; the message names it and the valid choices.
+    """
+    out = []
+    for f in facts:
+        if not isinstance(f, Fact):
+            raise MmrfError(f"{what} holds {f!r}, not a Fact (e.g. Fact('on', ('green', 'red')))")
+        name = f.predicate
+        if name not in PREDICATE_SIGNATURES:
+            name = normalize_predicate(name)
+            if name in SOLVER_PREDICATES:
+                raise MmrfError(
+                    f"{f} in {what}: {name!r} is the solver's own predicate; give State "
+                    f"Evaluator facts only (valid: {', '.join(sorted(PREDICATE_SIGNATURES))})"
+                )
+            if name not in PREDICATE_SIGNATURES:
+                error = UnknownNameError("predicate", f.predicate, PREDICATE_SIGNATURES)
+                raise MmrfError(f"{f} in {what}: {error}")
+            f = Fact(name, tuple(f.args))
+        params = PREDICATE_SIGNATURES[name]
+        if len(f.args) != len(params):
+            shape = " ".join(f"<{t}>" for t in params) or "no arguments"
+            raise MmrfError(
+                f"{f} in {what}: {name} takes {len(params)} argument(s) ({shape}), "
+                f"got {len(f.args)}"
+            )
+        out.append(f)
+    return frozenset(out)

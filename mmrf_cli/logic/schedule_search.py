@@ -23,6 +23,29 @@ Atom = tuple[str, ...]
 State = frozenset[Atom]
 
 
+class Schedule(NamedTuple):
+    """What a scheduler computes from P_n (:meth:`DeleteSearch.shortest` and the schedulers of
+    :mod:`mmrf_cli.components.subtask_scheduler`): the result without status and timing.
+
+    Attributes:
+        plan: the actual plan, or None when no plan from P_n reaches the goal.
+        missing: for no plan, the goal facts never reached.
+        reason: for no plan or a fallback, why.
+        nodes: search nodes expanded.
+        fallback: the search stopped at its limit; the plan is the best known, maybe not the
+            shortest.
+        repaired: Algorithm 1's plan broke with delete effects; this is the shortest valid
+            plan from P_n instead, in another order.
+    """
+
+    plan: tuple[Subtask, ...] | None
+    missing: frozenset[Fact] = frozenset()
+    reason: str = ""
+    nodes: int = 0
+    fallback: bool = False
+    repaired: bool = False
+
+
 class _Found(NamedTuple):
     plan: tuple[Subtask, ...] | None
     nodes: int
@@ -219,6 +242,38 @@ class DeleteSearch:
                 return self.nominal[j:]
         return None
 
+    def shortest(self, paper: tuple[Subtask, ...] | None, max_nodes: int) -> Schedule:
+        """The shortest valid plan, the search bounded by the best valid plan known (the rest
+        of P_n, preferred on ties, or Algorithm 1's plan ``paper``); past ``max_nodes`` that
+        best plan, else Algorithm 1's, with a reason and ``fallback`` set."""
+        known = [("the rest of the nominal plan", self.nominal_suffix())]
+        if paper is not None and self.is_valid(paper):
+            known.append(("Algorithm 1's plan", paper))
+        known = [(what, plan) for what, plan in known if plan is not None]
+        best = min(known, key=lambda k: len(k[1])) if known else None
+        found = self.run(len(best[1]) - 1 if best else math.inf, max_nodes)
+        if found.plan is not None:
+            return Schedule(found.plan, nodes=found.nodes)
+        if not found.overflow:
+            if best is not None:
+                return Schedule(best[1], nodes=found.nodes)
+            together = ", ".join(sorted(map(str, found.missing)))
+            return Schedule(
+                None,
+                found.missing,
+                "no order of the nominal plan's subtasks reaches the goal with delete effects"
+                + (f" ({together} never holds)" if together else ""),
+                found.nodes,
+            )
+        why = f"the search stopped at its limit of {found.nodes} nodes"
+        if best is not None:
+            why += f"; the plan is {best[0]}, valid with delete effects but maybe not the shortest"
+            return Schedule(best[1], reason=why, nodes=found.nodes, fallback=True)
+        if paper is None:
+            return Schedule(None, found.missing, why, found.nodes)
+        why += "; the plan is Algorithm 1's, though it is not valid with delete effects"
+        return Schedule(paper, reason=why, nodes=found.nodes, fallback=True)
+
     # -- the search ------------------------------------------------------------------------
 
     def run(self, limit: float, max_nodes: int) -> _Found:
@@ -341,8 +396,3 @@ def _clear_facts(
         if sig.is_subtype(types, ("region",))
         or (sig.is_subtype(types, ("block",)) and name not in covered and name not in held)
     )
-
-
-# -- the registry and the component ------------------------------------------------------------
-
-#: The schedulers by name (the keys feed the CLI's choices).

@@ -23,7 +23,7 @@ import numpy as np
 from mmrf_cli.components.robot_controller import ControllerStatus, RobotController
 from mmrf_cli.components.state_evaluator import StateEvaluator, goal_reached
 from mmrf_cli.components.subtask_planner import CycleResult, SubtaskPlanner
-from mmrf_cli.components.subtask_scheduler import refine_optimal, refine_paper
+from mmrf_cli.components.subtask_scheduler import SubtaskScheduler
 from mmrf_cli.components.tamp_solver import TampResult, TampSolver, start_state
 from mmrf_cli.core.predicates import Fact
 from mmrf_cli.core.subtask import PlanState, Subtask
@@ -35,7 +35,6 @@ from mmrf_cli.loop.timeline import Timeline
 from mmrf_cli.scenario import Scenario
 from mmrf_cli.sim.planning_world import PlanningWorld
 from mmrf_cli.sim.world import World
-from mmrf_cli.skills.plan_check import check_plan
 
 #: Blocks that moved less than this since a cycle's start state leave its result usable [m].
 SAME_POSE = 0.003
@@ -43,6 +42,8 @@ SAME_POSE = 0.003
 HOLD = 0.25
 #: How often an infeasible actual plan is verified again while the planner's patience lasts [s].
 RECHECK = 2.0
+#: The Subtask Scheduler of the loop: Algorithm 1, repaired where deletes break its plan.
+SCHEDULER = "paper-repaired"
 
 
 __all__ = ["Episode", "EpisodeResult", "Event", "Observer", "View"]
@@ -102,6 +103,7 @@ class Episode:
             world.run(0.25)  # the blocks settle before anything is measured
             self.t0 = world.time
             self.solver = TampSolver(sc, pw, seed=self.seed)
+            self.scheduler = SubtaskScheduler(SCHEDULER, domain=self.solver.domain)
             optimize = self.fw.optimize or self.fw.shorten_once
             with SubtaskPlanner(
                 sc, pw, seed=self.seed, workers=self.workers, optimize=optimize
@@ -237,20 +239,15 @@ class Episode:
         return start_state(numeric, logic), logic
 
     def _schedule(self, logic: frozenset[Fact]) -> tuple[Subtask, ...] | None:
-        actual = refine_paper(logic, self.goal, self.nominal)
-        if actual and not check_plan(self.solver.domain, actual, logic, self.goal).ok:
-            # Algorithm 1's add-only look-ahead can order subtasks that do not follow one
-            # another once deletes count; the Subtask Planner would then verify a chain that
-            # cannot happen. The shortest plan from P_n that is valid with deletes is used.
-            valid = refine_optimal(logic, self.goal, self.nominal, domain=self.solver.domain)
-            if valid:
-                if [st.ref for st in valid] != [st.ref for st in actual]:
-                    self._log(
-                        "logic",
-                        "Algorithm 1's plan breaks with delete effects: "
-                        "the shortest valid one from P_n is used",
-                    )
-                actual = valid
+        schedule = self.scheduler.refine(logic, self.goal, self.nominal)
+        actual = schedule.plan
+        if schedule.repaired and not self._repair_logged:
+            self._repair_logged = True  # once per nominal plan: it repeats on every cycle
+            self._log(
+                "logic",
+                "Algorithm 1's plan breaks with delete effects: "
+                "the shortest valid one from P_n is used",
+            )
         if actual is None:
             if self.view.actual:
                 self._log("logic", "the scheduler finds no actual plan in P_n")
@@ -347,6 +344,7 @@ class Episode:
                 history.append((st, "done" if done else "dropped"))
         old = {str(st) for st in getattr(self, "nominal", ())}
         self.nominal = found.plan
+        self._repair_logged = False
         self.view.nominal = tuple(st for st, _ in history) + found.plan
         self.view.status = {i: state for i, (_, state) in enumerate(history)}
         self.view.status.update({len(history) + j: "pending" for j in range(len(found.plan))})

@@ -54,6 +54,13 @@ def test_middle_interference_backtracks_without_tamp_replanning():
     assert result.executed.count("place green red") == 2  # green re-picked and re-placed
 
 
+def test_the_scheduler_repair_is_logged_once_per_nominal_plan():
+    result = run("stack_heavy", clock=Clock.MODEL)
+    assert result.success, result.failure_reason
+    repairs = [e for e in result.events if "breaks with delete effects" in e.detail]
+    assert 1 <= len(repairs) <= 1 + result.tamp_replans  # not on every cycle
+
+
 def test_the_model_clock_repeats_a_run_exactly():
     a = run("stack_slight", seed=1, clock=Clock.MODEL)
     b = run("stack_slight", seed=1, clock=Clock.MODEL)

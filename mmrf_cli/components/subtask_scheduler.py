@@ -36,7 +36,7 @@ import time
 from collections.abc import Callable, Collection, Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from enum import Enum
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, NamedTuple
 
 from mmrf_cli.core.predicates import (
     Fact,
@@ -92,11 +92,19 @@ class ScheduleResult:
     repaired: bool = False
 
 
-#: (checked L_curr, checked L_goal, P_n, domain or None, options) -> schedule.
-SchedulerFunction = Callable[
-    [frozenset[Fact], frozenset[Fact], tuple[Subtask, ...], "Domain | None", Mapping[str, Any]],
-    Schedule,
-]
+class Task(NamedTuple):
+    """What a scheduler is given: checked L_curr and L_goal, P_n, the domain (or None) and
+    the scheduler's options."""
+
+    current: frozenset[Fact]
+    goal: frozenset[Fact]
+    nominal: tuple[Subtask, ...]
+    domain: Domain | None
+    options: Mapping[str, Any]
+
+
+#: A scheduler: its task -> its schedule.
+SchedulerFunction = Callable[[Task], Schedule]
 
 
 @dataclass(frozen=True)
@@ -208,13 +216,8 @@ def _paper(
     return None, cumu
 
 
-def _run_paper(
-    current: frozenset[Fact],
-    goal: frozenset[Fact],
-    nominal: tuple[Subtask, ...],
-    domain: Domain | None,
-    options: Mapping[str, Any],
-) -> Schedule:
+def _run_paper(task: Task) -> Schedule:
+    current, goal, nominal, _, _ = task
     plan, cumu = _paper(current, goal, nominal)
     if plan is None:
         return Schedule(None, goal - cumu, _unreached(goal - cumu))
@@ -257,16 +260,11 @@ def refine_optimal(
         MmrfError: bad facts, a bad nominal plan or a bad ``max_nodes``.
     """
     checked = _check(current, goal, nominal)
-    return _run_optimal(*checked, domain, _options(max_nodes, full_preconditions)).plan
+    return _run_optimal(Task(*checked, domain, _options(max_nodes, full_preconditions))).plan
 
 
-def _run_optimal(
-    current: frozenset[Fact],
-    goal: frozenset[Fact],
-    nominal: tuple[Subtask, ...],
-    domain: Domain | None,
-    options: Mapping[str, Any],
-) -> Schedule:
+def _run_optimal(task: Task) -> Schedule:
+    current, goal, nominal, domain, options = task
     if domain is None:
         raise MmrfError("the optimal scheduler needs the PDDL domain (domain=parse(text).domain)")
     paper, cumu = _paper(current, goal, nominal)
@@ -282,16 +280,11 @@ def _run_optimal(
 # -- Algorithm 1, repaired where deletes break it (the loop's) --------------------------------
 
 
-def _run_repaired(
-    current: frozenset[Fact],
-    goal: frozenset[Fact],
-    nominal: tuple[Subtask, ...],
-    domain: Domain | None,
-    options: Mapping[str, Any],
-) -> Schedule:
+def _run_repaired(task: Task) -> Schedule:
     """Algorithm 1, its plan replayed with delete effects; when the replay breaks, the shortest
     valid plan from P_n instead (Algorithm 1's plan stays when there is none)."""
-    paper = _run_paper(current, goal, nominal, domain, options)
+    current, goal, _, domain, _ = task
+    paper = _run_paper(task)
     if not paper.plan:
         return paper
     assert domain is not None
@@ -299,7 +292,7 @@ def _run_repaired(
         return paper
     # Algorithm 1's add-only look-ahead can order subtasks that do not follow one another once
     # deletes count; the Subtask Planner would then verify a chain that cannot happen.
-    valid = _run_optimal(current, goal, nominal, domain, options)
+    valid = _run_optimal(task)
     if not valid.plan:
         return paper
     repaired = [st.ref for st in valid.plan] != [st.ref for st in paper.plan]
@@ -377,7 +370,7 @@ class SubtaskScheduler:
         if self._last is not None and self._last[0] == checked:
             s = self._last[1]
         else:
-            s = self._spec.run(*checked, self.domain, self._options)
+            s = self._spec.run(Task(*checked, self.domain, self._options))
             self._last = (checked, s)
         if s.plan is None:
             status = ScheduleStatus.STUCK

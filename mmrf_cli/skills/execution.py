@@ -1,24 +1,58 @@
-"""What a skill's controller body may do: the Robot Controller's steps, as a protocol, and the
-execution failures a body raises (paper, Fig. 5).
+"""What a skill's controller body is made of (paper, Section III-D): the :class:`Executor`'s
+steps on the physics world, and the execution failures a body raises (paper, Fig. 5).
 
-The Robot Controller (:class:`mmrf_cli.components.robot_controller.RobotController`) implements
-:class:`Executor`; a skill's ``execute`` drives it one physics step per ``yield`` and raises
-:class:`ExecutionFailure` when the world does not do what the subtask needs. The controller
-then leaves the robot safe as the failure says.
+A step tracks a path with the controller's law (rest-to-rest quintics from the measured
+configuration), works the gripper, or re-aims a descent at the live pose of its block or
+surface (the same, optionally noisy, measurement the State Evaluator reads; a shift beyond
+:data:`SHIFT_ABOVE` is made at the approach height first, then the arm goes straight down, as
+planned; re-aimed descents are not collision-checked). The Robot Controller
+(:class:`mmrf_cli.components.robot_controller.RobotController`) runs a skill's body one physics
+step per ``yield``; an :class:`ExecutionFailure` tells it how to leave the robot safe.
 """
 
 from __future__ import annotations
 
-from collections.abc import Generator
-from typing import Protocol
+import math
+from collections.abc import Callable, Iterator
 
 import numpy as np
 
-from mmrf_cli.core.geometry import Pose
+from mmrf_cli.core.geometry import (
+    Pose,
+    compose_pose,
+    gripper_yaw,
+    quat_angle,
+    quat_conjugate,
+    quat_multiply,
+    quat_rotate,
+    wrap_angle,
+    yaw_quaternion,
+)
+from mmrf_cli.core.panda import FINGER_OPEN
 from mmrf_cli.core.state import NumericState
 from mmrf_cli.core.subtask import Subtask
+from mmrf_cli.motion.control_laws import Tracker
+from mmrf_cli.motion.trajectory import GRIPPER_TIME
+from mmrf_cli.sim.kinematics import Kinematics
 from mmrf_cli.sim.world import World
 
+#: A block (or surface) farther than this from where it was planned is not chased [m].
+RETARGET_LIMIT = 0.06
+#: Re-aimed by more than this, the arm shifts at the approach height, then descends [m].
+SHIFT_ABOVE = 0.005
+#: Closer than this (and turned less than SAME_TURN) to the planned target: follow the plan [m].
+SAME_TARGET = 1e-4
+SAME_TURN = 1e-3  # [rad]
+#: The arm may start this far from the planned start of a subtask; farther fails it [rad].
+START_LIMIT = 0.1
+#: A tracking error above this means the arm is blocked [rad].
+STALL_ERROR = 0.05
+#: The gripper tip within this of the target after a descent, or something is in the way [m].
+REACH_TOLERANCE = 0.01
+#: The gripper counts as open within this of its full width [m].
+OPEN_TOLERANCE = 0.002
+#: Longest wait for the gripper to open [s].
+OPEN_TIME = 1.0
 #: Gripper width within this of the block's size when it holds the block [m].
 GRIP_TOLERANCE = 0.01
 #: The held block's centre within this of the grasp point [m].
@@ -41,18 +75,34 @@ class ExecutionFailure(Exception):
         self.open_gripper = open_gripper
 
 
-class Executor(Protocol):
-    """The Robot Controller's steps that a skill's body composes."""
+class Executor:
+    """The steps a skill's body composes on the physics world: tracking paths, the gripper,
+    re-aiming a descent at live poses, and the checks between.
 
-    world: World
+    Args:
+        world: the physics world.
+        tracker: follows joint paths with the controller's tracking law.
+        kinematics: gives the IK for re-aimed descents (built on first use).
+    """
+
+    def __init__(
+        self, world: World, tracker: Tracker, kinematics: Callable[[], Kinematics]
+    ) -> None:
+        self.world = world
+        self.tracker = tracker
+        self._kinematics = kinematics
+        #: What the arm is doing: idle, transit, approach, close, open, retreat, recover.
+        self.phase = "idle"
+        self._aimed = np.zeros(3)  # where the last descent aims the gripper [m]
+        self._above: np.ndarray | None = None  # where a shifted descent left its line
+
+    def begin(self) -> None:
+        """Forgets the last subtask's aim: a new subtask starts."""
+        self._above = None
 
     def sense(self) -> NumericState:
         """The measured numeric state now (the State Evaluator's, noise included)."""
-        ...
-
-    def check_start(self, q_start: np.ndarray) -> None:
-        """Fails the subtask when the arm is too far from the planned start ``q_start``."""
-        ...
+        return self.world.numeric_state()
 
     def follow(
         self,
@@ -62,10 +112,46 @@ class Executor(Protocol):
         *,
         back: np.ndarray | None = None,
         open_gripper: bool = False,
-    ) -> Generator[None, None, None]:
+    ) -> Iterator[None]:
         """Tracks the (K, 7) ``path`` [rad] as ``phase``; a blocked arm fails the subtask
-        "on ``where``", going ``back`` to a configuration (and opening the gripper) if given."""
-        ...
+        ("the arm is blocked ``where``"), leaving it ``back`` at a configuration (the gripper
+        opened first if ``open_gripper``) or, with no ``back``, where it is."""
+        self.phase = phase
+        error = yield from self.tracker.follow(path, stall=STALL_ERROR)
+        if error is not None:
+            raise ExecutionFailure(
+                f"the arm is blocked {where} (tracking error {error:.3f} rad): "
+                "something is in the way",
+                back,
+                open_gripper,
+            )
+
+    def close_gripper(self) -> Iterator[None]:
+        """Closes the gripper and holds while the grasp forms (:data:`GRIPPER_TIME`)."""
+        self.phase = "close"
+        self.world.close_gripper()
+        yield from self.tracker.hold(round(GRIPPER_TIME / self.world.time_step))
+
+    def open_gripper(self) -> Iterator[None]:
+        """Opens the gripper until it is open; fails the subtask after :data:`OPEN_TIME`."""
+        self.phase = "open"
+        self.world.open_gripper()
+        if not (
+            yield from self.tracker.hold(round(OPEN_TIME / self.world.time_step), until=is_open)
+        ):
+            width = self.world.gripper_width * 1e3
+            raise ExecutionFailure(f"the gripper did not open (width {width:.1f} mm)", None, False)
+
+    def check_start(self, q_start: np.ndarray) -> None:
+        """Fails the subtask when the arm is more than :data:`START_LIMIT` from ``q_start``."""
+        offset = float(np.max(np.abs(q_start - self.world.q)))
+        if offset > START_LIMIT:
+            raise ExecutionFailure(
+                f"the arm is {offset:.2f} rad from the start of the planned motion "
+                f"(more than {START_LIMIT} rad): plan it from where the arm is",
+                None,
+                False,
+            )
 
     def aim(
         self,
@@ -74,25 +160,66 @@ class Executor(Protocol):
         target: Pose,
         what: str,
     ) -> np.ndarray:
-        """A descent re-aimed so that the block held as ``held`` (its pose in the gripper
-        frame) ends at ``target``, the live pose of ``what``; remembers where it aims."""
-        ...
+        """The descent ``path`` re-aimed so that a block held as ``held`` ((3,) position and
+        (4,) orientation in the grasp-target frame) ends at ``target``, the live pose of
+        ``what``. A shift beyond :data:`SHIFT_ABOVE` is made at the approach height first
+        (:meth:`retreat` comes back the same way); beyond :data:`RETARGET_LIMIT` the subtask
+        fails. Re-aimed descents are not collision-checked."""
+        held_pos, held_orn = held
+        inv_orn = quat_conjugate(np.asarray(held_orn, dtype=float))
+        inv_pos = -quat_rotate(inv_orn, np.asarray(held_pos, dtype=float))
+        pos, orn = compose_pose(np.asarray(target[0]), np.asarray(target[1]), inv_pos, inv_orn)
+        kin = self._kinematics()
+        plan_pos, plan_orn = kin.fk(path[-1])
+        pos, orn = _nearest_quarter_turn(pos, orn, np.asarray(target[0]), plan_orn)
+        self._aimed = pos
+        offset = float(np.linalg.norm(pos - plan_pos))
+        if offset < SAME_TARGET and quat_angle(orn, plan_orn) < SAME_TURN:
+            return path
+        if offset > RETARGET_LIMIT:
+            raise ExecutionFailure(
+                f"{what} is {offset * 100:.1f} cm from where it was planned "
+                f"(more than {RETARGET_LIMIT * 100:.0f} cm): plan the subtask again",
+                None,
+                False,
+            )
+        q_at = self._ik(kin, pos, orn, path[-1], what)
+        if offset <= SHIFT_ABOVE:
+            return np.vstack([path[:-1], q_at])
+        rise = float(kin.fk(path[0])[0][2] - plan_pos[2])
+        self._above = self._ik(kin, pos + np.array([0.0, 0.0, rise]), orn, path[0], what)
+        return np.array([path[0], self._above, q_at])
 
-    def check_reach(self, back: np.ndarray | None, open_gripper: bool) -> None:
-        """Fails the subtask when the gripper stopped short of where the descent aimed."""
-        ...
+    @staticmethod
+    def _ik(
+        kin: Kinematics, pos: np.ndarray, orn: np.ndarray, seed: np.ndarray, what: str
+    ) -> np.ndarray:
+        result = kin.ik(pos, orn, seed)
+        if not result.ok:
+            raise ExecutionFailure(
+                f"{what} is out of reach where it is now (IK error {result.error * 1e3:.1f} mm)",
+                None,
+                False,
+            )
+        return np.asarray(result.q, dtype=float)
 
     def retreat(self, path: np.ndarray) -> np.ndarray:
-        """The ascent ``path`` back along a re-aimed descent."""
-        ...
+        """The ascent ``path``, back through the approach-height point of a shifted descent."""
+        if self._above is None:
+            return path
+        return np.vstack([path[:1], self._above, path[1:]])
 
-    def close_gripper(self) -> Generator[None, None, None]:
-        """Closes the gripper and holds while the grasp forms."""
-        ...
-
-    def open_gripper(self) -> Generator[None, None, None]:
-        """Opens the gripper until it is open; fails the subtask when it does not open."""
-        ...
+    def check_reach(self, back: np.ndarray | None, open_gripper: bool) -> None:
+        """Fails the subtask when the gripper stopped more than :data:`REACH_TOLERANCE` short of
+        where :meth:`aim` aimed it (going ``back``, opening the gripper if asked)."""
+        gap = float(np.linalg.norm(self.world.grasp_pose()[0] - self._aimed))
+        if gap > REACH_TOLERANCE:
+            raise ExecutionFailure(
+                f"the gripper stopped {gap * 100:.1f} cm short of its target: "
+                "something is in the way",
+                back,
+                open_gripper,
+            )
 
 
 def measured_poses(state: NumericState) -> dict[str, Pose]:
@@ -117,3 +244,20 @@ def check_held(ctl: Executor, st: Subtask, what: str, *, open_gripper: bool) -> 
             None,
             open_gripper,
         )
+
+
+def is_open(positions: np.ndarray) -> bool:
+    """Whether the gripper is open, from the (9,) movable joints' positions."""
+    return float(positions[7:].sum()) >= 2 * FINGER_OPEN - OPEN_TOLERANCE
+
+
+def _nearest_quarter_turn(
+    pos: np.ndarray, orn: np.ndarray, centre: np.ndarray, ref_orn: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """The gripper pose turned about the cube's vertical axis by the quarter turns that bring
+    its yaw nearest ``ref_orn``'s: a cube held so is held the same, with the least wrist turn."""
+    turns = round(wrap_angle(gripper_yaw(ref_orn) - gripper_yaw(orn)) / (math.pi / 2))
+    if turns == 0:
+        return pos, orn
+    rot = np.array(yaw_quaternion(turns * math.pi / 2))
+    return centre + quat_rotate(rot, pos - centre), quat_multiply(rot, orn)

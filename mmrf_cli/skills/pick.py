@@ -10,20 +10,20 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from mmrf_cli.core.state import NumericState
-from mmrf_cli.core.subtask import GripperCommand, Motion, PlanState, Segment, Subtask, SubtaskType
+from mmrf_cli.core.subtask import GripperCommand, Motion, PlanState, Subtask, SubtaskType
 from mmrf_cli.skills.execution import (
     GRASP_DISTANCE,
     GRIP_TOLERANCE,
     ExecutionFailure,
     measured_poses,
 )
-from mmrf_cli.skills.primitives import gripper_pose, held_block_pose
+from mmrf_cli.skills.primitives import Carry, gripper_pose, held_block_pose
 from mmrf_cli.skills.skill import Skill, down_and_up_problem
 from mmrf_cli.skills.skill_result import SkillResult, SkillStatus, Target
 
 if TYPE_CHECKING:
     from mmrf_cli.skills.execution import Executor
-    from mmrf_cli.skills.primitives import Primitives
+    from mmrf_cli.skills.primitives import Carry, Primitives
 
 #: The block rises at least this fraction of the gripper's rise when it was lifted.
 LIFT_FRACTION = 0.5
@@ -51,23 +51,11 @@ class Pick(Skill):
         return Target(q, PlanState({**start.poses, block: carried}, q0, grasp))
 
     def motion(
-        self,
-        tools: Primitives,
-        st: Subtask,
-        start: PlanState,
-        target: Target,
-        previous: Motion | None,
+        self, tools: Primitives, st: Subtask, start: PlanState, target: Target, prior: Motion | None
     ) -> SkillResult:
         block, grasp = st.args[0], st.params.grasp
-        q0, q = np.asarray(start.q, dtype=float), target.q
-        down = tools.straight(st, q0, q, None, (block,))
-        if not isinstance(down, Segment):
-            return down
-        up = tools.straight(st, q, q0, grasp, (), kind="retreat")
-        if not isinstance(up, Segment):
-            return up
-        down = Segment(down.path, None, GripperCommand.CLOSE, "approach")
-        return SkillResult(SkillStatus.OK, Motion((down, up)), target.end)
+        down, up = Carry(None, (block,)), Carry(grasp, ())
+        return tools.down_and_up(st, start, target, down, up, GripperCommand.CLOSE)
 
     def check_executable(self, st: Subtask) -> str:
         if st.params.grasp is None:

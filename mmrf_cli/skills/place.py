@@ -11,16 +11,16 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from mmrf_cli.core.geometry import relative_pose
-from mmrf_cli.core.subtask import GripperCommand, Motion, PlanState, Segment, Subtask, SubtaskType
+from mmrf_cli.core.subtask import GripperCommand, Motion, PlanState, Subtask, SubtaskType
 from mmrf_cli.skills.execution import ExecutionFailure, check_held, measured_poses
-from mmrf_cli.skills.primitives import gripper_pose
+from mmrf_cli.skills.primitives import Carry, gripper_pose
 from mmrf_cli.skills.samplers import PLACE_GAP, obstructions, placement_pose
 from mmrf_cli.skills.skill import Skill, down_and_up_problem
 from mmrf_cli.skills.skill_result import SkillResult, SkillStatus, Target, obstructed
 
 if TYPE_CHECKING:
     from mmrf_cli.skills.execution import Executor
-    from mmrf_cli.skills.primitives import Primitives
+    from mmrf_cli.skills.primitives import Carry, Primitives
 
 #: A placed block rests within these of its placement, horizontally and vertically [m].
 PLACE_XY_TOLERANCE = 0.015
@@ -56,26 +56,12 @@ class Place(Skill):
         return Target(q, PlanState({**start.poses, block: rest}, q0, None), pose)
 
     def motion(
-        self,
-        tools: Primitives,
-        st: Subtask,
-        start: PlanState,
-        target: Target,
-        previous: Motion | None,
+        self, tools: Primitives, st: Subtask, start: PlanState, target: Target, prior: Motion | None
     ) -> SkillResult:
         block, grasp = st.args[0], st.params.grasp
-        q0, q = np.asarray(start.q, dtype=float), target.q
-        down = tools.straight(st, q0, q, grasp, ())
-        if not isinstance(down, Segment):
-            return down
         # The released block stays put: the retreating fingers may touch it, nothing else.
-        assert target.placed is not None
-        tools.world.set_block_pose(block, *target.placed)
-        up = tools.straight(st, q, q0, None, (block,), kind="retreat")
-        if not isinstance(up, Segment):
-            return up
-        down = Segment(down.path, grasp, GripperCommand.OPEN, "approach")
-        return SkillResult(SkillStatus.OK, Motion((down, up)), target.end)
+        down, up = Carry(grasp, ()), Carry(None, (block,))
+        return tools.down_and_up(st, start, target, down, up, GripperCommand.OPEN)
 
     def check_executable(self, st: Subtask) -> str:
         if st.params.grasp is None:

@@ -4,12 +4,12 @@ way, straight descents and ascents, transit motions that reuse a still-valid pat
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
 
 from mmrf_cli.core.geometry import Pose, compose_pose, quat_conjugate, quat_rotate
-from mmrf_cli.core.subtask import Grasp, Motion, PlanState, Segment, Subtask
+from mmrf_cli.core.subtask import Grasp, GripperCommand, Motion, PlanState, Segment, Subtask
 from mmrf_cli.skills.skill_result import SkillResult, SkillStatus, Target, obstructed
 
 if TYPE_CHECKING:
@@ -21,6 +21,14 @@ if TYPE_CHECKING:
 STRAIGHT_RESOLUTION = 0.01
 #: Two configurations closer than this are the same for reuse [rad].
 SAME_Q = 1e-3
+
+
+class Carry(NamedTuple):
+    """What a straight segment carries and may touch: the held block's grasp (or None) and the
+    blocks it may touch."""
+
+    held: Grasp | None
+    allowed: tuple[str, ...]
 
 
 class Primitives:
@@ -102,6 +110,30 @@ class Primitives:
                     return obstructed(st, blocked.obstructing, f"its {where}")
                 return SkillResult(blocked.status, reason=f"{st}: {where}: {blocked.reason}")
         return Segment(np.array([q_a, q_b]), held, None, kind)
+
+    def down_and_up(
+        self,
+        st: Subtask,
+        start: PlanState,
+        target: Target,
+        down: Carry,
+        up: Carry,
+        gripper: GripperCommand,
+    ) -> SkillResult:
+        """A pick's or place's motion: straight down from ``start`` to the target, ``gripper``
+        there, straight back up along the descent (a block released at ``target.placed``
+        stays there meanwhile)."""
+        q0, q = np.asarray(start.q, dtype=float), target.q
+        descent = self.straight(st, q0, q, down.held, down.allowed)
+        if not isinstance(descent, Segment):
+            return descent
+        if target.placed is not None:
+            self.world.set_block_pose(st.args[0], *target.placed)
+        ascent = self.straight(st, q, q0, up.held, up.allowed, kind="retreat")
+        if not isinstance(ascent, Segment):
+            return ascent
+        descent = Segment(descent.path, down.held, gripper, "approach")
+        return SkillResult(SkillStatus.OK, Motion((descent, ascent)), target.end)
 
     def transit(
         self, st: Subtask, start: PlanState, target: Target, previous: Motion | None

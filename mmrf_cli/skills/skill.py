@@ -97,15 +97,10 @@ class Skill:
         raise NotImplementedError
 
     def motion(
-        self,
-        tools: Primitives,
-        st: Subtask,
-        start: PlanState,
-        target: Target,
-        previous: Motion | None,
+        self, tools: Primitives, st: Subtask, start: PlanState, target: Target, prior: Motion | None
     ) -> SkillResult:
         """pi_n: the motion from ``start`` to ``target`` (the scene is ``start``'s), reusing
-        ``previous`` where the type can."""
+        the subtask's ``prior`` motion where the type can."""
         raise NotImplementedError
 
     # -- execution (the Robot Controller) --------------------------------------------------

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import replace
-from typing import TYPE_CHECKING
+from typing import Any
 
 import numpy as np
 
@@ -24,11 +24,6 @@ from mmrf_cli.skills.primitives import Primitives
 from mmrf_cli.skills.registry import skill_of
 from mmrf_cli.skills.skill_result import SkillResult, SkillStatus, Target
 
-if TYPE_CHECKING:
-    from mmrf_cli.motion.motion_planner import MotionPlanner
-    from mmrf_cli.scenario import Scenario
-    from mmrf_cli.sim.planning_world import PlanningWorld
-
 #: Resolution at which two scenes count as the same for a verified motion [m, rad].
 MEMO_RESOLUTION = 1e-4
 #: Verified motions remembered at most.
@@ -36,26 +31,11 @@ MEMO_SIZE = 512
 
 
 class Skills(Primitives):
-    """Plans subtasks in a planning world.
+    """Plans subtasks in a planning world, each by its type's skill, remembering the motions
+    it verified (arguments as :class:`~mmrf_cli.skills.primitives.Primitives`)."""
 
-    Args:
-        scenario: the scene's geometry.
-        world: the planning world (its block poses are set from each start state).
-        motion: the motion planner on that world.
-        planner: OMPL planner name for free and holding motions.
-        budget: time budget of one motion [s].
-    """
-
-    def __init__(
-        self,
-        scenario: Scenario,
-        world: PlanningWorld,
-        motion: MotionPlanner,
-        *,
-        planner: str = "rrtconnect",
-        budget: float = 1.0,
-    ) -> None:
-        super().__init__(scenario, world, motion, planner=planner, budget=budget)
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        super().__init__(*args, **kwargs)
         self._verified: dict[tuple[object, ...], SkillResult] = {}
 
     def plan(

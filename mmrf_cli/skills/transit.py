@@ -24,14 +24,9 @@ class TransitSkill(Skill):
     transit = True
 
     def motion(
-        self,
-        tools: Primitives,
-        st: Subtask,
-        start: PlanState,
-        target: Target,
-        previous: Motion | None,
+        self, tools: Primitives, st: Subtask, start: PlanState, target: Target, prior: Motion | None
     ) -> SkillResult:
-        return tools.transit(st, start, target, previous)
+        return tools.transit(st, start, target, prior)
 
     def execute(self, ctl: Executor, st: Subtask) -> Iterator[None]:
         assert st.motion is not None

@@ -56,8 +56,8 @@ def bench_ik(pw: PlanningWorld, n: int, rng: np.random.Generator) -> tuple[list,
         t = time.perf_counter()
         res = pw.kinematics.ik(target, top_down_orientation(yaw), q)
         times.append((time.perf_counter() - t) * 1e3)
-        misses += not res.ok
-        q = res.q if res.ok else HOME_Q
+        misses += not res
+        q = res.q if res else HOME_Q
     return times, misses
 
 
@@ -119,7 +119,7 @@ def main() -> None:
         pw.kinematics.ik((0.05, 0.0, 0.1), top_down_orientation(0.0))
         print(
             f"IK unreachable: {(time.perf_counter() - t) * 1e3:.2f} ms inside the reach sphere "
-            f"(all {len(far)} 2 m away rejected: {all(not r.ok for r in far)})"
+            f"(all {len(far)} 2 m away rejected: {all(not r for r in far)})"
         )
     still, moving = bench_physics(args.checks, args.repeats)
     print(

@@ -46,7 +46,7 @@ def execute_plan(scenario, plan, seed: int, mode: str, kinematics: Kinematics) -
         t0 = time.perf_counter()
         results = [controller.execute(st) for st in plan]
         wall = time.perf_counter() - t0
-        failed = [r.reason for r in results if not r.ok]
+        failed = [r.reason for r in results if not r]
         if failed:
             raise SystemExit(f"{mode}: execution failed: {failed}")
         durations = np.array([r.duration for r in results])
@@ -67,7 +67,7 @@ def main() -> None:
     args = parser.parse_args()
     scenario = load_scenario(SCENARIOS / f"{args.scenario}.yaml")
     planned = plan_scenario(scenario, seed=args.seed)
-    if not planned.result.solved:
+    if not planned.result:
         raise SystemExit(f"no plan: {planned.result.reason}")
     plan = planned.result.plan
     print(

@@ -44,7 +44,7 @@ def above(pw: PlanningWorld, block: str) -> np.ndarray:
     (x, y, z), _ = pw.block_pose(block)
     size = pw.scenario.block(block).size
     res = pw.kinematics.ik((x, y, z + size / 2 + HEIGHT), top_down_orientation(0.0))
-    if not res.ok:
+    if not res:
         raise RuntimeError(f"no IK above {block}")
     return res.q
 
@@ -74,10 +74,10 @@ def run(pw: PlanningWorld, label: str, args: argparse.Namespace, blocks: list[st
             held = Grasp.centered(held_name) if held_name else None
             res = mp.plan(start, goal, held=held, planner=args.planner, budget=args.budget)
             s = stats[kind]
-            s["ok"].append(res.ok)
+            s["ok"].append(bool(res))
             s["ms"].append(res.time * 1e3)
             s["checks"].append(res.checks)
-            if not res.ok:
+            if not res:
                 continue
             s["straight"].append(res.straight_line)
             if not res.straight_line:

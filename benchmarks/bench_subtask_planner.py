@@ -62,7 +62,7 @@ def main() -> None:
             target = " (target >= 10 Hz)" if workers == 2 and moving else ""
             print(
                 f"  {label:<11} {med * 1e3:6.1f} ms/cycle = {1 / med:6.1f} Hz{target}; "
-                f"kept motions {result.reused_motions}, feasible {result.feasible}"
+                f"kept motions {result.reused_motions}, feasible {bool(result)}"
             )
 
 

@@ -66,7 +66,7 @@ def main() -> None:
         for seed in seeds:
             numeric, logic = measure(scenario, seed, events)
             result = solve(scenario, numeric, logic, seed)
-            solved += result.solved
+            solved += bool(result)
             times.append(result.time)
             searches.append(result.search_time)
             motion_ms += [st.motion.planning_time * 1e3 for st in result.plan if st.motion]
@@ -83,7 +83,7 @@ def main() -> None:
         cold = solve(scenario, numeric, logic, seed)
         numeric2, logic2 = measure(scenario, seed, False, push="blue")
         warm = solve(scenario, numeric2, logic2, seed, previous=cold.plan)
-        if cold.solved and warm.solved:
+        if cold and warm:
             colds.append(cold.time)
             warms.append(warm.time)
             ratios.append(warm.time / cold.time)

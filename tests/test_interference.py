@@ -115,7 +115,7 @@ def test_block_holds_a_hand_over_the_block_that_foils_a_grasp(world: World) -> N
         pos, orn = world.block_pose("red")
         yaw = grasp_yaw(quaternion_yaw(orn), gripper_yaw(world.grasp_pose()[1]))
         down = pw.kinematics.ik(np.array(pos), top_down_orientation(yaw), world.q)
-        assert down.ok
+        assert down
         world.move_to(down.q, 1.0)
         # the fingertips came down on the hand, not around the block
         assert world.grasp_pose()[0][2] > hand.position[2]

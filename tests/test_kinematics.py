@@ -82,7 +82,7 @@ def test_ik_reproduces_fk_of_random_reachable_downward_poses(kin: Kinematics) ->
         reached, reached_orn = kin.fk(res.q)
         # the reported error is the true error, success or not
         assert res.error == pytest.approx(np.linalg.norm(reached - pos), abs=1e-12)
-        if res.ok:
+        if res:
             assert np.linalg.norm(reached - pos) < IK_TOLERANCE
             assert quat_angle(reached_orn, orn) < 1e-3
             assert within_limits(res.q)
@@ -119,7 +119,7 @@ def test_ik_of_an_unreachable_pose_is_a_failure_result(
     kin: Kinematics, target: tuple[float, ...]
 ) -> None:
     res = kin.ik(np.array(target), top_down_orientation(0.0), HOME_Q)
-    assert res.status is IKStatus.UNREACHABLE and not res.ok
+    assert res.status is IKStatus.UNREACHABLE and not res
     assert res.error > 0.01
     assert within_limits(res.q)
 

@@ -87,7 +87,7 @@ def cabinet() -> PlanningWorld:
 
 def _ik(pw: PlanningWorld, position: tuple[float, float, float], yaw: float = 0.0) -> np.ndarray:
     res = pw.kinematics.ik(position, top_down_orientation(yaw), HOME_Q)
-    assert res.ok, position
+    assert res, position
     return res.q
 
 
@@ -108,7 +108,7 @@ def test_the_straight_line_is_used_when_free(stack: PlanningWorld) -> None:
     goals = [_above(stack, b) for b in ("red", "green", "blue", "yellow")]
     for start, goal in [(HOME_Q, g) for g in goals] + [(goals[0], goals[1])]:
         res = mp.plan(start, goal)
-        assert res.ok and res.straight_line and res.planner == "rrtconnect"
+        assert res and res.straight_line and res.planner == "rrtconnect"
         np.testing.assert_allclose(res.path, [start, goal])
         assert res.length == pytest.approx(np.linalg.norm(goal - start)) == res.length_raw
         # The line is checked every 0.005 rad: about max|goal - start| / 0.005 checks.
@@ -118,7 +118,7 @@ def test_the_straight_line_is_used_when_free(stack: PlanningWorld) -> None:
 
 def test_a_query_to_where_the_arm_is_gives_a_standing_path(stack: PlanningWorld) -> None:
     res = MotionPlanner(stack).plan(HOME_Q, HOME_Q)
-    assert res.ok and res.straight_line and res.length == 0.0 and res.path.shape == (2, 7)
+    assert res and res.straight_line and res.length == 0.0 and res.path.shape == (2, 7)
 
 
 # ----- searches ----------------------------------------------------------------------------
@@ -126,8 +126,8 @@ def test_rrtconnect_goes_around_a_tower(tower: PlanningWorld) -> None:
     start, goal = _above(tower, "red"), _above(tower, "green")
     assert not tower.check_motion(start, goal)  # the tower stands in the way
     results = [MotionPlanner(tower, seed=s).plan(start, goal) for s in range(20)]
-    assert sum(r.ok for r in results) >= 19
-    for res in (r for r in results if r.ok):
+    assert sum(bool(r) for r in results) >= 19
+    for res in (r for r in results if r):
         assert not res.straight_line and res.detail == "Exact solution"
         np.testing.assert_allclose(res.path[[0, -1]], [start, goal])
         assert _free(tower, res.path)
@@ -150,10 +150,10 @@ def test_returned_paths_are_free_when_rechecked_finely(tower: PlanningWorld) -> 
         while len(qs) < 2:
             x, y, z = rng.uniform((0.3, -0.35, 0.05), (0.7, 0.35, 0.4))
             ik = tower.kinematics.ik((x, y, z), top_down_orientation(rng.uniform(-1.5, 1.5)))
-            if ik.ok and tower.check(ik.q, held):
+            if ik and tower.check(ik.q, held):
                 qs.append(ik.q)
         res = mp.plan(qs[0], qs[1], held=held)
-        assert res.ok, res
+        assert res, res
         searched += not res.straight_line
         assert _free(tower, res.path, held), k
     assert searched >= 8  # enough of them went around something
@@ -164,7 +164,7 @@ def test_a_held_block_is_carried_around_the_tower(tower: PlanningWorld) -> None:
     start, goal = _above(tower, "red", 0.05), _above(tower, "green", 0.05)
     assert not tower.check_motion(start, goal, held)
     res = MotionPlanner(tower, seed=1).plan(start, goal, held=held)
-    assert res.ok and not res.straight_line
+    assert res and not res.straight_line
     assert _free(tower, res.path, held)
 
 
@@ -175,7 +175,7 @@ def test_the_held_block_collides_too(cabinet: PlanningWorld) -> None:
     outside = _ik(cabinet, (0.1, -0.5, 0.45))
     mp = MotionPlanner(cabinet, seed=0)
     free = mp.plan(inside, outside)
-    assert free.ok and _free(cabinet, free.path)
+    assert free and _free(cabinet, free.path)
     assert cabinet.check(inside, CRATE) and cabinet.check(outside, CRATE)
     trapped = mp.plan(inside, outside, held=CRATE, budget=1.0)
     assert trapped.status is MotionStatus.NO_PATH and trapped.path is None
@@ -191,7 +191,7 @@ def test_a_colliding_start_or_goal_has_its_own_status(tower: PlanningWorld) -> N
     start = mp.plan(in_tower, ok)
     goal = mp.plan(ok, in_tower)
     assert start.status is MotionStatus.START_INVALID and goal.status is MotionStatus.GOAL_INVALID
-    assert start.path is None and goal.path is None and not start.ok
+    assert start.path is None and goal.path is None and not start
     assert start.checks == 1 and goal.checks == 2
     # Touching an allowed block is no collision.
     allowed = mp.plan(in_tower, ok, allowed=[f"t{i}" for i in range(6)])
@@ -204,7 +204,7 @@ def test_shortening_never_lengthens_and_keeps_paths_free(tower: PlanningWorld) -
     mp = MotionPlanner(tower, seed=2)
     for _ in range(5):
         res = mp.plan(start, goal)
-        assert res.ok
+        assert res
         for raw in (res.path, mp.plan(start, goal, planner="kpiece").path):
             short = mp.shorten(raw, budget=0.05)
             assert path_length(short) <= path_length(raw) + 1e-12
@@ -253,7 +253,7 @@ def test_every_planner_solves_an_easy_problem(tower: PlanningWorld, planner: str
         tower.set_block_pose("spare", tower.kinematics.fk(line[len(line) // 2])[0], UPRIGHT)
         assert not tower.check_motion(HOME_Q, goal)
         res = MotionPlanner(tower, seed=0).plan(HOME_Q, goal, planner=planner, budget=1.0)
-        assert res.ok, res.detail
+        assert res, res.detail
         assert res.planner == planner and not res.straight_line and _free(tower, res.path)
         assert res.time < 1.0 + 1.0
     finally:

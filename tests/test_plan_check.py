@@ -47,7 +47,7 @@ def world() -> PlanningWorld:
 
 def _ik(world: PlanningWorld, position: tuple[float, float, float], seed: np.ndarray) -> np.ndarray:
     result = world.kinematics.ik(np.array(position), DOWN, seed)
-    assert result.ok, position
+    assert result, position
     return result.q
 
 
@@ -114,7 +114,7 @@ def _check(world, start, plan, goal=GOAL):
 def test_a_valid_plan_passes_both_levels(world, stack_plan) -> None:
     start, plan = stack_plan
     verdict = _check(world, start, plan)
-    assert verdict.ok, verdict.problems
+    assert verdict, verdict.problems
     assert verdict.problems == ()
     assert verdict.motions_checked == 4
     # the replay moved green onto red in the planning world, and put it back afterwards
@@ -130,7 +130,7 @@ def test_a_path_through_a_block_fails_naming_the_subtask(world, stack_plan) -> N
     detour = np.array([transit.path[0], through_blue, transit.path[-1]])
     bad = replace(hold, motion=Motion((replace(transit, path=detour),)))
     verdict = _check(world, start, (*plan[:2], bad, plan[3]))
-    assert not verdict.ok
+    assert not verdict
     assert len(verdict.problems) == 1
     problem = verdict.problems[0]
     assert problem.startswith("subtask 3 (move_hold green red): segment 1 (transit): collides")
@@ -145,7 +145,7 @@ def test_a_discontinuous_path_fails(world, stack_plan) -> None:
     jumped[0, 0] += 0.01
     bad = replace(pick, motion=Motion((replace(approach, path=jumped), pick.motion.segments[1])))
     verdict = _check(world, start, (plan[0], bad, *plan[2:]))
-    assert not verdict.ok
+    assert not verdict
     assert verdict.problems == (
         "subtask 2 (pick green): segment 1 (approach): starts 0.01 rad away from where the "
         "motion before ends (continuity tolerance 1e-06 rad)",
@@ -176,7 +176,7 @@ def test_a_place_may_press_its_block_onto_the_surface_but_a_transit_may_not(
         )
     )
     verdict = _check(world, start, (*plan[:3], replace(place, motion=motion, end=end)))
-    assert verdict.ok, verdict.problems
+    assert verdict, verdict.problems
     as_transit = Motion((replace(motion.segments[0], kind="transit"), motion.segments[1]))
     verdict = _check(world, start, (*plan[:3], replace(place, motion=as_transit, end=end)))
     assert len(verdict.problems) == 1
@@ -197,7 +197,7 @@ def test_subtasks_out_of_order_fail_at_the_first_bad_one() -> None:
         DOMAIN, [act("pick green"), act("move_free green"), act("move_hold green red")]
     )
     verdict = check_plan(DOMAIN, plan, START_LOGIC, GOAL)
-    assert not verdict.ok
+    assert not verdict
     assert verdict.problems == (
         "subtask 1 (pick green): L_P not met: gripper-on green false at the start",
     )
@@ -261,7 +261,7 @@ def test_symbolic_only_without_a_world() -> None:
             act("place green red"),
         ],
     )
-    assert check_plan(DOMAIN, plan, START_LOGIC, GOAL).ok
+    assert check_plan(DOMAIN, plan, START_LOGIC, GOAL)
 
 
 @pytest.mark.parametrize("drop", range(8))
@@ -272,7 +272,7 @@ def test_dropping_any_step_of_an_optimal_plan_is_caught(drop: int) -> None:
     result = solve(DOMAIN_TEXT, problem.to_pddl(), search="optimal", timeout=60)
     plan = subtasks_of(DOMAIN, result.plan)
     assert len(plan) == 8
-    assert check_plan(DOMAIN, plan, START_LOGIC, goal).ok
+    assert check_plan(DOMAIN, plan, START_LOGIC, goal)
     verdict = check_plan(DOMAIN, plan[:drop] + plan[drop + 1 :], START_LOGIC, goal)
     assert len(verdict.problems) == 1
     expected = f"subtask {drop + 1} ({plan[drop + 1]})" if drop < 7 else "goal not reached"

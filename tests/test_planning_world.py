@@ -83,7 +83,7 @@ def _near_block_configs(pw: PlanningWorld, n: int, seed: int) -> list[np.ndarray
         pos = np.array(pw.block_pose(names[rng.integers(len(names))])[0])
         target = pos + rng.uniform([-0.06, -0.06, -0.03], [0.06, 0.06, 0.12])
         res = pw.kinematics.ik(target, top_down_orientation(rng.uniform(-1.5, 1.5)), HOME_Q)
-        if res.ok:
+        if res:
             out.append(res.q + rng.normal(0.0, 0.02, 7))
     return out
 
@@ -120,7 +120,7 @@ def test_a_block_in_the_hand_collides_unless_allowed(pw: PlanningWorld) -> None:
 
 def test_arm_into_the_table_collides_and_the_segment_check_finds_it(pw: PlanningWorld) -> None:
     res = pw.kinematics.ik((0.45, -0.35, -0.02), top_down_orientation(0.0), HOME_Q)
-    assert res.ok
+    assert res
     assert any(h.b == "table" for h in pw.collisions(res.q))
     assert not pw.check_motion(HOME_Q, res.q)
     assert pw.check_motion(HOME_Q, HOME_Q + 0.1)
@@ -130,12 +130,12 @@ def test_a_held_block_swept_through_the_table_collides(pw: PlanningWorld) -> Non
     above = pw.kinematics.ik((0.45, -0.35, 0.1), top_down_orientation(0.0), HOME_Q)
     low = pw.kinematics.ik((0.45, -0.35, 0.02), top_down_orientation(0.0), HOME_Q)
     held = Grasp.centered("red")
-    assert above.ok and low.ok
+    assert above and low
     assert pw.check(above.q, held) and pw.check(low.q)  # free without the block
     assert {(h.a, h.b) for h in pw.collisions(low.q, held)} == {("red", "table")}
     # resting exactly on the table (touching) is allowed: that is how a block is placed
     rest = pw.kinematics.ik((0.45, -0.35, 0.025), top_down_orientation(0.0), HOME_Q)
-    assert rest.ok and pw.check(rest.q, held)
+    assert rest and pw.check(rest.q, held)
 
 
 def test_held_block_follows_the_grasp_transform(pw: PlanningWorld) -> None:

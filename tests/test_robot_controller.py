@@ -33,7 +33,7 @@ def stack() -> tuple[Scenario, list[Subtask], int]:
     the seed of the world it was planned in."""
     scenario = load_scenario(SCENARIOS / "stack_none.yaml")
     planned = plan_scenario(scenario)
-    assert planned.result.solved, planned.result.reason
+    assert planned.result, planned.result.reason
     assert [str(st) for st in planned.result.plan][:2] == ["move_free green", "pick green"]
     return scenario, list(planned.result.plan), planned.seed
 
@@ -72,7 +72,7 @@ def test_a_planned_transit_is_tracked_closely(stack, world, mode):
     transit = plan[0]
     with RobotController(world, mode=mode) as controller:
         result = controller.execute(transit)
-    assert result.ok, result.reason
+    assert result, result.reason
     # Measured: about 1e-4 rad (impedance, wn 40) and 3e-5 rad (position) at speed 0.3.
     assert result.max_error < 2e-3
     assert 0 < result.mean_error <= result.max_error
@@ -93,7 +93,7 @@ def test_a_small_offset_from_the_planned_start_does_not_jerk(stack, world):
     world.step(60)
     with RobotController(world) as controller:
         result = controller.execute(plan[0])
-    assert result.ok, result.reason
+    assert result, result.reason
     assert result.max_error < 2e-3
     assert np.abs(world.q - plan[0].motion.end).max() < 2e-3
 
@@ -116,7 +116,7 @@ def test_the_whole_nominal_plan_builds_the_tower(stack, world, mode):
     with RobotController(world, mode=mode) as controller:
         for subtask in plan:
             result = controller.execute(subtask)
-            assert result.ok, result.reason
+            assert result, result.reason
             assert result.max_error < 5e-3, result
     red, green, blue = (np.array(world.block_pose(b)[0]) for b in ("red", "green", "blue"))
     for top, bottom in ((green, red), (blue, green)):
@@ -131,13 +131,13 @@ def test_the_whole_nominal_plan_builds_the_tower(stack, world, mode):
 def test_the_pick_follows_a_block_moved_after_planning(stack, world):
     _, plan, _ = stack
     with RobotController(world) as controller:
-        assert controller.execute(plan[0]).ok
+        assert controller.execute(plan[0])
         (x, y, z), _ = world.block_pose("green")
         world.set_block_pose("green", (x + 0.012, y - 0.016, z), yaw_quaternion(0.2))
         world.run(0.2)
         moved = np.array(world.block_pose("green")[0])
         pick = controller.execute(plan[1])
-        assert pick.ok, pick.reason
+        assert pick, pick.reason
         logic = StateEvaluator().evaluate(world.numeric_state())
         assert Fact("holding", ("green",)) in logic
         # Grasped where the block is now, centred between the fingers, not where it was.
@@ -146,7 +146,7 @@ def test_the_pick_follows_a_block_moved_after_planning(stack, world):
         assert pick.path_length > plan[1].motion.length
         for subtask in plan[2:4]:
             result = controller.execute(subtask)
-            assert result.ok, result.reason
+            assert result, result.reason
     green, red = (np.array(world.block_pose(b)[0]) for b in ("green", "red"))
     assert np.linalg.norm(green[:2] - red[:2]) < 0.01
     assert np.linalg.norm(moved[:2] - red[:2]) > 0.1
@@ -155,7 +155,7 @@ def test_the_pick_follows_a_block_moved_after_planning(stack, world):
 def test_a_block_moved_too_far_is_not_chased(stack, world):
     _, plan, _ = stack
     with RobotController(world) as controller:
-        assert controller.execute(plan[0]).ok
+        assert controller.execute(plan[0])
         (x, y, z), orn = world.block_pose("green")
         world.set_block_pose("green", (x + 0.1, y, z), orn)
         world.run(0.2)
@@ -169,7 +169,7 @@ def test_a_block_moved_too_far_is_not_chased(stack, world):
 def test_a_hand_over_the_block_fails_the_pick_and_the_retry_succeeds(stack, world):
     _, plan, _ = stack
     with RobotController(world) as controller:
-        assert controller.execute(plan[0]).ok
+        assert controller.execute(plan[0])
         (x, y, _), _ = world.block_pose("green")
         top = world.block_aabb("green")[1][2]
         world.add_obstacle("green", (x, y, top + HAND_GAP + world.hand_half_extents[2]), 3.0)
@@ -182,7 +182,7 @@ def test_a_hand_over_the_block_fails_the_pick_and_the_retry_succeeds(stack, worl
         while world.obstacles:
             world.step()
         retry = controller.execute(plan[1])
-    assert retry.ok, retry.reason
+    assert retry, retry.reason
     assert Fact("holding", ("green",)) in StateEvaluator().evaluate(world.numeric_state())
 
 
@@ -207,7 +207,7 @@ def test_a_hand_in_the_way_of_a_transit_stops_the_arm(stack, world):
 def test_a_block_taken_away_before_the_fingers_close_is_detected(stack, world, mode):
     _, plan, _ = stack
     with RobotController(world, mode=mode) as controller:
-        assert controller.execute(plan[0]).ok
+        assert controller.execute(plan[0])
         (x, y, z), orn = world.block_pose("green")
 
         def snatch() -> None:
@@ -225,7 +225,7 @@ def test_a_block_slipping_out_while_carried_is_detected(stack, world):
     _, plan, _ = stack
     with RobotController(world) as controller:
         for subtask in plan[:2]:
-            assert controller.execute(subtask).ok
+            assert controller.execute(subtask)
         start = world.steps
 
         def drop() -> None:
@@ -242,7 +242,7 @@ def test_a_block_that_does_not_stay_where_it_was_placed_is_detected(stack, world
     _, plan, _ = stack
     with RobotController(world) as controller:
         for subtask in plan[:3]:
-            assert controller.execute(subtask).ok
+            assert controller.execute(subtask)
         pushed = []
 
         def push() -> None:
@@ -269,9 +269,9 @@ def test_no_new_subtask_starts_while_one_runs(stack, world):
         assert controller.busy and str(controller.subtask) == "move_free green"
         while controller.step() is ControllerStatus.RUNNING:
             world.step()
-        assert controller.result is not None and controller.result.ok
+        assert controller.result is not None and controller.result
         assert not controller.busy
-        assert controller.execute(plan[1]).ok
+        assert controller.execute(plan[1])
 
 
 def test_misuse_is_refused_with_a_clear_message(stack, world):
@@ -316,7 +316,7 @@ def test_impedance_control_outlasts_a_snapshot_restore_mid_motion(stack, world):
                 break
             world.step()
         result = controller.result
-    assert result is not None and result.ok, result
+    assert result is not None and result, result
     assert result.max_error < 2e-3
 
 
@@ -324,7 +324,7 @@ def test_same_world_same_execution(stack, world):
     """Deterministic: executing from a restored snapshot repeats the execution exactly."""
     _, plan, _ = stack
     with RobotController(world) as controller:
-        assert controller.execute(plan[0]).ok
+        assert controller.execute(plan[0])
         snap = world.snapshot()
         first = controller.execute(plan[1])
         q_first = world.q
@@ -338,7 +338,7 @@ def test_a_turned_block_is_grasped_by_its_nearest_faces(stack, world):
     """Turned by 80 deg, a cube is gripped by the face pair 10 deg from the planned grasp."""
     _, plan, _ = stack
     with RobotController(world) as controller:
-        assert controller.execute(plan[0]).ok
+        assert controller.execute(plan[0])
         (x, y, z), orn = world.block_pose("green")
         world.set_block_pose("green", (x, y, z), yaw_quaternion(quaternion_yaw(orn) + 1.4))
         world.run(0.2)
@@ -349,7 +349,7 @@ def test_a_turned_block_is_grasped_by_its_nearest_faces(stack, world):
                 at_grasp.append(world.q)
 
         result = run_until(controller, world, plan[1], watch)
-    assert result.ok, result.reason
+    assert result, result.reason
     q_planned = plan[1].motion.segments[0].path[-1]
     wrist_turn = abs(at_grasp[0][6] - q_planned[6])
     assert 0.1 < wrist_turn < 0.25

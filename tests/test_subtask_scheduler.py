@@ -53,7 +53,7 @@ class Task:
         self.start = facts("hand-empty", *(f"on-table {b}" for b in blocks))
         problem = make_problem(DOMAIN, blocks, regions, self.start, sorted(goal, key=str))
         found = symbolic.solve(DOMAIN_TEXT, problem.to_pddl(), search="optimal")
-        assert found.solved, found.reason
+        assert found, found.reason
         self.nominal = subtasks_of(DOMAIN, found.plan)
 
     def full(self, logic: frozenset[Fact]) -> frozenset[Fact]:

@@ -45,7 +45,7 @@ def solve(scenario, numeric, logic, previous=(), seed=0, budget=20.0):
         solver = TampSolver(scenario, pw, seed=seed)
         start = start_state(numeric, logic)
         result = solver.solve(start, logic, previous=previous, budget=budget)
-        if result.solved:
+        if result:
             # Checked again here, independently, at a finer resolution than the solver uses.
             again = check_plan(
                 solver.domain,
@@ -56,7 +56,7 @@ def solve(scenario, numeric, logic, previous=(), seed=0, budget=20.0):
                 start=start,
                 resolution=0.004,
             )
-            assert again.ok, again.problems
+            assert again, again.problems
     return result
 
 
@@ -71,7 +71,7 @@ def test_each_problem_is_solved_and_checked(name):
     numeric, logic = measured(scenario, start_events=events)
     result = solve(scenario, numeric, logic)
     assert result.status is TampStatus.SOLVED, result.reason
-    assert result.check is not None and result.check.ok
+    assert result.check is not None and result.check
     for st in result.plan:
         assert st.motion is not None and st.end is not None
         assert st.pre and st.eff
@@ -132,7 +132,7 @@ def test_warm_start_after_a_slight_displacement_reuses_bindings():
     scenario = load_scenario(SCENARIOS / "stack_none.yaml")
     numeric, logic = measured(scenario)
     cold = solve(scenario, numeric, logic)
-    assert cold.solved and cold.searches == 1
+    assert cold and cold.searches == 1
 
     def push(world):
         (x, y, z), orn = world.block_pose("blue")
@@ -192,7 +192,7 @@ def test_plan_scenario_reports_start_events_and_seed():
     scenario = load_scenario(SCENARIOS / "stack_heavy.yaml")
     made = plan_scenario(scenario, seed=3, start_events=True)
     assert made.seed == 3 and made.events == ("put yellow on red",)
-    assert made.result.solved
+    assert made.result
 
 
 @pytest.mark.slow
@@ -204,7 +204,7 @@ def test_success_rate_over_twenty_seeds(name):
     for seed in range(20):
         numeric, logic = measured(scenario, seed=seed, start_events=events)
         result = solve(scenario, numeric, logic, seed=seed)
-        if not result.solved:
+        if not result:
             failures.append((seed, result.reason))
         else:
             types = [st.type for st in result.plan]

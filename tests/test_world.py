@@ -38,7 +38,7 @@ _UP = np.array([0.0, 0.0, 1.0])
 
 def _ik(pw: PlanningWorld, pos: np.ndarray, yaw: float, seed: np.ndarray) -> np.ndarray:
     res = pw.kinematics.ik(pos, top_down_orientation(yaw), seed)
-    assert res.ok, res
+    assert res, res
     return res.q
 
 

@@ -72,4 +72,4 @@ def plan(
         console.print(line, highlight=False)
     if json_file is not None:
         write_json(json_file, plan_json(made, sc.name))
-    sys.exit(0 if made.result.solved else 1)
+    sys.exit(0 if made.result else 1)

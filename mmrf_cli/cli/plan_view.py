@@ -112,7 +112,7 @@ def plan_json(plan: ScenarioPlan, scenario_name: str) -> dict[str, Any]:
         "scenario": scenario_name,
         "seed": plan.seed,
         "status": r.status.value,
-        "success": r.solved,
+        "success": bool(r),
         "reason": r.reason or None,
         "planning_time": r.time,
         "search_time": r.search_time,

@@ -93,8 +93,7 @@ class ExecutionResult:
     mean_error: float
     path_length: float
 
-    @property
-    def ok(self) -> bool:
+    def __bool__(self) -> bool:
         """Whether the subtask was done."""
         return self.status is ControllerStatus.DONE
 

@@ -76,8 +76,7 @@ class CycleResult:
     reused_motions: int = 0
     shortened: float = 0.0
 
-    @property
-    def feasible(self) -> bool:
+    def __bool__(self) -> bool:
         """Whether the whole actual plan is feasible at motion level."""
         return self.status is CycleStatus.FEASIBLE
 
@@ -189,7 +188,7 @@ class SubtaskPlanner:
         results: list[tuple[SkillResult, float]] = list(self._pool.map(_worker_motion, jobs))
         out = []
         for i, (st, (result, _)) in enumerate(zip(targets.plan, results, strict=True)):
-            if not result.ok:
+            if not result:
                 return BindFailure(i, result.reason, result.obstructing, status=result.status)
             out.append(replace(st, motion=result.motion))
         reused = sum(r.reused for r, _ in results)
@@ -247,7 +246,7 @@ def _worker_motion(
     skills = _WORKER["skills"]
     assert isinstance(skills, Skills)
     result = skills.motion(subtask, start, target, previous)
-    if not (optimize and result.ok and result.reused):
+    if not (optimize and result and result.reused):
         return result, 0.0
     motion, gain = _anytime(skills, subtask, start, result.motion)
     return replace(result, motion=motion), gain

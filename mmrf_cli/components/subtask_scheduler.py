@@ -91,6 +91,10 @@ class ScheduleResult:
     fallback: bool = False
     repaired: bool = False
 
+    def __bool__(self) -> bool:
+        """Whether there is an actual plan (empty when the goal holds already)."""
+        return self.status is not ScheduleStatus.STUCK
+
 
 class Task(NamedTuple):
     """What a scheduler is given: checked L_curr and L_goal, P_n, the domain (or None) and
@@ -288,7 +292,7 @@ def _run_repaired(task: Task) -> Schedule:
     if not paper.plan:
         return paper
     assert domain is not None
-    if check_plan(domain, paper.plan, current, goal).ok:
+    if check_plan(domain, paper.plan, current, goal):
         return paper
     # Algorithm 1's add-only look-ahead can order subtasks that do not follow one another once
     # deletes count; the Subtask Planner would then verify a chain that cannot happen.

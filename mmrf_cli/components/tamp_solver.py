@@ -87,8 +87,7 @@ class TampResult:
     reused_motions: int = 0
     check: PlanCheck | None = None
 
-    @property
-    def solved(self) -> bool:
+    def __bool__(self) -> bool:
         """Whether a plan was found."""
         return self.status is TampStatus.SOLVED
 
@@ -202,7 +201,7 @@ class TampSolver:
                 )
                 search_time += found.time
                 searches += 1
-                if not found.solved:
+                if not found:
                     status = {
                         symbolic.SearchStatus.UNSOLVABLE: TampStatus.UNREACHABLE,
                         symbolic.SearchStatus.TIMEOUT: TampStatus.TIMEOUT,
@@ -233,7 +232,7 @@ class TampSolver:
             plan = regress_preconditions(self.domain, bound.plan, goal, problem_init)
             reused_params, reused_motions = bound.reused_params, bound.reused_motions
             check = check_plan(self.domain, plan, logic, goal, world=self.world, start=start)
-            if not check.ok:
+            if not check:
                 return self._fail(
                     TampStatus.ERROR,
                     "the plan failed its independent check: " + "; ".join(check.problems),

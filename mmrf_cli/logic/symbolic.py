@@ -75,8 +75,7 @@ class SearchResult:
     search: str = DEFAULT_SEARCH
     reason: str = ""
 
-    @property
-    def solved(self) -> bool:
+    def __bool__(self) -> bool:
         """Whether a plan was found."""
         return self.status is SearchStatus.SOLVED
 

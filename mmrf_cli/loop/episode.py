@@ -129,7 +129,7 @@ class Episode:
         current, logic = self._measure()
         initial = self.solver.solve(current, logic, self.goal)
         self.result.initial_planning_time = initial.time
-        if not initial.solved:
+        if not initial:
             self._fail(f"initial TAMP plan: {initial.reason}")
             return
         self._new_nominal(initial, replan=False)
@@ -179,7 +179,7 @@ class Episode:
             else:
                 cycle = self._cycle(chain, current, blocking=True)
             beside = beside_from = None
-            if not cycle.feasible:
+            if not cycle:
                 assert cycle.infeasible is not None
                 bad = chain[cycle.infeasible]
                 if infeasible_since is None:
@@ -222,13 +222,13 @@ class Episode:
         """RC's rule: the next nominal subtask when its L_P holds now, else the same again."""
         outcome = self.controller.result
         nxt = self._next + 1
-        if outcome is not None and outcome.ok and nxt < len(self.nominal):
+        if outcome and nxt < len(self.nominal):
             _, logic = self._measure()
             if self.nominal[nxt].pre <= logic:
                 self._next = nxt
             else:
                 self._log("logic", f"{self.nominal[nxt]}: L_P does not hold; {done} again")
-        elif outcome is not None and outcome.ok:
+        elif outcome:
             self._next = nxt  # the plan is through; the goal check decides
 
     # -- the components --------------------------------------------------------------------
@@ -296,7 +296,7 @@ class Episode:
         assert outcome is not None
         self.result.subtasks_executed += 1
         self.result.executed.append(str(subtask))
-        if outcome.ok:
+        if outcome:
             self._mark(subtask, "done")
             self._log("execution", f"{subtask} done ({outcome.duration:.1f} s)")
         else:
@@ -304,7 +304,7 @@ class Episode:
             self._log("execution", f"{subtask} failed: {outcome.reason}; it will be tried again")
         for ev in self.timeline.after(subtask.ref):
             self._interfere(ev.do)
-        if not outcome.ok or beside is None or ready_at is None:
+        if not outcome or beside is None or ready_at is None:
             return None, None
         if self.t < ready_at:
             self._pause(ready_at - self.t)  # the cycle beside has not finished yet
@@ -315,7 +315,7 @@ class Episode:
 
         An infeasible cycle is charged one motion: the search that failed.
         """
-        fresh = len(result.plan) - result.reused_motions if result.feasible else 1
+        fresh = len(result.plan) - result.reused_motions if result else 1
         return self.clock.cost(result.time, cycle=verified, motion=max(0, fresh))
 
     def _meter_sample(self) -> None:
@@ -327,7 +327,7 @@ class Episode:
         found = self.solver.solve(current, logic, self.goal, previous)
         self._pause(self.clock.cost(found.time, search=found.searches, bind=len(found.plan)))
         self.result.tamp_replans += 1
-        if not found.solved:
+        if not found:
             self._fail(f"TAMP replanning after {self.t:.1f} s: {found.reason}")
             return False
         self._new_nominal(found, replan=True)

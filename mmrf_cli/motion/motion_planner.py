@@ -80,8 +80,7 @@ class MotionResult(NamedTuple):
     straight_line: bool
     detail: str = ""
 
-    @property
-    def ok(self) -> bool:
+    def __bool__(self) -> bool:
         """Whether a path was found."""
         return self.status is MotionStatus.SOLVED
 

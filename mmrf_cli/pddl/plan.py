@@ -116,6 +116,10 @@ class ReplayResult:
     reason: str = ""
     unmet: tuple[str, ...] = ()
 
+    def __bool__(self) -> bool:
+        """Whether the plan is valid."""
+        return self.status is ReplayStatus.VALID
+
 
 def replay(
     domain: Domain,

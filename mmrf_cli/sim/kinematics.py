@@ -55,8 +55,7 @@ class IKResult(NamedTuple):
     angle_error: float
     rounds: int
 
-    @property
-    def ok(self) -> bool:
+    def __bool__(self) -> bool:
         """Whether the pose was reached."""
         return self.status is IKStatus.SUCCESS
 

@@ -148,7 +148,7 @@ class Binder:
                 result = self.skills.motion(st, state, target, prior.motion if prior else None)
             else:
                 result = None
-            if result is None or result.ok:
+            if result is None or result:
                 assert isinstance(target, Target)
                 motion = result.motion if result is not None else None
                 out[i:] = [replace(st, motion=motion, end=target.end)]

@@ -195,7 +195,7 @@ class Executor:
         kin: Kinematics, pos: np.ndarray, orn: np.ndarray, seed: np.ndarray, what: str
     ) -> np.ndarray:
         result = kin.ik(pos, orn, seed)
-        if not result.ok:
+        if not result:
             raise ExecutionFailure(
                 f"{what} is out of reach where it is now (IK error {result.error * 1e3:.1f} mm)",
                 None,

@@ -27,6 +27,7 @@ from __future__ import annotations
 import math
 from collections.abc import Collection, Iterable, Sequence
 from dataclasses import dataclass
+from enum import Enum
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -51,20 +52,31 @@ REST_TOLERANCE = 0.002
 _CONTACT_KINDS = frozenset({"approach", "retreat"})
 
 
+class CheckStatus(str, Enum):
+    """The verdict on a plan."""
+
+    VALID = "valid"  # no problem found
+    INVALID = "invalid"  # see the problems
+
+
 @dataclass(frozen=True)
 class PlanCheck:
     """The verdict on a plan.
 
     Attributes:
-        ok: whether no problem was found.
+        status: VALID when no problem was found.
         problems: one line per problem, each naming the subtask (1-based index and written
             form) and what failed.
         motions_checked: how many subtasks had their motion replayed.
     """
 
-    ok: bool
+    status: CheckStatus
     problems: tuple[str, ...] = ()
     motions_checked: int = 0
+
+    def __bool__(self) -> bool:
+        """Whether the plan passed the check."""
+        return self.status is CheckStatus.VALID
 
 
 def check_plan(
@@ -109,7 +121,8 @@ def check_plan(
             for name, (position, orientation) in saved.items():
                 world.set_block_pose(name, position, orientation)
         problems += motion_problems
-    return PlanCheck(not problems, tuple(problems), checked)
+    status = CheckStatus.INVALID if problems else CheckStatus.VALID
+    return PlanCheck(status, tuple(problems), checked)
 
 
 def _canonical(facts: Iterable[Fact]) -> Iterable[Fact]:

@@ -69,7 +69,7 @@ class Primitives:
         result = self.world.kinematics.ik(
             np.asarray(pose[0]), np.asarray(pose[1]), np.asarray(seed, dtype=float)
         )
-        if not result.ok:
+        if not result:
             return None, f"unreachable (IK error {result.error * 1e3:.1f} mm)"
         return np.asarray(result.q, dtype=float), ""
 

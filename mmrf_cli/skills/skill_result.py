@@ -61,8 +61,7 @@ class SkillResult:
     reused: bool = False
     time: float = 0.0
 
-    @property
-    def ok(self) -> bool:
+    def __bool__(self) -> bool:
         """Whether the subtask is feasible at motion level."""
         return self.status is SkillStatus.OK
 

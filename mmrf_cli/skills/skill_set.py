@@ -97,7 +97,7 @@ class Skills(Primitives):
                 known, motion=pinned, end=target.end, reused=True, time=time.perf_counter() - t0
             )
         result = self._plan_motion(st, start, target, previous, t0)
-        if result.ok:
+        if result:
             if len(self._verified) >= MEMO_SIZE:
                 self._verified.clear()
             self._verified[key] = result

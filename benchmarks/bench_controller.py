@@ -21,6 +21,7 @@ from mmrf_cli.components.tamp_solver import plan_scenario
 from mmrf_cli.scenario.loader import load_scenario
 from mmrf_cli.sim.kinematics import Kinematics
 from mmrf_cli.sim.planning_world import PlanningWorld
+from mmrf_cli.sim.start import settled_start
 from mmrf_cli.sim.world import World
 
 SCENARIOS = Path(__file__).resolve().parent.parent / "scenarios"
@@ -29,7 +30,7 @@ SCENARIOS = Path(__file__).resolve().parent.parent / "scenarios"
 def physics_only(scenario, seed: int, steps: int) -> float:
     """Steps per wall second of the bare world."""
     with World(scenario, seed=seed) as world:
-        world.run(0.25)
+        settled_start(world)
         t0 = time.perf_counter()
         world.step(steps)
         return steps / (time.perf_counter() - t0)
@@ -41,7 +42,7 @@ def execute_plan(scenario, plan, seed: int, mode: str, kinematics: Kinematics) -
         World(scenario, seed=seed) as world,
         RobotController(world, mode=mode, kinematics=kinematics) as controller,
     ):
-        world.run(0.25)
+        settled_start(world)
         steps0, time0 = world.steps, world.time
         t0 = time.perf_counter()
         results = [controller.execute(st) for st in plan]
@@ -76,7 +77,7 @@ def main() -> None:
     )
     floor = [physics_only(scenario, args.seed, 4000) for _ in range(args.repeats)]
     print(f"physics only: {np.median(floor):.0f} steps/s")
-    # The executive's planning world lends its kinematics (re-aimed descents), as in a run.
+    # The episode's planning world lends its kinematics (re-aimed descents), as in a run.
     with PlanningWorld(scenario, seed=args.seed) as pw:
         kin = pw.kinematics
         results = {

@@ -17,6 +17,7 @@ from mmrf_cli.components.subtask_planner import SubtaskPlanner
 from mmrf_cli.components.tamp_solver import plan_scenario, start_state
 from mmrf_cli.scenario.loader import load_scenario
 from mmrf_cli.sim.planning_world import PlanningWorld
+from mmrf_cli.sim.start import settled_start
 from mmrf_cli.sim.world import World
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -31,8 +32,7 @@ def main() -> None:
     made = plan_scenario(scenario, seed=args.seed)
     plan = made.result.plan
     with World(scenario, seed=args.seed) as world:
-        world.run(0.25)
-        numeric = world.numeric_state()
+        numeric = settled_start(world).numeric
     current = start_state(numeric, StateEvaluator().evaluate(numeric))
     print(f"stack_none, {len(plan)} subtasks, seed {args.seed}, median over {args.cycles} cycles")
     for moving in (False, True):

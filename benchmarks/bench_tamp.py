@@ -15,9 +15,9 @@ import numpy as np
 
 from mmrf_cli.components.state_evaluator import StateEvaluator
 from mmrf_cli.components.tamp_solver import TampSolver, start_state
-from mmrf_cli.scenario import TriggerKind
 from mmrf_cli.scenario.loader import load_scenario
 from mmrf_cli.sim.planning_world import PlanningWorld
+from mmrf_cli.sim.start import settled_start
 from mmrf_cli.sim.world import World
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -31,17 +31,14 @@ PROBLEMS = (
 
 
 def measure(scenario, seed, start_events, push=None):
+    def shift(world):
+        (x, y, z), orn = world.block_pose(push)
+        world.set_block_pose(push, (x + 0.03, y - 0.02, z), orn)
+        world.run(0.2)
+
     with World(scenario, seed=seed) as world:
-        world.run(0.25)
-        if start_events:
-            for ev in scenario.interference:
-                if ev.when.kind is TriggerKind.START:
-                    world.apply(ev.do)
-        if push is not None:
-            (x, y, z), orn = world.block_pose(push)
-            world.set_block_pose(push, (x + 0.03, y - 0.02, z), orn)
-            world.run(0.2)
-        numeric = world.numeric_state()
+        act = shift if push is not None else None
+        numeric = settled_start(world, start_events=start_events, act=act).numeric
     return numeric, StateEvaluator().evaluate(numeric)
 
 

@@ -21,6 +21,7 @@ from mmrf_cli.scenario import Scenario
 from mmrf_cli.scenario.loader import load_scenario
 from mmrf_cli.sim.interference import HAND_GAP
 from mmrf_cli.sim.planning_world import PlanningWorld
+from mmrf_cli.sim.start import settled_start
 from mmrf_cli.sim.world import World
 
 MODES = ("impedance", "position")
@@ -43,7 +44,7 @@ def world(stack) -> Iterator[World]:
     """The physics world the plan was made for, settled as when it was planned."""
     scenario, _, seed = stack
     with World(scenario, seed=seed) as w:
-        w.run(0.25)
+        settled_start(w)
         yield w
 
 

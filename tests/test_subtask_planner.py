@@ -12,6 +12,7 @@ from mmrf_cli.components.tamp_solver import plan_scenario, read_domain, start_st
 from mmrf_cli.core.subtask import PlanState, SubtaskType
 from mmrf_cli.scenario.loader import load_scenario
 from mmrf_cli.sim.planning_world import PlanningWorld
+from mmrf_cli.sim.start import settled_start
 from mmrf_cli.sim.world import World
 from mmrf_cli.skills.plan_check import check_plan
 
@@ -21,8 +22,7 @@ REARRANGE = load_scenario(SCENARIOS / "rearrange_none.yaml")
 
 def measured(scenario):
     with World(scenario) as world:
-        world.run(0.25)
-        numeric = world.numeric_state()
+        numeric = settled_start(world).numeric
     logic = StateEvaluator().evaluate(numeric)
     return numeric, logic, start_state(numeric, logic)
 

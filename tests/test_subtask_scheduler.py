@@ -286,13 +286,13 @@ def test_slight_interference_leaves_the_plan_unchanged() -> None:
     from mmrf_cli.components.state_evaluator import StateEvaluator
     from mmrf_cli.scenario import TriggerKind
     from mmrf_cli.scenario.loader import load_scenario
+    from mmrf_cli.sim.start import settled_start
     from mmrf_cli.sim.world import World
 
     scenario = load_scenario(SCENARIOS / "stack_slight.yaml")
     (event,) = [e for e in scenario.interference if e.when.kind is TriggerKind.BEFORE]
     with World(scenario, seed=0) as world:
-        world.run(0.25)
-        before = StateEvaluator().evaluate(world.numeric_state(noise=False))
+        before = StateEvaluator().evaluate(settled_start(world, noise=False).numeric)
         world.apply(event.do)
         after = StateEvaluator().evaluate(world.numeric_state(noise=False))
     blocks = tuple(b.name for b in scenario.blocks)

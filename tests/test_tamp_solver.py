@@ -10,9 +10,9 @@ from mmrf_cli.components.state_evaluator import StateEvaluator
 from mmrf_cli.components.tamp_solver import TampSolver, TampStatus, plan_scenario, start_state
 from mmrf_cli.core.predicates import Fact
 from mmrf_cli.core.subtask import SubtaskType
-from mmrf_cli.scenario import TriggerKind
 from mmrf_cli.scenario.loader import load_scenario, parse_scenario
 from mmrf_cli.sim.planning_world import PlanningWorld
+from mmrf_cli.sim.start import settled_start
 from mmrf_cli.sim.world import World
 from mmrf_cli.skills.plan_check import check_plan
 
@@ -28,14 +28,7 @@ PROBLEMS = {
 def measured(scenario, seed=0, start_events=False, act=None):
     """(numeric state, logic state) of the scenario's world after it settled."""
     with World(scenario, seed=seed) as world:
-        world.run(0.25)
-        if start_events:
-            for ev in scenario.interference:
-                if ev.when.kind is TriggerKind.START:
-                    world.apply(ev.do)
-        if act is not None:
-            act(world)
-        numeric = world.numeric_state()
+        numeric = settled_start(world, start_events=start_events, act=act).numeric
     return numeric, StateEvaluator().evaluate(numeric)
 
 

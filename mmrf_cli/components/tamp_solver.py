@@ -28,6 +28,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from mmrf_cli.components.state_evaluator import StateEvaluator
 from mmrf_cli.core.predicates import Fact
 from mmrf_cli.core.subtask import Grasp, PlanState, Subtask
 from mmrf_cli.errors import MmrfError, PddlError
@@ -36,6 +37,8 @@ from mmrf_cli.logic.problem import make_problem
 from mmrf_cli.logic.subtask_logic import apply_symbolic, regress_preconditions, subtasks_of
 from mmrf_cli.motion.motion_planner import MotionPlanner
 from mmrf_cli.sim.planning_world import PlanningWorld
+from mmrf_cli.sim.start import settled_start
+from mmrf_cli.sim.world import World
 from mmrf_cli.skills.binding import Binder, BindFailure
 from mmrf_cli.skills.plan_check import PlanCheck, check_plan
 from mmrf_cli.skills.skill_set import Skills
@@ -371,22 +374,13 @@ def plan_scenario(
             sees, e.g., stack_heavy's yellow block on red).
         budget: the solve's wall-clock limit [s].
     """
-    from mmrf_cli.components.state_evaluator import StateEvaluator
-    from mmrf_cli.scenario import TriggerKind
-    from mmrf_cli.sim.world import World
-
     seed = scenario.seed if seed is None else seed
-    events: list[str] = []
     with World(scenario, seed=seed) as world:
-        world.run(0.25)  # let the blocks settle on the table
-        if start_events:
-            for event in scenario.interference:
-                if event.when.kind is TriggerKind.START:
-                    events.append(world.apply(event.do))
-        numeric = world.numeric_state()
+        start = settled_start(world, start_events=start_events)
+    numeric = start.numeric
     logic = StateEvaluator().evaluate(numeric)
     with PlanningWorld(scenario, seed=seed) as pw:
         pw.set_state(numeric)
         solver = TampSolver(scenario, pw, search=search, planner=planner, seed=seed)
         result = solver.solve(start_state(numeric, logic), logic, budget=budget)
-    return ScenarioPlan(result, logic, tuple(events), seed)
+    return ScenarioPlan(result, logic, start.events, seed)

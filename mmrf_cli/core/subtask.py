@@ -118,6 +118,19 @@ class PlanState:
         """A copy with ``block`` at ``pose``."""
         return replace(self, poses={**self.poses, block: pose})
 
+    def close_to(self, other: PlanState, tolerance: float) -> bool:
+        """Whether ``other`` holds the same block (or none) and has every block of this state
+        within ``tolerance`` [m] of where this one has it."""
+        import numpy as np
+
+        mine, theirs = self.held, other.held
+        if (mine is None) != (theirs is None) or (mine and theirs and mine.block != theirs.block):
+            return False
+        return all(
+            np.linalg.norm(np.subtract(self.poses[n][0], other.poses[n][0])) < tolerance
+            for n in self.poses
+        )
+
 
 class GripperCommand(str, Enum):
     """What the gripper does at the end of a motion segment."""

@@ -1,4 +1,4 @@
-"""Campaigns: frameworks x scenarios x trials, run as independent episodes (DESIGN.md).
+"""Campaigns: frameworks x scenarios x trials, run as independent episodes.
 
 An episode is a pure job, (scenario, framework, seed) -> result record. A campaign runs its jobs
 in a local process pool and appends each finished record as one JSON line to

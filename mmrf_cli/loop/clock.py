@@ -1,4 +1,4 @@
-"""The simulated clock's price of thinking (DESIGN.md, "Time").
+"""The simulated clock's price of thinking (docs/architecture.md, "Time").
 
 Physics and thinking share one simulated clock. Every planning call is charged in simulated
 seconds: with the ``measured`` clock, its wall time on this machine; with the ``model`` clock, a

@@ -1,7 +1,7 @@
-"""The executive: the MMRF loop on one simulated clock (paper, Section III; DESIGN.md "Time").
+"""An episode: the MMRF loop on one simulated clock (paper, Section III; docs/architecture.md).
 
 Physics steps at 240 Hz. Thinking costs simulated time (:mod:`mmrf_cli.loop.clock`): while the
-executive blocks on planning, the robot holds still and the world, interference included, goes
+loop blocks on planning, the robot holds still and the world, interference included, goes
 on. The Subtask Planner runs beside execution: while the controller executes a subtask, a cycle
 verifies the rest of the actual plan from that subtask's end state, and its result is usable
 once its cost has elapsed; a result made from a state that has changed since is planned again
@@ -18,14 +18,13 @@ from collections.abc import Callable
 from dataclasses import replace
 from typing import Any
 
-import numpy as np
-
 from mmrf_cli.components.robot_controller import ControllerStatus, RobotController
 from mmrf_cli.components.state_evaluator import StateEvaluator, goal_reached
 from mmrf_cli.components.subtask_planner import CycleResult, SubtaskPlanner
 from mmrf_cli.components.subtask_scheduler import SubtaskScheduler
 from mmrf_cli.components.tamp_solver import TampResult, TampSolver, start_state
 from mmrf_cli.core.predicates import Fact
+from mmrf_cli.core.state import NumericState
 from mmrf_cli.core.subtask import PlanState, Subtask
 from mmrf_cli.errors import UnknownNameError
 from mmrf_cli.loop.clock import ThinkingClock
@@ -34,11 +33,12 @@ from mmrf_cli.loop.frameworks import DEFAULT_FRAMEWORK, FRAMEWORKS
 from mmrf_cli.loop.timeline import Timeline
 from mmrf_cli.scenario import Scenario
 from mmrf_cli.sim.planning_world import PlanningWorld
+from mmrf_cli.sim.start import settled_start
 from mmrf_cli.sim.world import World
 
 #: Blocks that moved less than this since a cycle's start state leave its result usable [m].
 SAME_POSE = 0.003
-#: How long the executive holds still between two attempts while it waits [s].
+#: How long the loop holds still between two attempts while it waits [s].
 HOLD = 0.25
 #: How often an infeasible actual plan is verified again while the planner's patience lasts [s].
 RECHECK = 2.0
@@ -100,7 +100,7 @@ class Episode:
         sc = self.scenario
         with World(sc, seed=self.seed) as world, PlanningWorld(sc, seed=self.seed) as pw:
             self.world, self.pw = world, pw
-            world.run(0.25)  # the blocks settle before anything is measured
+            start = settled_start(world)
             self.t0 = world.time
             self.solver = TampSolver(sc, pw, seed=self.seed)
             self.scheduler = SubtaskScheduler(SCHEDULER, domain=self.solver.domain)
@@ -113,7 +113,7 @@ class Episode:
                     world, mode=self.control, kinematics=pw.kinematics
                 ) as controller:
                     self.controller = controller
-                    self._loop(wall0)
+                    self._loop(wall0, start.numeric)
         self.result.path_length = self.meter.joint
         self.result.ee_path_length = self.meter.grasp_point
         self.result.wall_time = time.perf_counter() - wall0
@@ -124,9 +124,9 @@ class Episode:
         """Simulated seconds since execution started."""
         return self.world.time - self.t0
 
-    def _loop(self, wall0: float) -> None:
+    def _loop(self, wall0: float, measured: NumericState) -> None:
         limits = self.scenario.limits
-        current, logic = self._measure()
+        current, logic = self._measure(measured)
         initial = self.solver.solve(current, logic, self.goal)
         self.result.initial_planning_time = initial.time
         if not initial:
@@ -173,7 +173,7 @@ class Episode:
                 beside is not None
                 and beside_from is not None
                 and [st.ref for st in beside.plan] == [st.ref for st in chain]
-                and _same(beside_from, current)
+                and beside_from.close_to(current, SAME_POSE)
             ):
                 cycle = beside  # verified beside the last subtask, from this very state
             else:
@@ -185,7 +185,7 @@ class Episode:
                 if infeasible_since is None:
                     infeasible_since = self.t
                     self._log("motion", f"{bad} infeasible at motion level: {cycle.reason}")
-                self._set_motion(bad, "infeasible")
+                self.view.set_motion(bad, "infeasible")
                 waited = self.t - infeasible_since
                 patience = 0.0 if self.fw.replan_at_once else limits.planner_patience
                 if not self.fw.tamp_replanning:
@@ -233,8 +233,10 @@ class Episode:
 
     # -- the components --------------------------------------------------------------------
 
-    def _measure(self) -> tuple[PlanState, frozenset[Fact]]:
-        numeric = self.world.numeric_state()
+    def _measure(self, numeric: NumericState | None = None) -> tuple[PlanState, frozenset[Fact]]:
+        """chi_curr and L_curr: of ``numeric``, or measured now."""
+        if numeric is None:
+            numeric = self.world.numeric_state()
         logic = self.evaluator.evaluate(numeric)
         return start_state(numeric, logic), logic
 
@@ -269,7 +271,7 @@ class Episode:
             self._pause(cost)
         for st in result.plan:
             length = st.motion.length if st.motion else 0.0
-            self._set_motion(st, f"verified {length:.2f} rad")
+            self.view.set_motion(st, f"verified {length:.2f} rad")
         return result
 
     def _execute(
@@ -337,34 +339,16 @@ class Episode:
 
     def _new_nominal(self, found: TampResult, *, replan: bool) -> None:
         cost = self.clock.cost(found.time, search=found.searches, bind=len(found.plan))
-        history: list[tuple[Subtask, str]] = []
-        if replan:  # the old plan stays in view: what was done, and what the replan dropped
-            for i, st in enumerate(self.view.nominal):
-                done = self.view.status.get(i) == "done"
-                history.append((st, "done" if done else "dropped"))
-        old = {str(st) for st in getattr(self, "nominal", ())}
+        self.view.new_nominal(found.plan, getattr(self, "nominal", ()), replan=replan)
         self.nominal = found.plan
         self._repair_logged = False
-        self.view.nominal = tuple(st for st, _ in history) + found.plan
-        self.view.status = {i: state for i, (_, state) in enumerate(history)}
-        self.view.status.update({len(history) + j: "pending" for j in range(len(found.plan))})
-        self.view.added = {str(st) for st in found.plan} - old if replan else set()
         what = "replanned" if replan else "initial plan"
         searches = f"{found.searches} search{'es' if found.searches != 1 else ''}"
         self._log("tamp", f"{what}: {len(found.plan)} subtasks ({searches}, {cost:.2f} s)")
 
     def _mark(self, subtask: Subtask, state: str) -> None:
-        for i, st in enumerate(self.view.nominal):
-            if st.ref == subtask.ref and self.view.status.get(i) not in ("done", "dropped"):
-                self.view.status[i] = state
-                break
+        self.view.mark(subtask, state)
         self._notify()
-
-    def _set_motion(self, subtask: Subtask, what: str) -> None:
-        for i, st in enumerate(self.view.nominal):
-            if st.ref == subtask.ref and self.view.status.get(i) not in ("done", "dropped"):
-                self.view.motion[i] = what
-                break
 
     def _interfere(self, action: Any) -> None:
         detail = self.world.apply(action, settle=0.0)
@@ -406,12 +390,3 @@ def _remember(actual: tuple[Subtask, ...], memory: tuple[Subtask, ...]) -> tuple
     """The actual plan with each subtask's last verified version (params, path) where known."""
     known = {(st.type, st.args): st for st in memory}
     return tuple(known.get((st.type, st.args), st) for st in actual)
-
-
-def _same(a: PlanState, b: PlanState) -> bool:
-    """Whether two states agree on what the held block is and where every block is."""
-    if (a.held is None) != (b.held is None) or (a.held and b.held and a.held.block != b.held.block):
-        return False
-    return all(
-        np.linalg.norm(np.subtract(a.poses[n][0], b.poses[n][0])) < SAME_POSE for n in a.poses
-    )

@@ -1,6 +1,6 @@
 """What one episode leaves behind: its event log, its result record and the live view's data.
 
-Kept apart from the executive so that readers of results (``mmrf compare``, the live view) need
+Kept apart from the episode so that readers of results (``mmrf compare``, the live view) need
 neither physics nor planning.
 """
 
@@ -138,6 +138,39 @@ class View:
     events: list[Event] = field(default_factory=list)
     t: float = 0.0
     wall: float = 0.0
+
+    def new_nominal(
+        self, plan: tuple[Subtask, ...], previous: tuple[Subtask, ...] = (), *, replan: bool
+    ) -> None:
+        """Shows a new nominal plan; a replan keeps the old rows above it, each subtask done or
+        dropped, and marks the subtasks it added to the ``previous`` plan."""
+        history: list[tuple[Subtask, str]] = []
+        if replan:
+            for i, st in enumerate(self.nominal):
+                history.append((st, "done" if self.status.get(i) == "done" else "dropped"))
+        old = {str(st) for st in previous}
+        self.nominal = tuple(st for st, _ in history) + plan
+        self.status = {i: state for i, (_, state) in enumerate(history)}
+        self.status.update({len(history) + j: "pending" for j in range(len(plan))})
+        self.added = {str(st) for st in plan} - old if replan else set()
+
+    def mark(self, subtask: Subtask, state: str) -> None:
+        """Sets the status of ``subtask``'s row of the current plan (pending, current, done)."""
+        i = self._row(subtask)
+        if i is not None:
+            self.status[i] = state
+
+    def set_motion(self, subtask: Subtask, what: str) -> None:
+        """Sets what the Subtask Planner says of ``subtask``'s motion (verified, infeasible)."""
+        i = self._row(subtask)
+        if i is not None:
+            self.motion[i] = what
+
+    def _row(self, subtask: Subtask) -> int | None:
+        for i, st in enumerate(self.nominal):
+            if st.ref == subtask.ref and self.status.get(i) not in ("done", "dropped"):
+                return i
+        return None
 
 
 class PathMeter:

@@ -1,0 +1,219 @@
+"""Tests of mmrf_cli.scenario.dump: scenarios written and read back, and edits of real files."""
+
+from __future__ import annotations
+
+import itertools
+import math
+from pathlib import Path
+
+import pytest
+from conftest import SCENARIOS
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from scenario_text import BASE, PATH, without_lines
+
+from mmrf_cli.core.predicates import Fact
+from mmrf_cli.core.subtask import SubtaskRef, SubtaskType
+from mmrf_cli.errors import ScenarioError
+from mmrf_cli.scenario import (
+    COLORS,
+    Action,
+    ActionKind,
+    Block,
+    Clock,
+    Interference,
+    Limits,
+    Region,
+    Robot,
+    Scenario,
+    Sensing,
+    Table,
+    Trigger,
+    TriggerKind,
+)
+from mmrf_cli.scenario.loader import dump_scenario, load_scenario, parse_scenario
+from mmrf_cli.scenario.records import DEFAULT_DOMAIN
+
+SCENARIO_FILES = sorted(SCENARIOS.glob("*.yaml"))
+
+# -- round trips ----------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("path", SCENARIO_FILES, ids=lambda p: p.name)
+def test_round_trip_of_the_scenario_files(path: Path) -> None:
+    s = load_scenario(path)
+    text = dump_scenario(s)
+    again = parse_scenario(text, s.source)
+    assert without_lines(again) == without_lines(s)
+    assert dump_scenario(again) == text  # the dump is a fixed point
+    assert parse_scenario(dump_scenario(again), s.source) == again
+
+
+@st.composite
+def _scenario_strategy(draw: st.DrawFn) -> Scenario:
+    finite = {"allow_nan": False, "allow_infinity": False}
+    table = Table(
+        size=(draw(st.floats(1.0, 2.0)), draw(st.floats(1.0, 2.0))),
+        center=(draw(st.floats(-0.3, 0.3)), draw(st.floats(-0.3, 0.3))),
+    )
+    x0, y0 = table.center[0] - table.size[0] / 2, table.center[1] - table.size[1] / 2
+    names = draw(
+        st.lists(
+            st.from_regex(r"[a-z][a-z0-9_-]{0,6}", fullmatch=True).filter(
+                lambda n: n not in ("table", "true", "false", "null")
+            ),
+            min_size=2,
+            max_size=9,
+            unique=True,
+        )
+    )
+    n_regions = draw(st.integers(0, min(2, len(names) - 1)))
+    region_names, block_names = names[:n_regions], names[n_regions:]
+    color = st.one_of(
+        st.sampled_from(list(COLORS.values())),
+        st.tuples(*[st.floats(0, 1)] * 3).map(lambda c: (*c, 1.0)),
+        st.tuples(*[st.floats(0, 1)] * 4),
+    )
+    # Table-standing blocks on a 0.15 m grid (cells 0..4 in x and y) so they never overlap.
+    cells = draw(st.permutations([(i, j) for i in range(5) for j in range(5)]))
+    blocks: list[Block] = []
+    tops: list[str] = []  # blocks nothing stands on yet
+    for k, name in enumerate(block_names):
+        common = {
+            "size": draw(st.floats(0.02, 0.06)),
+            "color": draw(color),
+            "yaw": draw(st.floats(-math.pi, math.pi)),
+            "mass": draw(st.floats(0.01, 2.0)),
+            "friction": draw(st.floats(0.1, 2.0)),
+        }
+        if tops and draw(st.booleans()):
+            below = draw(st.sampled_from(tops))
+            tops.remove(below)
+            blocks.append(Block(name, on=below, **common))
+        else:
+            i, j = cells[k]
+            jitter = st.floats(-0.02, 0.02)
+            position = (x0 + 0.12 + 0.15 * i + draw(jitter), y0 + 0.12 + 0.15 * j + draw(jitter))
+            blocks.append(Block(name, position=position, **common))
+        tops.append(name)
+    regions = tuple(
+        Region(
+            name,
+            center=(x0 + 0.16 + 0.3 * k, table.center[1] + table.size[1] / 2 - 0.16),
+            size=(draw(st.floats(0.05, 0.3)), draw(st.floats(0.05, 0.3))),
+            color=draw(color),
+        )
+        for k, name in enumerate(region_names)
+    )
+    # A consistent goal: a tower of some blocks, the others on the table or in a region.
+    order = draw(st.permutations(block_names))
+    height = draw(st.integers(1, len(order)))
+    goal = [Fact("on", pair) for pair in itertools.pairwise(order[:height])]
+    for name in order[height - 1 :]:
+        where = draw(st.sampled_from(["none", "table", *region_names]))
+        if where == "table":
+            goal.append(Fact("on-table", (name,)))
+        elif where != "none":
+            goal.append(Fact("in", (name, where)))
+    if draw(st.booleans()) or not goal:
+        goal.append(Fact("hand-empty"))
+    surfaces = [*block_names, *region_names, "table"]
+    subtask = st.one_of(
+        st.builds(
+            lambda t, b: SubtaskRef(t, (b,)),
+            st.sampled_from([SubtaskType.PICK, SubtaskType.MOVE_FREE]),
+            st.sampled_from(block_names),
+        ),
+        st.builds(
+            lambda t, b, s: SubtaskRef(t, (b, s)),
+            st.sampled_from([SubtaskType.PLACE, SubtaskType.MOVE_HOLD]),
+            st.sampled_from(block_names),
+            st.sampled_from(surfaces),
+        ).filter(lambda r: r.args[0] != r.args[1]),
+    )
+    trigger = st.one_of(
+        st.just(Trigger(TriggerKind.START)),
+        st.builds(lambda t: Trigger(TriggerKind.AT, time=t), st.floats(0, 1000)),
+        st.builds(
+            lambda k, r: Trigger(k, subtask=r),
+            st.sampled_from([TriggerKind.BEFORE, TriggerKind.AFTER]),
+            subtask,
+        ),
+    )
+    target = st.sampled_from(block_names)
+    small = st.floats(-0.2, 0.2)
+    actions = [
+        st.builds(
+            lambda b, o: Action(ActionKind.DISPLACE, b, offset=o),
+            target,
+            st.tuples(small, small, st.one_of(st.just(0.0), small)),
+        ),
+        st.builds(lambda b: Action(ActionKind.RESTORE, b), target),
+        st.builds(
+            lambda b, t: Action(ActionKind.BLOCK, b, duration=t), target, st.floats(0.01, 60)
+        ),
+        st.builds(
+            lambda b, p: Action(ActionKind.PUT, b, at=p),
+            target,
+            st.tuples(
+                st.floats(table.center[0] - 0.4, table.center[0] + 0.4),
+                st.floats(table.center[1] - 0.4, table.center[1] + 0.4),
+            ),
+        ),
+    ]
+    if len(block_names) > 1:
+        actions.append(
+            st.builds(
+                lambda p: Action(ActionKind.PUT, p[0], on=p[1]),
+                st.permutations(block_names).map(lambda p: p[:2]),
+            )
+        )
+    if region_names:
+        actions.append(
+            st.builds(
+                lambda b, r: Action(ActionKind.PUT, b, region=r),
+                target,
+                st.sampled_from(region_names),
+            )
+        )
+    events = draw(st.lists(st.builds(Interference, trigger, st.one_of(actions)), max_size=4))
+    source = draw(st.sampled_from([None, SCENARIOS / "generated.yaml"]))
+    return Scenario(
+        name=draw(st.text(min_size=1).filter(str.strip)),
+        domain=draw(st.sampled_from([DEFAULT_DOMAIN, Path(__file__).resolve()])),
+        description=draw(st.text()),
+        seed=draw(st.integers(0, 2**40)),
+        robot=Robot(base=table.center, speed=draw(st.floats(0.01, 1.0))),
+        table=table,
+        blocks=tuple(blocks),
+        regions=regions,
+        goal=tuple(goal),
+        interference=tuple(events),
+        layout_jitter=draw(st.floats(0, 0.05, **finite)),
+        limits=Limits(*(draw(st.floats(0.1, 1e4)) for _ in range(3))),
+        sensing=Sensing(draw(st.floats(0, 0.1))),
+        clock=draw(st.sampled_from(Clock)),
+        compute_scale=draw(st.floats(0.01, 100)),
+        source=source,
+    )
+
+
+@settings(max_examples=150, deadline=None)
+@given(_scenario_strategy())
+def test_round_trip_property(s: Scenario) -> None:
+    again = parse_scenario(dump_scenario(s), s.source)
+    assert without_lines(again) == without_lines(s)
+
+
+@settings(max_examples=300, deadline=None)
+@given(
+    st.integers(0, len(BASE)),
+    st.integers(0, 8),
+    st.text(alphabet="[]{}:,-'\" \nab0.1\t", max_size=6),
+)
+def test_any_edit_gives_a_scenario_or_findings(start: int, cut: int, insert: str) -> None:
+    text = BASE[:start] + insert + BASE[start + cut :]
+    try:
+        parse_scenario(text, PATH)
+    except ScenarioError as exc:  # never another exception: bad input gets findings
+        assert exc.findings and all(f.message and f.path == PATH for f in exc.findings)

@@ -6,6 +6,9 @@ from pathlib import Path
 
 import pytest
 
+#: The paper's stack and rearrange tasks as fixtures (``stack``, ``rearrange``).
+pytest_plugins = ["scheduler_tasks"]
+
 REPO_ROOT = Path(__file__).resolve().parent.parent
 SCENARIOS = REPO_ROOT / "scenarios"
 PDDL_DIR = REPO_ROOT / "pddl"

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import functools
 
+import pytest
 from conftest import PDDL_DIR
 
 from mmrf_cli.components.subtask_scheduler import (
@@ -118,3 +119,16 @@ def restored(stack: Task) -> frozenset[Fact]:
     logic = stack.after(5)  # move_free blue done: the gripper is over blue
     assert facts("on green red", "gripper-on blue", "hand-empty") <= logic
     return logic - facts("on green red") | facts("on-table green")
+
+
+# Fixtures (conftest.py registers this module as a plugin, for the scheduler tests).
+@pytest.fixture(scope="module")
+def stack() -> Task:
+    """The stack task, its nominal plan searched once per test module."""
+    return stack_task()
+
+
+@pytest.fixture(scope="module")
+def rearrange() -> Task:
+    """The rearrange task, its nominal plan searched once per test module."""
+    return rearrange_task()

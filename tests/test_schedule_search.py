@@ -23,9 +23,7 @@ from scheduler_tasks import (
     names,
     optimal,
     paper,
-    rearrange_task,
     restored,
-    stack_task,
 )
 
 from mmrf_cli.components.subtask_scheduler import (
@@ -40,17 +38,6 @@ from mmrf_cli.logic import symbolic
 from mmrf_cli.logic.problem import make_problem
 from mmrf_cli.logic.subtask_logic import apply_symbolic, subtasks_of
 from mmrf_cli.logic.symbolic import GroundAction
-
-
-@pytest.fixture(scope="module")
-def stack() -> Task:
-    return stack_task()
-
-
-@pytest.fixture(scope="module")
-def rearrange() -> Task:
-    return rearrange_task()
-
 
 # -- interference ----------------------------------------------------------------------------
 

@@ -18,9 +18,7 @@ from scheduler_tasks import (
     facts,
     logic_of,
     names,
-    rearrange_task,
     restored,
-    stack_task,
 )
 
 from mmrf_cli.components.subtask_scheduler import (
@@ -36,17 +34,6 @@ from mmrf_cli.errors import MmrfError, UnknownNameError
 from mmrf_cli.logic.subtask_logic import apply_symbolic, subtasks_of
 from mmrf_cli.logic.symbolic import GroundAction
 from mmrf_cli.pddl.parser import parse
-
-
-@pytest.fixture(scope="module")
-def stack() -> Task:
-    return stack_task()
-
-
-@pytest.fixture(scope="module")
-def rearrange() -> Task:
-    return rearrange_task()
-
 
 # -- Algorithm 1, exactly --------------------------------------------------------------------
 

@@ -50,10 +50,11 @@ from enum import Enum
 
 import numpy as np
 
+from mmrf_cli.core.closing import Closing
 from mmrf_cli.core.subtask import Subtask
 from mmrf_cli.errors import MmrfError
 from mmrf_cli.motion.control_laws import NATURAL_FREQUENCY, Tracker
-from mmrf_cli.motion.control_modes import make_law
+from mmrf_cli.motion.control_modes import DEFAULT_CONTROL_MODE, make_law
 from mmrf_cli.motion.trajectory import for_motion
 from mmrf_cli.sim.client import ClientOwner
 from mmrf_cli.sim.kinematics import Kinematics
@@ -107,7 +108,7 @@ class _KinematicsModel(ClientOwner):
         self.kinematics = Kinematics(cid, robot, seed=world.seed)
 
 
-class RobotController:
+class RobotController(Closing):
     """Executes one subtask at a time on the physics world (see the module docstring).
 
     Args:
@@ -124,7 +125,7 @@ class RobotController:
         self,
         world: World,
         *,
-        mode: str = "impedance",
+        mode: str = DEFAULT_CONTROL_MODE,
         speed: float | None = None,
         kinematics: Kinematics | None = None,
         natural_frequency: float = NATURAL_FREQUENCY,
@@ -253,12 +254,6 @@ class RobotController:
             self._model.close()
             self._model = None
             self._kinematics = None
-
-    def __enter__(self) -> RobotController:
-        return self
-
-    def __exit__(self, *exc: object) -> None:
-        self.close()
 
     def _finish(self) -> ControllerStatus:
         tracker = self._tracker

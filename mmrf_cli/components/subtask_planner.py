@@ -21,11 +21,11 @@ from collections.abc import Sequence
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, replace
 from enum import Enum
-from types import TracebackType
 from typing import TYPE_CHECKING
 
 import numpy as np
 
+from mmrf_cli.core.closing import Closing
 from mmrf_cli.core.subtask import Motion, PlanState, Segment, Subtask
 from mmrf_cli.errors import MmrfError
 from mmrf_cli.motion.motion_planner import MotionPlanner
@@ -81,7 +81,7 @@ class CycleResult:
         return self.status is CycleStatus.FEASIBLE
 
 
-class SubtaskPlanner:
+class SubtaskPlanner(Closing):
     """Verifies and optimizes the actual plan's motions, cycle after cycle.
 
     Args:
@@ -212,17 +212,6 @@ class SubtaskPlanner:
         if self._pool is not None:
             self._pool.shutdown(cancel_futures=True)
             self._pool = None
-
-    def __enter__(self) -> SubtaskPlanner:
-        return self
-
-    def __exit__(
-        self,
-        exc_type: type[BaseException] | None,
-        exc: BaseException | None,
-        tb: TracebackType | None,
-    ) -> None:
-        self.close()
 
 
 # -- worker processes ----------------------------------------------------------------------

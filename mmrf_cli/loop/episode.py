@@ -31,6 +31,7 @@ from mmrf_cli.loop.clock import ThinkingClock
 from mmrf_cli.loop.episode_record import EpisodeResult, Event, PathMeter, View
 from mmrf_cli.loop.frameworks import DEFAULT_FRAMEWORK, FRAMEWORKS
 from mmrf_cli.loop.timeline import Timeline
+from mmrf_cli.motion.control_modes import DEFAULT_CONTROL_MODE
 from mmrf_cli.scenario import Scenario
 from mmrf_cli.sim.planning_world import PlanningWorld
 from mmrf_cli.sim.start import settled_start
@@ -72,7 +73,7 @@ class Episode:
         clock: ThinkingClock | None = None,
         observer: Observer | None = None,
         workers: int = 0,
-        control: str = "impedance",
+        control: str = DEFAULT_CONTROL_MODE,
         framework: str = DEFAULT_FRAMEWORK,
     ) -> None:
         if framework not in FRAMEWORKS:

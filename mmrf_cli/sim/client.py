@@ -7,8 +7,9 @@ import functools
 import os
 import sys
 import weakref
-from types import ModuleType, TracebackType
-from typing import TypeVar
+from types import ModuleType
+
+from mmrf_cli.core.closing import Closing
 
 
 @functools.cache
@@ -50,7 +51,7 @@ def connect() -> int:
     return cid
 
 
-class ClientOwner:
+class ClientOwner(Closing):
     """Owns one headless pybullet client: opened by :meth:`_open_client`, closed by :meth:`close`,
     by leaving a ``with`` block, or when the owner is garbage-collected."""
 
@@ -69,17 +70,3 @@ class ClientOwner:
         if not self._closed:
             self._closed = True
             self._finalizer()
-
-    def __enter__(self: _Owner) -> _Owner:
-        return self
-
-    def __exit__(
-        self,
-        exc_type: type[BaseException] | None,
-        exc: BaseException | None,
-        tb: TracebackType | None,
-    ) -> None:
-        self.close()
-
-
-_Owner = TypeVar("_Owner", bound=ClientOwner)

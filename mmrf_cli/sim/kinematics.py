@@ -1,10 +1,9 @@
-"""Panda kinematics: joint limits, forward and inverse kinematics, top-down grasp frames.
+"""Panda kinematics in a pybullet client: forward and inverse kinematics of the grasp target.
 
-The constants are the Franka Panda datasheet values; the URDF shipped with pybullet_data has
-slightly wider position limits, so the datasheet ones are the binding ones here. Forward and
-inverse kinematics run on a Panda body in a pybullet client, normally the planning world's
-(:attr:`mmrf_cli.sim.planning_world.PlanningWorld.kinematics`); they move that body's joints.
-Quaternions are (x, y, z, w), as pybullet has them.
+Forward and inverse kinematics run on a Panda body in a pybullet client, normally the planning
+world's (:attr:`mmrf_cli.sim.planning_world.PlanningWorld.kinematics`); they move that body's
+joints, within the datasheet limits of :mod:`mmrf_cli.core.panda`. Quaternions are
+(x, y, z, w), as pybullet has them.
 """
 
 from __future__ import annotations

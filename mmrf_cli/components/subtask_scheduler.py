@@ -274,11 +274,17 @@ def _run_optimal(task: Task) -> Schedule:
     paper, cumu = _paper(current, goal, nominal)
     if paper == ():
         return Schedule(())
-    search = DeleteSearch(domain, current, goal, nominal, options["full_preconditions"])
+    search = _delete_search(task)
     if paper is None and search.relaxation_is_sound:
         # Algorithm 1 fails only when the add-only closure misses the goal; deletes reach less.
         return Schedule(None, goal - cumu, _unreached(goal - cumu))
     return search.shortest(paper, options["max_nodes"])
+
+
+def _delete_search(task: Task) -> DeleteSearch:
+    assert task.domain is not None
+    full = task.options["full_preconditions"]
+    return DeleteSearch(task.domain, task.current, task.goal, task.nominal, full)
 
 
 # -- Algorithm 1, repaired where deletes break it (the loop's) --------------------------------
@@ -296,7 +302,7 @@ def _run_repaired(task: Task) -> Schedule:
         return paper
     # Algorithm 1's add-only look-ahead can order subtasks that do not follow one another once
     # deletes count; the Subtask Planner would then verify a chain that cannot happen.
-    valid = _run_optimal(task)
+    valid = _delete_search(task).shortest(paper.plan, task.options["max_nodes"])
     if not valid.plan:
         return paper
     repaired = [st.ref for st in valid.plan] != [st.ref for st in paper.plan]

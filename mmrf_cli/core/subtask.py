@@ -11,7 +11,7 @@ This module imports neither numpy nor pybullet at run time, so loading scenarios
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field, replace
 from enum import Enum
 from typing import TYPE_CHECKING, NamedTuple
@@ -131,6 +131,34 @@ class PlanState:
             for n in self.poses
         )
 
+    def same_as(self, other: PlanState, pose: float, q: float, turn: float = 0.02) -> bool:
+        """Whether ``other`` is this state up to small differences: the same held block and
+        grasp, the arm within ``q`` [rad] in every joint, every block within ``pose`` [m]
+        and turned by less than ``turn`` [rad]."""
+        import numpy as np
+
+        a, b = self.held, other.held
+        if (a is None) != (b is None) or self.poses.keys() != other.poses.keys():
+            return False
+        if np.max(np.abs(np.subtract(self.q, other.q))) > q:
+            return False
+        cos_half = np.cos(turn / 2)
+
+        def near(
+            p: Sequence[float], o: Sequence[float], p2: Sequence[float], o2: Sequence[float]
+        ) -> bool:
+            return np.linalg.norm(np.subtract(p, p2)) <= pose and abs(np.dot(o, o2)) >= cos_half
+
+        if (
+            a is not None
+            and b is not None
+            and (
+                a.block != b.block or not near(a.position, a.orientation, b.position, b.orientation)
+            )
+        ):
+            return False
+        return all(near(*self.poses[n], *other.poses[n]) for n in self.poses)
+
 
 class GripperCommand(str, Enum):
     """What the gripper does at the end of a motion segment."""
@@ -204,6 +232,7 @@ class Subtask:
         params: its object-centric numbers.
         motion: u_n, once planned.
         end: chi_end, the state it leaves, once planned.
+        start: chi_start, the state its params, target and motion were verified from.
     """
 
     type: SubtaskType
@@ -214,6 +243,7 @@ class Subtask:
     params: SubtaskParams = field(default_factory=SubtaskParams)
     motion: Motion | None = None
     end: PlanState | None = None
+    start: PlanState | None = None
 
     @property
     def ref(self) -> SubtaskRef:

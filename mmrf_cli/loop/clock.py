@@ -2,27 +2,36 @@
 
 Physics and thinking share one simulated clock. Every planning call is charged in simulated
 seconds: with the ``measured`` clock, its wall time on this machine; with the ``model`` clock, a
-fixed cost per unit of work, so that a seeded run repeats exactly. Either is multiplied by
-``compute_scale``, which emulates a slower computer (> 1) or a faster one.
+fixed price per unit of the work it really did, so that a seeded run repeats exactly. Either is
+multiplied by ``compute_scale``, which emulates a slower computer (> 1) or a faster one.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
-from mmrf_cli.errors import MmrfError
+from mmrf_cli.errors import MmrfError, UnknownNameError
 from mmrf_cli.scenario import Clock
+from mmrf_cli.skills.work import Work
 
-#: The model clock's costs [s]: of a symbolic search, of binding one subtask of a TAMP plan, of
-#: verifying one subtask in a Subtask Planner cycle (its target and kept path checked), and of
-#: each motion planned afresh in a cycle (RC and RLDS plan one whenever a subtask starts). A few
-#: times what benchmarks/bench_tamp.py and bench_subtask_planner.py measure here (a few ms per
-#: subtask), so that the model errs on the side of a slower computer.
+if TYPE_CHECKING:
+    from mmrf_cli.components.subtask_planner import CycleResult
+
+#: The model clock's prices [s], per unit of work: of a symbolic search and of binding one
+#: subtask of a TAMP plan (the TAMP Solver), and of each kind of Subtask Planner work
+#: (:mod:`mmrf_cli.skills.work`). The Subtask Planner's are the medians of
+#: ``benchmarks/bench_clock.py`` on the paper's scenarios on this machine, which prints each
+#: price beside its measured mean; a kept verdict costs a lookup.
 MODEL_COSTS: dict[str, float] = {
-    "search": 0.15,
+    "symbolic": 0.15,
     "bind": 0.01,
-    "cycle": 0.008,
-    "motion": 0.02,
+    "target": 0.0008,
+    "search": 0.008,
+    "recheck": 0.004,
+    "straight": 0.0015,
+    "shorten": 0.006,
+    "kept": 0.00001,
 }
 
 
@@ -47,14 +56,23 @@ class ThinkingClock:
 
         Args:
             wall: its measured wall time [s].
-            units: the work it did, by kind of :data:`MODEL_COSTS` (``search=2, bind=12``),
+            units: the work it did, by kind of :data:`MODEL_COSTS` (``symbolic=2, bind=12``),
                 which is what the model clock charges for.
         """
-        if self.mode is Clock.MEASURED:
-            return wall * self.compute_scale
         unknown = set(units) - set(MODEL_COSTS)
         if unknown:
-            from mmrf_cli.errors import UnknownNameError
-
             raise UnknownNameError("cost kind", sorted(unknown)[0], MODEL_COSTS)
+        if self.mode is Clock.MEASURED:
+            return wall * self.compute_scale
         return self.compute_scale * sum(MODEL_COSTS[k] * n for k, n in units.items())
+
+    def work(self, work: Work) -> float:
+        """Simulated seconds of Subtask Planner work done in one process, in order."""
+        return self.cost(work.wall, **work.counts())
+
+    def cycle(self, result: CycleResult) -> float:
+        """Simulated seconds of a Subtask Planner cycle: its critical path, the work done in
+        order (targets) and then the longest of the workers' shares done at once."""
+        if self.mode is Clock.MEASURED:
+            return result.time * self.compute_scale
+        return self.work(result.work) + max(map(self.work, result.parallel), default=0.0)

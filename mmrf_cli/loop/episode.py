@@ -2,10 +2,13 @@
 
 Physics steps at 240 Hz. Thinking costs simulated time (:mod:`mmrf_cli.loop.clock`): while the
 loop blocks on planning, the robot holds still and the world, interference included, goes
-on. The Subtask Planner runs beside execution: while the controller executes a subtask, a cycle
-verifies the rest of the actual plan from that subtask's end state, and its result is usable
-once its cost has elapsed; a result made from a state that has changed since is planned again
-from the new state before use. The TAMP Solver replans when the Subtask Scheduler finds no
+on. The Subtask Planner is an activity of its own (:mod:`mmrf_cli.loop.planner_activity`): it
+verifies the newest P_a from the newest state, while the robot waits and while it executes a
+subtask (then from that subtask's expected end), and its verdicts are known once their price
+has elapsed on its own timeline. The robot waits only when it has no verdict that lets it go:
+with ``mmrf``, a cycle over all of P_a from a state that still holds; with ``mmrf-prefix``, the
+first subtask's own motion verified. RC and RLDS plan each subtask's motion when it starts, the
+robot waiting. The TAMP Solver replans when the Subtask Scheduler finds no
 actual plan for ``scheduler_patience`` seconds, or the Subtask Planner finds a subtask
 infeasible for ``planner_patience`` seconds. Completion time counts from the start of
 execution; the initial TAMP planning is not counted, as in the paper.
@@ -30,6 +33,7 @@ from mmrf_cli.errors import UnknownNameError
 from mmrf_cli.loop.clock import ThinkingClock
 from mmrf_cli.loop.episode_record import EpisodeResult, Event, PathMeter, View
 from mmrf_cli.loop.frameworks import DEFAULT_FRAMEWORK, FRAMEWORKS
+from mmrf_cli.loop.planner_activity import PlannerActivity
 from mmrf_cli.loop.timeline import Timeline
 from mmrf_cli.motion.control_modes import DEFAULT_CONTROL_MODE
 from mmrf_cli.scenario import Scenario
@@ -37,8 +41,6 @@ from mmrf_cli.sim.planning_world import PlanningWorld
 from mmrf_cli.sim.start import settled_start
 from mmrf_cli.sim.world import World
 
-#: Blocks that moved less than this since a cycle's start state leave its result usable [m].
-SAME_POSE = 0.003
 #: How long the loop holds still between two attempts while it waits [s].
 HOLD = 0.25
 #: How often an infeasible actual plan is verified again while the planner's patience lasts [s].
@@ -105,16 +107,20 @@ class Episode:
             self.t0 = world.time
             self.solver = TampSolver(sc, pw, seed=self.seed)
             self.scheduler = SubtaskScheduler(SCHEDULER, domain=self.solver.domain)
-            optimize = self.fw.optimize or self.fw.shorten_once
-            with SubtaskPlanner(
-                sc, pw, seed=self.seed, workers=self.workers, optimize=optimize
-            ) as planner:
+            with SubtaskPlanner(sc, pw, seed=self.seed, workers=self.workers) as planner:
                 self.planner = planner
+                self.activity = PlannerActivity(
+                    planner, self.clock, optimize=self.fw.optimize, recheck=RECHECK
+                )
                 with RobotController(
                     world, mode=self.control, kinematics=pw.kinematics
                 ) as controller:
                     self.controller = controller
                     self._loop(wall0, start.numeric)
+                activity = self.activity
+                self.result.planner_cycles = activity.cycles
+                self.result.planner_busy = activity.busy
+                self.result.planner_work = activity.work.counts()
         self.result.path_length = self.meter.joint
         self.result.ee_path_length = self.meter.grasp_point
         self.result.wall_time = time.perf_counter() - wall0
@@ -138,11 +144,8 @@ class Episode:
         for ev in self.timeline.at_start():
             self._interfere(ev.do)
         self.wall0 = wall0
-        beside: CycleResult | None = None  # the cycle run beside the current subtask
-        beside_from: PlanState | None = None
         stuck_since: float | None = None
         infeasible_since: float | None = None
-        memory: tuple[Subtask, ...] = self.nominal  # P_a with the planner's kept params, paths
         self._next = 0  # RC: the nominal subtask to run next
         while self.t < limits.time:
             current, logic = self._measure()
@@ -158,7 +161,7 @@ class Episode:
                     self._log("tamp", "no actual plan from P_n: replanning")
                     if not self._replan(current, logic, ()):
                         return
-                    stuck_since, memory = None, self.nominal
+                    stuck_since = None
                 else:
                     self._hold(HOLD)
                 continue
@@ -166,23 +169,15 @@ class Episode:
             if not actual:
                 self._hold(HOLD)  # the scheduler sees the goal; the evaluator will too
                 continue
-            chain = _remember(actual, memory)
-            if not self.fw.look_ahead:
-                # Only the subtask about to start is planned, afresh, while the robot waits.
-                chain = (replace(chain[0], motion=None),)
-            if (
-                beside is not None
-                and beside_from is not None
-                and [st.ref for st in beside.plan] == [st.ref for st in chain]
-                and beside_from.close_to(current, SAME_POSE)
-            ):
-                cycle = beside  # verified beside the last subtask, from this very state
+            if self.fw.look_ahead:
+                cycle = self._verified(actual, current)
+                if cycle is None:
+                    continue  # the robot waited for the planner; look again
             else:
-                cycle = self._cycle(chain, current, blocking=True)
-            beside = beside_from = None
+                cycle = self._plan_first(actual, current)
             if not cycle:
                 assert cycle.infeasible is not None
-                bad = chain[cycle.infeasible]
+                bad = actual[cycle.infeasible]
                 if infeasible_since is None:
                     infeasible_since = self.t
                     self._log("motion", f"{bad} infeasible at motion level: {cycle.reason}")
@@ -195,16 +190,16 @@ class Episode:
                     self._log(
                         "tamp", f"{bad} infeasible at motion level ({cycle.reason}): replanning"
                     )
-                    if not self._replan(current, logic, chain):
+                    known = tuple(self.activity.memory.get(st.ref, st) for st in actual)
+                    if not self._replan(current, logic, known):
                         return
-                    infeasible_since, memory = None, self.nominal
+                    infeasible_since = None
                 else:
                     # The scene may still change by itself (a person's hand going away): look
                     # again now and then until the patience runs out.
                     self._hold(min(RECHECK, limits.planner_patience - waited))
                 continue
             infeasible_since = None
-            memory = cycle.plan
             first = cycle.plan[0]
             due = self.timeline.before(first.ref)
             if due:
@@ -212,12 +207,42 @@ class Episode:
                 for ev in due:
                     self._interfere(ev.do)
                 continue
-            rest = cycle.plan[1:] if self.fw.look_ahead else ()
-            beside, beside_from = self._execute(first, rest)
+            self._execute(first, tuple(actual[1:]) if self.fw.look_ahead else ())
             if not self.fw.scheduler:
                 self._advance(first)
         last = next((e.detail for e in reversed(self.result.events) if e.level != "logic"), "")
         self._fail(f"time limit of {limits.time:g} s reached" + (f"; last: {last}" if last else ""))
+
+    def _verified(self, actual: tuple[Subtask, ...], current: PlanState) -> CycleResult | None:
+        """The planner's verdict on P_a from chi_curr, or None after waiting for it."""
+        activity = self.activity
+        activity.want(actual, current, self.t)
+        cycle = activity.usable(actual, current, self.t, prefix=self.fw.prefix)
+        if cycle is not None:
+            self._show(cycle)
+            return cycle
+        ready = activity.next_ready
+        # The robot holds until the running cycle's verdict is known (at least one step).
+        self._pause(max(self.world.time_step, (ready if ready is not None else self.t) - self.t))
+        return None
+
+    def _plan_first(self, actual: tuple[Subtask, ...], current: PlanState) -> CycleResult:
+        """RC and RLDS: the first subtask's motion planned afresh, the robot waiting."""
+        first = self._memory.get(actual[0].ref, actual[0])
+        cycle = self.activity.blocking((replace(first, motion=None, start=None),), current)
+        self._pause(self.clock.cycle(cycle))
+        if cycle and (self.fw.optimize or self.fw.shorten_once):
+            cycle = self.activity.blocking_improve(cycle)
+            self._pause(self.clock.cycle(cycle))
+        for st in cycle.plan:
+            self._memory[st.ref] = st
+        self._show(cycle)
+        return cycle
+
+    def _show(self, cycle: CycleResult) -> None:
+        for st in cycle.plan:
+            length = st.motion.length if st.motion else 0.0
+            self.view.set_motion(st, f"verified {length:.2f} rad")
 
     def _advance(self, done: Subtask) -> None:
         """RC's rule: the next nominal subtask when its L_P holds now, else the same again."""
@@ -263,33 +288,25 @@ class Episode:
         self._notify()
         return actual
 
-    def _cycle(
-        self, chain: tuple[Subtask, ...], current: PlanState, *, blocking: bool
-    ) -> CycleResult:
-        result = self.planner.cycle(chain, current)
-        cost = self._cycle_cost(result, len(chain))
-        if blocking:
-            self._pause(cost)
-        for st in result.plan:
-            length = st.motion.length if st.motion else 0.0
-            self.view.set_motion(st, f"verified {length:.2f} rad")
-        return result
-
-    def _execute(
-        self, subtask: Subtask, rest: tuple[Subtask, ...]
-    ) -> tuple[CycleResult | None, PlanState | None]:
-        """Runs one subtask to its end; meanwhile a cycle verifies the rest from its end state."""
+    def _execute(self, subtask: Subtask, rest: tuple[Subtask, ...]) -> None:
+        """Runs one subtask to its end; meanwhile the planner verifies the rest of P_a from
+        its expected end state."""
         self._mark(subtask, "current")
         self.controller.start(subtask)
-        beside: CycleResult | None = None
-        ready_at = None
-        if rest and subtask.end is not None:
-            beside = self.planner.cycle(rest, subtask.end)
-            ready_at = self.t + self._cycle_cost(beside, len(rest))
+        beside = rest and subtask.end is not None
+        if beside:
+            self.activity.want(rest, self._expected_end(subtask), self.t)
         self._meter_sample()
         while True:
+            fired = False
             for ev in self.timeline.due(self.t):
                 self._interfere(ev.do)
+                fired = True
+            if beside:
+                if fired:  # the planner takes the scene as measured now
+                    self.activity.want(rest, self._expected_end(subtask), self.t)
+                else:
+                    self.activity.poll(self.t)
             status = self.controller.step()
             if status is not ControllerStatus.RUNNING:
                 break
@@ -307,19 +324,14 @@ class Episode:
             self._log("execution", f"{subtask} failed: {outcome.reason}; it will be tried again")
         for ev in self.timeline.after(subtask.ref):
             self._interfere(ev.do)
-        if not outcome or beside is None or ready_at is None:
-            return None, None
-        if self.t < ready_at:
-            self._pause(ready_at - self.t)  # the cycle beside has not finished yet
-        return beside, subtask.end
 
-    def _cycle_cost(self, result: CycleResult, verified: int) -> float:
-        """A cycle's price: per subtask verified, and per motion planned afresh in it.
-
-        An infeasible cycle is charged one motion: the search that failed.
-        """
-        fresh = len(result.plan) - result.reused_motions if result else 1
-        return self.clock.cost(result.time, cycle=verified, motion=max(0, fresh))
+    def _expected_end(self, subtask: Subtask) -> PlanState:
+        """chi_end of the running subtask as planned, with every other block as measured."""
+        assert subtask.end is not None
+        measured, _ = self._measure()
+        own = subtask.args[0]
+        poses = {**measured.poses, own: subtask.end.poses[own]}
+        return replace(subtask.end, poses=poses)
 
     def _meter_sample(self) -> None:
         self.meter.add(self.world.q, self.world.grasp_pose()[0])
@@ -328,7 +340,7 @@ class Episode:
         self, current: PlanState, logic: frozenset[Fact], previous: tuple[Subtask, ...]
     ) -> bool:
         found = self.solver.solve(current, logic, self.goal, previous)
-        self._pause(self.clock.cost(found.time, search=found.searches, bind=len(found.plan)))
+        self._pause(self.clock.cost(found.time, symbolic=found.searches, bind=len(found.plan)))
         self.result.tamp_replans += 1
         if not found:
             self._fail(f"TAMP replanning after {self.t:.1f} s: {found.reason}")
@@ -339,9 +351,11 @@ class Episode:
     # -- bookkeeping -----------------------------------------------------------------------
 
     def _new_nominal(self, found: TampResult, *, replan: bool) -> None:
-        cost = self.clock.cost(found.time, search=found.searches, bind=len(found.plan))
+        cost = self.clock.cost(found.time, symbolic=found.searches, bind=len(found.plan))
         self.view.new_nominal(found.plan, getattr(self, "nominal", ()), replan=replan)
         self.nominal = found.plan
+        self._memory = {st.ref: st for st in found.plan}
+        self.activity.reset(found.plan, self.t if hasattr(self, "t0") else 0.0)
         self._repair_logged = False
         what = "replanned" if replan else "initial plan"
         searches = f"{found.searches} search{'es' if found.searches != 1 else ''}"
@@ -385,9 +399,3 @@ class Episode:
             self.view.t = self.t if hasattr(self, "t0") else 0.0
             self.view.wall = time.perf_counter() - getattr(self, "wall0", time.perf_counter())
             self.observer(self.view)
-
-
-def _remember(actual: tuple[Subtask, ...], memory: tuple[Subtask, ...]) -> tuple[Subtask, ...]:
-    """The actual plan with each subtask's last verified version (params, path) where known."""
-    known = {(st.type, st.args): st for st in memory}
-    return tuple(known.get((st.type, st.args), st) for st in actual)

@@ -53,6 +53,9 @@ class EpisodeResult:
         wall_time: wall seconds of the whole run [s].
         initial_planning_time: wall seconds of the initial TAMP plan (not counted) [s].
         clock: measured or model.
+        planner_cycles: Subtask Planner cycles run (verifications and anytime steps).
+        planner_busy: simulated seconds the Subtask Planner worked [s].
+        planner_work: the Subtask Planner's units of work by kind (:mod:`mmrf_cli.skills.work`).
         executed: the subtasks run, in order.
         events: the event log.
     """
@@ -71,6 +74,9 @@ class EpisodeResult:
     wall_time: float = 0.0
     initial_planning_time: float = 0.0
     clock: str = "measured"
+    planner_cycles: int = 0
+    planner_busy: float = 0.0
+    planner_work: dict[str, int] = field(default_factory=dict)
     executed: list[str] = field(default_factory=list)
     events: list[Event] = field(default_factory=list)
 
@@ -93,6 +99,9 @@ class EpisodeResult:
             "wall_time": round(self.wall_time, 3),
             "initial_planning_time": round(self.initial_planning_time, 3),
             "clock": self.clock,
+            "planner_cycles": self.planner_cycles,
+            "planner_busy": round(self.planner_busy, 3),
+            "planner_work": dict(self.planner_work),
             "executed": list(self.executed),
             "events": [e.to_dict() for e in self.events],
         }

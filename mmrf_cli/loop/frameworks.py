@@ -6,7 +6,8 @@ same components, by name.
 - ``rlds``: the scheduler and TAMP replanning; each subtask's motion planned once, when it
   starts, with no later optimization.
 - ``mmrf``: the scheduler, the Subtask Planner over the whole P_a every cycle beside execution,
-  optimizing.
+  optimizing; a subtask starts once a cycle over all of P_a has passed (the paper's rule).
+- ``mmrf-prefix`` (ablation): a subtask starts as soon as its own motion is verified.
 
 The TAMP Solver's trigger is the same for every framework that has one, as in the paper's
 experiment setting (Section IV-B): it replans when the scheduler finds no actual plan for 20 s or
@@ -35,6 +36,8 @@ class Framework:
         shorten_once: a path planned when its subtask starts is shortened once.
         replan_at_once: a motion-level failure replans at TAMP level without waiting out the
             planner's patience.
+        prefix: the first subtask starts once its own motion is verified, while the rest of
+            P_a is still being verified (False: once a cycle over all of P_a has passed).
     """
 
     name: str
@@ -45,6 +48,7 @@ class Framework:
     optimize: bool = True
     shorten_once: bool = False
     replan_at_once: bool = False
+    prefix: bool = False
 
 
 FRAMEWORKS: dict[str, Framework] = {
@@ -66,6 +70,11 @@ FRAMEWORKS: dict[str, Framework] = {
             optimize=False,
         ),
         Framework("mmrf-noopt", "MMRF without path optimization", optimize=False),
+        Framework(
+            "mmrf-prefix",
+            "MMRF starting a subtask once its own motion is verified, the rest still verifying",
+            prefix=True,
+        ),
         Framework(
             "mmrf-nolookahead",
             "MMRF without look-ahead: each motion planned when its subtask starts",

@@ -24,12 +24,29 @@ from mmrf_cli.skills.registry import skill_of
 from mmrf_cli.skills.samplers import grasps, placements
 from mmrf_cli.skills.skill_result import SkillStatus, Target
 from mmrf_cli.skills.skill_set import Skills
+from mmrf_cli.skills.work import Work
 
 if TYPE_CHECKING:
     from mmrf_cli.scenario import Scenario
 
 #: Subtask plannings of one chain at most before it is given up.
 MAX_BINDINGS = 60
+#: A block within this of where a verdict saw it leaves the verdict standing, without noise
+#: [m]: a pick or place is aimed at its block's live pose when it runs, and a placed block
+#: settles a millimetre or two away from where the plan put it.
+SAME_POSE = 0.003
+#: With sensor noise of std s, the same for 4.5 * sqrt(2) * s: two measurements of a block
+#: that did not move differ by more than that once in 4000 times.
+NOISE_MARGIN = 4.5 * 2**0.5
+#: The arm within this of a verdict's start leaves it standing [rad]: the Robot Controller
+#: ends a subtask this close to its target (REACH_TOLERANCE) and starts the next from there.
+SAME_Q = 0.01
+
+
+def pose_tolerance(scenario: Scenario) -> float:
+    """How far [m] a block may be from where a verdict saw it for the verdict to stand."""
+    return max(SAME_POSE, NOISE_MARGIN * scenario.sensing.position_noise)
+
 
 _Key = tuple[str, int]
 
@@ -43,12 +60,17 @@ class Binding:
         targets: each subtask's target, as f_target gave it.
         reused_params: params kept from the priors.
         reused_motions: motions kept from the priors.
+        kept: for each subtask, whether its prior's verdict was kept whole (same params,
+            start within tolerance: no geometry computed; its target is then None).
+        progress: the planning world's total work (its meter's) when each subtask was bound.
     """
 
     plan: tuple[Subtask, ...]
-    targets: tuple[Target, ...]
+    targets: tuple[Target | None, ...]
     reused_params: int = 0
     reused_motions: int = 0
+    kept: tuple[bool, ...] = ()
+    progress: tuple[Work, ...] = ()
 
 
 @dataclass(frozen=True, eq=False)
@@ -61,6 +83,7 @@ class BindFailure:
         obstructing: blocks found in the way of every sample tried.
         surface: what they are in the way of (a block, region or ``table``).
         status: the failing subtask's last skill status.
+        prefix: the subtasks before it, bound (params, motions when planned, end states).
     """
 
     index: int
@@ -68,6 +91,7 @@ class BindFailure:
     obstructing: tuple[str, ...] = ()
     surface: str = ""
     status: SkillStatus = SkillStatus.NO_TARGET
+    prefix: tuple[Subtask, ...] = ()
 
 
 class Binder:
@@ -83,6 +107,7 @@ class Binder:
         self.scenario = scenario
         self.skills = skills
         self.rng = rng
+        self.same_pose = pose_tolerance(scenario)
 
     def bind(
         self,
@@ -108,15 +133,31 @@ class Binder:
         """
         if len(priors) != len(chain):
             raise MmrfError(f"{len(priors)} priors for {len(chain)} subtasks")
+        out: list[Subtask] = []
+        bound = self._bind(chain, start, priors, deadline, motions, out)
+        if isinstance(bound, BindFailure):
+            return replace(bound, prefix=tuple(out[: bound.index]))
+        return bound
+
+    def _bind(
+        self,
+        chain: Sequence[Subtask],
+        start: PlanState,
+        priors: Sequence[Subtask | None],
+        deadline: float,
+        motions: bool,
+        out: list[Subtask],
+    ) -> Binding | BindFailure:
         groups = _param_groups(chain)
         values: dict[_Key, object] = {}
         samplers: dict[_Key, Iterator[object]] = {}
         in_way: dict[_Key, set[str]] = {}
         reused_params = 0
         states = [start]
-        out: list[Subtask] = []
-        targets: list[Target] = []
+        targets: list[Target | None] = []
         reused: list[bool] = []
+        kept: list[bool] = []
+        progress: list[Work] = []
         i, bindings = 0, 0
         while i < len(chain):
             if time.perf_counter() > deadline:
@@ -141,6 +182,17 @@ class Binder:
                 placement=values[pkey] if pkey else None,  # type: ignore[arg-type]
             )
             st = replace(st, params=params)
+            if self._stands(prior, params, state):
+                assert prior is not None and prior.end is not None
+                self.skills.meter.add("kept")
+                out[i:] = [replace(st, motion=prior.motion, end=prior.end, start=prior.start)]
+                targets[i:] = [None]
+                reused[i:] = [prior.motion is not None]
+                kept[i:] = [True]
+                progress[i:] = [self.skills.meter.total]
+                states[i + 1 :] = [prior.end]
+                i += 1
+                continue
             target = self.skills.target(st, state)
             if not isinstance(target, Target):
                 result = target
@@ -151,9 +203,11 @@ class Binder:
             if result is None or result:
                 assert isinstance(target, Target)
                 motion = result.motion if result is not None else None
-                out[i:] = [replace(st, motion=motion, end=target.end)]
+                out[i:] = [replace(st, motion=motion, end=target.end, start=state)]
                 targets[i:] = [target]
                 reused[i:] = [bool(result is not None and result.reused)]
+                kept[i:] = [False]
+                progress[i:] = [self.skills.meter.total]
                 states[i + 1 :] = [target.end]
                 i += 1
                 continue
@@ -170,7 +224,26 @@ class Binder:
                     i, result.reason, blocks, surface if blocks else "", result.status
                 )
             i = min(j for j, g in enumerate(groups) if key in g)
-        return Binding(tuple(out), tuple(targets), reused_params, sum(reused[: len(out)]))
+        return Binding(
+            tuple(out),
+            tuple(targets),
+            reused_params,
+            sum(reused[: len(out)]),
+            tuple(kept),
+            tuple(progress),
+        )
+
+    def _stands(self, prior: Subtask | None, params: SubtaskParams, state: PlanState) -> bool:
+        """Whether ``prior``'s verdict stands from ``state``: it was verified with these
+        params from a start ``state`` differs from only within the tolerances."""
+        return (
+            prior is not None
+            and prior.start is not None
+            and prior.motion is not None
+            and prior.end is not None
+            and prior.params == params
+            and prior.start.same_as(state, self.same_pose, SAME_Q)
+        )
 
     def _sampler(self, kind: str, st: Subtask, state: PlanState, prior: object) -> Iterator[object]:
         block = st.args[0]

@@ -11,6 +11,7 @@ import numpy as np
 from mmrf_cli.core.geometry import Pose, compose_pose, quat_conjugate, quat_rotate
 from mmrf_cli.core.subtask import Grasp, GripperCommand, Motion, PlanState, Segment, Subtask
 from mmrf_cli.skills.skill_result import SkillResult, SkillStatus, Target, obstructed
+from mmrf_cli.skills.work import WorkMeter
 
 if TYPE_CHECKING:
     from mmrf_cli.motion.motion_planner import MotionPlanner
@@ -19,8 +20,9 @@ if TYPE_CHECKING:
 
 #: Joint step of the straight descents and ascents' collision checks [rad].
 STRAIGHT_RESOLUTION = 0.01
-#: Two configurations closer than this are the same for reuse [rad].
-SAME_Q = 1e-3
+#: A kept transit path is re-aimed at new ends up to this far from its old ones, and then
+#: checked again before it is kept [rad]: farther, a fresh search gives a better path.
+RECONNECT = 0.2
 
 
 class Carry(NamedTuple):
@@ -56,6 +58,7 @@ class Primitives:
         self.motion_planner = motion
         self.planner = planner
         self.budget = budget
+        self.meter = WorkMeter()
 
     def set_scene(self, start: PlanState) -> None:
         """Puts the planning world's blocks where ``start`` has them (the held one travels)."""
@@ -124,14 +127,15 @@ class Primitives:
         there, straight back up along the descent (a block released at ``target.placed``
         stays there meanwhile)."""
         q0, q = np.asarray(start.q, dtype=float), target.q
-        descent = self.straight(st, q0, q, down.held, down.allowed)
-        if not isinstance(descent, Segment):
-            return descent
-        if target.placed is not None:
-            self.world.set_block_pose(st.args[0], *target.placed)
-        ascent = self.straight(st, q, q0, up.held, up.allowed, kind="retreat")
-        if not isinstance(ascent, Segment):
-            return ascent
+        with self.meter.measure("straight"):
+            descent = self.straight(st, q0, q, down.held, down.allowed)
+            if not isinstance(descent, Segment):
+                return descent
+            if target.placed is not None:
+                self.world.set_block_pose(st.args[0], *target.placed)
+            ascent = self.straight(st, q, q0, up.held, up.allowed, kind="retreat")
+            if not isinstance(ascent, Segment):
+                return ascent
         descent = Segment(descent.path, down.held, gripper, "approach")
         return SkillResult(SkillStatus.OK, Motion((descent, ascent)), target.end)
 
@@ -142,20 +146,20 @@ class Primitives:
         q0, q_goal, held = np.asarray(start.q, dtype=float), target.q, start.held
         path, reused = None, False
         if previous is not None and len(previous.segments) == 1:
-            old = previous.segments[0].path
-            fits = np.allclose(old[0], q0, atol=SAME_Q) and np.allclose(
-                old[-1], q_goal, atol=SAME_Q
-            )
-            if fits:
-                # Pinned to this start and target exactly, so the chain stays continuous.
-                candidate = np.array(old, dtype=float)
-                candidate[0], candidate[-1] = q0, q_goal
-                if self.motion_planner.still_valid(candidate, held=held):
-                    path, reused = candidate, True
+            old = np.array(previous.segments[0].path, dtype=float)
+            near = max(np.max(np.abs(old[0] - q0)), np.max(np.abs(old[-1] - q_goal)))
+            if near <= RECONNECT:
+                # Re-aimed at this start and target exactly, so the chain stays continuous;
+                # the new first and last edges are checked with the rest.
+                old[0], old[-1] = q0, q_goal
+                with self.meter.measure("recheck"):
+                    if self.motion_planner.still_valid(old, held=held):
+                        path, reused = old, True
         if path is None:
-            result = self.motion_planner.plan(
-                q0, q_goal, held=held, planner=self.planner, budget=self.budget
-            )
+            with self.meter.measure("search"):
+                result = self.motion_planner.plan(
+                    q0, q_goal, held=held, planner=self.planner, budget=self.budget
+                )
             if result.path is None:
                 return SkillResult(
                     SkillStatus.NO_MOTION,

@@ -71,8 +71,9 @@ class Skills(Primitives):
         problem = skill.check_start(subtask, start)
         if problem:
             return SkillResult(SkillStatus.INVALID, reason=problem)
-        self.set_scene(start)
-        return skill.target(self, subtask, start)
+        with self.meter.measure("target"):
+            self.set_scene(start)
+            return skill.target(self, subtask, start)
 
     def motion(
         self, subtask: Subtask, start: PlanState, target: Target, previous: Motion | None = None
@@ -92,6 +93,7 @@ class Skills(Primitives):
         key = _memo_key(st, start, target)
         known = self._verified.get(key)
         if known is not None:
+            self.meter.add("kept")
             pinned = _pin(known.motion, np.asarray(start.q, dtype=float), target.q)
             return replace(
                 known, motion=pinned, end=target.end, reused=True, time=time.perf_counter() - t0

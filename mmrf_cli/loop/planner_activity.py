@@ -1,0 +1,211 @@
+"""The Subtask Planner as an activity of its own beside the Robot Controller (paper,
+Algorithm 2's ``while True`` loop), on the simulated clock.
+
+The planner always works on the newest input it was given: the actual plan P_a and the state
+it starts from (chi_curr while the robot waits; the expected end of the running subtask, with
+the blocks as measured, while it moves). A cycle is computed when it begins, but its verdict is
+known only once its price (:meth:`~mmrf_cli.loop.clock.ThinkingClock.cycle`) has elapsed on the
+planner's own timeline; the robot's timeline is charged only while it waits for a verdict. An
+input that matches the last verified one within the verdict tolerances
+(:mod:`mmrf_cli.skills.binding`) costs nothing: the planner is idle, or takes the anytime step
+(:meth:`~mmrf_cli.components.subtask_planner.SubtaskPlanner.improve`) once per verified plan.
+An infeasible verdict is verified again every ``recheck`` seconds: the samplers may find
+params the last cycle did not.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import NamedTuple
+
+from mmrf_cli.components.subtask_planner import CycleResult, SubtaskPlanner
+from mmrf_cli.core.subtask import PlanState, Subtask, SubtaskRef
+from mmrf_cli.loop.clock import ThinkingClock
+from mmrf_cli.skills.binding import SAME_Q
+from mmrf_cli.skills.work import Work
+
+
+class Verdict(NamedTuple):
+    """A cycle of the planner on its timeline.
+
+    Attributes:
+        result: the cycle.
+        refs: the P_a it verified.
+        start: the state it started from.
+        begun: when it began [s, simulated].
+        ready: when its whole verdict is known [s].
+        first_ready: when the verdict on its first subtask is known [s].
+        improved: it is the anytime step over a verified plan.
+    """
+
+    result: CycleResult
+    refs: tuple[SubtaskRef, ...]
+    start: PlanState
+    begun: float
+    ready: float
+    first_ready: float
+    improved: bool = False
+
+
+@dataclass
+class _Input:
+    actual: tuple[Subtask, ...]
+    start: PlanState
+    since: float
+
+
+class PlannerActivity:
+    """Runs Subtask Planner cycles on the planner's own simulated timeline.
+
+    Args:
+        planner: the Subtask Planner.
+        clock: prices each cycle.
+        optimize: take the anytime step once per verified plan.
+        recheck: how often an infeasible verdict is verified again [s].
+    """
+
+    def __init__(
+        self, planner: SubtaskPlanner, clock: ThinkingClock, *, optimize: bool, recheck: float
+    ) -> None:
+        self.planner = planner
+        self.clock = clock
+        self.optimize = optimize
+        self.recheck = recheck
+        self.same_pose = planner.binder.same_pose
+        self.memory: dict[SubtaskRef, Subtask] = {}
+        self.latest: Verdict | None = None  # the newest verdict known
+        self.running: Verdict | None = None  # begun, not known yet
+        self._input: _Input | None = None
+        self._free_at = 0.0
+        self.cycles = 0  # cycles begun (verifications and anytime steps)
+        self.busy = 0.0  # simulated seconds the planner worked [s]
+        self.work = Work()  # all it did, workers included
+
+    def reset(self, nominal: tuple[Subtask, ...], now: float) -> None:
+        """A new nominal plan: what the planner remembers and was doing is dropped."""
+        self.memory = {st.ref: st for st in nominal}
+        self.latest = self.running = self._input = None
+        self._free_at = now
+
+    def want(self, actual: tuple[Subtask, ...], start: PlanState, now: float) -> None:
+        """The newest input: verify ``actual`` from ``start`` (as of ``now`` [s])."""
+        if self._input is None or not self._same(self._input, actual, start):
+            self._input = _Input(tuple(actual), start, now)
+        self.poll(now)
+
+    def poll(self, now: float) -> None:
+        """Advances the planner's timeline to ``now``: cycles end, the next ones begin."""
+        while True:
+            if self.running is not None:
+                if self.running.ready > now:
+                    return
+                self._finish(self.running)
+            nxt = self._next(now)
+            if nxt is None:
+                return
+            self.running = nxt
+
+    def usable(
+        self, actual: tuple[Subtask, ...], current: PlanState, now: float, *, prefix: bool
+    ) -> CycleResult | None:
+        """The verdict the robot may act on now, or None (it has to wait).
+
+        Args:
+            actual: P_a now.
+            current: chi_curr.
+            now: the time [s].
+            prefix: the first subtask may start once its own motion is verified (False: once
+                a cycle over all of P_a has passed from a state that still holds, the paper).
+        """
+        self.poll(now)
+        refs = tuple(st.ref for st in actual)
+        done = self.latest
+        if done is not None and done.refs == refs and self._holds(done.start, current):
+            return done.result
+        run = self.running
+        if (
+            prefix
+            and run is not None
+            and run.refs == refs
+            and run.first_ready <= now
+            and run.result.plan
+            and self._holds(run.start, current)
+        ):
+            return run.result
+        return None
+
+    def blocking(self, chain: tuple[Subtask, ...], start: PlanState) -> CycleResult:
+        """A cycle the robot waits for, run now (RC and RLDS plan each motion so)."""
+        result = self.planner.cycle(chain, start)
+        self._count(result)
+        return result
+
+    def blocking_improve(self, verified: CycleResult) -> CycleResult:
+        """The anytime step over a feasible cycle, the robot waiting for it."""
+        result = self.planner.improve(verified)
+        self._count(result)
+        return result
+
+    @property
+    def next_ready(self) -> float | None:
+        """When the running cycle's verdict will be known [s], or None when idle."""
+        return None if self.running is None else self.running.ready
+
+    # -- the planner's timeline ----------------------------------------------------------------
+
+    def _next(self, now: float) -> Verdict | None:
+        wanted, done = self._input, self.latest
+        if wanted is None:
+            return None
+        begin = max(self._free_at, wanted.since)
+        if begin > now:
+            return None
+        stale = done is None or not self._same_verdict(done, wanted)
+        retry = done is not None and not done.result and now - done.ready >= self.recheck
+        if stale or retry:
+            if retry and not stale:
+                begin = max(begin, done.ready + self.recheck)  # type: ignore[union-attr]
+            chain = tuple(self.memory.get(st.ref, st) for st in wanted.actual)
+            result = self.planner.cycle(chain, wanted.start)
+            return self._verdict(result, wanted, begin, improved=False)
+        if self.optimize and done is not None and done.result and not done.improved:
+            better = self.planner.improve(done.result)
+            return self._verdict(better, wanted, begin, improved=True)
+        return None
+
+    def _verdict(self, result: CycleResult, wanted: _Input, begin: float, *, improved: bool):
+        price = self._count(result)
+        first = price
+        if result.progress:
+            first = min(price, self.clock.work(result.progress[0]))
+        refs = tuple(st.ref for st in wanted.actual)
+        return Verdict(
+            result, refs, wanted.start, begin, begin + price, begin + first, improved=improved
+        )
+
+    def _count(self, result: CycleResult) -> float:
+        """Adds a cycle to the planner's record; its price [s]."""
+        price = self.clock.cycle(result)
+        self.work = sum(result.parallel, self.work + result.work)
+        self.busy += price
+        self.cycles += 1
+        return price
+
+    def _finish(self, verdict: Verdict) -> None:
+        self.running = None
+        self._free_at = verdict.ready
+        self.latest = verdict
+        for st in verdict.result.plan:
+            self.memory[st.ref] = st
+
+    def _same(self, wanted: _Input, actual: tuple[Subtask, ...], start: PlanState) -> bool:
+        return [st.ref for st in wanted.actual] == [st.ref for st in actual] and self._holds(
+            wanted.start, start
+        )
+
+    def _same_verdict(self, verdict: Verdict, wanted: _Input) -> bool:
+        refs = tuple(st.ref for st in wanted.actual)
+        return verdict.refs == refs and self._holds(verdict.start, wanted.start)
+
+    def _holds(self, verified_from: PlanState, now: PlanState) -> bool:
+        return verified_from.same_as(now, self.same_pose, SAME_Q)

@@ -119,7 +119,8 @@ def main() -> None:
     ]
     if rtf:
         print(
-            f"real-time factor of {other} at scale 1 (model clock): median {statistics.median(rtf):.1f}x"
+            f"real-time factor of {other} at scale 1 (model clock): "
+            f"median {statistics.median(rtf):.1f}x (target >= 10x)"
         )
 
 

@@ -26,11 +26,11 @@ if TYPE_CHECKING:
 MODEL_COSTS: dict[str, float] = {
     "symbolic": 0.15,
     "bind": 0.01,
-    "target": 0.0008,
-    "search": 0.008,
-    "recheck": 0.004,
-    "straight": 0.0015,
-    "shorten": 0.006,
+    "target": 0.001,
+    "search": 0.0085,
+    "recheck": 0.0053,
+    "straight": 0.0019,
+    "shorten": 0.006,  # the anytime step's budget, SHORTEN_BUDGET, and its checks
     "kept": 0.00001,
 }
 

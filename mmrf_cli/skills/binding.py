@@ -18,7 +18,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from mmrf_cli.core.geometry import gripper_yaw
-from mmrf_cli.core.subtask import PlanState, Subtask, SubtaskParams
+from mmrf_cli.core.subtask import Motion, PlanState, Subtask, SubtaskParams
 from mmrf_cli.errors import MmrfError
 from mmrf_cli.skills.registry import skill_of
 from mmrf_cli.skills.samplers import grasps, placements
@@ -185,12 +185,13 @@ class Binder:
             if self._stands(prior, params, state):
                 assert prior is not None and prior.end is not None
                 self.skills.meter.add("kept")
-                out[i:] = [replace(st, motion=prior.motion, end=prior.end, start=prior.start)]
+                motion, end = _moved_start(prior, state)
+                out[i:] = [replace(st, motion=motion, end=end, start=prior.start)]
                 targets[i:] = [None]
                 reused[i:] = [prior.motion is not None]
                 kept[i:] = [True]
                 progress[i:] = [self.skills.meter.total]
-                states[i + 1 :] = [prior.end]
+                states[i + 1 :] = [end]
                 i += 1
                 continue
             target = self.skills.target(st, state)
@@ -317,6 +318,28 @@ def _param_groups(chain: Sequence[Subtask]) -> list[tuple[_Key | None, _Key | No
                 pkey = ("placement", i)
         out.append((gkey, pkey))
     return out
+
+
+def _moved_start(prior: Subtask, state: PlanState) -> tuple[Motion | None, PlanState]:
+    """A kept verdict's motion and end state from ``state``, whose arm is within SAME_Q of
+    where it was verified from: its motion starts (and, returning along its descent, ends)
+    exactly at ``state.q``, so the chain stays continuous."""
+    assert prior.start is not None and prior.end is not None
+    q0 = np.asarray(prior.start.q, dtype=float)
+    q = np.asarray(state.q, dtype=float)
+    returns = np.allclose(prior.end.q, q0, atol=1e-9)
+    end = replace(prior.end, q=state.q) if returns else prior.end
+    if prior.motion is None:
+        return None, end
+    segments = list(prior.motion.segments)
+    first = np.array(segments[0].path, dtype=float)
+    first[0] = q
+    segments[0] = replace(segments[0], path=first)
+    if returns:
+        last = np.array(segments[-1].path, dtype=float)
+        last[-1] = q
+        segments[-1] = replace(segments[-1], path=last)
+    return Motion(tuple(segments), prior.motion.planning_time), end
 
 
 def _chain_first(first: object, rest: Iterator[object]) -> Iterator[object]:

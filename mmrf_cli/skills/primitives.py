@@ -20,6 +20,10 @@ if TYPE_CHECKING:
 
 #: Joint step of the straight descents and ascents' collision checks [rad].
 STRAIGHT_RESOLUTION = 0.01
+#: A pick's or place's descent turns no joint by more than this [rad]: a 10 cm descent needs
+#: a few tenths; more means IK found the grasp or placement on another branch of the arm, and
+#: the straight joint-space line between the branches is no descent at all.
+DESCENT_LIMIT = 0.6
 #: A kept transit path is re-aimed at new ends up to this far from its old ones, and then
 #: checked again before it is kept [rad]: farther, a fresh search gives a better path.
 RECONNECT = 0.2
@@ -127,6 +131,13 @@ class Primitives:
         there, straight back up along the descent (a block released at ``target.placed``
         stays there meanwhile)."""
         q0, q = np.asarray(start.q, dtype=float), target.q
+        swing = float(np.max(np.abs(q - q0)))
+        if swing > DESCENT_LIMIT:
+            return SkillResult(
+                SkillStatus.NO_TARGET,
+                reason=f"{st}: its descent would turn a joint by {swing:.2f} rad "
+                f"(more than {DESCENT_LIMIT}): the target is on another branch of the arm",
+            )
         with self.meter.measure("straight"):
             descent = self.straight(st, q0, q, down.held, down.allowed)
             if not isinstance(descent, Segment):

@@ -1,13 +1,19 @@
-"""Subtask Planner: re-verification of a stack plan's remaining subtasks, cycles per second.
+"""Subtask Planner: re-verification of a stack plan's remaining subtasks, cycles per second,
+without workers and with two.
 
 Run: python benchmarks/bench_subtask_planner.py [--cycles N]
-Target: >= 10 Hz with 2 worker processes.
+Modes: a static scene (every verdict kept); yellow, which no subtask touches, moved 5 mm every
+cycle (every kept path checked again); every motion planned afresh (no prior motions, a new
+scene every cycle).
+Targets: >= 10 Hz with 2 workers when paths are checked again; 2 workers >= 1.6x the rate of
+none when every motion is planned afresh (issue 10).
 """
 
 from __future__ import annotations
 
 import argparse
 import time
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -35,12 +41,14 @@ def main() -> None:
         numeric = settled_start(world).numeric
     current = start_state(numeric, StateEvaluator().evaluate(numeric))
     print(f"stack_none, {len(plan)} subtasks, seed {args.seed}, median over {args.cycles} cycles")
-    for moving in (False, True):
-        print(
-            "scene moving a little every cycle (every motion checked again):"
-            if moving
-            else "static scene (verdicts remembered between cycles):"
-        )
+    modes = {
+        "static": "static scene (verdicts kept)",
+        "moving": "yellow moved 5 mm every cycle (kept paths checked again)",
+        "fresh": "every motion planned afresh",
+    }
+    rates: dict[tuple[str, int], float] = {}
+    for mode, label in modes.items():
+        print(label + ":")
         for workers in (0, 2):
             with (
                 PlanningWorld(scenario, seed=args.seed) as pw,
@@ -50,20 +58,29 @@ def main() -> None:
                 times = []
                 for k in range(args.cycles):
                     state = current
-                    if moving:  # yellow, which no subtask touches, shifts by 0.2 mm
+                    if mode != "static":
                         (x, y, z), orn = current.poses["yellow"]
-                        state = current.moved("yellow", ((x + 2e-4 * (k + 1), y, z), orn))
+                        state = current.moved("yellow", ((x + 0.005 * (k + 1), y, z), orn))
+                    todo = chain
+                    if mode == "fresh":
+                        todo = tuple(replace(st, motion=None, start=None) for st in chain)
                     t0 = time.perf_counter()
-                    result = planner.cycle(chain, state)
+                    result = planner.cycle(todo, state)
                     times.append(time.perf_counter() - t0)
                     chain = result.plan
             med = float(np.median(times))
-            label = "sequential" if workers == 0 else f"{workers} workers"
-            target = " (target >= 10 Hz)" if workers == 2 and moving else ""
+            rates[(mode, workers)] = 1 / med
+            name = "sequential" if workers == 0 else f"{workers} workers"
+            w = result.work
             print(
-                f"  {label:<11} {med * 1e3:6.1f} ms/cycle = {1 / med:6.1f} Hz{target}; "
-                f"kept motions {result.reused_motions}, feasible {bool(result)}"
+                f"  {name:<11} {med * 1e3:6.1f} ms/cycle = {1 / med:6.1f} Hz; feasible "
+                f"{bool(result)}; work here: {w.search} searches, {w.recheck} re-checks, "
+                f"{w.kept} kept"
             )
+    for mode in ("moving", "fresh"):
+        gain = rates[(mode, 2)] / rates[(mode, 0)]
+        target = " (target >= 1.6x)" if mode == "fresh" else ""
+        print(f"{mode}: 2 workers / none = {gain:.2f}x{target}")
 
 
 if __name__ == "__main__":

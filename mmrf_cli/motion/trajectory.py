@@ -98,7 +98,10 @@ class Trajectory:
         i = np.clip(np.searchsorted(self._starts, t, side="right") - 1, 0, n - 1)
         big = self.durations[i]
         safe = np.where(big > 0, big, 1.0)
-        tau = np.where(big > 0, (t - self._starts[i]) / safe, 1.0)[:, None]
+        # At a segment's end tau is 1 exactly: (start + T) - start need not give T back, and
+        # a tiny T would turn that rounding into a visible acceleration at rest.
+        at_end = (big <= 0) | (t >= self._starts[i + 1])
+        tau = np.where(at_end, 1.0, (t - self._starts[i]) / safe)[:, None]
         s = tau**3 * (10.0 + tau * (-15.0 + 6.0 * tau))
         ds = 30.0 * tau**2 * (1.0 - tau) ** 2
         dds = 60.0 * tau * (1.0 - tau) * (1.0 - 2.0 * tau)

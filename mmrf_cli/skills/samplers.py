@@ -39,6 +39,13 @@ TABLE_REACH = (0.35, 0.65)
 TABLE = "table"
 
 
+#: Largest yaw perturbation of a grasp off the block's faces [rad]: a cube of side s closed on
+#: at yaw t spreads the fingers to s (cos t + sin t), and at 0.08 rad that stays within the
+#: State Evaluator's width tolerance of ``holding`` (6 mm for a 5 cm cube), so a grip that the
+#: Robot Controller accepts is one the evaluator sees.
+GRASP_TURN = 0.08
+
+
 def grasps(
     block: str, pose: Pose, current_yaw: float, rng: np.random.Generator, tries: int = 8
 ) -> Iterator[Grasp]:
@@ -67,7 +74,8 @@ def grasps(
         if i < 4:
             yield grasp_at(yaws[i])
         else:
-            yield grasp_at(yaws[int(rng.integers(4))] + float(rng.normal(0.0, 0.15)))
+            turn = float(np.clip(rng.normal(0.0, 0.15), -GRASP_TURN, GRASP_TURN))
+            yield grasp_at(yaws[int(rng.integers(4))] + turn)
 
 
 def surface_frame(scenario: Scenario, surface: str, poses: Mapping[str, Pose]) -> Pose:

@@ -142,7 +142,7 @@ def anytime(
     gain = seg.length - Segment(shorter).length
     if gain <= 1e-9:
         return motion, 0.0
-    return Motion((replace(seg, path=shorter),), motion.planning_time), gain
+    return Motion((replace(seg, path=shorter, sweep=None),), motion.planning_time), gain
 
 
 def _serve(conn: Connection, scenario: Scenario, seed: int, planner: str, budget: float) -> None:

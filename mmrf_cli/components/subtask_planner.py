@@ -30,7 +30,7 @@ import numpy as np
 
 from mmrf_cli.components.planner_pool import MotionJob, PlannerPool, anytime
 from mmrf_cli.core.closing import Closing
-from mmrf_cli.core.subtask import PlanState, Subtask
+from mmrf_cli.core.subtask import Motion, PlanState, Subtask
 from mmrf_cli.errors import MmrfError
 from mmrf_cli.motion.motion_planner import MotionPlanner
 from mmrf_cli.sim.planning_world import PlanningWorld
@@ -180,9 +180,25 @@ class SubtaskPlanner(Closing):
             progress=progress,
         )
 
-    def improve(self, verified: CycleResult) -> CycleResult:
-        """The anytime step: every kept transit path of a feasible cycle's plan shortened a
-        little more (never made invalid), here in this process.
+    def improve(
+        self,
+        verified: CycleResult,
+        *,
+        shorten: bool = True,
+        sweep: bool = True,
+        subtasks: int | None = None,
+    ) -> CycleResult:
+        """The anytime step over a feasible cycle's plan, here in this process: every kept
+        transit path shortened a little more (never made invalid), and the boxes around what
+        each motion sweeps computed where missing, so that a block that moves clear of them
+        later leaves the verdict standing.
+
+        Args:
+            verified: a feasible cycle.
+            shorten: shorten kept transit paths.
+            sweep: compute the missing boxes.
+            subtasks: improve this many subtasks at most (those with something to do, in
+                order), so that the step can stop soon when newer work comes; None: all.
 
         Returns:
             The same verdict with the shorter paths, the length saved and the work it took.
@@ -191,15 +207,22 @@ class SubtaskPlanner(Closing):
             raise MmrfError("only a feasible cycle's plan can be improved")
         t0 = time.perf_counter()
         before = self.skills.meter.total
-        out, saved = [], 0.0
+        out, saved, done = [], 0.0, 0
         for st in verified.plan:
-            start = st.start
-            if start is None:
+            if subtasks is not None and done >= subtasks:
                 out.append(st)
                 continue
-            motion, gain = anytime(self.skills, st, start, st.motion)
+            motion, start = st.motion, st.start
+            if motion is None or not _unswept(motion):
+                out.append(st)  # improved already: its boxes are made
+                continue
+            if shorten and start is not None:
+                motion, gain = anytime(self.skills, st, start, motion)
+                saved += gain
+            if sweep and motion is not None:
+                motion = self.skills.sweep(motion)
+            done += 1
             out.append(replace(st, motion=motion))
-            saved += gain
         return replace(
             verified,
             plan=tuple(out),
@@ -208,6 +231,13 @@ class SubtaskPlanner(Closing):
             work=self.skills.meter.total - before,
             parallel=(),
             progress=(),
+        )
+
+    def can_improve(self, verified: CycleResult) -> bool:
+        """Whether :meth:`improve` has anything to do on ``verified``: a motion new since the
+        last step (each new path is shortened once and its boxes made)."""
+        return bool(verified) and any(
+            st.motion is not None and _unswept(st.motion) for st in verified.plan
         )
 
     def _bind_parallel(
@@ -247,3 +277,7 @@ class SubtaskPlanner(Closing):
         if self._pool is not None:
             self._pool.close()
             self._pool = None
+
+
+def _unswept(motion: Motion) -> bool:
+    return any(seg.sweep is None for seg in motion.segments)

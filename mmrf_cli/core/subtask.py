@@ -11,7 +11,7 @@ This module imports neither numpy nor pybullet at run time, so loading scenarios
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Collection, Mapping, Sequence
 from dataclasses import dataclass, field, replace
 from enum import Enum
 from typing import TYPE_CHECKING, NamedTuple
@@ -118,6 +118,10 @@ class PlanState:
         """A copy with ``block`` at ``pose``."""
         return replace(self, poses={**self.poses, block: pose})
 
+    def moved_many(self, other: PlanState, blocks: Collection[str]) -> PlanState:
+        """A copy with ``blocks`` where ``other`` has them."""
+        return replace(self, poses={**self.poses, **{n: other.poses[n] for n in blocks}})
+
     def close_to(self, other: PlanState, tolerance: float) -> bool:
         """Whether ``other`` holds the same block (or none) and has every block of this state
         within ``tolerance`` [m] of where this one has it."""
@@ -176,12 +180,15 @@ class Segment:
         held: the block carried along it, or None.
         gripper: the gripper command at its end, or None.
         kind: what the segment is for: "transit", "approach" or "retreat".
+        sweep: (L, 2, 3) boxes holding all the arm and its held block sweep along the path
+            [m], once computed: a block that moved clear of them leaves the path valid.
     """
 
     path: np.ndarray
     held: Grasp | None = None
     gripper: GripperCommand | None = None
     kind: str = "transit"
+    sweep: np.ndarray | None = None
 
     @property
     def length(self) -> float:

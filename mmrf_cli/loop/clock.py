@@ -31,6 +31,7 @@ MODEL_COSTS: dict[str, float] = {
     "recheck": 0.0053,
     "straight": 0.0019,
     "shorten": 0.006,  # the anytime step's budget, SHORTEN_BUDGET, and its checks
+    "sweep": 0.004,
     "kept": 0.00001,
 }
 

@@ -8,7 +8,8 @@ known only once its price (:meth:`~mmrf_cli.loop.clock.ThinkingClock.cycle`) has
 planner's own timeline; the robot's timeline is charged only while it waits for a verdict. An
 input that matches the last verified one within the verdict tolerances
 (:mod:`mmrf_cli.skills.binding`) costs nothing: the planner is idle, or takes the anytime step
-(:meth:`~mmrf_cli.components.subtask_planner.SubtaskPlanner.improve`) once per verified plan.
+(:meth:`~mmrf_cli.components.subtask_planner.SubtaskPlanner.improve`: shorter paths, and the
+boxes around what each motion sweeps) once per verified plan.
 An infeasible verdict is verified again every ``recheck`` seconds: the samplers may find
 params the last cycle did not.
 """
@@ -142,7 +143,7 @@ class PlannerActivity:
 
     def blocking_improve(self, verified: CycleResult) -> CycleResult:
         """The anytime step over a feasible cycle, the robot waiting for it."""
-        result = self.planner.improve(verified)
+        result = self.planner.improve(verified, sweep=False)
         self._count(result)
         return result
 
@@ -168,8 +169,9 @@ class PlannerActivity:
             chain = tuple(self.memory.get(st.ref, st) for st in wanted.actual)
             result = self.planner.cycle(chain, wanted.start)
             return self._verdict(result, wanted, begin, improved=False)
-        if self.optimize and done is not None and done.result and not done.improved:
-            better = self.planner.improve(done.result)
+        if done is not None and self.planner.can_improve(done.result):
+            # One subtask at a time, so that newer input waits one small step at most.
+            better = self.planner.improve(done.result, shorten=self.optimize, subtasks=1)
             return self._verdict(better, wanted, begin, improved=True)
         return None
 

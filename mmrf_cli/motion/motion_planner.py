@@ -43,6 +43,9 @@ RESOLUTION = 0.005  # [rad] largest joint step between checked configurations of
 SEARCH_RESOLUTION = 0.02  # [rad] the same during a search by a planner that is not anytime
 ROPE_DELTA = 0.25  # [rad] spacing of the states the rope shortcut tries to connect
 LIMIT_TOLERANCE = 1e-6  # [rad] outside the joint limits by at most this: clipped, not refused
+#: No point of the arm or of a held block is farther than this from a joint axis [m]: a turn
+#: of t rad in all moves any point by at most t times it.
+SWEEP_REACH = 1.2
 MIN_RETRY_TIME = 0.1  # [s] a search at the fine resolution gets at least this, over budget
 
 
@@ -220,6 +223,17 @@ class MotionPlanner:
         """Whether a (K, 7) path [rad] is free in the world as it is now (``interpolate`` at
         ``resolution``, coarse to fine, so an obstacle across it shows after a few checks)."""
         return _Checker(self.world, held, allowed).dense(self._path(path), self.resolution)
+
+    def sweep(self, path: PathLike, *, held: Grasp | None = None) -> np.ndarray:
+        """Boxes that hold everything the arm (and ``held``) sweeps along a (K, 7) path [rad]:
+        (L, 2, 3) [m], one per link, each the union of that link's boxes at every
+        configuration :func:`interpolate` gives at ``resolution``, grown by how far any point
+        of the arm can move between two of them (SWEEP_REACH per radian turned in all)."""
+        rows = interpolate(self._path(path), self.resolution)
+        boxes = np.stack([self.world.boxes(q, held) for q in rows])  # (N, L, 2, 3)
+        step = float(np.abs(np.diff(rows, axis=0)).sum(axis=1).max(initial=0.0))
+        grow = step * SWEEP_REACH
+        return np.stack([boxes[:, :, 0].min(axis=0) - grow, boxes[:, :, 1].max(axis=0) + grow], 1)
 
     def shorten(
         self,

@@ -102,6 +102,7 @@ class PlanningWorld(ClientOwner):
                     )
                 self._proxies[b.size] = proxy
         self._proxy_ids = frozenset(self._proxies.values())
+        self._links = p.getNumJoints(self.bodies.robot, physicsClientId=self.client)
         self._sizes = {b.name: b.size for b in scenario.blocks}
         self._held: str | None = None  # block whose body is parked while its proxy is used
         self._fingers_free = [[FINGER_OPEN], [FINGER_OPEN]]
@@ -221,10 +222,23 @@ class PlanningWorld(ClientOwner):
         p.resetBasePositionAndOrientation(self.bodies.blocks[name], pos, orn, physicsClientId=cid)
         self._held = None
 
-    def _collisions(
-        self, q: Sequence[float], held: Grasp | None, allowed: Collection[str], first_only: bool
-    ) -> list[Collision]:
+    def boxes(self, q: Sequence[float], held: Grasp | None = None) -> np.ndarray:
+        """Axis-aligned boxes around every robot link and the held block with the arm at
+        ``q``: (L, 2, 3) rows of (min corner, max corner) [m]."""
+        self._check_args(q, held)
+        proxy = self._pose(q, held)
         p, cid, robot = self._p, self.client, self.bodies.robot
+        ids = [(robot, link) for link in range(-1, self._links)]
+        if proxy is not None:
+            ids.append((proxy, -1))
+        return np.array(
+            [p.getAABB(body, link, physicsClientId=cid) for body, link in ids], dtype=float
+        )
+
+    def _pose(self, q: Sequence[float], held: Grasp | None) -> int | None:
+        """Sets the arm at ``q`` with ``held`` in its gripper; the held block's proxy, if any."""
+        p, cid, robot = self._p, self.client, self.bodies.robot
+        proxy = None
         if held is None:
             self._release_held()
             fingers = self._fingers_free
@@ -241,6 +255,13 @@ class PlanningWorld(ClientOwner):
             )
             pos, orn = p.multiplyTransforms(link[4], link[5], held.position, held.orientation)
             p.resetBasePositionAndOrientation(proxy, pos, orn, physicsClientId=cid)
+        return proxy
+
+    def _collisions(
+        self, q: Sequence[float], held: Grasp | None, allowed: Collection[str], first_only: bool
+    ) -> list[Collision]:
+        p, cid, robot = self._p, self.client, self.bodies.robot
+        proxy = self._pose(q, held)
         p.performCollisionDetection(physicsClientId=cid)
         found: list[Collision] = []
         names, table = self._names, self.bodies.table

@@ -43,6 +43,12 @@ NOISE_MARGIN = 4.5 * 2**0.5
 SAME_Q = 0.01
 
 
+#: Clearance kept between a moved block and what a kept motion sweeps [m].
+CLEARANCE = 0.005
+#: Half the diagonal of a cube per unit of its side: the half-size of its box at any turn.
+_HALF_DIAGONAL = 3**0.5 / 2
+
+
 def pose_tolerance(scenario: Scenario) -> float:
     """How far [m] a block may be from where a verdict saw it for the verdict to stand."""
     return max(SAME_POSE, NOISE_MARGIN * scenario.sensing.position_noise)
@@ -182,10 +188,13 @@ class Binder:
                 placement=values[pkey] if pkey else None,  # type: ignore[arg-type]
             )
             st = replace(st, params=params)
-            if self._stands(prior, params, state):
+            moved = self._stands(prior, params, state)
+            if moved is not None:
                 assert prior is not None and prior.end is not None
                 self.skills.meter.add("kept")
                 motion, end = _moved_start(prior, state)
+                if moved:  # the subtask leaves them where they are now
+                    end = replace(end, poses={**end.poses, **{n: state.poses[n] for n in moved}})
                 out[i:] = [replace(st, motion=motion, end=end, start=prior.start)]
                 targets[i:] = [None]
                 reused[i:] = [prior.motion is not None]
@@ -234,17 +243,49 @@ class Binder:
             tuple(progress),
         )
 
-    def _stands(self, prior: Subtask | None, params: SubtaskParams, state: PlanState) -> bool:
-        """Whether ``prior``'s verdict stands from ``state``: it was verified with these
-        params from a start ``state`` differs from only within the tolerances."""
-        return (
-            prior is not None
-            and prior.start is not None
-            and prior.motion is not None
-            and prior.end is not None
-            and prior.params == params
-            and prior.start.same_as(state, self.same_pose, SAME_Q)
+    def _stands(
+        self, prior: Subtask | None, params: SubtaskParams, state: PlanState
+    ) -> frozenset[str] | None:
+        """The blocks that moved if ``prior``'s verdict stands from ``state``, else None.
+
+        It stands when it was verified with these params from a start that ``state`` differs
+        from only within the tolerances, but for blocks that are neither the subtask's own nor
+        its surface and that now lie clear of everything its motion sweeps.
+        """
+        if (
+            prior is None
+            or prior.start is None
+            or prior.motion is None
+            or prior.end is None
+            or prior.params != params
+        ):
+            return None
+        start = prior.start
+        if start.same_as(state, self.same_pose, SAME_Q):
+            return frozenset()
+        moved = frozenset(
+            n
+            for n in state.poses
+            if n in start.poses
+            and not start.moved(n, state.poses[n]).same_as(start, self.same_pose, np.inf)
         )
+        if not moved or moved & set(prior.args):
+            return None
+        if not start.moved_many(state, moved).same_as(state, self.same_pose, SAME_Q):
+            return None  # something else changed too: the arm, the grasp
+        segments = prior.motion.segments
+        if any(seg.sweep is None for seg in segments):
+            return None
+        for n in moved:
+            half = self.scenario.block(n).size * _HALF_DIAGONAL + CLEARANCE
+            centre = np.asarray(state.poses[n][0], dtype=float)
+            lo, hi = centre - half, centre + half
+            for seg in segments:
+                boxes = seg.sweep
+                assert boxes is not None
+                if np.any(np.all((boxes[:, 0] <= hi) & (boxes[:, 1] >= lo), axis=1)):
+                    return None
+        return moved
 
     def _sampler(self, kind: str, st: Subtask, state: PlanState, prior: object) -> Iterator[object]:
         block = st.args[0]
@@ -331,14 +372,17 @@ def _moved_start(prior: Subtask, state: PlanState) -> tuple[Motion | None, PlanS
     end = replace(prior.end, q=state.q) if returns else prior.end
     if prior.motion is None:
         return None, end
+    if np.array_equal(q, q0):
+        return prior.motion, end
+    # A moved end invalidates the boxes of what the segment sweeps; they are made again.
     segments = list(prior.motion.segments)
     first = np.array(segments[0].path, dtype=float)
     first[0] = q
-    segments[0] = replace(segments[0], path=first)
+    segments[0] = replace(segments[0], path=first, sweep=None)
     if returns:
         last = np.array(segments[-1].path, dtype=float)
         last[-1] = q
-        segments[-1] = replace(segments[-1], path=last)
+        segments[-1] = replace(segments[-1], path=last, sweep=None)
     return Motion(tuple(segments), prior.motion.planning_time), end
 
 

@@ -116,6 +116,19 @@ class Skills(Primitives):
             motion = Motion(motion.segments, planning_time=elapsed)
         return replace(result, motion=motion, time=elapsed)
 
+    def sweep(self, motion: Motion) -> Motion:
+        """``motion`` with the boxes around what each of its segments sweeps (computed for the
+        segments that have none yet)."""
+        if all(seg.sweep is not None for seg in motion.segments):
+            return motion
+        segments = []
+        for seg in motion.segments:
+            if seg.sweep is None:
+                with self.meter.measure("sweep"):
+                    seg = replace(seg, sweep=self.motion_planner.sweep(seg.path, held=seg.held))
+            segments.append(seg)
+        return Motion(tuple(segments), motion.planning_time)
+
 
 def _memo_key(st: Subtask, start: PlanState, target: Target) -> tuple[object, ...]:
     def r(values: object) -> tuple[int, ...]:

@@ -9,6 +9,8 @@ The kinds:
 - ``recheck``: one kept transit path checked again against a new scene;
 - ``straight``: one pick's or place's straight descent and ascent checked;
 - ``shorten``: one kept transit path shortened a little more (the anytime step);
+- ``sweep``: the boxes around all one motion sweeps computed (the anytime step), so that a
+  block that moves clear of them later leaves its verdict standing;
 - ``kept``: one verdict kept because nothing it depends on changed (no geometry computed).
 """
 
@@ -20,7 +22,15 @@ from contextlib import contextmanager
 from dataclasses import dataclass, fields
 
 #: The kinds of work, in the order they are reported.
-WORK_KINDS: tuple[str, ...] = ("target", "search", "recheck", "straight", "shorten", "kept")
+WORK_KINDS: tuple[str, ...] = (
+    "target",
+    "search",
+    "recheck",
+    "straight",
+    "shorten",
+    "sweep",
+    "kept",
+)
 
 
 @dataclass(frozen=True)
@@ -28,7 +38,7 @@ class Work:
     """Units of work by kind (see the module docstring), and the wall time they took.
 
     Attributes:
-        target, search, recheck, straight, shorten, kept: counts.
+        target, search, recheck, straight, shorten, sweep, kept: counts.
         wall: wall time of that work [s].
     """
 
@@ -37,6 +47,7 @@ class Work:
     recheck: int = 0
     straight: int = 0
     shorten: int = 0
+    sweep: int = 0
     kept: int = 0
     wall: float = 0.0
 
@@ -53,7 +64,7 @@ class Work:
     @property
     def geometric(self) -> int:
         """Units that computed geometry (all but kept verdicts)."""
-        return self.target + self.search + self.recheck + self.straight + self.shorten
+        return sum(v for k, v in self.counts().items() if k != "kept")
 
 
 class WorkMeter:

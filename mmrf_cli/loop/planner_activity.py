@@ -92,6 +92,11 @@ class PlannerActivity:
         """The newest input: verify ``actual`` from ``start`` (as of ``now`` [s])."""
         if self._input is None or not self._same(self._input, actual, start):
             self._input = _Input(tuple(actual), start, now)
+            run = self.running
+            if run is not None and run.improved and run.begun <= now:
+                # The anytime step gives way to the new input: what it did so far is lost.
+                self.running = None
+                self._free_at = now
         self.poll(now)
 
     def poll(self, now: float) -> None:

@@ -46,6 +46,9 @@ LIMIT_TOLERANCE = 1e-6  # [rad] outside the joint limits by at most this: clippe
 #: No point of the arm or of a held block is farther than this from a joint axis [m]: a turn
 #: of t rad in all moves any point by at most t times it.
 SWEEP_REACH = 1.2
+#: Largest joint step between the configurations a sweep is boxed at [rad]: coarser than a
+#: check, the boxes grown to cover what lies between.
+SWEEP_RESOLUTION = 0.01
 MIN_RETRY_TIME = 0.1  # [s] a search at the fine resolution gets at least this, over budget
 
 
@@ -227,9 +230,9 @@ class MotionPlanner:
     def sweep(self, path: PathLike, *, held: Grasp | None = None) -> np.ndarray:
         """Boxes that hold everything the arm (and ``held``) sweeps along a (K, 7) path [rad]:
         (L, 2, 3) [m], one per link, each the union of that link's boxes at every
-        configuration :func:`interpolate` gives at ``resolution``, grown by how far any point
+        configuration :func:`interpolate` gives at SWEEP_RESOLUTION, grown by how far any point
         of the arm can move between two of them (SWEEP_REACH per radian turned in all)."""
-        rows = interpolate(self._path(path), self.resolution)
+        rows = interpolate(self._path(path), SWEEP_RESOLUTION)
         boxes = np.stack([self.world.boxes(q, held) for q in rows])  # (N, L, 2, 3)
         step = float(np.abs(np.diff(rows, axis=0)).sum(axis=1).max(initial=0.0))
         grow = step * SWEEP_REACH

@@ -20,18 +20,18 @@ if TYPE_CHECKING:
 
 #: The model clock's prices [s], per unit of work: of a symbolic search and of binding one
 #: subtask of a TAMP plan (the TAMP Solver), and of each kind of Subtask Planner work
-#: (:mod:`mmrf_cli.skills.work`). The Subtask Planner's are the medians of
-#: ``benchmarks/bench_clock.py`` on the paper's scenarios on this machine, which prints each
-#: price beside its measured mean; a kept verdict costs a lookup.
+#: (:mod:`mmrf_cli.skills.work`). The Subtask Planner's are the mean wall times per unit that
+#: ``benchmarks/bench_clock.py`` measures on the paper's scenarios on this machine (it prints
+#: each price beside its measured mean); a kept verdict costs a lookup.
 MODEL_COSTS: dict[str, float] = {
     "symbolic": 0.15,
     "bind": 0.01,
-    "target": 0.001,
-    "search": 0.0085,
-    "recheck": 0.0053,
-    "straight": 0.0019,
+    "target": 0.0009,
+    "search": 0.0078,
+    "recheck": 0.0069,
+    "straight": 0.002,
     "shorten": 0.006,  # the anytime step's budget, SHORTEN_BUDGET, and its checks
-    "sweep": 0.004,
+    "sweep": 0.0026,
     "kept": 0.00001,
 }
 

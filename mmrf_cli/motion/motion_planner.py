@@ -46,9 +46,9 @@ LIMIT_TOLERANCE = 1e-6  # [rad] outside the joint limits by at most this: clippe
 #: No point of the arm or of a held block is farther than this from a joint axis [m]: a turn
 #: of t rad in all moves any point by at most t times it.
 SWEEP_REACH = 1.2
-#: Largest joint step between the configurations a sweep is boxed at [rad]: coarser than a
-#: check, the boxes grown to cover what lies between.
-SWEEP_RESOLUTION = 0.01
+#: Largest joint step between the configurations a sweep is boxed at [rad]: the checks' own
+#: (coarser steps grow the boxes so much that they swallow the neighbouring blocks).
+SWEEP_RESOLUTION = RESOLUTION
 MIN_RETRY_TIME = 0.1  # [s] a search at the fine resolution gets at least this, over budget
 
 

@@ -53,7 +53,7 @@ def test_a_verdict_is_known_only_once_its_price_has_elapsed(stack, activity):
     assert activity.usable(plan, moved, ready - 0.01, prefix=False) is None
     verdict = activity.usable(plan, moved, ready, prefix=False)
     assert verdict and [st.ref for st in verdict.plan] == [st.ref for st in plan]
-    assert activity.busy == pytest.approx(ready)
+    assert activity.busy >= ready  # and the anytime step it began next
 
 
 def test_an_unchanged_input_costs_nothing(stack, activity):
@@ -73,7 +73,9 @@ def test_the_initial_plan_is_verified_for_free_from_the_state_it_was_made_from(s
     activity.want(plan, current, 0.0)
     activity.poll(1.0)
     work = activity.work
-    assert work.kept == len(plan) and work.geometric == 0
+    assert work.kept == len(plan)
+    assert work.target == work.search == work.recheck == work.straight == 0
+    assert work.sweep > 0  # the idle planner boxed what the kept motions sweep
 
 
 def test_the_prefix_rule_starts_once_the_first_motion_is_verified(stack, activity):
@@ -92,3 +94,79 @@ def test_a_new_nominal_plan_drops_what_the_planner_was_doing(stack, activity):
     activity.want(plan, shifted(current, "yellow", 0.04), 0.0)
     activity.reset(plan, 0.5)
     assert activity.running is None and activity.latest is None
+
+
+# -- the planner beside execution, in whole episodes (model clock) ---------------------------
+
+SCALE = 30.0
+PAPER = [f"{d}_{lvl}" for d in ("stack", "rearrange") for lvl in ("slight", "middle", "heavy")]
+
+
+def episode(scenario, framework: str, scale: float = SCALE):
+    from mmrf_cli.loop.episode import Episode
+
+    clock = ThinkingClock(Clock.MODEL, scale * scenario.compute_scale)
+    return Episode(scenario, framework=framework, clock=clock).run()
+
+
+#: Where the target is missed, and why (docs/results.md): MMRF's look-ahead tries every grasp
+#: of red under purple before it calls the plan infeasible, the robot waiting; RLDS meets
+#: pick red only later, and tries fewer samples since it plans that subtask alone.
+MISSED = {
+    "rearrange_heavy": "MMRF's exhaustive first verdict on pick red costs more than RLDS saves"
+}
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(
+    "name",
+    [
+        pytest.param(n, marks=pytest.mark.xfail(reason=MISSED[n], strict=True))
+        if n in MISSED
+        else n
+        for n in PAPER
+    ],
+)
+def test_on_a_slow_computer_mmrf_pauses_no_longer_than_rlds(name):
+    scenario = load_scenario(SCENARIOS / f"{name}.yaml")
+    rlds, mmrf = episode(scenario, "rlds"), episode(scenario, "mmrf")
+    assert rlds.success and mmrf.success, (rlds.failure_reason, mmrf.failure_reason)
+    assert mmrf.planning_pause <= rlds.planning_pause, (mmrf.planning_pause, rlds.planning_pause)
+
+
+@pytest.mark.slow
+def test_sensor_noise_does_not_make_mmrf_plan_its_chain_again():
+    from dataclasses import replace
+
+    noisy = load_scenario(SCENARIOS / "rearrange_noisy.yaml")
+    quiet = replace(noisy, sensing=replace(noisy.sensing, position_noise=0.0))
+    with_noise, without = episode(noisy, "mmrf"), episode(quiet, "mmrf")
+    assert with_noise.success and without.success
+    # Motions searched and targets computed: noise adds a subtask's worth now and then, never
+    # the chain (16 subtasks, 8 of them transits).
+    searched = with_noise.planner_work["search"], without.planner_work["search"]
+    assert searched[0] <= searched[1] + 1, searched
+    targets = with_noise.planner_work["target"], without.planner_work["target"]
+    assert targets[0] <= targets[1] + 8, targets
+    assert with_noise.planning_pause <= without.planning_pause + 1.0
+
+
+AWAY = """\
+interference:
+  - when: {at: 4.0}
+    do: {put: yellow, at: [0.30, -0.45]}   # 10 cm further from everything the plan does
+"""
+
+
+@pytest.mark.slow
+def test_an_interference_that_changes_nothing_on_the_rest_costs_mmrf_no_pause():
+    from mmrf_cli.scenario.loader import parse_scenario
+
+    text = (SCENARIOS / "stack_none.yaml").read_text()
+    base = parse_scenario(text, SCENARIOS / "stack_none.yaml")
+    moved = parse_scenario(text + AWAY, SCENARIOS / "stack_away.yaml")
+    calm, pushed = episode(base, "mmrf"), episode(moved, "mmrf")
+    assert calm.success and pushed.success
+    assert any(e.level == "interference" for e in pushed.events)
+    assert pushed.planning_pause <= calm.planning_pause + 0.01
+    assert pushed.completion_time <= calm.completion_time + 0.01

@@ -230,9 +230,10 @@ class Binder:
                 surface = st.args[-1] if skill_of(st).holding else st.args[0]
                 found = in_way.get(key, set()) if key is not None else set()
                 blocks = tuple(sorted(found - {surface, st.args[0]}))
-                return BindFailure(
-                    i, result.reason, blocks, surface if blocks else "", result.status
-                )
+                reason = result.reason
+                if blocks:  # what stood in the way says more than the last sample's failure
+                    reason = f"{st}: {', '.join(blocks)} in the way of every sample tried"
+                return BindFailure(i, reason, blocks, surface if blocks else "", result.status)
             i = min(j for j, g in enumerate(groups) if key in g)
         return Binding(
             tuple(out),

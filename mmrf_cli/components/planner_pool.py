@@ -2,11 +2,11 @@
 Section III-C: "plan multiple subtasks in parallel").
 
 Each worker has a planning world, a motion planner and skills of its own. A cycle sends each
-worker its share of the motions in one message and takes back their results and the work they
-did in one: one round trip per worker per cycle, however many motions. The shares are dealt
-the same way every cycle (transits, the costly ones, dealt in turn first; then the straight
-picks and places), so each worker sees the same subtasks again, its remembered verdicts stay
-useful, and a seeded run repeats exactly.
+motion to a worker the moment its target is known, while the next targets are computed here,
+and then waits once, for all the answers: never once per motion. The motions are dealt the same
+way every cycle (transits, the costly ones, in turn; the straight picks and places in turn), so
+each worker sees the same subtasks again, its remembered verdicts stay useful, and a seeded run
+repeats exactly.
 """
 
 from __future__ import annotations
@@ -16,7 +16,7 @@ import multiprocessing
 from collections.abc import Sequence
 from dataclasses import replace
 from multiprocessing.connection import Connection
-from typing import TYPE_CHECKING, NamedTuple
+from typing import TYPE_CHECKING, Any, NamedTuple
 
 from mmrf_cli.core.closing import Closing
 from mmrf_cli.core.subtask import Motion, PlanState, Segment, Subtask
@@ -47,6 +47,10 @@ class MotionJob(NamedTuple):
 class PlannerPool(Closing):
     """Worker processes that plan motions, each in a planning world of its own.
 
+    A cycle sends each motion (:meth:`send`) as soon as its target is known, the next targets
+    being computed meanwhile, then gathers every answer at once (:meth:`gather`): the cycle
+    waits once, not once per motion.
+
     Args:
         scenario: the scene's geometry.
         seed: seed of every worker's motion planner.
@@ -72,32 +76,69 @@ class PlannerPool(Closing):
             theirs.close()
             self._conns.append(mine)
             self._procs.append(proc)
+        self._pending: list[list[int]] = [[] for _ in range(workers)]
+        self._dealt = {True: 0, False: 0}  # transits and others dealt this cycle
+        self._tickets = 0
 
     @property
     def workers(self) -> int:
         """Number of worker processes."""
         return len(self._conns)
 
-    def plan(self, jobs: Sequence[MotionJob]) -> tuple[list[SkillResult], tuple[Work, ...]]:
-        """Plans ``jobs`` in the workers, one message to and from each.
+    def send(self, job: MotionJob) -> int:
+        """Starts planning ``job`` in a worker; the ticket to find its answer by.
 
-        Returns:
-            The results in the order of ``jobs``, and the work each worker did.
+        Transits, the costly ones, are dealt to the workers in turn, and so are the others,
+        so that the searches spread evenly and the same subtask goes to the same worker.
         """
         if not self._conns:
             raise MmrfError("the planner pool is closed")
-        shares = deal(jobs, len(self._conns))
-        busy = [(conn, share) for conn, share in zip(self._conns, shares, strict=True) if share]
-        for conn, share in busy:
-            conn.send([jobs[i] for i in share])
-        out: list[SkillResult | None] = [None] * len(jobs)
+        transit = skill_of(job.subtask).transit
+        worker = (self._dealt[transit] + (0 if transit else 1)) % len(self._conns)
+        self._dealt[transit] += 1
+        ticket = self._tickets
+        self._tickets += 1
+        self._call(worker, "send", (ticket, job))
+        self._pending[worker].append(ticket)
+        return ticket
+
+    def gather(self) -> tuple[dict[int, SkillResult], tuple[Work, ...]]:
+        """Every answer to the jobs sent since the last gather, by ticket, and the work each
+        busy worker did for them."""
+        answers: dict[int, SkillResult] = {}
         work = []
-        for conn, share in busy:
-            planned, done = conn.recv()
+        for worker, tickets in enumerate(self._pending):
+            if not tickets:
+                continue
+            done = Work()
+            for _ in tickets:
+                ticket, result, spent = self._call(worker, "recv")
+                answers[ticket] = result
+                done = done + spent
             work.append(done)
-            for i, p in zip(share, planned, strict=True):
-                out[i] = p
-        return [p for p in out if p is not None], tuple(work)
+        self._pending = [[] for _ in self._conns]
+        self._dealt = {True: 0, False: 0}
+        return answers, tuple(work)
+
+    def plan(self, jobs: Sequence[MotionJob]) -> tuple[list[SkillResult], tuple[Work, ...]]:
+        """Plans ``jobs`` in the workers; the results in their order, and each worker's work."""
+        tickets = [self.send(job) for job in jobs]
+        answers, work = self.gather()
+        return [answers[t] for t in tickets], work
+
+    def _call(self, worker: int, what: str, message: object = None) -> Any:
+        conn = self._conns[worker]
+        try:
+            if what == "send":
+                conn.send(message)
+                return None
+            return conn.recv()
+        except (EOFError, OSError) as e:
+            code = self._procs[worker].exitcode
+            raise MmrfError(
+                f"Subtask Planner worker {worker} stopped (exit code {code}): {e!r}; "
+                "run with --workers 0 to plan in this process"
+            ) from None
 
     def close(self) -> None:
         """Stops the workers."""
@@ -112,19 +153,6 @@ class PlannerPool(Closing):
             if proc.is_alive():
                 proc.terminate()
         self._conns, self._procs = [], []
-
-
-def deal(jobs: Sequence[MotionJob], workers: int) -> list[list[int]]:
-    """Indices of ``jobs`` for each worker: transits dealt in turn, then the rest, so that
-    the costly searches spread evenly and the same subtask goes to the same worker."""
-    shares: list[list[int]] = [[] for _ in range(workers)]
-    transits = [i for i, j in enumerate(jobs) if skill_of(j.subtask).transit]
-    others = [i for i, j in enumerate(jobs) if not skill_of(j.subtask).transit]
-    for k, i in enumerate(transits + others):
-        shares[k % workers].append(i)
-    for share in shares:
-        share.sort()
-    return shares
 
 
 def anytime(
@@ -154,11 +182,12 @@ def _serve(conn: Connection, scenario: Scenario, seed: int, planner: str, budget
     atexit.register(lambda: skills.__dict__.clear())
     while True:
         try:
-            jobs = conn.recv()
+            message = conn.recv()
         except EOFError:
             return
-        if jobs is None:
+        if message is None:
             return
+        ticket, job = message
         before = skills.meter.total
-        planned = [skills.motion(*job) for job in jobs]
-        conn.send((planned, skills.meter.total - before))
+        result = skills.motion(*job)
+        conn.send((ticket, result, skills.meter.total - before))

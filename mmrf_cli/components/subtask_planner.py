@@ -35,6 +35,7 @@ from mmrf_cli.errors import MmrfError
 from mmrf_cli.motion.motion_planner import MotionPlanner
 from mmrf_cli.sim.planning_world import PlanningWorld
 from mmrf_cli.skills.binding import Binder, BindFailure, Binding
+from mmrf_cli.skills.skill_result import Target
 from mmrf_cli.skills.skill_set import Skills
 from mmrf_cli.skills.work import Work
 
@@ -243,32 +244,33 @@ class SubtaskPlanner(Closing):
     def _bind_parallel(
         self, chain: tuple[Subtask, ...], current: PlanState, deadline: float
     ) -> tuple[Binding | BindFailure, tuple[Work, ...]]:
-        """Targets here, in order; the motions not kept in the workers, all at once."""
-        assert self._pool is not None
-        targets = self.binder.bind(chain, current, chain, deadline, motions=False)
+        """Targets here, in order; each motion not kept sent to a worker the moment its
+        target is known; every answer gathered at the end."""
+        pool = self._pool
+        assert pool is not None
+        tickets: dict[int, int] = {}
+
+        def start_motion(i: int, st: Subtask, start: PlanState, target: Target) -> None:
+            tickets[i] = pool.send(MotionJob(st, start, target, chain[i].motion))
+
+        targets = self.binder.bind(
+            chain, current, chain, deadline, motions=False, on_target=start_motion
+        )
+        answers, work = pool.gather()
         if isinstance(targets, BindFailure):
-            return targets, ()
-        starts = [current, *(st.end for st in targets.plan[:-1])]
-        todo = [i for i, kept in enumerate(targets.kept) if not kept]
-        jobs = []
-        for i in todo:
-            target = targets.targets[i]
-            assert target is not None and starts[i] is not None
-            jobs.append(MotionJob(targets.plan[i], starts[i], target, chain[i].motion))
-        results, work = self._pool.plan(jobs) if jobs else ([], ())
+            return targets, work
         out = list(targets.plan)
-        for i, result in zip(todo, results, strict=True):
+        todo = [i for i, kept in enumerate(targets.kept) if not kept]
+        for i in todo:
+            result = answers[tickets[i]]  # the last one sent for i: its params are final
             if not result:
+                prefix = tuple(out[:i])
                 failure = BindFailure(
-                    i,
-                    result.reason,
-                    result.obstructing,
-                    status=result.status,
-                    prefix=tuple(out[:i]),
+                    i, result.reason, result.obstructing, status=result.status, prefix=prefix
                 )
                 return failure, work
             out[i] = replace(out[i], motion=result.motion)
-        reused = sum(targets.kept) + sum(r.reused for r in results)
+        reused = sum(targets.kept) + sum(answers[tickets[i]].reused for i in todo)
         binding = Binding(tuple(out), targets.targets, targets.reused_params, reused, targets.kept)
         return binding, work
 

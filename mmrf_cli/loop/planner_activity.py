@@ -22,7 +22,7 @@ from typing import NamedTuple
 from mmrf_cli.components.subtask_planner import CycleResult, SubtaskPlanner
 from mmrf_cli.core.subtask import PlanState, Subtask, SubtaskRef
 from mmrf_cli.loop.clock import ThinkingClock
-from mmrf_cli.skills.binding import SAME_Q
+from mmrf_cli.skills.verdict_reuse import SAME_Q
 from mmrf_cli.skills.work import Work
 
 

@@ -11,19 +11,20 @@ chain at its first user. Blocks found in the way are reported only once no sampl
 from __future__ import annotations
 
 import time
-from collections.abc import Iterator, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING
 
 import numpy as np
 
 from mmrf_cli.core.geometry import gripper_yaw
-from mmrf_cli.core.subtask import Motion, PlanState, Subtask, SubtaskParams
+from mmrf_cli.core.subtask import PlanState, Subtask, SubtaskParams
 from mmrf_cli.errors import MmrfError
 from mmrf_cli.skills.registry import skill_of
 from mmrf_cli.skills.samplers import grasps, placements
 from mmrf_cli.skills.skill_result import SkillStatus, Target
 from mmrf_cli.skills.skill_set import Skills
+from mmrf_cli.skills.verdict_reuse import moved_start, pose_tolerance, standing
 from mmrf_cli.skills.work import Work
 
 if TYPE_CHECKING:
@@ -31,30 +32,9 @@ if TYPE_CHECKING:
 
 #: Subtask plannings of one chain at most before it is given up.
 MAX_BINDINGS = 60
-#: A block within this of where a verdict saw it leaves the verdict standing, without noise
-#: [m]: a pick or place is aimed at its block's live pose when it runs, and a placed block
-#: settles a millimetre or two away from where the plan put it.
-SAME_POSE = 0.003
-#: With sensor noise of std s, the same for 4.5 * sqrt(2) * s: two measurements of a block
-#: that did not move differ by more than that once in 4000 times.
-NOISE_MARGIN = 4.5 * 2**0.5
-#: The arm within this of a verdict's start leaves it standing [rad]: the Robot Controller
-#: ends a subtask this close to its target (REACH_TOLERANCE) and starts the next from there.
-SAME_Q = 0.01
-
-
-#: Clearance kept between a moved block and what a kept motion sweeps [m].
-CLEARANCE = 0.005
-#: Half the diagonal of a cube per unit of its side: the half-size of its box at any turn.
-_HALF_DIAGONAL = 3**0.5 / 2
-
-
-def pose_tolerance(scenario: Scenario) -> float:
-    """How far [m] a block may be from where a verdict saw it for the verdict to stand."""
-    return max(SAME_POSE, NOISE_MARGIN * scenario.sensing.position_noise)
-
-
 _Key = tuple[str, int]
+#: Called with (index, subtask with its params, start state, target) once a target is known.
+TargetHook = Callable[[int, Subtask, PlanState, Target], None]
 
 
 @dataclass(frozen=True, eq=False)
@@ -123,6 +103,7 @@ class Binder:
         deadline: float,
         *,
         motions: bool = True,
+        on_target: TargetHook | None = None,
     ) -> Binding | BindFailure:
         """Binds ``chain`` from ``start``.
 
@@ -133,6 +114,10 @@ class Binder:
             deadline: ``time.perf_counter()`` value to give up at.
             motions: plan the motions too; False gives targets and end states only (the
                 motions may then be planned apart, e.g. in parallel).
+            on_target: with ``motions=False``, called as ``on_target(i, subtask, start,
+                target)`` the moment subtask i's target is known (params bound), so that its
+                motion can be started at once; i comes again if a resampled param restarts
+                the chain before it.
 
         Returns:
             The binding, or the first subtask that could not be bound and why.
@@ -140,7 +125,7 @@ class Binder:
         if len(priors) != len(chain):
             raise MmrfError(f"{len(priors)} priors for {len(chain)} subtasks")
         out: list[Subtask] = []
-        bound = self._bind(chain, start, priors, deadline, motions, out)
+        bound = self._bind(chain, start, priors, deadline, motions, out, on_target)
         if isinstance(bound, BindFailure):
             return replace(bound, prefix=tuple(out[: bound.index]))
         return bound
@@ -153,6 +138,7 @@ class Binder:
         deadline: float,
         motions: bool,
         out: list[Subtask],
+        on_target: TargetHook | None,
     ) -> Binding | BindFailure:
         groups = _param_groups(chain)
         values: dict[_Key, object] = {}
@@ -188,11 +174,11 @@ class Binder:
                 placement=values[pkey] if pkey else None,  # type: ignore[arg-type]
             )
             st = replace(st, params=params)
-            moved = self._stands(prior, params, state)
+            moved = standing(self.scenario, self.same_pose, prior, params, state)
             if moved is not None:
                 assert prior is not None and prior.end is not None
                 self.skills.meter.add("kept")
-                motion, end = _moved_start(prior, state)
+                motion, end = moved_start(prior, state)
                 if moved:  # the subtask leaves them where they are now
                     end = replace(end, poses={**end.poses, **{n: state.poses[n] for n in moved}})
                 out[i:] = [replace(st, motion=motion, end=end, start=prior.start)]
@@ -210,6 +196,8 @@ class Binder:
                 result = self.skills.motion(st, state, target, prior.motion if prior else None)
             else:
                 result = None
+                if on_target is not None:
+                    on_target(i, st, state, target)
             if result is None or result:
                 assert isinstance(target, Target)
                 motion = result.motion if result is not None else None
@@ -224,6 +212,13 @@ class Binder:
             key = pkey if pkey is not None else gkey
             if result.status is SkillStatus.OBSTRUCTED and key is not None:
                 in_way.setdefault(key, set()).update(result.obstructing)
+                covered = self._covered(st, state, result.obstructing)
+                if covered:
+                    # Every grasp is top-down and a block surface one block wide: no other
+                    # sample gets past a block standing on top.
+                    top, below = covered
+                    reason = f"{st}: {top} stands on {below}, in the way of every sample"
+                    return BindFailure(i, reason, (top,), below, result.status)
             if key is not None:
                 values[key] = next(samplers[key], None)
             if key is None or values[key] is None:
@@ -244,50 +239,6 @@ class Binder:
             tuple(progress),
         )
 
-    def _stands(
-        self, prior: Subtask | None, params: SubtaskParams, state: PlanState
-    ) -> frozenset[str] | None:
-        """The blocks that moved if ``prior``'s verdict stands from ``state``, else None.
-
-        It stands when it was verified with these params from a start that ``state`` differs
-        from only within the tolerances, but for blocks that are neither the subtask's own nor
-        its surface and that now lie clear of everything its motion sweeps.
-        """
-        if (
-            prior is None
-            or prior.start is None
-            or prior.motion is None
-            or prior.end is None
-            or prior.params != params
-        ):
-            return None
-        start = prior.start
-        if start.same_as(state, self.same_pose, SAME_Q):
-            return frozenset()
-        moved = frozenset(
-            n
-            for n in state.poses
-            if n in start.poses
-            and not start.moved(n, state.poses[n]).same_as(start, self.same_pose, np.inf)
-        )
-        if not moved or moved & set(prior.args):
-            return None
-        if not start.moved_many(state, moved).same_as(state, self.same_pose, SAME_Q):
-            return None  # something else changed too: the arm, the grasp
-        segments = prior.motion.segments
-        if any(seg.sweep is None for seg in segments):
-            return None
-        for n in moved:
-            half = self.scenario.block(n).size * _HALF_DIAGONAL + CLEARANCE
-            centre = np.asarray(state.poses[n][0], dtype=float)
-            lo, hi = centre - half, centre + half
-            for seg in segments:
-                boxes = seg.sweep
-                assert boxes is not None
-                if np.any(np.all((boxes[:, 0] <= hi) & (boxes[:, 1] >= lo), axis=1)):
-                    return None
-        return moved
-
     def _sampler(self, kind: str, st: Subtask, state: PlanState, prior: object) -> Iterator[object]:
         block = st.args[0]
         if kind == "grasp":
@@ -302,6 +253,28 @@ class Binder:
         if prior is None:
             return fresh
         return _chain_first(prior, fresh)
+
+    def _covered(
+        self, st: Subtask, state: PlanState, obstructing: tuple[str, ...]
+    ) -> tuple[str, str] | None:
+        """(top, below) when a block in the way stands on the block ``st`` grasps (a pick)
+        or on the block it places on (a place), else None."""
+        skill = skill_of(st)
+        if skill.grasps:
+            below = st.args[0]
+        elif skill.releases and st.args[-1] in state.poses:
+            below = st.args[-1]
+        else:
+            return None
+        under = state.poses[below][0]
+        for top in obstructing:
+            if (
+                top in state.poses
+                and top not in st.args
+                and _stands_on(self.scenario, state.poses[top][0], under, top, below)
+            ):
+                return top, below
+        return None
 
     def _in_way(self, st: Subtask, state: PlanState, kind: str) -> tuple[tuple[str, ...], str]:
         """Blocks standing on a placement's surface when no placement fits there."""
@@ -360,31 +333,6 @@ def _param_groups(chain: Sequence[Subtask]) -> list[tuple[_Key | None, _Key | No
                 pkey = ("placement", i)
         out.append((gkey, pkey))
     return out
-
-
-def _moved_start(prior: Subtask, state: PlanState) -> tuple[Motion | None, PlanState]:
-    """A kept verdict's motion and end state from ``state``, whose arm is within SAME_Q of
-    where it was verified from: its motion starts (and, returning along its descent, ends)
-    exactly at ``state.q``, so the chain stays continuous."""
-    assert prior.start is not None and prior.end is not None
-    q0 = np.asarray(prior.start.q, dtype=float)
-    q = np.asarray(state.q, dtype=float)
-    returns = np.allclose(prior.end.q, q0, atol=1e-9)
-    end = replace(prior.end, q=state.q) if returns else prior.end
-    if prior.motion is None:
-        return None, end
-    if np.array_equal(q, q0):
-        return prior.motion, end
-    # A moved end invalidates the boxes of what the segment sweeps; they are made again.
-    segments = list(prior.motion.segments)
-    first = np.array(segments[0].path, dtype=float)
-    first[0] = q
-    segments[0] = replace(segments[0], path=first, sweep=None)
-    if returns:
-        last = np.array(segments[-1].path, dtype=float)
-        last[-1] = q
-        segments[-1] = replace(segments[-1], path=last, sweep=None)
-    return Motion(tuple(segments), prior.motion.planning_time), end
 
 
 def _chain_first(first: object, rest: Iterator[object]) -> Iterator[object]:

@@ -1,0 +1,111 @@
+"""When a subtask's last verdict still stands (the Subtask Planner's incremental
+verification): the tolerances within which a start state counts as the same, and the test that
+lets a verdict stand when blocks moved clear of everything its motion sweeps.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from mmrf_cli.core.subtask import Motion, PlanState, Subtask, SubtaskParams
+
+if TYPE_CHECKING:
+    from mmrf_cli.scenario import Scenario
+
+#: A block within this of where a verdict saw it leaves the verdict standing, without noise
+#: [m]: a pick or place is aimed at its block's live pose when it runs, and a placed block
+#: settles a millimetre or two away from where the plan put it.
+SAME_POSE = 0.003
+#: With sensor noise of std s, the same for 4.5 * sqrt(2) * s: two measurements of a block
+#: that did not move differ by more than that once in 4000 times.
+NOISE_MARGIN = 4.5 * 2**0.5
+#: The arm within this of a verdict's start leaves it standing [rad]: the Robot Controller
+#: ends a subtask this close to its target (REACH_TOLERANCE) and starts the next from there.
+SAME_Q = 0.01
+
+
+#: Clearance kept between a moved block and what a kept motion sweeps [m].
+CLEARANCE = 0.005
+#: Half the diagonal of a cube per unit of its side: the half-size of its box at any turn.
+_HALF_DIAGONAL = 3**0.5 / 2
+
+
+def pose_tolerance(scenario: Scenario) -> float:
+    """How far [m] a block may be from where a verdict saw it for the verdict to stand."""
+    return max(SAME_POSE, NOISE_MARGIN * scenario.sensing.position_noise)
+
+
+def standing(
+    scenario: Scenario,
+    same_pose: float,
+    prior: Subtask | None,
+    params: SubtaskParams,
+    state: PlanState,
+) -> frozenset[str] | None:
+    """The blocks that moved if ``prior``'s verdict stands from ``state``, else None.
+
+    It stands when it was verified with these params from a start that ``state`` differs
+    from only within the tolerances, but for blocks that are neither the subtask's own nor
+    its surface and that now lie clear of everything its motion sweeps.
+    """
+    if (
+        prior is None
+        or prior.start is None
+        or prior.motion is None
+        or prior.end is None
+        or prior.params != params
+    ):
+        return None
+    start = prior.start
+    if start.same_as(state, same_pose, SAME_Q):
+        return frozenset()
+    moved = frozenset(
+        n
+        for n in state.poses
+        if n in start.poses and not start.moved(n, state.poses[n]).same_as(start, same_pose, np.inf)
+    )
+    if not moved or moved & set(prior.args):
+        return None
+    if not start.moved_many(state, moved).same_as(state, same_pose, SAME_Q):
+        return None  # something else changed too: the arm, the grasp
+    segments = prior.motion.segments
+    if any(seg.sweep is None for seg in segments):
+        return None
+    for n in moved:
+        half = scenario.block(n).size * _HALF_DIAGONAL + CLEARANCE
+        centre = np.asarray(state.poses[n][0], dtype=float)
+        lo, hi = centre - half, centre + half
+        for seg in segments:
+            boxes = seg.sweep
+            assert boxes is not None
+            if np.any(np.all((boxes[:, 0] <= hi) & (boxes[:, 1] >= lo), axis=1)):
+                return None
+    return moved
+
+
+def moved_start(prior: Subtask, state: PlanState) -> tuple[Motion | None, PlanState]:
+    """A kept verdict's motion and end state from ``state``, whose arm is within SAME_Q of
+    where it was verified from: its motion starts (and, returning along its descent, ends)
+    exactly at ``state.q``, so the chain stays continuous."""
+    assert prior.start is not None and prior.end is not None
+    q0 = np.asarray(prior.start.q, dtype=float)
+    q = np.asarray(state.q, dtype=float)
+    returns = np.allclose(prior.end.q, q0, atol=1e-9)
+    end = replace(prior.end, q=state.q) if returns else prior.end
+    if prior.motion is None:
+        return None, end
+    if np.array_equal(q, q0):
+        return prior.motion, end
+    # A moved end invalidates the boxes of what the segment sweeps; they are made again.
+    segments = list(prior.motion.segments)
+    first = np.array(segments[0].path, dtype=float)
+    first[0] = q
+    segments[0] = replace(segments[0], path=first, sweep=None)
+    if returns:
+        last = np.array(segments[-1].path, dtype=float)
+        last[-1] = q
+        segments[-1] = replace(segments[-1], path=last, sweep=None)
+    return Motion(tuple(segments), prior.motion.planning_time), end

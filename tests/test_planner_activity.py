@@ -109,24 +109,8 @@ def episode(scenario, framework: str, scale: float = SCALE):
     return Episode(scenario, framework=framework, clock=clock).run()
 
 
-#: Where the target is missed, and why (docs/results.md): MMRF's look-ahead tries every grasp
-#: of red under purple before it calls the plan infeasible, the robot waiting; RLDS meets
-#: pick red only later, and tries fewer samples since it plans that subtask alone.
-MISSED = {
-    "rearrange_heavy": "MMRF's exhaustive first verdict on pick red costs more than RLDS saves"
-}
-
-
 @pytest.mark.slow
-@pytest.mark.parametrize(
-    "name",
-    [
-        pytest.param(n, marks=pytest.mark.xfail(reason=MISSED[n], strict=True))
-        if n in MISSED
-        else n
-        for n in PAPER
-    ],
-)
+@pytest.mark.parametrize("name", PAPER)
 def test_on_a_slow_computer_mmrf_pauses_no_longer_than_rlds(name):
     scenario = load_scenario(SCENARIOS / f"{name}.yaml")
     rlds, mmrf = episode(scenario, "rlds"), episode(scenario, "mmrf")

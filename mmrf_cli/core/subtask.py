@@ -135,7 +135,7 @@ class PlanState:
             for n in self.poses
         )
 
-    def same_as(self, other: PlanState, pose: float, q: float, turn: float = 0.02) -> bool:
+    def same_as(self, other: PlanState, pose: float, q: float, turn: float) -> bool:
         """Whether ``other`` is this state up to small differences: the same held block and
         grasp, the arm within ``q`` [rad] in every joint, every block within ``pose`` [m]
         and turned by less than ``turn`` [rad]."""

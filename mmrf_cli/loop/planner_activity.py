@@ -22,7 +22,7 @@ from typing import NamedTuple
 from mmrf_cli.components.subtask_planner import CycleResult, SubtaskPlanner
 from mmrf_cli.core.subtask import PlanState, Subtask, SubtaskRef
 from mmrf_cli.loop.clock import ThinkingClock
-from mmrf_cli.skills.verdict_reuse import SAME_Q
+from mmrf_cli.skills.verdict_reuse import SAME_Q, SAME_TURN
 from mmrf_cli.skills.work import Work
 
 
@@ -215,4 +215,4 @@ class PlannerActivity:
         return verdict.refs == refs and self._holds(verdict.start, wanted.start)
 
     def _holds(self, verified_from: PlanState, now: PlanState) -> bool:
-        return verified_from.same_as(now, self.same_pose, SAME_Q)
+        return verified_from.same_as(now, self.same_pose, SAME_Q, SAME_TURN)

@@ -25,6 +25,9 @@ NOISE_MARGIN = 4.5 * 2**0.5
 #: The arm within this of a verdict's start leaves it standing [rad]: the Robot Controller
 #: ends a subtask this close to its target (REACH_TOLERANCE) and starts the next from there.
 SAME_Q = 0.01
+#: A block turned by less than this leaves a verdict standing [rad]: a 5 cm cube's corners then
+#: move by 2 mm at most, within SAME_POSE (a held block turns that much in the gripper).
+SAME_TURN = 0.05
 
 
 #: Clearance kept between a moved block and what a kept motion sweeps [m].
@@ -60,16 +63,12 @@ def standing(
     ):
         return None
     start = prior.start
-    if start.same_as(state, same_pose, SAME_Q):
+    if start.same_as(state, same_pose, SAME_Q, SAME_TURN):
         return frozenset()
-    moved = frozenset(
-        n
-        for n in state.poses
-        if n in start.poses and not start.moved(n, state.poses[n]).same_as(start, same_pose, np.inf)
-    )
+    moved = _moved(start, state, same_pose)
     if not moved or moved & set(prior.args):
         return None
-    if not start.moved_many(state, moved).same_as(state, same_pose, SAME_Q):
+    if not start.moved_many(state, moved).same_as(state, same_pose, SAME_Q, SAME_TURN):
         return None  # something else changed too: the arm, the grasp
     segments = prior.motion.segments
     if any(seg.sweep is None for seg in segments):
@@ -109,3 +108,13 @@ def moved_start(prior: Subtask, state: PlanState) -> tuple[Motion | None, PlanSt
         last[-1] = q
         segments[-1] = replace(segments[-1], path=last, sweep=None)
     return Motion(tuple(segments), prior.motion.planning_time), end
+
+
+def _moved(start: PlanState, state: PlanState, same_pose: float) -> frozenset[str]:
+    """The blocks ``state`` has beyond the tolerances of where ``start`` has them."""
+    out = set()
+    for n, pose in state.poses.items():
+        alone = start.moved(n, pose) if n in start.poses else None
+        if alone is not None and not alone.same_as(start, same_pose, np.inf, SAME_TURN):
+            out.add(n)
+    return frozenset(out)

@@ -298,12 +298,11 @@ class Episode:
             self.activity.want(rest, self._expected_end(subtask), self.t)
         self._meter_sample()
         while True:
-            fired = False
-            for ev in self.timeline.due(self.t):
+            due = self.timeline.due(self.t)
+            for ev in due:
                 self._interfere(ev.do)
-                fired = True
             if beside:
-                if fired:  # the planner takes the scene as measured now
+                if due:  # the planner takes the scene as measured now
                     self.activity.want(rest, self._expected_end(subtask), self.t)
                 else:
                     self.activity.poll(self.t)

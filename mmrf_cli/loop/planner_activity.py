@@ -173,22 +173,29 @@ class PlannerActivity:
                 begin = max(begin, done.ready + self.recheck)  # type: ignore[union-attr]
             chain = tuple(self.memory.get(st.ref, st) for st in wanted.actual)
             result = self.planner.cycle(chain, wanted.start)
-            return self._verdict(result, wanted, begin, improved=False)
+            refs = tuple(st.ref for st in wanted.actual)
+            return self._verdict(result, refs, wanted.start, begin, improved=False)
         if done is not None and self.planner.can_improve(done.result):
             # One subtask at a time, so that newer input waits one small step at most.
             better = self.planner.improve(done.result, shorten=self.optimize, subtasks=1)
-            return self._verdict(better, wanted, begin, improved=True)
+            # Still the verdict from where it was verified: only the paths improve.
+            return self._verdict(better, done.refs, done.start, begin, improved=True)
         return None
 
-    def _verdict(self, result: CycleResult, wanted: _Input, begin: float, *, improved: bool):
+    def _verdict(
+        self,
+        result: CycleResult,
+        refs: tuple[SubtaskRef, ...],
+        start: PlanState,
+        begin: float,
+        *,
+        improved: bool,
+    ) -> Verdict:
         price = self._count(result)
         first = price
         if result.progress:
             first = min(price, self.clock.work(result.progress[0]))
-        refs = tuple(st.ref for st in wanted.actual)
-        return Verdict(
-            result, refs, wanted.start, begin, begin + price, begin + first, improved=improved
-        )
+        return Verdict(result, refs, start, begin, begin + price, begin + first, improved)
 
     def _count(self, result: CycleResult) -> float:
         """Adds a cycle to the planner's record; its price [s]."""

@@ -26,7 +26,8 @@ import numpy as np
 from mmrf_cli.core.geometry import top_down_orientation
 from mmrf_cli.core.panda import HOME_Q
 from mmrf_cli.core.subtask import Grasp
-from mmrf_cli.motion.motion_planner import MotionPlanner, interpolate
+from mmrf_cli.motion.motion_planner import MotionPlanner
+from mmrf_cli.motion.path_sampling import interpolate
 from mmrf_cli.motion.planners import DEFAULT_PLANNER, PLANNERS
 from mmrf_cli.motion.trajectory import time_parameterize
 from mmrf_cli.scenario import Block

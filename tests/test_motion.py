@@ -22,12 +22,8 @@ from mmrf_cli.core.panda import HOME_Q, Q_UPPER
 from mmrf_cli.core.path import path_length
 from mmrf_cli.core.subtask import Grasp
 from mmrf_cli.errors import MmrfError, UnknownNameError
-from mmrf_cli.motion.motion_planner import (
-    MotionPlanner,
-    MotionStatus,
-    interpolate,
-    refinement_order,
-)
+from mmrf_cli.motion.motion_planner import MotionPlanner, MotionStatus
+from mmrf_cli.motion.path_sampling import interpolate, refinement_order
 from mmrf_cli.motion.planners import PLANNERS
 from mmrf_cli.scenario import COLORS, Block, Scenario
 from mmrf_cli.scenario.loader import load_scenario

@@ -31,6 +31,7 @@ import numpy as np
 from mmrf_cli.core.panda import Q_LOWER, Q_UPPER
 from mmrf_cli.core.path import path_length
 from mmrf_cli.errors import MmrfError, UnknownNameError
+from mmrf_cli.motion.path_sampling import interpolate, refinement_order, swept_boxes
 from mmrf_cli.motion.planners import DEFAULT_PLANNER, PLANNERS, PlannerSpec
 
 if TYPE_CHECKING:
@@ -43,12 +44,6 @@ RESOLUTION = 0.005  # [rad] largest joint step between checked configurations of
 SEARCH_RESOLUTION = 0.02  # [rad] the same during a search by a planner that is not anytime
 ROPE_DELTA = 0.25  # [rad] spacing of the states the rope shortcut tries to connect
 LIMIT_TOLERANCE = 1e-6  # [rad] outside the joint limits by at most this: clipped, not refused
-#: No point of the arm or of a held block is farther than this from a joint axis [m]: a turn
-#: of t rad in all moves any point by at most t times it.
-SWEEP_REACH = 1.2
-#: Largest joint step between the configurations a sweep is boxed at [rad]: the checks' own
-#: (coarser steps grow the boxes so much that they swallow the neighbouring blocks).
-SWEEP_RESOLUTION = RESOLUTION
 MIN_RETRY_TIME = 0.1  # [s] a search at the fine resolution gets at least this, over budget
 
 
@@ -89,32 +84,6 @@ class MotionResult(NamedTuple):
     def __bool__(self) -> bool:
         """Whether a path was found."""
         return self.status is MotionStatus.SOLVED
-
-
-def interpolate(path: PathLike, resolution: float) -> np.ndarray:
-    """(N, 7) configurations [rad] along a (K, 7) path's straight segments, for collision
-    checks: every waypoint, and segment (a, b) cut into n = ceil(max|b - a| / resolution)
-    equal steps (at least one), as :meth:`PlanningWorld.check_motion` cuts it."""
-    if not resolution > 0:
-        raise MmrfError(f"resolution must be > 0 rad, got {resolution}")
-    p = np.asarray(path, dtype=float)
-    if p.ndim != 2 or len(p) == 0:
-        raise MmrfError(f"a path must be a (K, 7) array with K >= 1, got shape {p.shape}")
-    d = np.diff(p, axis=0)
-    steps = np.maximum(1, np.ceil(np.abs(d).max(axis=1, initial=0.0) / resolution)).astype(int)
-    seg = np.repeat(np.arange(len(d)), steps)
-    i = np.arange(int(steps.sum())) - np.repeat(np.cumsum(steps) - steps, steps)
-    return np.vstack([p[seg] + d[seg] * (i / steps[seg])[:, None], p[-1:]])
-
-
-def refinement_order(n: int) -> np.ndarray:
-    """Indices 0..n-1 coarse to fine (0, then multiples of the largest power of two, ...):
-    checked so, dense configurations show an obstacle across a path after a few checks."""
-    i = np.arange(n)
-    low = i & -i  # largest power of two dividing i
-    if n:
-        low[0] = 1 << 62
-    return i[np.argsort(-low, kind="stable")]
 
 
 @functools.cache
@@ -229,14 +198,9 @@ class MotionPlanner:
 
     def sweep(self, path: PathLike, *, held: Grasp | None = None) -> np.ndarray:
         """Boxes that hold everything the arm (and ``held``) sweeps along a (K, 7) path [rad]:
-        (L, 2, 3) [m], one per link, each the union of that link's boxes at every
-        configuration :func:`interpolate` gives at SWEEP_RESOLUTION, grown by how far any point
-        of the arm can move between two of them (SWEEP_REACH per radian turned in all)."""
-        rows = interpolate(self._path(path), SWEEP_RESOLUTION)
-        boxes = np.stack([self.world.boxes(q, held) for q in rows])  # (N, L, 2, 3)
-        step = float(np.abs(np.diff(rows, axis=0)).sum(axis=1).max(initial=0.0))
-        grow = step * SWEEP_REACH
-        return np.stack([boxes[:, :, 0].min(axis=0) - grow, boxes[:, :, 1].max(axis=0) + grow], 1)
+        (L, 2, 3) [m], one per link (:func:`~mmrf_cli.motion.path_sampling.swept_boxes`, at
+        ``resolution``)."""
+        return swept_boxes(self.world, self._path(path), held, self.resolution)
 
     def shorten(
         self,

@@ -49,6 +49,13 @@ def test_round_trip_of_the_scenario_files(path: Path) -> None:
     assert parse_scenario(dump_scenario(again), s.source) == again
 
 
+#: What a scenario's texts may hold: no control characters, no unpaired surrogates.
+PRINTABLE_CHARS = st.characters(
+    blacklist_categories=("Cc", "Cs"), blacklist_characters="\ufffe\uffff"
+)
+PRINTABLE = st.text(alphabet=PRINTABLE_CHARS, min_size=1)
+
+
 @st.composite
 def _scenario_strategy(draw: st.DrawFn) -> Scenario:
     finite = {"allow_nan": False, "allow_infinity": False}
@@ -179,9 +186,9 @@ def _scenario_strategy(draw: st.DrawFn) -> Scenario:
     events = draw(st.lists(st.builds(Interference, trigger, st.one_of(actions)), max_size=4))
     source = draw(st.sampled_from([None, SCENARIOS / "generated.yaml"]))
     return Scenario(
-        name=draw(st.text(min_size=1).filter(str.strip)),
+        name=draw(PRINTABLE.filter(str.strip)),
         domain=draw(st.sampled_from([DEFAULT_DOMAIN, Path(__file__).resolve()])),
-        description=draw(st.text()),
+        description=draw(st.text(alphabet=PRINTABLE_CHARS)),
         seed=draw(st.integers(0, 2**40)),
         robot=Robot(base=table.center, speed=draw(st.floats(0.01, 1.0))),
         table=table,

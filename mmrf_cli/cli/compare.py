@@ -8,6 +8,7 @@ from pathlib import Path
 import click
 
 from mmrf_cli.cli.options import FRAMEWORK_NAMES, clock_option, seed_option
+from mmrf_cli.scenario.loader import MAX_COMPUTE, MIN_COMPUTE
 
 
 @click.command()
@@ -40,7 +41,7 @@ from mmrf_cli.cli.options import FRAMEWORK_NAMES, clock_option, seed_option
 @clock_option("each scenario's")
 @click.option(
     "--compute-scale",
-    type=click.FloatRange(min=0, min_open=True),
+    type=click.FloatRange(min=MIN_COMPUTE, max=MAX_COMPUTE),
     default=None,
     help="Factor on the price of thinking, to emulate a slower computer [default: each "
     "scenario's].",

@@ -50,6 +50,11 @@ TOP_KEYS = (
     "compute_scale",
 )
 ROBOT_KEYS = ("model", "base", "speed")
+#: The slowest arm: a fraction of the joint limits below this would take hours per subtask.
+MIN_SPEED = 0.01
+#: The range of ``compute_scale``: from a computer a thousand times faster to one ten
+#: thousand times slower (a planning call then costs minutes of simulated time).
+MIN_COMPUTE, MAX_COMPUTE = 1e-3, 1e4
 TABLE_KEYS = ("size", "center")
 LIMIT_KEYS = ("time", "scheduler_patience", "planner_patience")
 SENSING_KEYS = ("position_noise",)
@@ -160,7 +165,7 @@ class _ScenarioReader(Fields):
         clock = (
             self.choice(top["clock"], "clock", CLOCKS, "clock") if "clock" in top else "measured"
         )
-        compute_scale = self._number(top, "compute_scale", 1.0, gt=0)
+        compute_scale = self._number(top, "compute_scale", 1.0, ge=MIN_COMPUTE, le=MAX_COMPUTE)
         if self.findings:
             return None
         return Scenario(
@@ -252,7 +257,11 @@ class _ScenarioReader(Fields):
             else None
         )
         base = self.vector(spec["base"], "robot.base") if "base" in spec else None
-        speed = self.number(spec["speed"], "robot.speed", gt=0, le=1) if "speed" in spec else None
+        speed = (
+            self.number(spec["speed"], "robot.speed", ge=MIN_SPEED, le=1)
+            if "speed" in spec
+            else None
+        )
         robot = Robot(
             model=model or Robot.model, base=base or Robot.base, speed=speed or Robot.speed
         )  # type: ignore[arg-type]

@@ -21,6 +21,14 @@ from pathlib import Path
 import yaml
 
 from mmrf_cli.errors import Finding, did_you_mean
+from mmrf_cli.scenario.input_limits import (
+    MAX_DEPTH,
+    MAX_VALUES,
+    TooBig,
+    text_finding,
+    too_deep,
+    unprintable,
+)
 
 _BOOL = "tag:yaml.org,2002:bool"
 _FLOAT = "tag:yaml.org,2002:float"
@@ -95,22 +103,30 @@ def read_yaml(text: str, path: Path | None = None) -> YamlDocument:
     Returns:
         The document; its findings carry the syntax error, duplicate keys and unsupported tags.
     """
+    bad = text_finding(text, path)
+    if bad is not None:
+        return YamlDocument(None, {}, (bad,), syntax_ok=False)
     loader = _Loader(text)
     try:
         root = loader.get_single_node()
     except yaml.MarkedYAMLError as exc:
         return YamlDocument(None, {}, (_syntax_finding(exc, path),), syntax_ok=False)
-    except yaml.YAMLError as exc:  # ReaderError: a character YAML does not allow
+    except yaml.YAMLError as exc:
         line = text.count("\n", 0, getattr(exc, "position", 0)) + 1
         finding = Finding(path, line, "", f"not valid YAML: {exc}", code="yaml-syntax")
         return YamlDocument(None, {}, (finding,), syntax_ok=False)
+    except RecursionError:
+        return YamlDocument(None, {}, (too_deep(path, 1),), syntax_ok=False)
     finally:
         loader.dispose()
     if root is None:
         return YamlDocument(None, {"": 1}, ())
     walker = _Walker(loader, path)
     walker.lines[""] = root.start_mark.line + 1
-    data = walker.walk(root, "")
+    try:
+        data = walker.walk(root, "")
+    except TooBig as exc:
+        return YamlDocument(None, {}, (exc.finding,), syntax_ok=False)
     return YamlDocument(data, walker.lines, tuple(walker.findings))
 
 
@@ -134,11 +150,23 @@ class _Walker:
         self.lines: dict[str, int] = {}
         self.findings: list[Finding] = []
         self._active: set[int] = set()  # nodes being walked, to catch recursive aliases
+        self._values = 0  # values walked, aliases expanded
 
     def error(self, node: yaml.Node, key: str, message: str, code: str) -> None:
         self.findings.append(Finding(self.path, node.start_mark.line + 1, key, message, code=code))
 
-    def walk(self, node: yaml.Node, key: str) -> object:
+    def walk(self, node: yaml.Node, key: str, depth: int = 0) -> object:
+        self._values += 1
+        if self._values > MAX_VALUES:
+            message = (
+                f"the file expands to more than {MAX_VALUES:,} values (aliases expanded); "
+                "write the scenario out without aliases that repeat aliases"
+            )
+            raise TooBig(
+                Finding(self.path, node.start_mark.line + 1, key, message, code="too-large")
+            )
+        if depth > MAX_DEPTH:
+            raise TooBig(too_deep(self.path, node.start_mark.line + 1))
         if id(node) in self._active:
             self.error(
                 node, key, "an alias refers to a node containing it; expand it", "yaml-alias"
@@ -147,29 +175,34 @@ class _Walker:
         self._active.add(id(node))
         try:
             if isinstance(node, yaml.MappingNode):
-                return self._mapping(node, key)
+                return self._mapping(node, key, depth)
             if isinstance(node, yaml.SequenceNode):
                 items = []
                 for i, item in enumerate(node.value):
                     self.lines[f"{key}[{i}]"] = item.start_mark.line + 1
-                    items.append(self.walk(item, f"{key}[{i}]"))
+                    items.append(self.walk(item, f"{key}[{i}]", depth + 1))
                 return items
             try:
-                return self.loader.construct_object(node, deep=True)
+                value = self.loader.construct_object(node, deep=True)
             except yaml.YAMLError:
                 self.error(
                     node, key, f"unsupported YAML tag {node.tag}; write a plain value", "yaml-tag"
                 )
                 return None
+            problem = unprintable(value)
+            if problem:
+                self.error(node, key, problem, "yaml-character")
+                return None
+            return value
         finally:
             self._active.discard(id(node))
 
-    def _mapping(self, node: yaml.MappingNode, key: str) -> dict[str, object]:
+    def _mapping(self, node: yaml.MappingNode, key: str, depth: int) -> dict[str, object]:
         out: dict[str, object] = {}
         merged: dict[str, object] = {}
         for knode, vnode in node.value:
             if knode.tag == _MERGE:
-                merged.update(self._merge(vnode, key))
+                merged.update(self._merge(vnode, key, depth))
                 continue
             if not isinstance(knode, yaml.ScalarNode):
                 self.error(
@@ -189,12 +222,12 @@ class _Walker:
                 )
                 continue
             self.lines[sub] = line
-            out[name] = self.walk(vnode, sub)
+            out[name] = self.walk(vnode, sub, depth + 1)
         for name, value in merged.items():
             out.setdefault(name, value)
         return out
 
-    def _merge(self, node: yaml.Node, key: str) -> dict[str, object]:
+    def _merge(self, node: yaml.Node, key: str, depth: int) -> dict[str, object]:
         """Entries of a ``<<: *anchor`` merge; keys written in the mapping itself win."""
         sources = node.value if isinstance(node, yaml.SequenceNode) else [node]
         merged: dict[str, object] = {}
@@ -202,7 +235,7 @@ class _Walker:
             if not isinstance(source, yaml.MappingNode):
                 self.error(node, key, "'<<' merges a mapping or a list of mappings", "yaml-merge")
                 continue
-            for name, value in self._mapping(source, key).items():
+            for name, value in self._mapping(source, key, depth).items():
                 merged.setdefault(name, value)
         return merged
 
@@ -305,10 +338,16 @@ class Fields:
     ) -> float | None:
         """A finite number within the given bounds (``gt``: >, ``ge``: >=, ``le``: <=)."""
         want = range_text(gt, ge, le)
-        if not is_number(value) or not math.isfinite(float(value)):  # type: ignore[arg-type]
+        if not is_number(value):
             self.error(key, f"expected {want}, got {describe(value)}", "type")
             return None
-        number = float(value)  # type: ignore[arg-type]
+        try:
+            number = float(value)  # type: ignore[arg-type]
+        except OverflowError:  # an int beyond any float
+            number = math.inf
+        if not math.isfinite(number):
+            self.error(key, f"expected {want}, got a number too large to use", "range")
+            return None
         low_bad = (gt is not None and number <= gt) or (ge is not None and number < ge)
         if low_bad or (le is not None and number > le):
             self.error(key, f"expected {want}, got {value!r}", "range")

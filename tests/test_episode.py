@@ -147,3 +147,26 @@ def test_the_time_limit_ends_a_run_with_the_reason():
     assert not result.success and result.completion_time is None
     assert result.failure_reason.startswith("time limit of 3 s reached")
     assert result.executed  # it was working when time ran out
+
+
+OFF_THE_TABLE = """\
+name: off_the_table
+blocks:
+  a: {position: [0.45, 0.0]}
+  b: {position: [0.45, 0.15]}
+goal: [on a b]
+interference:
+  - when: start
+    do: {displace: a, by: [-1.0, 0.0]}
+limits: {time: 60}
+"""
+
+
+def test_a_block_pushed_off_the_table_fails_the_run_at_once_naming_it():
+    from mmrf_cli.scenario.loader import parse_scenario
+
+    scenario = parse_scenario(OFF_THE_TABLE, SCENARIOS / "off_the_table.yaml")
+    result = Episode(scenario, clock=ThinkingClock(Clock.MODEL)).run()
+    assert not result.success
+    assert result.failure_reason.startswith("a left the table")
+    assert result.events[-1].t < 2.0 and result.subtasks_executed == 0

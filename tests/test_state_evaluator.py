@@ -290,3 +290,19 @@ def test_vectorized_rules_match_pairwise_definition(blocks, grip, width):
     assert got == expected
     # hand-empty and holding exclude each other
     assert (Fact("hand-empty") in got) != any(f.predicate == "holding" for f in got)
+
+
+def test_a_block_off_the_table_or_through_it_is_lost_unless_held():
+    from mmrf_cli.components.state_evaluator import lost_block
+    from mmrf_cli.core.subtask import Grasp, PlanState
+    from mmrf_cli.scenario import Table
+
+    table = Table(size=(1.0, 1.0), center=(0.5, 0.0))
+    up = (0.0, 0.0, 0.0, 1.0)
+    on_it = PlanState({"a": ((0.5, 0.0, 0.025), up), "b": ((0.6, 0.1, 0.025), up)}, (0.0,) * 7)
+    assert lost_block(table, on_it) == ""
+    off = on_it.moved("a", ((-0.2, 0.0, -0.3), up))
+    assert lost_block(table, off).startswith("a left the table")
+    assert lost_block(table, on_it.moved("b", ((0.6, 0.1, -0.2), up))).startswith("b left")
+    held = PlanState(off.poses, off.q, Grasp("a", (0.0, 0.0, 0.0), up))
+    assert lost_block(table, held) == ""  # carried beyond the edge: still in the gripper

@@ -23,14 +23,21 @@ from __future__ import annotations
 
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from mmrf_cli.core.predicates import PREDICATE_SIGNATURES, Fact, normalize_predicate
 from mmrf_cli.core.state import NumericState
+from mmrf_cli.core.subtask import PlanState
 from mmrf_cli.errors import MmrfError, UnknownNameError
 
+if TYPE_CHECKING:
+    from mmrf_cli.scenario import Table
+
 LogicState = frozenset[Fact]
+#: A block this far below the table top has gone through it or off it [m].
+LOST_DEPTH = 0.05
 
 
 @dataclass(frozen=True)
@@ -218,3 +225,13 @@ class _Masks:
 def goal_reached(goal: Iterable[Fact], logic: LogicState) -> bool:
     """Whether every goal fact is in ``logic`` (predicate names compared canonically)."""
     return all(Fact(normalize_predicate(f.predicate), f.args) in logic for f in goal)
+
+
+def lost_block(table: Table, state: PlanState) -> str:
+    """Why no plan can reach some block any more, or "": it is not in the gripper and off the
+    table top (outside its footprint, or fallen below it)."""
+    held = state.held.block if state.held is not None else None
+    for name, ((x, y, z), _) in state.poses.items():
+        if name != held and (not table.contains(x, y) or z < -LOST_DEPTH):
+            return f"{name} left the table, to ({x:.2f}, {y:.2f}, {z:.2f}) m: no plan can reach it"
+    return ""

@@ -1,16 +1,13 @@
 """An episode: the MMRF loop on one simulated clock (paper, Section III; docs/architecture.md).
 
-Physics steps at 240 Hz. Thinking costs simulated time (:mod:`mmrf_cli.loop.clock`): while the
-loop blocks on planning, the robot holds still and the world, interference included, goes
-on. The Subtask Planner is an activity of its own (:mod:`mmrf_cli.loop.planner_activity`): it
-verifies the newest P_a from the newest state, while the robot waits and while it executes a
-subtask (then from that subtask's expected end), and its verdicts are known once their price
-has elapsed on its own timeline. The robot waits only when it has no verdict that lets it go:
-with ``mmrf``, a cycle over all of P_a from a state that still holds; with ``mmrf-prefix``, the
-first subtask's own motion verified. RC and RLDS plan each subtask's motion when it starts, the
-robot waiting. The TAMP Solver replans when the Subtask Scheduler finds no
-actual plan for ``scheduler_patience`` seconds, or the Subtask Planner finds a subtask
-infeasible for ``planner_patience`` seconds. Completion time counts from the start of
+Physics steps at 240 Hz. Thinking costs simulated time (:mod:`mmrf_cli.loop.clock`); while the
+robot waits for it, the world, interference included, goes on. The Subtask Planner is an
+activity of its own (:mod:`mmrf_cli.loop.planner_activity`); the robot waits only when no
+verdict lets it go (``mmrf``: a cycle over all of P_a from a state that still holds;
+``mmrf-prefix``: the first subtask's own motion verified). RC and RLDS plan each subtask's
+motion when it starts, the robot waiting. The TAMP Solver replans when the Subtask Scheduler
+finds no actual plan for ``scheduler_patience`` seconds, or the Subtask Planner finds a
+subtask infeasible for ``planner_patience`` seconds. Completion time counts from the start of
 execution; the initial TAMP planning is not counted, as in the paper.
 """
 
@@ -22,7 +19,7 @@ from dataclasses import replace
 from typing import Any
 
 from mmrf_cli.components.robot_controller import ControllerStatus, RobotController
-from mmrf_cli.components.state_evaluator import StateEvaluator, goal_reached
+from mmrf_cli.components.state_evaluator import StateEvaluator, goal_reached, lost_block
 from mmrf_cli.components.subtask_planner import CycleResult, SubtaskPlanner
 from mmrf_cli.components.subtask_scheduler import SubtaskScheduler
 from mmrf_cli.components.tamp_solver import TampResult, TampSolver, start_state
@@ -47,7 +44,6 @@ HOLD = 0.25
 RECHECK = 2.0
 #: The Subtask Scheduler of the loop: Algorithm 1, repaired where deletes break its plan.
 SCHEDULER = "paper-repaired"
-
 
 __all__ = ["Episode", "EpisodeResult", "Event", "Observer", "View"]
 
@@ -149,6 +145,10 @@ class Episode:
         self._next = 0  # RC: the nominal subtask to run next
         while self.t < limits.time:
             current, logic = self._measure()
+            lost = lost_block(self.scenario.table, current)
+            if lost:
+                self._fail(f"{lost} (after {self.t:.1f} s)")
+                return
             if goal_reached(self.goal, logic):
                 self.result.success = True
                 self.result.completion_time = self.t

@@ -16,15 +16,14 @@ from conftest import REPO_ROOT, SCENARIOS
 from mmrf_cli.cli import main
 from mmrf_cli.errors import MmrfError, ScenarioError, UnknownNameError
 from mmrf_cli.experiments.campaign import (
-    EPISODES_FILE,
     PAPER_CONDITIONS,
     Campaign,
     condition_of,
-    load_records,
     paper_scenarios,
     run_campaign,
     run_job,
 )
+from mmrf_cli.experiments.episodes_file import EPISODES_FILE, load_records
 
 SLIGHT = SCENARIOS / "stack_slight.yaml"
 

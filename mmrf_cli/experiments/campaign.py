@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import hashlib
 import itertools
-import json
 import multiprocessing
 import os
 import signal
@@ -25,6 +24,7 @@ from pathlib import Path
 from typing import Any, NamedTuple
 
 from mmrf_cli.errors import MmrfError, UnknownNameError
+from mmrf_cli.experiments.episodes_file import EPISODES_FILE, append, load_records
 from mmrf_cli.loop.frameworks import FRAMEWORKS
 from mmrf_cli.scenario import Clock
 
@@ -42,7 +42,6 @@ PAPER_TRIALS = 5
 SCENARIO_DIR: Path = Path(__file__).resolve().parents[2] / "scenarios"
 #: Interference levels, in the order of the table's columns.
 LEVELS: tuple[str, ...] = ("none", "slight", "middle", "heavy")
-EPISODES_FILE = "episodes.jsonl"
 
 
 class Job(NamedTuple):
@@ -175,27 +174,6 @@ def paper_scenarios(folder: Path = SCENARIO_DIR) -> tuple[Path, ...]:
     return paths
 
 
-def load_records(path: Path) -> tuple[list[dict[str, Any]], int]:
-    """The records of an episodes file, and how many of its lines could not be read.
-
-    A line cut short by a hard stop (power, ``kill -9``) is skipped, and its episode runs again.
-    """
-    if not path.is_file():
-        return [], 0
-    records, bad = [], 0
-    for line in path.read_text().splitlines():
-        if not line.strip():
-            continue
-        try:
-            record = json.loads(line)
-            record_key(record)
-        except (json.JSONDecodeError, KeyError, TypeError):
-            bad += 1
-            continue
-        records.append(record)
-    return records, bad
-
-
 class CampaignRun(NamedTuple):
     """What :func:`run_campaign` did.
 
@@ -264,8 +242,7 @@ def run_campaign(
     with episodes.open("a") as sink:
 
         def keep(job: Job, record: dict[str, Any]) -> None:
-            sink.write(json.dumps(record) + "\n")  # one write per line: no torn records
-            sink.flush()
+            append(sink, record)
             fresh[job.key] = record
             if on_record is not None:
                 on_record(job, record)

@@ -160,6 +160,21 @@ def test_bad_input_exits_2_with_the_reason(tmp_path):
     assert r.exit_code == 2 and "'rdls' is not one of" in r.output
 
 
+@pytest.mark.parametrize(
+    ("option", "says"),
+    [
+        (["--seed", "-5"], "-5 is not in the range"),
+        (["--compute-scale", "inf"], "inf is not in the range"),
+        (["--out", ""], "give a folder for the results"),
+        (["--out", "/dev/null"], "cannot make the results folder /dev/null"),
+    ],
+)
+def test_every_bad_option_exits_2_before_anything_runs(option, says):
+    r = CliRunner().invoke(main, ["compare", "rc", "--scenarios", str(SLIGHT), *option])
+    assert r.exit_code == 2 and says in r.output, r.output
+    assert "Traceback" not in r.output
+
+
 def test_an_invalid_scenario_is_found_before_anything_runs(tmp_path):
     bad = tmp_path / "bad.yaml"
     bad.write_text("name: bad\n")

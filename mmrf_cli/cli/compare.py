@@ -32,7 +32,8 @@ from mmrf_cli.scenario.loader import MAX_COMPUTE, MIN_COMPUTE
 )
 @click.option(
     "--out",
-    type=click.Path(path_type=Path, file_okay=False),
+    type=click.Path(path_type=Path, file_okay=False, writable=True),
+    callback=lambda _ctx, _param, value: _results_folder(value),
     default=Path("results/compare"),
     show_default=True,
     help="Results folder: episodes.jsonl (resumed if present), table.csv, table.md, "
@@ -149,3 +150,10 @@ def compare(
             err=True,
         )
     sys.exit(1 if crashed else 0)
+
+
+def _results_folder(value: Path) -> Path:
+    """``--out``, refused when empty (it would write into the working folder)."""
+    if not str(value).strip() or str(value) == ".":
+        raise click.BadParameter("give a folder for the results, e.g. --out results/compare")
+    return value

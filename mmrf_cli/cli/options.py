@@ -77,7 +77,7 @@ def seed_option() -> Callable[[F], F]:
     """``--seed N``, the same for ``plan``, ``run`` and ``compare``."""
     return click.option(
         "--seed",
-        type=int,
+        type=click.IntRange(min=0, max=2**32 - 1),
         default=None,
         help="World and sampler seed; for compare the base seed, trial i using seed + i "
         "[default: the scenario's].",

@@ -230,7 +230,13 @@ def run_campaign(
     if workers < 1:
         raise MmrfError(f"jobs must be >= 1, got {workers}")
     todo = campaign.jobs()
-    out.mkdir(parents=True, exist_ok=True)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as e:
+        raise MmrfError(
+            f"cannot make the results folder {out} ({e.strerror}); give --out a folder you "
+            "can write"
+        ) from None
     episodes = out / EPISODES_FILE
     stored, unreadable = load_records(episodes)
     done = {record_key(r): r for r in stored if not r.get("crashed")}

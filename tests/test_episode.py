@@ -170,3 +170,21 @@ def test_a_block_pushed_off_the_table_fails_the_run_at_once_naming_it():
     assert not result.success
     assert result.failure_reason.startswith("a left the table")
     assert result.events[-1].t < 2.0 and result.subtasks_executed == 0
+
+
+TAKEN_FROM_THE_HAND = """\
+name: taken_from_the_hand
+blocks: {a: {position: [0.45, 0.0]}, b: {position: [0.45, 0.15]}, c: {position: [0.55, -0.15]}}
+goal: [on a b]
+interference: [{when: {after: pick a}, do: {put: a, on: c}}]
+limits: {time: 120}
+"""
+
+
+def test_a_block_taken_from_the_hand_is_grasped_again_with_the_gripper_opened():
+    from mmrf_cli.scenario.loader import parse_scenario
+
+    scenario = parse_scenario(TAKEN_FROM_THE_HAND, SCENARIOS / "taken.yaml")
+    result = Episode(scenario, clock=ThinkingClock(Clock.MODEL)).run()
+    assert result.success, result.failure_reason
+    assert result.executed.count("pick a") == 2  # once, and once more after a was taken

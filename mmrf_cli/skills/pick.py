@@ -9,11 +9,13 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from mmrf_cli.core.panda import FINGER_OPEN
 from mmrf_cli.core.state import NumericState
 from mmrf_cli.core.subtask import GripperCommand, Motion, PlanState, Subtask, SubtaskType
 from mmrf_cli.skills.execution import (
     GRASP_DISTANCE,
     GRIP_TOLERANCE,
+    OPEN_TOLERANCE,
     ExecutionFailure,
     measured_poses,
 )
@@ -68,6 +70,10 @@ class Pick(Skill):
         safe = ctl.world.q
         path = np.array(down.path, dtype=float)
         ctl.check_start(path[0])
+        if ctl.world.gripper_width < 2 * FINGER_OPEN - OPEN_TOLERANCE:
+            # Closed on nothing (its block was taken from it): a closed hand would knock the
+            # block over on the way down.
+            yield from ctl.open_gripper()
         block, grasp = st.args[0], st.params.grasp
         live = measured_poses(ctl.sense())[block]
         held = (np.asarray(grasp.position), np.asarray(grasp.orientation))

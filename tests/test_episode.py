@@ -188,3 +188,27 @@ def test_a_block_taken_from_the_hand_is_grasped_again_with_the_gripper_opened():
     result = Episode(scenario, clock=ThinkingClock(Clock.MODEL)).run()
     assert result.success, result.failure_reason
     assert result.executed.count("pick a") == 2  # once, and once more after a was taken
+
+
+LIVELOCK = """\
+name: livelock
+seed: 97
+blocks: {blue: {position: [0.398, -0.024]}, yellow: {position: [0.288, -0.206]},
+         cyan: {position: [0.412, -0.181]}, green: {position: [0.562, -0.123]}}
+goal: [on green cyan, on blue green]
+interference: [{when: {at: 9.22}, do: {displace: cyan, by: [0.009, 0.02, 0.478]}},
+               {when: {after: pick blue}, do: {displace: green, by: [-0.031, -0.021]}}]
+layout_jitter: 0.005
+"""
+
+
+def test_a_pick_that_fails_the_same_way_escalates_instead_of_looping():
+    from mmrf_cli.loop.failure_streak import GIVE_UP_AFTER
+    from mmrf_cli.scenario.loader import parse_scenario
+
+    scenario = parse_scenario(LIVELOCK, SCENARIOS / "livelock.yaml")
+    result = Episode(scenario, clock=ThinkingClock(Clock.MODEL)).run()
+    if not result.success:  # a named failure long before the 300 s limit, never a loop
+        assert f"failed {GIVE_UP_AFTER} times in a row" in result.failure_reason
+        assert result.events[-1].t < 120.0
+    assert result.tamp_replans >= 1

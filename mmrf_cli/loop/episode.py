@@ -18,7 +18,7 @@ from collections.abc import Callable
 from dataclasses import replace
 from typing import Any
 
-from mmrf_cli.components.robot_controller import ControllerStatus, RobotController
+from mmrf_cli.components.robot_controller import ControllerStatus, ExecutionResult, RobotController
 from mmrf_cli.components.state_evaluator import StateEvaluator, goal_reached, lost_block
 from mmrf_cli.components.subtask_planner import CycleResult, SubtaskPlanner
 from mmrf_cli.components.subtask_scheduler import SubtaskScheduler
@@ -28,7 +28,9 @@ from mmrf_cli.core.state import NumericState
 from mmrf_cli.core.subtask import PlanState, Subtask
 from mmrf_cli.errors import UnknownNameError
 from mmrf_cli.loop.clock import ThinkingClock
+from mmrf_cli.loop.episode_log import EpisodeLog
 from mmrf_cli.loop.episode_record import EpisodeResult, Event, PathMeter, View
+from mmrf_cli.loop.failure_streak import Escalation, FailureStreak
 from mmrf_cli.loop.frameworks import DEFAULT_FRAMEWORK, FRAMEWORKS
 from mmrf_cli.loop.planner_activity import PlannerActivity
 from mmrf_cli.loop.timeline import Timeline
@@ -50,7 +52,7 @@ __all__ = ["Episode", "EpisodeResult", "Event", "Observer", "View"]
 Observer = Callable[[View], None]
 
 
-class Episode:
+class Episode(EpisodeLog):
     """One run of a framework (MMRF by default) on a scenario.
 
     Args:
@@ -143,6 +145,7 @@ class Episode:
         stuck_since: float | None = None
         infeasible_since: float | None = None
         self._next = 0  # RC: the nominal subtask to run next
+        self.streak = FailureStreak()
         while self.t < limits.time:
             current, logic = self._measure()
             lost = lost_block(self.scenario.table, current)
@@ -207,7 +210,15 @@ class Episode:
                 for ev in due:
                     self._interfere(ev.do)
                 continue
-            self._execute(first, tuple(actual[1:]) if self.fw.look_ahead else ())
+            outcome = self._execute(first, tuple(actual[1:]) if self.fw.look_ahead else ())
+            step = self.streak.record(first.ref, bool(outcome))
+            why = f"{first} failed {self.streak.count} times in a row: {outcome.reason}"
+            if step is Escalation.GIVE_UP:
+                return self._fail(f"{why} (at execution level, after {self.t:.1f} s)")
+            if step is Escalation.REPLAN and self.fw.tamp_replanning:
+                self._log("tamp", f"{why}: replanning")
+                if not self._replan(*self._measure(), actual):
+                    return
             if not self.fw.scheduler:
                 self._advance(first)
         last = next((e.detail for e in reversed(self.result.events) if e.level != "logic"), "")
@@ -288,7 +299,7 @@ class Episode:
         self._notify()
         return actual
 
-    def _execute(self, subtask: Subtask, rest: tuple[Subtask, ...]) -> None:
+    def _execute(self, subtask: Subtask, rest: tuple[Subtask, ...]) -> ExecutionResult:
         """Runs one subtask to its end; meanwhile the planner verifies the rest of P_a from
         its expected end state."""
         self._mark(subtask, "current")
@@ -323,6 +334,7 @@ class Episode:
             self._log("execution", f"{subtask} failed: {outcome.reason}; it will be tried again")
         for ev in self.timeline.after(subtask.ref):
             self._interfere(ev.do)
+        return outcome
 
     def _expected_end(self, subtask: Subtask) -> PlanState:
         """chi_end of the running subtask as planned, with every other block as measured."""
@@ -354,15 +366,11 @@ class Episode:
         self.view.new_nominal(found.plan, getattr(self, "nominal", ()), replan=replan)
         self.nominal = found.plan
         self._memory = {st.ref: st for st in found.plan}
-        self.activity.reset(found.plan, self.t if hasattr(self, "t0") else 0.0)
+        self.activity.reset(found.plan, self._now)
         self._repair_logged = False
         what = "replanned" if replan else "initial plan"
         searches = f"{found.searches} search{'es' if found.searches != 1 else ''}"
         self._log("tamp", f"{what}: {len(found.plan)} subtasks ({searches}, {cost:.2f} s)")
-
-    def _mark(self, subtask: Subtask, state: str) -> None:
-        self.view.mark(subtask, state)
-        self._notify()
 
     def _interfere(self, action: Any) -> None:
         detail = self.world.apply(action, settle=0.0)
@@ -382,19 +390,3 @@ class Episode:
             return
         self.result.planning_pause += duration
         self._hold(duration)
-
-    def _log(self, level: str, detail: str) -> None:
-        event = Event(self.t if hasattr(self, "t0") else 0.0, level, detail)
-        self.result.events.append(event)
-        self.view.events.append(event)
-        self._notify()
-
-    def _fail(self, reason: str) -> None:
-        self.result.failure_reason = reason
-        self._log("tamp", f"failed: {reason}")
-
-    def _notify(self) -> None:
-        if self.observer is not None:
-            self.view.t = self.t if hasattr(self, "t0") else 0.0
-            self.view.wall = time.perf_counter() - getattr(self, "wall0", time.perf_counter())
-            self.observer(self.view)

@@ -71,3 +71,13 @@ def test_values_a_run_would_crash_on_are_refused_at_load(edit, key):
     text = base if edit[0] in base else base.replace("blocks:", "robot: {speed: 0.3}\nblocks:")
     (f,) = [f for f in findings(text.replace(*edit)) if f.key == key]
     assert f.code == "range"
+
+
+def test_a_thousand_block_tower_is_refused_by_its_block_count():
+    from mmrf_cli.scenario.layout import MAX_BLOCKS
+
+    tower = ["name: tower", "blocks:", "  b0: {position: [0.45, 0.0]}"]
+    tower += [f"  b{i}: {{on: b{i - 1}}}" for i in range(1, 1000)]
+    text = "\n".join([*tower, "goal: [on b1 b0]"]) + "\n"
+    found = [f for f in findings(text) if f.key == "blocks"]
+    assert found and f"at most {MAX_BLOCKS}" in found[0].message

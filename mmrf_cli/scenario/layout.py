@@ -22,6 +22,10 @@ REGION_KEYS = ("center", "size", "color")
 _COLOR_FORM = f"a colour name ({', '.join(COLORS)}) or [r, g, b] / [r, g, b, a] in [0, 1]"
 
 
+#: Most blocks in a scenario: a scene needs a handful, and planning grows with every block.
+MAX_BLOCKS = 64
+
+
 class LayoutReader:
     """Reads the ``blocks`` and ``regions`` sections into records, reporting to ``fields``."""
 
@@ -35,6 +39,11 @@ class LayoutReader:
             return ()
         if not specs:
             self.f.error("blocks", "expected at least one block, got none", "range")
+        if len(specs) > MAX_BLOCKS:
+            self.f.error(
+                "blocks", f"{len(specs)} blocks; a scenario has at most {MAX_BLOCKS}", "range"
+            )
+            return ()
         blocks: dict[str, Block] = {}
         ok: set[str] = set()  # read without a problem: only those take part in geometry checks
         for name, spec in specs.items():

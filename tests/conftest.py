@@ -7,7 +7,7 @@ from pathlib import Path
 import pytest
 
 #: The paper's stack and rearrange tasks as fixtures (``stack``, ``rearrange``).
-pytest_plugins = ["scheduler_tasks"]
+pytest_plugins = ["scheduler_tasks", "stack_plan"]
 
 REPO_ROOT = Path(__file__).resolve().parent.parent
 SCENARIOS = REPO_ROOT / "scenarios"

@@ -4,38 +4,17 @@ same way every cycle, a dead worker named."""
 from __future__ import annotations
 
 import pytest
-from conftest import SCENARIOS
+from stack_plan import STACK, shifted
 
-from mmrf_cli.components.state_evaluator import StateEvaluator
 from mmrf_cli.components.subtask_planner import SubtaskPlanner
-from mmrf_cli.components.tamp_solver import plan_scenario, start_state
 from mmrf_cli.errors import MmrfError
-from mmrf_cli.scenario.loader import load_scenario
 from mmrf_cli.sim.planning_world import PlanningWorld
-from mmrf_cli.sim.start import settled_start
-from mmrf_cli.sim.world import World
-
-STACK = load_scenario(SCENARIOS / "stack_none.yaml")
-
-
-@pytest.fixture(scope="module")
-def stack():
-    made = plan_scenario(STACK)
-    assert made.result
-    with World(STACK) as world:
-        numeric = settled_start(world).numeric
-    return made.result.plan, start_state(numeric, StateEvaluator().evaluate(numeric))
-
-
-def shifted(state, dx):
-    (x, y, z), orn = state.poses["yellow"]
-    return state.moved("yellow", ((x + dx, y, z), orn))
 
 
 @pytest.mark.slow
-def test_workers_reach_the_verdicts_planning_here_does(stack):
-    plan, current = stack
-    moved = shifted(current, 0.04)  # every kept path checked again
+def test_workers_reach_the_verdicts_planning_here_does(planned_stack):
+    plan, current = planned_stack
+    moved = shifted(current, "yellow", 0.04)  # every kept path checked again
     verdicts = {}
     for workers in (0, 2):
         with (
@@ -56,11 +35,11 @@ def test_workers_reach_the_verdicts_planning_here_does(stack):
 
 
 @pytest.mark.slow
-def test_a_dead_worker_is_named(stack):
-    plan, current = stack
+def test_a_dead_worker_is_named(planned_stack):
+    plan, current = planned_stack
     with PlanningWorld(STACK) as pw, SubtaskPlanner(STACK, pw, workers=1) as planner:
         assert planner._pool is not None
         planner._pool._procs[0].kill()
         planner._pool._procs[0].join()
         with pytest.raises(MmrfError, match="worker 0 stopped"):
-            planner.cycle(plan, shifted(current, 0.04))
+            planner.cycle(plan, shifted(current, "yellow", 0.04))

@@ -51,6 +51,7 @@ class Verdict(NamedTuple):
 @dataclass
 class _Input:
     actual: tuple[Subtask, ...]
+    refs: tuple[SubtaskRef, ...]
     start: PlanState
     since: float
 
@@ -90,8 +91,9 @@ class PlannerActivity:
 
     def want(self, actual: tuple[Subtask, ...], start: PlanState, now: float) -> None:
         """The newest input: verify ``actual`` from ``start`` (as of ``now`` [s])."""
-        if self._input is None or not self._same(self._input, actual, start):
-            self._input = _Input(tuple(actual), start, now)
+        refs = _refs(actual)
+        if self._input is None or not self._same(self._input.refs, self._input.start, refs, start):
+            self._input = _Input(tuple(actual), refs, start, now)
             run = self.running
             if run is not None and run.improved and run.begun <= now:
                 # The anytime step gives way to the new input: what it did so far is lost.
@@ -124,18 +126,15 @@ class PlannerActivity:
                 a cycle over all of P_a has passed from a state that still holds, the paper).
         """
         self.poll(now)
-        refs = tuple(st.ref for st in actual)
-        done = self.latest
-        if done is not None and done.refs == refs and self._holds(done.start, current):
+        refs, done, run = _refs(actual), self.latest, self.running
+        if done is not None and self._same(done.refs, done.start, refs, current):
             return done.result
-        run = self.running
         if (
             prefix
             and run is not None
-            and run.refs == refs
             and run.first_ready <= now
             and run.result.plan
-            and self._holds(run.start, current)
+            and self._same(run.refs, run.start, refs, current)
         ):
             return run.result
         return None
@@ -166,15 +165,14 @@ class PlannerActivity:
         begin = max(self._free_at, wanted.since)
         if begin > now:
             return None
-        stale = done is None or not self._same_verdict(done, wanted)
+        stale = done is None or not self._same(done.refs, done.start, wanted.refs, wanted.start)
         retry = done is not None and not done.result and now - done.ready >= self.recheck
         if stale or retry:
             if retry and not stale:
                 begin = max(begin, done.ready + self.recheck)  # type: ignore[union-attr]
             chain = tuple(self.memory.get(st.ref, st) for st in wanted.actual)
             result = self.planner.cycle(chain, wanted.start)
-            refs = tuple(st.ref for st in wanted.actual)
-            return self._verdict(result, refs, wanted.start, begin, improved=False)
+            return self._verdict(result, wanted.refs, wanted.start, begin, improved=False)
         if done is not None and self.planner.can_improve(done.result):
             # One subtask at a time, so that newer input waits one small step at most.
             better = self.planner.improve(done.result, shorten=self.optimize, subtasks=1)
@@ -212,14 +210,17 @@ class PlannerActivity:
         for st in verdict.result.plan:
             self.memory[st.ref] = st
 
-    def _same(self, wanted: _Input, actual: tuple[Subtask, ...], start: PlanState) -> bool:
-        return [st.ref for st in wanted.actual] == [st.ref for st in actual] and self._holds(
-            wanted.start, start
-        )
+    def _same(
+        self,
+        refs: tuple[SubtaskRef, ...],
+        verified_from: PlanState,
+        other: tuple[SubtaskRef, ...],
+        now: PlanState,
+    ) -> bool:
+        """Whether P_a ``other`` from ``now`` is P_a ``refs`` from ``verified_from``, within
+        the verdict tolerances."""
+        return refs == other and verified_from.same_as(now, self.same_pose, SAME_Q, SAME_TURN)
 
-    def _same_verdict(self, verdict: Verdict, wanted: _Input) -> bool:
-        refs = tuple(st.ref for st in wanted.actual)
-        return verdict.refs == refs and self._holds(verdict.start, wanted.start)
 
-    def _holds(self, verified_from: PlanState, now: PlanState) -> bool:
-        return verified_from.same_as(now, self.same_pose, SAME_Q, SAME_TURN)
+def _refs(actual: tuple[Subtask, ...]) -> tuple[SubtaskRef, ...]:
+    return tuple(st.ref for st in actual)

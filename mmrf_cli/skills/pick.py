@@ -9,14 +9,13 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from mmrf_cli.core.panda import FINGER_OPEN
 from mmrf_cli.core.state import NumericState
 from mmrf_cli.core.subtask import GripperCommand, Motion, PlanState, Subtask, SubtaskType
 from mmrf_cli.skills.execution import (
     GRASP_DISTANCE,
     GRIP_TOLERANCE,
-    OPEN_TOLERANCE,
     ExecutionFailure,
+    is_open,
     measured_poses,
 )
 from mmrf_cli.skills.primitives import Carry, gripper_pose, held_block_pose
@@ -70,7 +69,7 @@ class Pick(Skill):
         safe = ctl.world.q
         path = np.array(down.path, dtype=float)
         ctl.check_start(path[0])
-        if ctl.world.gripper_width < 2 * FINGER_OPEN - OPEN_TOLERANCE:
+        if not is_open(ctl.world.joint_state()[0]):
             # Closed on nothing (its block was taken from it): a closed hand would knock the
             # block over on the way down.
             yield from ctl.open_gripper()

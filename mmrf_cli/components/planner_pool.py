@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import atexit
 import multiprocessing
-from collections.abc import Sequence
 from dataclasses import replace
 from multiprocessing.connection import Connection
 from typing import TYPE_CHECKING, Any, NamedTuple
@@ -119,12 +118,6 @@ class PlannerPool(Closing):
         self._pending = [[] for _ in self._conns]
         self._dealt = {True: 0, False: 0}
         return answers, tuple(work)
-
-    def plan(self, jobs: Sequence[MotionJob]) -> tuple[list[SkillResult], tuple[Work, ...]]:
-        """Plans ``jobs`` in the workers; the results in their order, and each worker's work."""
-        tickets = [self.send(job) for job in jobs]
-        answers, work = self.gather()
-        return [answers[t] for t in tickets], work
 
     def _call(self, worker: int, what: str, message: object = None) -> Any:
         conn = self._conns[worker]

@@ -122,19 +122,6 @@ class PlanState:
         """A copy with ``blocks`` where ``other`` has them."""
         return replace(self, poses={**self.poses, **{n: other.poses[n] for n in blocks}})
 
-    def close_to(self, other: PlanState, tolerance: float) -> bool:
-        """Whether ``other`` holds the same block (or none) and has every block of this state
-        within ``tolerance`` [m] of where this one has it."""
-        import numpy as np
-
-        mine, theirs = self.held, other.held
-        if (mine is None) != (theirs is None) or (mine and theirs and mine.block != theirs.block):
-            return False
-        return all(
-            np.linalg.norm(np.subtract(self.poses[n][0], other.poses[n][0])) < tolerance
-            for n in self.poses
-        )
-
     def same_as(self, other: PlanState, pose: float, q: float, turn: float) -> bool:
         """Whether ``other`` is this state up to small differences: the same held block and
         grasp, the arm within ``q`` [rad] in every joint, every block within ``pose`` [m]

@@ -211,3 +211,98 @@ def test_garbage_never_gives_a_traceback(tmp_path):
     assert run.returncode in (1, 2)
     assert "Traceback" not in run.stderr + run.stdout
     assert f"{tmp_path / 'b.pddl'}:1:" in run.stdout
+
+
+SCENE = (
+    "name: s\n"
+    "blocks:\n"
+    "  red: {size: 0.05, color: red, position: [0.5, -0.2]}\n"
+    "  green: {size: 0.05, color: green, position: [0.4, 0.15]}\n"
+    "goal:\n"
+    "  - on green red\n"
+)
+
+
+@pytest.mark.parametrize(
+    ("tagged", "tag"),
+    [
+        ("name: !!python/object/apply:os.system ['true']", "!!python/object/apply:os.system"),
+        ("name: s\ndescription: !!set {a, b}", "!!set"),
+        ("name: !!binary aGVsbG8=", "!!binary"),
+        ("name: !foo s", "!foo"),
+    ],
+)
+def test_a_tagged_scenario_is_refused_by_validate_and_run(tmp_path, tagged, tag):
+    scene = tmp_path / "scene.yaml"
+    scene.write_text(SCENE.replace("name: s", tagged))
+    line, text = _line_of(scene.read_text(), tag), scene.read_text()
+    column = text.splitlines()[line - 1].index(tag) + 1
+    where = f"{scene}:{line}:{column}:"
+
+    checked = _run(scene)
+    assert checked.exit_code == 1, checked.output
+    assert (
+        f"{where} error:" in checked.output and f"YAML tag {tag} is not allowed" in checked.output
+    )
+    assert "delete the tag and write the plain value" in checked.output
+
+    ran = CliRunner().invoke(main, ["run", str(scene)])
+    assert ran.exit_code == 2, ran.output
+    assert ran.exception is None or isinstance(ran.exception, SystemExit)
+    assert "Traceback" not in ran.output
+    assert any(ln.startswith(where) and tag in ln for ln in ran.stderr.splitlines())
+
+
+def test_an_event_after_the_time_limit_is_refused_by_validate_and_run(tmp_path):
+    scene = tmp_path / "scene.yaml"
+    scene.write_text(
+        SCENE
+        + "interference:\n  - when: {at: 301.06}\n    do: {restore: red}\nlimits: {time: 300}\n"
+    )
+    where = f"{scene}:{_line_of(scene.read_text(), 'at: 301.06')}:"
+    checked = _run(scene)
+    assert checked.exit_code == 1 and f"{where} error: interference[0].when.at:" in checked.output
+    assert "301.06 s can never happen" in checked.output and "limits.time = 300 s" in checked.output
+    ran = CliRunner().invoke(main, ["run", str(scene)])
+    assert ran.exit_code == 2 and ran.stderr.startswith(where)
+
+
+@pytest.mark.parametrize(
+    ("value", "says"),
+    [
+        (".nan", "got nan (not a number)"),
+        (".inf", "got a number too large to use"),
+        ("1e308", "got 1e+308"),
+        ("1" + "0" * 5000, "too large"),
+        ("'0.05'", "got the text '0.05'"),
+        ("[0.05]", "got 1 number"),
+        ("{a: 1}", "got a mapping"),
+    ],
+)
+def test_hostile_numbers_are_findings_of_validate_and_run(tmp_path, value, says):
+    scene = tmp_path / "scene.yaml"
+    scene.write_text(SCENE.replace("size: 0.05, color: red", f"size: {value}, color: red"))
+    checked = _run(scene)
+    assert checked.exit_code == 1, checked.output
+    first = checked.output.splitlines()[0]
+    assert first.startswith(f"{scene}:3: error: blocks.red.size: expected a number in [0.005, 0.5]")
+    assert says in first
+    ran = CliRunner().invoke(main, ["run", str(scene)])
+    assert ran.exit_code == 2 and "Traceback" not in ran.output
+
+
+def test_cr_only_line_endings_are_line_breaks(tmp_path):
+    # old Mac files: a lone carriage return ends a line, comments included
+    domain = tmp_path / "mac.pddl"
+    domain.write_bytes(BLOCKS.read_bytes().replace(b"\r\n", b"\n").replace(b"\n", b"\r"))
+    assert b"\n" not in domain.read_bytes() and b";" in domain.read_bytes()
+    result = _run(domain)
+    assert result.exit_code == 0, result.output
+    assert result.output.splitlines()[-1] == f"{domain}: valid"
+
+    text = BLOCKS.read_text().replace("(holding ?b) (not (hand-empty))", "(holdin ?b)")
+    domain.write_bytes(text.replace("\n", "\r").encode())
+    result = _run(domain)
+    assert result.exit_code == 1
+    assert result.output.startswith(f"{domain}:{_line_of(text, '(holdin ?b)')}:")
+    assert "undefined predicate" in result.output.splitlines()[0]

@@ -367,3 +367,7 @@ def test_parser_never_raises_on_mutated_ipc_files(seed):
 def test_empty_effect_and_precondition_are_fine():
     d = parse("(define (domain d) (:action a :precondition () :effect ()))").domain
     assert d.actions[0].effect == And((), 1, 56)
+
+
+def test_kind_is_judged_after_a_comment_ended_by_a_lone_carriage_return():
+    assert sniff_kind("; domain of old Mac\r(define (domain d))") == "domain"

@@ -130,3 +130,12 @@ def test_reader_is_total_and_positions_are_inside_the_text(text):
         assert 1 <= n.line <= len(lines) and n.column >= 1
         if type(n) is SList:
             stack.extend(n.items)
+
+
+def test_a_lone_carriage_return_ends_a_line_and_a_comment():
+    for eol in ("\n", "\r\n", "\r"):
+        text = eol.join(["(define ; a comment (", "  (domain d)", "  ) )"])
+        nodes, findings = read(text)
+        (define,) = nodes
+        assert define.items[1].items[1] == Word("d", 2, 11), repr(eol)
+        assert [(f.line, f.column) for f in findings] == [(3, 5)], repr(eol)

@@ -138,9 +138,13 @@ def _scenario_strategy(draw: st.DrawFn) -> Scenario:
             st.sampled_from(surfaces),
         ).filter(lambda r: r.args[0] != r.args[1]),
     )
+    limits = Limits(*(draw(st.floats(0.1, 3600)) for _ in range(3)))
     trigger = st.one_of(
         st.just(Trigger(TriggerKind.START)),
-        st.builds(lambda t: Trigger(TriggerKind.AT, time=t), st.floats(0, 1000)),
+        st.builds(
+            lambda t: Trigger(TriggerKind.AT, time=t),
+            st.floats(0, limits.time, exclude_max=True),
+        ),
         st.builds(
             lambda k, r: Trigger(k, subtask=r),
             st.sampled_from([TriggerKind.BEFORE, TriggerKind.AFTER]),
@@ -189,7 +193,7 @@ def _scenario_strategy(draw: st.DrawFn) -> Scenario:
         name=draw(PRINTABLE.filter(str.strip)),
         domain=draw(st.sampled_from([DEFAULT_DOMAIN, Path(__file__).resolve()])),
         description=draw(st.text(alphabet=PRINTABLE_CHARS)),
-        seed=draw(st.integers(0, 2**40)),
+        seed=draw(st.integers(0, 2**32 - 1)),
         robot=Robot(base=table.center, speed=draw(st.floats(0.01, 1.0))),
         table=table,
         blocks=tuple(blocks),
@@ -197,8 +201,8 @@ def _scenario_strategy(draw: st.DrawFn) -> Scenario:
         goal=tuple(goal),
         interference=tuple(events),
         layout_jitter=draw(st.floats(0, 0.05, **finite)),
-        limits=Limits(*(draw(st.floats(0.1, 1e4)) for _ in range(3))),
-        sensing=Sensing(draw(st.floats(0, 0.1))),
+        limits=limits,
+        sensing=Sensing(draw(st.floats(0, 0.05))),
         clock=draw(st.sampled_from(Clock)),
         compute_scale=draw(st.floats(0.01, 100)),
         source=source,

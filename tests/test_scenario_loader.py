@@ -283,5 +283,5 @@ goal: [on-table a]
 
 def test_a_bad_table_is_reported_once() -> None:
     # With no table to measure against, blocks and regions are not also called off the table.
-    f = check("name: base", "name: base\ntable: {size: [0.1, -1]}", "table.size[1]", "> 0")
+    f = check("name: base", "name: base\ntable: {size: [0.1, -1]}", "table.size[1]", "in (0, 10]")
     assert f.code == "range"

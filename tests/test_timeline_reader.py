@@ -105,7 +105,7 @@ def test_put_forms() -> None:
 
 def test_block_action_needs_a_positive_duration() -> None:
     old = "{displace: blue, by: [0.04, 0.03]}"
-    check(old, "{block: blue, for: 0}", "interference[0].do.for", "> 0")
+    check(old, "{block: blue, for: 0}", "interference[0].do.for", "in (0, 3600]")
     check(old, "{block: blue}", "interference[0].do", "missing key 'for'")
     s = parse_scenario(BASE.replace(old, "{block: blue, for: 2}"))
     assert s.interference[0].do == Action(ActionKind.BLOCK, "blue", duration=2.0)
@@ -115,3 +115,71 @@ def test_event_needs_when_and_do() -> None:
     text = BASE.replace("    do: {displace: blue, by: [0.04, 0.03]}\n", "")
     (f,) = findings_of(text)
     assert (f.key, f.line) == ("interference[0]", line_of(text, "- when")) and "'do'" in f.message
+
+
+# -- timed events and the time limit --------------------------------------------------------------
+
+
+def test_an_event_after_the_time_limit_is_refused_with_its_line_time_and_limit() -> None:
+    base = BASE + "limits: {time: 300}\n"
+    f = check(
+        "{before: pick blue}",
+        "{at: 301.06}",
+        "interference[0].when.at",
+        "an event at 301.06 s can never happen",
+        "after the run has stopped",
+        f"limits.time = 300 s (line {line_of(base, 'limits')})",
+        "give a time before 300 s, or raise limits.time",
+        base=base,
+    )
+    assert f.code == "range"
+
+
+def test_the_default_time_limit_counts_and_an_event_at_the_limit_is_too_late() -> None:
+    check(
+        "{before: pick blue}",
+        "{at: 300}",
+        "interference[0].when.at",
+        "as the run stops",
+        "limits.time = 300 s (the default)",
+    )
+    s = parse_scenario(BASE.replace("{before: pick blue}", "{at: 299.9}"))
+    assert s.interference[0].when == Trigger(TriggerKind.AT, time=299.9)
+    s = parse_scenario(BASE.replace("{before: pick blue}", "{at: 500}") + "limits: {time: 600}\n")
+    assert s.interference[0].when.time == 500
+
+
+def test_only_a_well_read_time_limit_is_compared() -> None:
+    # a bad limits.time gets its own finding, not one per timed event
+    text = BASE.replace("{before: pick blue}", "{at: 5}") + "limits: {time: -1}\n"
+    assert [f.key for f in findings_of(text)] == ["limits.time"]
+
+
+def test_subtask_triggers_are_not_compared_with_the_time_limit() -> None:
+    text = BASE + "limits: {time: 1}\n"
+    s = parse_scenario(text.replace("{before: pick blue}", "{after: pick blue}"))
+    assert s.interference[0].when.kind is TriggerKind.AFTER
+
+
+def test_offsets_have_a_range_each() -> None:
+    old = "by: [0.04, 0.03]"
+    check(old, "by: [1.5, 0.03]", "interference[0].do.by[0]", "in [-1, 1]", "got 1.5")
+    check(old, "by: [0.04, 0.03, 7]", "interference[0].do.by[2]", "in [-6.28319, 6.28319]")
+    check(old, "by: [0.04, .nan]", "interference[0].do.by[1]", "got nan (not a number)")
+    check(old, "by: {dx: 1}", "interference[0].do.by", "expected [dx, dy] or [dx, dy, dyaw]")
+    s = parse_scenario(BASE.replace(old, "by: [-1, 1, 6.28]"))
+    assert s.interference[0].do.offset == (-1.0, 1.0, 6.28)
+
+
+def test_durations_and_put_points_have_ranges() -> None:
+    old = "{displace: blue, by: [0.04, 0.03]}"
+    check(old, "{block: blue, for: 3601}", "interference[0].do.for", "in (0, 3600]")
+    check(old, "{put: blue, at: [1e308, 0]}", "interference[0].do.at[0]", "in [-10, 10]")
+    check("{before: pick blue}", "{at: 1e308}", "interference[0].when.at", "in [0, 3600]")
+
+
+def test_a_thousand_and_one_events_are_refused() -> None:
+    events = "".join("  - when: start\n    do: {restore: red}\n" for _ in range(1001))
+    text = BASE.replace(BASE[BASE.index("  - when:") :], events)
+    (f,) = findings_of(text)
+    assert (f.key, f.code) == ("interference", "range") and "at most 1000" in f.message

@@ -25,7 +25,7 @@ from mmrf_cli.pddl.problem_reader import ProblemReader
 from mmrf_cli.pddl.sexpr import UNBALANCED, Node, SList, Word, lispify, read
 
 _KIND = re.compile(r"\(\s*define\s*\(\s*(domain|problem)[\s()]", re.IGNORECASE)
-_COMMENT = re.compile(r";[^\n]*")
+_COMMENT = re.compile(r";[^\r\n]*")  # to the end of its line, whichever its line break
 
 
 class Parsed(NamedTuple):

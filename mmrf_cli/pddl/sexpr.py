@@ -19,8 +19,10 @@ from mmrf_cli.errors import Finding
 #: after the reader stay within Python's recursion limit. Real PDDL nests about 10 deep.
 MAX_DEPTH = 100
 
-# Newline | comment | parenthesis | word. Other whitespace is skipped by finditer.
-_TOKEN = re.compile(r"(\n)|(;[^\n]*)|([()])|([^\s();]+)")
+# Line break | comment | parenthesis | word. Other whitespace is skipped by finditer. A line
+# breaks at LF, CRLF or a lone CR (old Mac files), so that a comment ends there too and lines
+# are counted as an editor shows them.
+_TOKEN = re.compile(r"(\r\n?|\n)|(;[^\r\n]*)|([()])|([^\s();]+)")
 
 
 class Word(NamedTuple):

@@ -23,7 +23,7 @@ from mmrf_cli.scenario import (
     Trigger,
     TriggerKind,
 )
-from mmrf_cli.scenario.yaml_lines import Dumper
+from mmrf_cli.scenario.yaml_schema import Dumper
 
 _COLOR_NAMES = {rgba: name for name, rgba in COLORS.items()}
 

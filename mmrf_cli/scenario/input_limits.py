@@ -21,6 +21,15 @@ NOT_PRINTABLE = re.compile(
     "[^\x09\x0a\x0d\x20-\x7e\x85\xa0-\ud7ff\ue000-\ufffd\U00010000-\U0010ffff]"
 )
 
+#: What YAML counts as a line break (a lone carriage return is one, as in old Mac files).
+LINE_BREAK = re.compile("\r\n|[\r\n\x85\u2028\u2029]")
+
+
+def line_and_column(text: str, index: int) -> tuple[int, int]:
+    """The 1-based line and column of ``text[index]``, counting line breaks as YAML does."""
+    starts = [m.end() for m in LINE_BREAK.finditer(text, 0, index)]
+    return len(starts) + 1, index - (starts[-1] if starts else 0) + 1
+
 
 def text_finding(text: str, path: Path | None) -> Finding | None:
     """What makes ``text`` unreadable before any YAML is parsed: its size, or a character that
@@ -31,13 +40,29 @@ def text_finding(text: str, path: Path | None) -> Finding | None:
     bad = NOT_PRINTABLE.search(text)
     if bad is None:
         return None
-    line = text.count("\n", 0, bad.start()) + 1
-    column = bad.start() - (text.rfind("\n", 0, bad.start()) + 1) + 1
+    line, column = line_and_column(text, bad.start())
     message = (
         f"character U+{ord(bad.group()):04X} is not allowed in YAML (control characters and "
         "unpaired surrogates are not); delete it or write it as an escape in a quoted string"
     )
     return Finding(path, line, "", message, column=column, code="yaml-character")
+
+
+def not_utf8(data: bytes, error: UnicodeDecodeError, path: Path | None) -> Finding:
+    """The finding for the first bytes of ``data`` that are not UTF-8, at their line and column.
+
+    Args:
+        data: the file's bytes.
+        error: what decoding them raised.
+        path: the file.
+    """
+    before = data[: error.start].decode("utf-8", errors="replace")
+    line, column = line_and_column(before, len(before))
+    message = (
+        f"byte 0x{data[error.start]:02X} is not UTF-8 ({error.reason}); a scenario is UTF-8 "
+        "text: save the file as UTF-8"
+    )
+    return Finding(path, line, "", message, column=column, code="encoding")
 
 
 def too_deep(path: Path | None, line: int) -> Finding:

@@ -13,6 +13,16 @@ from mmrf_cli.errors import did_you_mean
 from mmrf_cli.scenario import COLORS, Block, Region, Table
 from mmrf_cli.scenario.geometry import check_blocks_geometry, check_regions_geometry
 from mmrf_cli.scenario.names import RESERVED_NAMES, Names
+from mmrf_cli.scenario.ranges import (
+    ANGLE,
+    BLOCK_SIZE,
+    COORDINATE,
+    EXTENT,
+    FRICTION,
+    MASS,
+    MAX_BLOCKS,
+    MAX_REGIONS,
+)
 from mmrf_cli.scenario.yaml_lines import Fields, describe
 
 #: Block and region names: lower case because PDDL names are case-insensitive.
@@ -20,10 +30,8 @@ NAME_PATTERN = re.compile(r"^[a-z][a-z0-9_-]*$")
 BLOCK_KEYS = ("size", "color", "position", "yaw", "on", "mass", "friction")
 REGION_KEYS = ("center", "size", "color")
 _COLOR_FORM = f"a colour name ({', '.join(COLORS)}) or [r, g, b] / [r, g, b, a] in [0, 1]"
-
-
-#: Most blocks in a scenario: a scene needs a handful, and planning grows with every block.
-MAX_BLOCKS = 64
+#: The range of each number of a block.
+_BLOCK_NUMBERS = (("size", BLOCK_SIZE), ("yaw", ANGLE), ("mass", MASS), ("friction", FRICTION))
 
 
 class LayoutReader:
@@ -66,6 +74,11 @@ class LayoutReader:
         if value is None:
             return ()
         specs = self.f.mapping(value, "regions", None, (), "a mapping of region names to regions")
+        if specs is not None and len(specs) > MAX_REGIONS:
+            self.f.error(
+                "regions", f"{len(specs)} regions; a scenario has at most {MAX_REGIONS}", "range"
+            )
+            return ()
         regions: list[Region] = []
         for name, spec in (specs or {}).items():
             key = f"regions.{name}"
@@ -73,12 +86,12 @@ class LayoutReader:
                 continue
             region = self.f.mapping(spec, key, REGION_KEYS, ("center", "size")) or {}
             center = (
-                self.f.vector(region["center"], f"{key}.center") if "center" in region else None
+                self.f.vector(region["center"], f"{key}.center", **COORDINATE)
+                if "center" in region
+                else None
             )
             size = (
-                self.f.vector(region["size"], f"{key}.size", "[x, y] > 0", gt=0)
-                if "size" in region
-                else None
+                self.f.vector(region["size"], f"{key}.size", **EXTENT) if "size" in region else None
             )
             color = (
                 self._color(region["color"], f"{key}.color") if "color" in region else Region.color
@@ -123,12 +136,7 @@ class LayoutReader:
         if spec is None:
             return None
         fields: dict[str, object] = {}
-        for field, bounds in (
-            ("size", {"gt": 0}),
-            ("yaw", {}),
-            ("mass", {"gt": 0}),
-            ("friction", {"gt": 0}),
-        ):
+        for field, bounds in _BLOCK_NUMBERS:
             if field in spec:
                 fields[field] = self.f.number(spec[field], f"{key}.{field}", **bounds)
         if "color" in spec:
@@ -143,7 +151,7 @@ class LayoutReader:
             )
             return None
         if "position" in spec:
-            fields["position"] = self.f.vector(spec["position"], f"{key}.position")
+            fields["position"] = self.f.vector(spec["position"], f"{key}.position", **COORDINATE)
         else:
             fields["on"] = self.f.string(spec["on"], f"{key}.on", "the name of a block")
         if fields.get("position", fields.get("on")) is None:

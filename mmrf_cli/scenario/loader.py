@@ -23,8 +23,18 @@ from mmrf_cli.scenario import (
 from mmrf_cli.scenario.dump import dump_scenario
 from mmrf_cli.scenario.geometry import off_table
 from mmrf_cli.scenario.goal import GoalReader
+from mmrf_cli.scenario.input_limits import not_utf8
 from mmrf_cli.scenario.layout import LayoutReader
 from mmrf_cli.scenario.names import Names
+from mmrf_cli.scenario.ranges import (
+    COMPUTE_SCALE,
+    COORDINATE,
+    DEVIATION,
+    DURATION,
+    EXTENT,
+    SEED,
+    SPEED,
+)
 from mmrf_cli.scenario.records import DEFAULT_DOMAIN
 from mmrf_cli.scenario.timeline_reader import TimelineReader
 from mmrf_cli.scenario.yaml_lines import Fields, YamlDocument, read_yaml
@@ -50,11 +60,8 @@ TOP_KEYS = (
     "compute_scale",
 )
 ROBOT_KEYS = ("model", "base", "speed")
-#: The slowest arm: a fraction of the joint limits below this would take hours per subtask.
-MIN_SPEED = 0.01
-#: The range of ``compute_scale``: from a computer a thousand times faster to one ten
-#: thousand times slower (a planning call then costs minutes of simulated time).
-MIN_COMPUTE, MAX_COMPUTE = 1e-3, 1e4
+#: The range of ``compute_scale`` (``mmrf compare --compute-scale`` takes the same).
+MIN_COMPUTE, MAX_COMPUTE = COMPUTE_SCALE["ge"], COMPUTE_SCALE["le"]
 TABLE_KEYS = ("size", "center")
 LIMIT_KEYS = ("time", "scheduler_patience", "planner_patience")
 SENSING_KEYS = ("position_noise",)
@@ -81,15 +88,20 @@ def load_scenario(
 
     Raises:
         ScenarioError: carrying every problem found, sorted by line (also when the file cannot
-            be read: code "unreadable").
+            be read: code "unreadable", line 0; or is not UTF-8: code "encoding", at the byte).
     """
     path = Path(path)
     try:
-        text = path.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as exc:
-        reason = exc.strerror if isinstance(exc, OSError) and exc.strerror else str(exc)
+        data = path.read_bytes()
+    except OSError as exc:
+        reason = exc.strerror or str(exc)
         message = f"cannot read the scenario file ({reason}); give the path of a UTF-8 YAML file"
         raise ScenarioError([Finding(path, 0, "", message, code="unreadable")]) from None
+    try:
+        # bytes decoded as they are: YAML reads CR, LF and CRLF as line breaks all the same
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise ScenarioError([not_utf8(data, exc, path)]) from None
     return parse_scenario(text, path, with_lines=with_lines)
 
 
@@ -150,7 +162,7 @@ class _ScenarioReader(Fields):
         name = self._text(top, "name", default_name, nonempty=True)
         description = self._text(top, "description", "")
         domain = self._domain(top.get("domain"))
-        seed = self.integer(top["seed"], "seed", ge=0) if "seed" in top else 0
+        seed = self.integer(top["seed"], "seed", ge=SEED[0], le=SEED[1]) if "seed" in top else 0
         before = len(self.findings)
         table = self._table(top.get("table"))
         on = table if len(self.findings) == before else None  # checks against a table read well
@@ -158,14 +170,22 @@ class _ScenarioReader(Fields):
         blocks = self.layout.blocks(top["blocks"], on) if "blocks" in top else ()
         regions = self.layout.regions(top.get("regions"), on)
         goal = self.goal.read(top["goal"]) if "goal" in top else ()
-        interference = self.timeline.read(top.get("interference"), on, {b.name: b for b in blocks})
-        jitter = self._number(top, "layout_jitter", 0.0, ge=0)
-        limits = self._section(top, "limits", LIMIT_KEYS, Limits, gt=0)
-        sensing = self._section(top, "sensing", SENSING_KEYS, Sensing, ge=0)
+        before = len(self.findings)
+        limits = self._section(top, "limits", LIMIT_KEYS, Limits, **DURATION)
+        # timed events are checked against the time limit only when it was read well
+        bad_limit = any(f.key in ("limits", "limits.time") for f in self.findings[before:])
+        interference = self.timeline.read(
+            top.get("interference"),
+            on,
+            {b.name: b for b in blocks},
+            None if bad_limit else limits.time,
+        )
+        jitter = self._number(top, "layout_jitter", 0.0, **DEVIATION)
+        sensing = self._section(top, "sensing", SENSING_KEYS, Sensing, **DEVIATION)
         clock = (
             self.choice(top["clock"], "clock", CLOCKS, "clock") if "clock" in top else "measured"
         )
-        compute_scale = self._number(top, "compute_scale", 1.0, ge=MIN_COMPUTE, le=MAX_COMPUTE)
+        compute_scale = self._number(top, "compute_scale", 1.0, **COMPUTE_SCALE)
         if self.findings:
             return None
         return Scenario(
@@ -241,34 +261,32 @@ class _ScenarioReader(Fields):
         if value is None:
             return Table()
         spec = self.mapping(value, "table", TABLE_KEYS) or {}
-        size = (
-            self.vector(spec["size"], "table.size", "[x, y] > 0", gt=0) if "size" in spec else None
+        size = self.vector(spec["size"], "table.size", **EXTENT) if "size" in spec else None
+        center = (
+            self.vector(spec["center"], "table.center", **COORDINATE) if "center" in spec else None
         )
-        center = self.vector(spec["center"], "table.center") if "center" in spec else None
         return Table(size=size or Table.size, center=center or Table.center)  # type: ignore[arg-type]
 
     def _robot(self, value: object, table: Table | None) -> Robot:
-        if value is None:
-            return Robot()
-        spec = self.mapping(value, "robot", ROBOT_KEYS) or {}
+        spec = (self.mapping(value, "robot", ROBOT_KEYS) or {}) if value is not None else {}
         model = (
             self.choice(spec["model"], "robot.model", ROBOT_MODELS, "robot model")
             if "model" in spec
             else None
         )
-        base = self.vector(spec["base"], "robot.base") if "base" in spec else None
-        speed = (
-            self.number(spec["speed"], "robot.speed", ge=MIN_SPEED, le=1)
-            if "speed" in spec
-            else None
-        )
+        base = self.vector(spec["base"], "robot.base", **COORDINATE) if "base" in spec else None
+        speed = self.number(spec["speed"], "robot.speed", **SPEED) if "speed" in spec else None
         robot = Robot(
             model=model or Robot.model, base=base or Robot.base, speed=speed or Robot.speed
         )  # type: ignore[arg-type]
-        if base is not None and table is not None and not table.contains(*base):
+        # the default base too: a table moved away from (0, 0) leaves the robot beside it
+        written = base is not None
+        if table is not None and written == ("base" in spec) and not table.contains(*robot.base):
             self.error(
-                "robot.base",
-                f"the robot base {_xy(base)} is not on the table; valid: {off_table(table, 0.0)}",
+                "robot.base" if written else "table",
+                f"the robot base {_xy(robot.base)}{'' if written else ' (the default)'} is not on "
+                f"the table; valid: {off_table(table, 0.0)}"
+                + ("" if written else "; give robot.base there or move the table"),
                 "off-table",
             )
         return robot

@@ -15,6 +15,7 @@ from mmrf_cli.errors import did_you_mean
 from mmrf_cli.scenario import Action, ActionKind, Block, Interference, Table, Trigger, TriggerKind
 from mmrf_cli.scenario.geometry import off_table
 from mmrf_cli.scenario.names import Names
+from mmrf_cli.scenario.ranges import ANGLE, COORDINATE, DURATION, MAX_EVENTS, MOMENT, PUSH
 from mmrf_cli.scenario.yaml_lines import Fields, describe
 
 #: The keys each kind of action takes (its own name first).
@@ -35,9 +36,21 @@ class TimelineReader:
         self.f, self.names = fields, names
 
     def read(
-        self, value: object, table: Table | None, blocks: Mapping[str, Block]
+        self,
+        value: object,
+        table: Table | None,
+        blocks: Mapping[str, Block],
+        time_limit: float | None = None,
     ) -> tuple[Interference, ...]:
-        """Reads the interference timeline (file order)."""
+        """Reads the interference timeline (file order).
+
+        Args:
+            value: the ``interference`` value.
+            table: the table, None when it could not be read (nothing is checked against it).
+            blocks: the blocks read, by name.
+            time_limit: ``limits.time`` [s], which an ``at`` must come before; None when it
+                could not be read.
+        """
         if value is None:
             return ()
         if not isinstance(value, list):
@@ -45,6 +58,13 @@ class TimelineReader:
                 "interference",
                 f"expected a list of events '- when: ...  do: ...', got {describe(value)}",
                 "type",
+            )
+            return ()
+        if len(value) > MAX_EVENTS:
+            self.f.error(
+                "interference",
+                f"{len(value)} events; a scenario has at most {MAX_EVENTS}",
+                "range",
             )
             return ()
         events = []
@@ -55,13 +75,15 @@ class TimelineReader:
             )
             if spec is None:
                 continue
-            when = self._trigger(spec["when"], f"{key}.when") if "when" in spec else None
+            when = (
+                self._trigger(spec["when"], f"{key}.when", time_limit) if "when" in spec else None
+            )
             do = self._action(spec["do"], f"{key}.do", table, blocks) if "do" in spec else None
             if when is not None and do is not None:
                 events.append(Interference(when, do, self.f.line(key)))
         return tuple(events)
 
-    def _trigger(self, value: object, key: str) -> Trigger | None:
+    def _trigger(self, value: object, key: str, time_limit: float | None) -> Trigger | None:
         if value == "start":
             return Trigger(TriggerKind.START)
         if not isinstance(value, dict) or len(value) != 1:
@@ -73,7 +95,10 @@ class TimelineReader:
             return None
         (word, arg), sub = next(iter(spec.items())), f"{key}.{next(iter(spec))}"
         if word == "at":
-            time = self.f.number(arg, sub, ge=0)
+            time = self.f.number(arg, sub, **MOMENT)
+            if time is not None and time_limit is not None and time >= time_limit:
+                self._late(time, time_limit, sub)
+                return None
             return Trigger(TriggerKind.AT, time=time) if time is not None else None
         subtask = self.names.subtask(arg, sub)
         return Trigger(TriggerKind(word), subtask=subtask) if subtask is not None else None
@@ -124,11 +149,11 @@ class TimelineReader:
         # The rest is read even without a target, so that its problems are found too.
         action: Action | None = None
         if kind == "displace" and "by" in spec:
-            by = self.f.vector(spec["by"], f"{key}.by", "[dx, dy] or [dx, dy, dyaw]", (2, 3))
+            by = self._offset(spec["by"], f"{key}.by")
             if by is not None:
-                action = Action(ActionKind.DISPLACE, "", offset=(by[0], by[1], (*by, 0.0)[2]))
+                action = Action(ActionKind.DISPLACE, "", offset=by)
         elif kind == "block" and "for" in spec:
-            seconds = self.f.number(spec["for"], f"{key}.for", gt=0)
+            seconds = self.f.number(spec["for"], f"{key}.for", **DURATION)
             if seconds is not None:
                 action = Action(ActionKind.BLOCK, "", duration=seconds)
         elif kind == "restore":
@@ -138,6 +163,31 @@ class TimelineReader:
         if action is None or target is None:
             return None
         return replace(action, target=target)
+
+    def _late(self, time: float, limit: float, key: str) -> None:
+        """Reports an ``at`` the run never reaches: it stops at ``limits.time`` (``limit``)."""
+        written = "limits.time" in self.f.lines
+        where = f"line {self.f.line('limits.time')}" if written else "the default"
+        when = "as the run stops" if time == limit else "after the run has stopped"
+        self.f.error(
+            key,
+            f"an event at {time:g} s can never happen: it would come {when}, at "
+            f"limits.time = {limit:g} s ({where}); give a time before {limit:g} s, or raise "
+            "limits.time",
+            "range",
+        )
+
+    def _offset(self, value: object, key: str) -> tuple[float, float, float] | None:
+        """``by``: [dx, dy] or [dx, dy, dyaw], each in its range (a push in m, a turn in rad)."""
+        if not isinstance(value, list) or len(value) not in (2, 3):
+            self.f.error(key, f"expected [dx, dy] or [dx, dy, dyaw], got {describe(value)}", "type")
+            return None
+        bounds = (PUSH, PUSH, ANGLE)
+        items = [self.f.number(v, f"{key}[{i}]", **bounds[i]) for i, v in enumerate(value)]
+        if any(v is None for v in items):
+            return None
+        dx, dy, dyaw = (*items, 0.0)[:3]
+        return (dx, dy, dyaw)  # type: ignore[return-value]
 
     def _put(
         self, spec: dict, key: str, target: str, table: Table | None, blocks: Mapping[str, Block]
@@ -153,7 +203,7 @@ class TimelineReader:
             return None
         where, arg, sub = places[0], spec[places[0]], f"{key}.{places[0]}"
         if where == "at":
-            at = self.f.vector(arg, sub)
+            at = self.f.vector(arg, sub, **COORDINATE)
             block = blocks.get(target)
             margin = block.size / 2 if block is not None else 0.0
             if at is not None and table is not None and not table.contains(*at, margin):

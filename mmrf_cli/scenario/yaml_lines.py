@@ -1,13 +1,10 @@
 """YAML read with the line of every key and list item, and typed field reading with findings.
 
-Input files are read through PyYAML's composer (safe tags only), so every key and list item keeps
-the line it was written on and every problem can be reported as ``file:line: key.path: message``.
-Key paths are dotted for mapping keys and indexed for list items: ``blocks.blue.position``,
-``goal[1]``, ``interference[0].when``.
-
-The scalars follow YAML 1.2 where YAML 1.1 surprises people: only ``true`` and ``false`` are
-booleans (``on``, ``yes``, ``no`` stay strings, so a block may be called ``on``) and ``1e3`` is a
-number.
+Input files are read through PyYAML's composer with the scalars of YAML 1.2 and no tags
+(:mod:`mmrf_cli.scenario.yaml_schema`), so every key and list item keeps the line it was written
+on and every problem can be reported as ``file:line: key.path: message``. Key paths are dotted
+for mapping keys and indexed for list items: ``blocks.blue.position``, ``goal[1]``,
+``interference[0].when``.
 """
 
 from __future__ import annotations
@@ -25,37 +22,14 @@ from mmrf_cli.scenario.input_limits import (
     MAX_DEPTH,
     MAX_VALUES,
     TooBig,
+    line_and_column,
     text_finding,
     too_deep,
     unprintable,
 )
+from mmrf_cli.scenario.yaml_schema import Loader
 
-_BOOL = "tag:yaml.org,2002:bool"
-_FLOAT = "tag:yaml.org,2002:float"
 _MERGE = "tag:yaml.org,2002:merge"
-
-
-class _Loader(yaml.SafeLoader):
-    """SafeLoader with YAML 1.2 booleans and exponent floats."""
-
-
-class Dumper(yaml.SafeDumper):
-    """SafeDumper that agrees with the reader: ``on`` needs no quotes, ``1e3`` does."""
-
-
-for _cls in (_Loader, Dumper):
-    _cls.yaml_implicit_resolvers = {
-        first: [(tag, rx) for tag, rx in resolvers if tag != _BOOL]
-        for first, resolvers in yaml.SafeLoader.yaml_implicit_resolvers.items()
-    }
-    _cls.add_implicit_resolver(
-        _BOOL, re.compile(r"^(?:true|True|TRUE|false|False|FALSE)$"), list("tTfF")
-    )
-    _cls.add_implicit_resolver(
-        _FLOAT,
-        re.compile(r"^[-+]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)[eE][-+]?[0-9]+$"),
-        list("-+0123456789."),
-    )
 
 #: Hints for the YAML syntax problems people make most often.
 _SYNTAX_HINTS = {
@@ -101,18 +75,18 @@ def read_yaml(text: str, path: Path | None = None) -> YamlDocument:
         path: the file it came from, for the findings (None for a string).
 
     Returns:
-        The document; its findings carry the syntax error, duplicate keys and unsupported tags.
+        The document; its findings carry the syntax error, duplicate keys and tags.
     """
     bad = text_finding(text, path)
     if bad is not None:
         return YamlDocument(None, {}, (bad,), syntax_ok=False)
-    loader = _Loader(text)
+    loader = Loader(text)
     try:
         root = loader.get_single_node()
     except yaml.MarkedYAMLError as exc:
         return YamlDocument(None, {}, (_syntax_finding(exc, path),), syntax_ok=False)
     except yaml.YAMLError as exc:
-        line = text.count("\n", 0, getattr(exc, "position", 0)) + 1
+        line, _ = line_and_column(text, getattr(exc, "position", 0))
         finding = Finding(path, line, "", f"not valid YAML: {exc}", code="yaml-syntax")
         return YamlDocument(None, {}, (finding,), syntax_ok=False)
     except RecursionError:
@@ -127,7 +101,8 @@ def read_yaml(text: str, path: Path | None = None) -> YamlDocument:
         data = walker.walk(root, "")
     except TooBig as exc:
         return YamlDocument(None, {}, (exc.finding,), syntax_ok=False)
-    return YamlDocument(data, walker.lines, tuple(walker.findings))
+    # tags on what is not walked as a value (a merge's source, a list used as a key) last
+    return YamlDocument(data, walker.lines, (*walker.findings, *loader.other_tags(path)))
 
 
 def _syntax_finding(exc: yaml.MarkedYAMLError, path: Path | None) -> Finding:
@@ -145,7 +120,7 @@ def _syntax_finding(exc: yaml.MarkedYAMLError, path: Path | None) -> Finding:
 class _Walker:
     """Turns a node tree into plain data, recording lines and reporting problems."""
 
-    def __init__(self, loader: _Loader, path: Path | None) -> None:
+    def __init__(self, loader: Loader, path: Path | None) -> None:
         self.loader, self.path = loader, path
         self.lines: dict[str, int] = {}
         self.findings: list[Finding] = []
@@ -172,6 +147,7 @@ class _Walker:
                 node, key, "an alias refers to a node containing it; expand it", "yaml-alias"
             )
             return None
+        self._tag(node, key)
         self._active.add(id(node))
         try:
             if isinstance(node, yaml.MappingNode):
@@ -182,13 +158,7 @@ class _Walker:
                     self.lines[f"{key}[{i}]"] = item.start_mark.line + 1
                     items.append(self.walk(item, f"{key}[{i}]", depth + 1))
                 return items
-            try:
-                value = self.loader.construct_object(node, deep=True)
-            except yaml.YAMLError:
-                self.error(
-                    node, key, f"unsupported YAML tag {node.tag}; write a plain value", "yaml-tag"
-                )
-                return None
+            value = self.loader.construct_object(node, deep=True)  # untagged: always builds
             problem = unprintable(value)
             if problem:
                 self.error(node, key, problem, "yaml-character")
@@ -196,6 +166,11 @@ class _Walker:
             return value
         finally:
             self._active.discard(id(node))
+
+    def _tag(self, node: yaml.Node, key: str) -> None:
+        finding = self.loader.take_tag(node, self.path, key)
+        if finding is not None:
+            self.findings.append(finding)
 
     def _mapping(self, node: yaml.MappingNode, key: str, depth: int) -> dict[str, object]:
         out: dict[str, object] = {}
@@ -211,6 +186,7 @@ class _Walker:
                 continue
             name = str(knode.value)
             sub = f"{key}.{name}" if key else name
+            self._tag(knode, sub)
             line = knode.start_mark.line + 1
             if name in out:
                 first = self.lines[sub]
@@ -246,6 +222,10 @@ def describe(value: object) -> str:
         return "nothing (null)"
     if isinstance(value, bool):
         return str(value).lower()
+    if isinstance(value, float) and not math.isfinite(value):
+        return "nan (not a number)" if math.isnan(value) else "a number too large to use"
+    if isinstance(value, int) and abs(value) >= 10**16:
+        return f"a {len(str(abs(value)))}-digit number"
     if isinstance(value, (int, float)):
         return f"{value!r}"
     if isinstance(value, str):
@@ -342,26 +322,28 @@ class Fields:
             self.error(key, f"expected {want}, got {describe(value)}", "type")
             return None
         try:
-            number = float(value)  # type: ignore[arg-type]
+            number = float(value) + 0.0  # type: ignore[arg-type]  # + 0.0 turns -0 into 0
         except OverflowError:  # an int beyond any float
             number = math.inf
         if not math.isfinite(number):
-            self.error(key, f"expected {want}, got a number too large to use", "range")
+            self.error(key, f"expected {want}, got {describe(number)}", "range")
             return None
         low_bad = (gt is not None and number <= gt) or (ge is not None and number < ge)
         if low_bad or (le is not None and number > le):
-            self.error(key, f"expected {want}, got {value!r}", "range")
+            self.error(key, f"expected {want}, got {describe(value)}", "range")
             return None
         return number
 
-    def integer(self, value: object, key: str, *, ge: int | None = None) -> int | None:
-        """An int (not a float, not a boolean), at least ``ge``."""
+    def integer(self, value: object, key: str, *, ge: int, le: int) -> int | None:
+        """An int (not a float, not a boolean) in [``ge``, ``le``]."""
+        want = f"a whole number in [{ge}, {le}]"
         if not isinstance(value, int) or isinstance(value, bool):
-            want = f"a whole number >= {ge}" if ge is not None else "a whole number"
-            self.error(key, f"expected {want}, got {describe(value)}", "type")
+            # an integer of more digits than Python converts is read as inf: out of range
+            code = "range" if value in (math.inf, -math.inf) else "type"
+            self.error(key, f"expected {want}, got {describe(value)}", code)
             return None
-        if ge is not None and value < ge:
-            self.error(key, f"expected a whole number >= {ge}, got {value}", "range")
+        if not ge <= value <= le:
+            self.error(key, f"expected {want}, got {describe(value)}", "range")
             return None
         return value
 

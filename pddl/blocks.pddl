@@ -10,7 +10,7 @@
 ; the gripper above: the Subtask Scheduler's add-only update would take it for the next
 ; move_hold's effect.
 (define (domain mmrf-blocks)
-  (:requirements :strips :typing :equality :negative-preconditions
+  (:requirements :strips :typing :equality :negative-preconditions :disjunctive-preconditions
                  :universal-preconditions :conditional-effects)
   (:types surface - object
           block region table - surface)
@@ -35,10 +35,15 @@
     :parameters (?b - block)
     :precondition (and (hand-empty) (gripper-on ?b) (clear ?b))
     :effect (and (holding ?b) (not (hand-empty)) (not (on-table ?b))
-                 (forall (?s - block) (when (on ?b ?s) (and (not (on ?b ?s)) (clear ?s))))
+                 (forall (?s - block) (when (on ?b ?s) (not (on ?b ?s))))
                  (forall (?r - region) (not (in ?b ?r)))
+                 (forall (?s - surface) (when (obstructs ?b ?s) (not (obstructs ?b ?s))))
+                 ; what ?b stood on or was in the way of is clear once nothing else is
                  (forall (?s - surface)
-                   (when (obstructs ?b ?s) (and (not (obstructs ?b ?s)) (clear ?s))))))
+                   (when (and (or (on ?b ?s) (obstructs ?b ?s))
+                              (forall (?x - block)
+                                (or (= ?x ?b) (not (obstructs ?x ?s)))))
+                     (clear ?s)))))
 
   (:action move_hold
     :parameters (?b - block ?s - surface)

@@ -202,13 +202,91 @@ layout_jitter: 0.005
 """
 
 
-def test_a_pick_that_fails_the_same_way_escalates_instead_of_looping():
+def test_the_grasp_retry_livelock_reaches_its_goal_without_repeating_a_subtask():
     from mmrf_cli.loop.failure_streak import GIVE_UP_AFTER
     from mmrf_cli.scenario.loader import parse_scenario
 
     scenario = parse_scenario(LIVELOCK, SCENARIOS / "livelock.yaml")
     result = Episode(scenario, clock=ThinkingClock(Clock.MODEL)).run()
-    if not result.success:  # a named failure long before the 300 s limit, never a loop
-        assert f"failed {GIVE_UP_AFTER} times in a row" in result.failure_reason
-        assert result.events[-1].t < 120.0
+    assert result.success, result.failure_reason
+    assert _longest_repeat(result.executed) < GIVE_UP_AFTER
+
+
+def _longest_repeat(executed: list[str]) -> int:
+    longest, run = 0, 0
+    for i, name in enumerate(executed):
+        run = run + 1 if i and executed[i - 1] == name else 1
+        longest = max(longest, run)
+    return longest
+
+
+# Each is a layout reached by interference that, written as a start layout, is solved: so
+# replanning from it must reach the goal too.
+TOWER_PUT_ON_THE_BLOCK_TO_PICK = """name: tower_put
+blocks: {a: {position: [0.45, 0.0]}, b: {position: [0.45, 0.15]}, c: {position: [0.55, -0.15]}}
+goal: [on a b]
+interference: [{when: start, do: {put: b, on: a}}, {when: start, do: {put: c, on: b}}]
+"""
+
+KNOCKED_ONTO_ITS_SIDE = """name: knocked_over
+seed: 84
+blocks: {yellow: {position: [0.624, -0.144]}, red: {position: [0.401, 0.353], yaw: 0.39},
+         blue: {position: [0.57, -0.336], yaw: 0.205}}
+goal: [on red blue, on yellow red, hand-empty]
+interference: [{when: {before: pick yellow}, do: {block: blue, for: 3.4}}]
+"""
+
+
+def test_a_tower_put_on_the_block_to_pick_is_taken_apart_and_the_goal_reached():
+    from mmrf_cli.scenario.loader import parse_scenario
+
+    scenario = parse_scenario(TOWER_PUT_ON_THE_BLOCK_TO_PICK, SCENARIOS / "tower_put.yaml")
+    result = Episode(scenario, clock=ThinkingClock(Clock.MODEL)).run()
+    assert result.success, result.failure_reason
+    # c and b come off a before a is picked, in that order.
+    picks = [s for s in result.executed if s.startswith("pick")]
+    assert picks[:3] == ["pick c", "pick b", "pick a"]
+
+
+def test_a_block_knocked_onto_its_side_is_built_on_as_the_cube_it_is():
+    from mmrf_cli.scenario.loader import parse_scenario
+
+    scenario = parse_scenario(KNOCKED_ONTO_ITS_SIDE, SCENARIOS / "knocked_over.yaml")
+    result = Episode(scenario, clock=ThinkingClock(Clock.MODEL)).run()
+    assert result.success, result.failure_reason
     assert result.tamp_replans >= 1
+
+
+TOUCHING = """\
+name: touching
+blocks: {a: {position: [0.45, 0.0]}, b: {position: [0.50, 0.0]}}
+goal: [on a b]
+"""
+
+# a touches b on one side and c on another: no grasp fits until one of them is moved.
+HEMMED_IN = """\
+name: hemmed_in
+blocks: {a: {position: [0.45, 0.0]}, b: {position: [0.50, 0.0]}, c: {position: [0.45, 0.05]},
+         d: {position: [0.55, -0.2]}}
+goal: [on a d]
+"""
+
+
+def test_a_block_touching_another_is_grasped_from_its_free_sides():
+    from mmrf_cli.scenario.loader import parse_scenario
+
+    scenario = parse_scenario(TOUCHING, SCENARIOS / "touching.yaml")
+    result = Episode(scenario, clock=ThinkingClock(Clock.MODEL)).run()
+    assert result.success, result.failure_reason
+    assert result.executed == ["move_free a", "pick a", "move_hold a b", "place a b"]
+
+
+def test_a_block_hemmed_in_is_freed_first_and_the_scheduler_keeps_that_order():
+    from mmrf_cli.scenario.loader import parse_scenario
+
+    scenario = parse_scenario(HEMMED_IN, SCENARIOS / "hemmed_in.yaml")
+    result = Episode(scenario, clock=ThinkingClock(Clock.MODEL)).run()
+    assert result.success, result.failure_reason
+    picks = [s for s in result.executed if s.startswith("pick")]
+    assert picks[-1] == "pick a" and len(picks) >= 2
+    assert result.tamp_replans == 0  # no shortcut past the freeing subtasks was tried

@@ -11,10 +11,12 @@ from hypothesis import strategies as st
 
 from mmrf_cli.core.geometry import (
     compose_pose,
+    cube_upright,
     grasp_orientation,
     grasp_yaw,
     gripper_yaw,
     quat_angle,
+    quat_conjugate,
     quat_rotate,
     quaternion_yaw,
     relative_pose,
@@ -165,3 +167,24 @@ def test_grasp_orientation_aligns_with_the_block_nearest_the_gripper() -> None:
     orn = grasp_orientation(np.array(block), top_down_orientation(0.1))
     assert _down(orn) == pytest.approx(-1.0)
     assert gripper_yaw(orn) == pytest.approx(0.4)
+
+
+@given(st.tuples(unit, unit, unit, unit))
+def test_a_tipped_cube_is_the_same_cube_upright(q: tuple[float, ...]) -> None:
+    orn = np.array(q)
+    if np.linalg.norm(orn) < 0.1:
+        orn = np.array([0.3, -0.2, 0.1, 0.9])
+    orn /= np.linalg.norm(orn)
+    up = cube_upright(orn)
+    axes = np.array([quat_rotate(orn, e) for e in np.eye(3)])
+    # its z axis lies on the face that points most up...
+    assert quat_rotate(up, np.array([0.0, 0.0, 1.0]))[2] == pytest.approx(np.abs(axes[:, 2]).max())
+    # ...and it differs from the measured orientation by one of the cube's 24 symmetries.
+    relative = np.array([quat_rotate(quat_conjugate(orn), quat_rotate(up, e)) for e in np.eye(3)])
+    assert np.allclose(np.abs(relative).sum(axis=0), 1.0)
+    assert np.allclose(relative, np.round(relative), atol=1e-9)
+
+
+def test_an_upright_cube_keeps_its_orientation() -> None:
+    orn = np.array(yaw_quaternion(0.7))
+    assert np.array_equal(cube_upright(orn), orn)

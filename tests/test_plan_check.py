@@ -19,7 +19,7 @@ from mmrf_cli.logic.subtask_logic import subtask_of, subtasks_of
 from mmrf_cli.logic.symbolic import GroundAction, solve
 from mmrf_cli.pddl.parser import parse
 from mmrf_cli.scenario.loader import load_scenario
-from mmrf_cli.sim.planning_world import PlanningWorld
+from mmrf_cli.sim.planning_world import HELD_TOLERANCE, PlanningWorld
 from mmrf_cli.sim.scene import start_poses
 from mmrf_cli.skills.plan_check import check_plan
 
@@ -155,20 +155,21 @@ def test_a_discontinuous_path_fails(world, stack_plan) -> None:
 def test_a_place_may_press_its_block_onto_the_surface_but_a_transit_may_not(
     world, stack_plan
 ) -> None:
-    """1.5 mm into red: beyond the held block's 1 mm touching tolerance, so only the place's
-    approach, whose point is that contact, accepts it."""
+    """1 mm beyond the held block's touching tolerance into red, so only the place's approach,
+    whose point is that contact, accepts it."""
     start, plan = stack_plan
     hold, place = plan[2], plan[3]
     (rx, ry, rz), _ = world.block_pose("red")
     above = hold.motion.end
-    pressed = _line(world, above, (rx, ry, rz + 0.05 - 0.0015))
+    pressed = _line(world, above, (rx, ry, rz + 0.05 - HELD_TOLERANCE - 0.001))
     back = _line(world, pressed[-1], tuple(world.kinematics.fk(above)[0]))
     grasp = place.motion.segments[0].held
     p, o = world.kinematics.fk(pressed[-1])
-    pose = tuple(
+    (x, y, _), orn = (
         tuple(map(float, v)) for v in compose_pose(p, o, grasp.position, grasp.orientation)
     )
-    end = replace(place.end.moved("green", pose), q=tuple(back[-1]))
+    # released, it comes to rest on red
+    end = replace(place.end.moved("green", ((x, y, rz + 0.05), orn)), q=tuple(back[-1]))
     motion = Motion(
         (
             Segment(pressed, grasp, GripperCommand.OPEN, "approach"),

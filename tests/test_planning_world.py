@@ -39,7 +39,7 @@ def pw() -> PlanningWorld:
 def _ground_truth(pw: PlanningWorld, held: Grasp | None) -> set[str]:
     """What collides in the configuration the last check left, by getClosestPoints(distance=0),
     with the same ignore rules: robot base vs table, wrist vs hand, parent-child links, the
-    held block vs the gripping links, and the held block's 1 mm touching tolerance."""
+    held block vs the gripping links, and the held block's touching tolerance."""
     p, cid, robot = pw._p, pw.client, pw.bodies.robot
     parent = {
         j: p.getJointInfo(robot, j, physicsClientId=cid)[16]

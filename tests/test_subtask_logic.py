@@ -14,7 +14,13 @@ from mmrf_cli.core.predicates import PREDICATE_SIGNATURES, Fact
 from mmrf_cli.core.subtask import SubtaskType
 from mmrf_cli.errors import MmrfError, UnknownNameError
 from mmrf_cli.logic.problem import make_problem
-from mmrf_cli.logic.subtask_logic import apply_symbolic, infer_objects, subtask_of, subtasks_of
+from mmrf_cli.logic.subtask_logic import (
+    SymbolicReplay,
+    apply_symbolic,
+    infer_objects,
+    subtask_of,
+    subtasks_of,
+)
 from mmrf_cli.logic.symbolic import GroundAction
 from mmrf_cli.pddl.evaluate import Interpretation
 from mmrf_cli.pddl.parser import parse
@@ -278,3 +284,23 @@ def test_where_a_moved_block_rests_is_kept_as_a_precondition():
     got = {str(s): s.pre for s in regress_preconditions(DOMAIN, plan, goal, start)}
     assert Fact("on-table", ("yellow",)) in got["place green red"]
     assert Fact("on-table", ("yellow",)) not in got["pick yellow"]
+
+
+def test_the_whole_precondition_forbids_a_pick_under_another_block_where_l_p_does_not() -> None:
+    objects = {b: ("block",) for b in ("a", "b")}
+    replay = SymbolicReplay(DOMAIN, objects)
+    pick_a = act("pick a")
+    under = {Fact("hand-empty"), Fact("gripper-on", ("a",)), Fact("on", ("b", "a"))}
+    assert subtask_of(DOMAIN, pick_a).pre <= under  # L_P leaves "nothing on a" to geometry
+    assert not replay.allows(under | {Fact("clear", ("b",))}, pick_a)
+    assert replay.allows(under - {Fact("on", ("b", "a"))} | {Fact("clear", ("a",))}, pick_a)
+
+
+def test_a_surface_is_clear_once_the_last_block_in_its_way_is_picked() -> None:
+    held = {Fact("hand-empty"), Fact("gripper-on", ("b",)), Fact("clear", ("b",))}
+    both = {Fact("obstructs", ("b", "a")), Fact("obstructs", ("c", "a"))}
+    after = apply_symbolic(DOMAIN, frozenset(held | both), act("pick b"))
+    assert Fact("obstructs", ("b", "a")) not in after
+    assert Fact("clear", ("a",)) not in after  # c is still in the way
+    after = apply_symbolic(DOMAIN, frozenset(held | {Fact("obstructs", ("b", "a"))}), act("pick b"))
+    assert Fact("clear", ("a",)) in after

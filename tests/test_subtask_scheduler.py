@@ -257,3 +257,41 @@ def test_the_loops_scheduler_repairs_algorithm_1_where_deletes_break_its_plan(wh
             assert got.repaired and names(got.plan) != names(theirs)
             repaired += 1
     assert repaired  # the paper's add-only plan does break on these tasks at the start
+
+
+# -- what the TAMP Solver's geometry found in the way ----------------------------------------
+
+MOVE_B_FIRST = [
+    GroundAction(a.split()[0], tuple(a.split()[1:]))
+    for a in (
+        "move_free b",
+        "pick b",
+        "move_hold b table",
+        "place_on_table b table",
+        "move_free a",
+        "pick a",
+        "move_hold a c",
+        "place a c",
+    )
+]
+
+
+def test_a_block_found_in_the_way_is_moved_first_as_the_nominal_plan_says() -> None:
+    nominal = subtasks_of(DOMAIN, MOVE_B_FIRST)
+    logic = facts("hand-empty", "on-table a", "on-table b", "on-table c")
+    goal = facts("on a c")
+    loop = SubtaskScheduler("paper-repaired", domain=DOMAIN)
+    # L_P alone: moving b adds nothing a later subtask needs, so it is skipped...
+    assert names(loop.refine(logic, goal, nominal).plan)[0] == "move_free a"
+    # ...but b was found in the way of a grasp of a: it must be picked before a is.
+    obstructs = frozenset({Fact("obstructs", ("b", "a"))})
+    got = names(loop.refine(logic, goal, nominal, obstructs).plan)
+    assert got == [str(s) for s in nominal]
+
+
+def test_obstructs_facts_are_checked() -> None:
+    nominal = subtasks_of(DOMAIN, MOVE_B_FIRST)
+    with pytest.raises(MmrfError, match="obstructs <block> <surface>"):
+        SubtaskScheduler("paper-repaired", domain=DOMAIN).refine(
+            facts("hand-empty"), facts("on a c"), nominal, frozenset(facts("on-table a"))
+        )

@@ -31,7 +31,6 @@ heavy interference needs (``full_preconditions=True`` checks whole PDDL precondi
 
 from __future__ import annotations
 
-import heapq
 import time
 from collections.abc import Callable, Collection, Iterable, Mapping, Sequence
 from dataclasses import dataclass
@@ -44,6 +43,7 @@ from mmrf_cli.core.predicates import (
 )
 from mmrf_cli.core.subtask import Subtask
 from mmrf_cli.errors import MmrfError, UnknownNameError
+from mmrf_cli.logic.algorithm1 import algorithm1
 from mmrf_cli.logic.schedule_search import DeleteSearch, Schedule
 from mmrf_cli.skills.plan_check import check_plan
 
@@ -146,6 +146,14 @@ def _check(
     return evaluator_facts(current, "L_curr"), evaluator_facts(goal, "the goal"), plan
 
 
+def _obstructions(facts: Iterable[Fact]) -> frozenset[Fact]:
+    out = frozenset(facts)
+    bad = [f for f in out if f.predicate != "obstructs" or len(f.args) != 2]
+    if bad:
+        raise MmrfError(f"obstructs facts must be 'obstructs <block> <surface>', got {bad[0]}")
+    return out
+
+
 def _options(max_nodes: int, full_preconditions: bool) -> dict[str, Any]:
     if isinstance(max_nodes, bool) or not isinstance(max_nodes, int) or max_nodes < 1:
         raise MmrfError(f"max_nodes must be a whole number >= 1, got {max_nodes!r}")
@@ -172,57 +180,12 @@ def refine_paper(
     Raises:
         MmrfError: a fact of an unknown predicate or of the wrong arity, or a bad nominal plan.
     """
-    return _paper(*_check(current, goal, nominal))[0]
-
-
-def _paper(
-    current: frozenset[Fact], goal: frozenset[Fact], nominal: tuple[Subtask, ...]
-) -> tuple[tuple[Subtask, ...] | None, set[Fact]]:
-    """Algorithm 1 and its last L_cumu.
-
-    A scan of P_temp (P_n reversed, taken subtasks removed) stops at the untaken subtask of
-    highest index whose L_P holds. Each subtask counts its L_P facts not yet in L_cumu, and a
-    max-heap holds the indices whose count is 0; L_cumu only grows, so a subtask once ready
-    stays ready, and popping the heap is the scan. O((n + sum |L_P|) log n) instead of O(n^2).
-    """
-    cumu = set(current)
-    need = set(goal - cumu)
-    if not need:
-        return (), cumu
-    missing = [0] * len(nominal)
-    waiting: dict[Fact, list[int]] = {}
-    ready = []
-    for i, st in enumerate(nominal):
-        m = 0
-        for f in st.pre:
-            if f not in cumu:
-                m += 1
-                waiting.setdefault(f, []).append(i)
-        missing[i] = m
-        if not m:
-            ready.append(-i)
-    heapq.heapify(ready)
-    plan = []
-    while ready:
-        st = nominal[-heapq.heappop(ready)]
-        plan.append(st)
-        for f in st.eff:
-            if f in cumu:
-                continue
-            cumu.add(f)
-            need.discard(f)
-            for j in waiting.pop(f, ()):
-                missing[j] -= 1
-                if not missing[j]:
-                    heapq.heappush(ready, -j)
-        if not need:
-            return tuple(plan), cumu
-    return None, cumu
+    return algorithm1(*_check(current, goal, nominal))[0]
 
 
 def _run_paper(task: Task) -> Schedule:
     current, goal, nominal, _, _ = task
-    plan, cumu = _paper(current, goal, nominal)
+    plan, cumu = algorithm1(current, goal, nominal)
     if plan is None:
         return Schedule(None, goal - cumu, _unreached(goal - cumu))
     return Schedule(plan)
@@ -271,7 +234,7 @@ def _run_optimal(task: Task) -> Schedule:
     current, goal, nominal, domain, options = task
     if domain is None:
         raise MmrfError("the optimal scheduler needs the PDDL domain (domain=parse(text).domain)")
-    paper, cumu = _paper(current, goal, nominal)
+    paper, cumu = algorithm1(current, goal, nominal)
     if paper == ():
         return Schedule(())
     search = _delete_search(task)
@@ -283,8 +246,10 @@ def _run_optimal(task: Task) -> Schedule:
 
 def _delete_search(task: Task) -> DeleteSearch:
     assert task.domain is not None
-    full = task.options["full_preconditions"]
-    return DeleteSearch(task.domain, task.current, task.goal, task.nominal, full)
+    full, obstructs = task.options["full_preconditions"], task.options.get("obstructs")
+    return DeleteSearch(
+        task.domain, task.current, task.goal, task.nominal, full, obstructs or frozenset()
+    )
 
 
 # -- Algorithm 1, repaired where deletes break it (the loop's) --------------------------------
@@ -298,11 +263,15 @@ def _run_repaired(task: Task) -> Schedule:
     if not paper.plan:
         return paper
     assert domain is not None
-    if check_plan(domain, paper.plan, current, goal):
+    search = _delete_search(task)
+    if task.options.get("obstructs"):
+        if search.is_valid(paper.plan):
+            return paper
+    elif check_plan(domain, paper.plan, current, goal):
         return paper
     # Algorithm 1's add-only look-ahead can order subtasks that do not follow one another once
     # deletes count; the Subtask Planner would then verify a chain that cannot happen.
-    valid = _delete_search(task).shortest(paper.plan, task.options["max_nodes"])
+    valid = search.shortest(paper.plan, task.options["max_nodes"])
     if not valid.plan:
         return paper
     repaired = [st.ref for st in valid.plan] != [st.ref for st in paper.plan]
@@ -358,7 +327,11 @@ class SubtaskScheduler:
         self._last: tuple[tuple[object, ...], Schedule] | None = None
 
     def refine(
-        self, current: Iterable[Fact], goal: Collection[Fact], nominal: Sequence[Subtask]
+        self,
+        current: Iterable[Fact],
+        goal: Collection[Fact],
+        nominal: Sequence[Subtask],
+        obstructs: frozenset[Fact] = frozenset(),
     ) -> ScheduleResult:
         """Refines the actual plan P_a.
 
@@ -366,6 +339,11 @@ class SubtaskScheduler:
             current: L_curr, State Evaluator facts.
             goal: L_goal.
             nominal: P_n, in order.
+            obstructs: ``obstructs x s`` facts the TAMP Solver's geometry found when it made
+                P_n. The delete-checking schedulers then keep s unpicked and unbuilt-on until
+                x is picked, as P_n does: without them, the shortest plan would skip moving
+                x out of the way, and the Subtask Planner would find the same obstruction
+                again. Algorithm 1 alone (``paper``) ignores them.
 
         Returns:
             The result; STUCK (the TAMP Solver should replan) is a status, not an exception.
@@ -375,12 +353,13 @@ class SubtaskScheduler:
                 plan.
         """
         t0 = time.perf_counter()
-        checked = _check(current, goal, nominal)
+        checked = (*_check(current, goal, nominal), _obstructions(obstructs))
         # Called every control cycle, mostly with an unchanged logic state: keep the last answer.
         if self._last is not None and self._last[0] == checked:
             s = self._last[1]
         else:
-            s = self._spec.run(Task(*checked, self.domain, self._options))
+            options = {**self._options, "obstructs": checked[3]}
+            s = self._spec.run(Task(*checked[:3], self.domain, options))
             self._last = (checked, s)
         if s.plan is None:
             status = ScheduleStatus.STUCK

@@ -29,12 +29,13 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from mmrf_cli.components.state_evaluator import StateEvaluator
+from mmrf_cli.core.geometry import cube_upright
 from mmrf_cli.core.predicates import Fact
 from mmrf_cli.core.subtask import Grasp, PlanState, Subtask
 from mmrf_cli.errors import MmrfError, PddlError
 from mmrf_cli.logic import symbolic
 from mmrf_cli.logic.problem import make_problem
-from mmrf_cli.logic.subtask_logic import apply_symbolic, regress_preconditions, subtasks_of
+from mmrf_cli.logic.subtask_logic import SymbolicReplay, regress_preconditions, subtasks_of
 from mmrf_cli.motion.motion_planner import MotionPlanner
 from mmrf_cli.sim.planning_world import PlanningWorld
 from mmrf_cli.sim.start import settled_start
@@ -282,11 +283,15 @@ class TampSolver:
         """The previous subtasks when they still reach the goal from ``logic``, else None."""
         if not previous:
             return None
+        objects = {b.name: ("block",) for b in self.scenario.blocks}
+        objects.update((r.name, ("region",)) for r in self.scenario.regions)
+        replay = SymbolicReplay(self.domain, objects)
         facts = _with_solver_facts(logic, self.scenario)
         for st in previous:
-            if not st.pre <= facts:
+            # The whole precondition, not L_P: only ``clear`` says nothing stands on a block.
+            if not (st.pre <= facts and replay.allows(facts, _ground(st))):
                 return None
-            facts = apply_symbolic(self.domain, facts, _ground(st))
+            facts = replay.apply(facts, _ground(st))
         if all(g in facts for g in goal):
             return tuple(replace(st, motion=None, end=None) for st in previous)
         return None
@@ -296,15 +301,19 @@ def start_state(numeric: NumericState, logic: frozenset[Fact]) -> PlanState:
     """chi_curr for planning: measured poses and joints, the held block's grasp as measured.
 
     A block measured below the table top (sensor noise) is lifted onto it: no block can be
-    inside the table, and planning from such a pose would reject every grasp of it.
+    inside the table, and planning from such a pose would reject every grasp of it. A block
+    tipped onto a side is planned as the cube it is, upright (:func:`cube_upright`), so it is
+    grasped and built on from above like any other.
     """
     held = next((f.args[0] for f in logic if f.predicate == "holding"), None)
+    upright = np.array([cube_upright(o) for o in numeric.orientations]).reshape(-1, 4)
+    numeric = replace(numeric, orientations=upright)
     poses = {}
     for i, name in enumerate(numeric.blocks):
         x, y, z = map(float, numeric.positions[i])
         if name != held:
             z = max(z, float(numeric.sizes[i]) / 2)
-        poses[name] = ((x, y, z), tuple(map(float, numeric.orientations[i])))
+        poses[name] = ((x, y, z), tuple(map(float, upright[i])))
     grasp = Grasp.from_state(numeric, held) if held is not None else None
     return PlanState(poses, tuple(map(float, numeric.q)), grasp)  # type: ignore[arg-type]
 

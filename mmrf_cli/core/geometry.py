@@ -44,6 +44,41 @@ def quat_angle(a: np.ndarray, b: np.ndarray) -> float:
     return 2.0 * math.atan2(float(np.linalg.norm(rel[:3])), abs(float(rel[3])))
 
 
+#: Rotations taking each of a cube's six face normals (+x, -x, +y, -y, +z, -z) to +z.
+_TO_UP = {
+    (0, 1.0): np.array([0.0, -math.sqrt(0.5), 0.0, math.sqrt(0.5)]),
+    (0, -1.0): np.array([0.0, math.sqrt(0.5), 0.0, math.sqrt(0.5)]),
+    (1, 1.0): np.array([math.sqrt(0.5), 0.0, 0.0, math.sqrt(0.5)]),
+    (1, -1.0): np.array([-math.sqrt(0.5), 0.0, 0.0, math.sqrt(0.5)]),
+    (2, 1.0): np.array([0.0, 0.0, 0.0, 1.0]),
+    (2, -1.0): np.array([1.0, 0.0, 0.0, 0.0]),
+}
+
+
+def cube_upright(quat: np.ndarray) -> np.ndarray:
+    """The same cube's orientation with its own z axis on the face that points most up.
+
+    A cube tipped onto a side is, as geometry, the same cube standing upright at another yaw:
+    planning from this orientation keeps every top-down grasp and every relative placement
+    on top of it top-down. The result differs from ``quat`` by one of the cube's symmetries.
+
+    Args:
+        quat: (4,) unit quaternion (x, y, z, w).
+
+    Returns:
+        (4,) unit quaternion, ``quat`` when its z axis is already the most upward.
+    """
+    q = np.asarray(quat, dtype=float)
+    up = quat_rotate(quat_conjugate(q), np.array([0.0, 0.0, 1.0]))  # world up, in the cube
+    axis = int(np.argmax(np.abs(up)))
+    if axis == 2 and up[2] > 0:
+        return q
+    # r maps the upward face's normal to +z; so q * r^-1 has its z axis on that face.
+    r = _TO_UP[(axis, float(np.sign(up[axis])))]
+    out = quat_multiply(q, quat_conjugate(r))
+    return out / np.linalg.norm(out)
+
+
 def relative_pose(
     frame_pos: np.ndarray, frame_quat: np.ndarray, pos: np.ndarray, quat: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray]:

@@ -325,3 +325,33 @@ def _solver_facts(
     clear = [b for b in blocks if b not in covered and b not in held and b not in blocked]
     clear += [r for r in regions if r not in blocked]
     return standing | {Fact("clear", (s,)) for s in clear}
+
+
+def clear_facts(
+    vocab: Vocabulary,
+    logic: frozenset[Fact],
+    objects: Mapping[str, tuple[str, ...]],
+    *,
+    covering: bool = True,
+) -> frozenset[Fact]:
+    """The ``clear`` facts the TAMP Solver states (``tamp_solver._with_solver_facts``): every
+    block nothing is on (when ``covering``; else regardless) and that is not held, and every
+    region.
+
+    Args:
+        vocab: the domain's vocabulary (no ``clear`` predicate: no facts).
+        logic: the logic state.
+        objects: object name -> its types.
+        covering: whether a block something stands on is left out.
+    """
+    if "clear" not in vocab.predicates:
+        return frozenset()
+    sig = vocab.signature
+    covered = {f.args[1] for f in logic if f.predicate == "on"} if covering else set()
+    held = {f.args[0] for f in logic if f.predicate == "holding"}
+    return frozenset(
+        Fact("clear", (name,))
+        for name, types in objects.items()
+        if sig.is_subtype(types, ("region",))
+        or (sig.is_subtype(types, ("block",)) and name not in covered and name not in held)
+    )

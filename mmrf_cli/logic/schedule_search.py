@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import heapq
 import math
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Iterable, Sequence
 from typing import TYPE_CHECKING, NamedTuple
 
 from mmrf_cli.core.predicates import Fact
@@ -85,8 +85,9 @@ class DeleteSearch:
         goal: frozenset[Fact],
         nominal: tuple[Subtask, ...],
         full_preconditions: bool,
+        obstructs: frozenset[Fact] = frozenset(),
     ) -> None:
-        from mmrf_cli.logic.problem import vocabulary
+        from mmrf_cli.logic.problem import clear_facts, vocabulary
         from mmrf_cli.logic.subtask_logic import SymbolicReplay, infer_objects
         from mmrf_cli.pddl.evaluate import Interpretation
         from mmrf_cli.pddl.model import Problem, TypedName
@@ -101,9 +102,15 @@ class DeleteSearch:
         facts = set(current | goal).union(*(st.pre | st.eff for st in nominal))
         order = sorted(facts, key=lambda f: (f.predicate, f.args))
         self._bit = {self._atom(f): 1 << i for i, f in enumerate(order)}
-        self.start: State = frozenset(
-            map(self._atom, current | _clear_facts(vocab, current, objects))
-        )
+        # What the TAMP Solver knew in the way when it planned (``obstructs x s``) holds until
+        # x is picked: the whole precondition is checked, so s is not built on or picked
+        # meanwhile. Anything else may be in the way as far as the scheduler knows (the
+        # geometry finds it), as without such facts: every other surface is clear.
+        clear = clear_facts(vocab, current, objects, covering=not obstructs)
+        blocked = {f.args[1] for f in obstructs}
+        clear = frozenset(f for f in clear if f.args[0] not in blocked)
+        full_preconditions = full_preconditions or bool(obstructs)
+        self.start: State = frozenset(map(self._atom, current | clear | obstructs))
         self.goal_mask = self._mask_of(goal)
         self.relaxation_is_sound = not any(
             _hidden_adds(vocab, vocab.actions.get(a.name.lower())) for a in set(actions)
@@ -378,21 +385,3 @@ def _predicates_of(f: object) -> frozenset[str]:
     if isinstance(f, When):
         return _predicates_of(f.condition) | _predicates_of(f.effect)
     return frozenset()
-
-
-def _clear_facts(
-    vocab: Vocabulary, logic: frozenset[Fact], objects: Mapping[str, tuple[str, ...]]
-) -> frozenset[Fact]:
-    """The ``clear`` facts the TAMP Solver states (``tamp_solver._with_solver_facts``): every
-    block nothing is on and that is not held, and every region."""
-    if "clear" not in vocab.predicates:
-        return frozenset()
-    sig = vocab.signature
-    covered = {f.args[1] for f in logic if f.predicate == "on"}
-    held = {f.args[0] for f in logic if f.predicate == "holding"}
-    return frozenset(
-        Fact("clear", (name,))
-        for name, types in objects.items()
-        if sig.is_subtype(types, ("region",))
-        or (sig.is_subtype(types, ("block",)) and name not in covered and name not in held)
-    )

@@ -30,7 +30,7 @@ from mmrf_cli.errors import MmrfError, UnknownNameError
 from mmrf_cli.logic.problem import Vocabulary, vocabulary
 from mmrf_cli.logic.symbolic import GroundAction
 from mmrf_cli.pddl.evaluate import Interpretation
-from mmrf_cli.pddl.model import And, Atom, Domain, Formula, Problem, TypedName
+from mmrf_cli.pddl.model import Action, And, Atom, Domain, Formula, Problem, TypedName
 from mmrf_cli.pddl.readiness import subtask_type_of
 
 #: An argument of a lifted fact: a parameter's index, or a constant's name.
@@ -196,6 +196,18 @@ class SymbolicReplay:
         """
         return self.to_facts(self.apply_atoms(self.to_atoms(facts), action))
 
+    def allows(self, facts: Iterable[Fact], action: GroundAction) -> bool:
+        """Whether ``action``'s whole precondition holds in ``facts`` (solver facts included:
+        ``clear``, which no L_P has, is what keeps a pick from under another block).
+
+        Raises:
+            UnknownNameError: the domain has no such action.
+            MmrfError: wrong number of arguments.
+        """
+        schema, binding = self._schema(action)
+        pre = schema.precondition
+        return pre is None or self._world.holds(pre, binding, self.to_atoms(facts))
+
     def to_atoms(self, facts: Iterable[Fact]) -> frozenset[tuple[str, ...]]:
         """Facts as ground atoms in the domain's spelling."""
         spell = self.vocab.spelling
@@ -210,6 +222,11 @@ class SymbolicReplay:
         self, state: frozenset[tuple[str, ...]], action: GroundAction
     ) -> frozenset[tuple[str, ...]]:
         """:meth:`apply` on ground atoms (domain spelling), for replays that step many times."""
+        schema, binding = self._schema(action)
+        return self._world.apply(schema.effect, binding, state)[0]
+
+    def _schema(self, action: GroundAction) -> tuple[Action, dict[str, str]]:
+        """The action's schema and its parameter binding; the checks of a ground action."""
         schema = self.vocab.actions.get(action.name.lower())
         if schema is None:
             raise UnknownNameError("action", action.name, self.vocab.actions)
@@ -218,8 +235,7 @@ class SymbolicReplay:
                 f"action {action}: {action.name} takes {len(schema.params)} argument(s), "
                 f"got {len(action.args)}"
             )
-        binding = {p.name: a for p, a in zip(schema.params, action.args, strict=True)}
-        return self._world.apply(schema.effect, binding, state)[0]
+        return schema, {p.name: a for p, a in zip(schema.params, action.args, strict=True)}
 
 
 def infer_objects(

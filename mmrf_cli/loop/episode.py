@@ -32,6 +32,7 @@ from mmrf_cli.loop.episode_log import EpisodeLog
 from mmrf_cli.loop.episode_record import EpisodeResult, Event, PathMeter, View
 from mmrf_cli.loop.failure_streak import Escalation, FailureStreak
 from mmrf_cli.loop.frameworks import DEFAULT_FRAMEWORK, FRAMEWORKS
+from mmrf_cli.loop.in_the_way import known_in_way, still_in_way
 from mmrf_cli.loop.planner_activity import PlannerActivity
 from mmrf_cli.loop.timeline import Timeline
 from mmrf_cli.motion.control_modes import DEFAULT_CONTROL_MODE
@@ -137,7 +138,7 @@ class Episode(EpisodeLog):
         if not initial:
             self._fail(f"initial TAMP plan: {initial.reason}")
             return
-        self._new_nominal(initial, replan=False)
+        self._new_nominal(initial, logic, replan=False)
         self.timeline = Timeline(self.scenario.interference)
         for ev in self.timeline.at_start():
             self._interfere(ev.do)
@@ -278,7 +279,8 @@ class Episode(EpisodeLog):
         return start_state(numeric, logic), logic
 
     def _schedule(self, logic: frozenset[Fact]) -> tuple[Subtask, ...] | None:
-        schedule = self.scheduler.refine(logic, self.goal, self.nominal)
+        self._obstructs = still_in_way(self._obstructs, logic)
+        schedule = self.scheduler.refine(logic, self.goal, self.nominal, self._obstructs)
         actual = schedule.plan
         if schedule.repaired and not self._repair_logged:
             self._repair_logged = True  # once per nominal plan: it repeats on every cycle
@@ -356,15 +358,16 @@ class Episode(EpisodeLog):
         if not found:
             self._fail(f"TAMP replanning after {self.t:.1f} s: {found.reason}")
             return False
-        self._new_nominal(found, replan=True)
+        self._new_nominal(found, logic, replan=True)
         return True
 
     # -- bookkeeping -----------------------------------------------------------------------
 
-    def _new_nominal(self, found: TampResult, *, replan: bool) -> None:
+    def _new_nominal(self, found: TampResult, logic: frozenset[Fact], *, replan: bool) -> None:
         cost = self.clock.cost(found.time, symbolic=found.searches, bind=len(found.plan))
         self.view.new_nominal(found.plan, getattr(self, "nominal", ()), replan=replan)
         self.nominal = found.plan
+        self._obstructs = known_in_way(logic, found.solver_facts)
         self._memory = {st.ref: st for st in found.plan}
         self.activity.reset(found.plan, self._now)
         self._repair_logged = False

@@ -9,9 +9,11 @@ What counts as a collision:
   the robot base against the table, and the wrist link 6 against the hand (link 8), whose meshes
   overlap in every configuration (parent-child link pairs are never checked);
 - a held block penetrating the table, another block or the arm (links 0-6) by more than
-  ``held_tolerance`` (1 mm). The tolerance is deliberate: at the grasp and at the placement the
-  held block touches its support, and that contact must not reject the configuration. The
-  held block against the hand and fingers never counts: they hold it;
+  ``held_tolerance`` (3.5 mm). The tolerance is deliberate: at the grasp and at the placement
+  the held block touches its support, and a block lifted from beside a block it touches turns
+  slightly on the joint-space line of its ascent (2.5-2.8 mm into the neighbour at a corner,
+  measured); neither contact may reject the configuration. The held block against the hand
+  and fingers never counts: they hold it;
 - nothing that touches a block named in ``allowed`` (e.g. the block about to be grasped).
 
 The fingers stand open in a free check and at the held block's width when holding one.
@@ -45,7 +47,7 @@ from mmrf_cli.sim.client import ClientOwner, bullet
 from mmrf_cli.sim.kinematics import Kinematics
 from mmrf_cli.sim.scene import SceneBodies, add_box, build_scene, parking_spot, start_poses
 
-HELD_TOLERANCE = 1e-3  # [m] penetration of a held block that still counts as touching
+HELD_TOLERANCE = 3.5e-3  # [m] penetration of a held block that still counts as touching
 #: Robot links that hold a block and so never collide with it.
 _GRIPPING_LINKS = (HAND_LINK, *FINGER_JOINTS)
 

@@ -32,6 +32,9 @@ if TYPE_CHECKING:
 
 #: Subtask plannings of one chain at most before it is given up.
 MAX_BINDINGS = 60
+#: A block reaches this far over another's edge at least to stand on it [m].
+STANDS_OVER = 0.002
+
 _Key = tuple[str, int]
 #: Called with (index, subtask with its params, start state, target) once a target is known.
 TargetHook = Callable[[int, Subtask, PlanState, Target], None]
@@ -257,8 +260,9 @@ class Binder:
     def _covered(
         self, st: Subtask, state: PlanState, obstructing: tuple[str, ...]
     ) -> tuple[str, str] | None:
-        """(top, below) when a block in the way stands on the block ``st`` grasps (a pick)
-        or on the block it places on (a place), else None."""
+        """(top, below) when something is in the way and a block stands on the block ``st``
+        grasps (a pick) or on the block it places on (a place), else None; ``top`` is the
+        lowest such block."""
         skill = skill_of(st)
         if skill.grasps:
             below = st.args[0]
@@ -267,14 +271,14 @@ class Binder:
         else:
             return None
         under = state.poses[below][0]
-        for top in obstructing:
-            if (
-                top in state.poses
-                and top not in st.args
-                and _stands_on(self.scenario, state.poses[top][0], under, top, below)
-            ):
-                return top, below
-        return None
+        above = [
+            top
+            for top in (state.poses if obstructing else ())
+            if top not in st.args
+            and _stands_on(self.scenario, state.poses[top][0], under, top, below)
+        ]
+        # The lowest is the one standing on it; those above it go with it or after it.
+        return (min(above, key=lambda b: state.poses[b][0][2]), below) if above else None
 
     def _in_way(self, st: Subtask, state: PlanState, kind: str) -> tuple[tuple[str, ...], str]:
         """Blocks standing on a placement's surface when no placement fits there."""
@@ -344,4 +348,7 @@ def _stands_on(
     scenario: Scenario, p: tuple[float, ...], q: tuple[float, ...], top: str, bottom: str
 ) -> bool:
     reach = (scenario.block(top).size + scenario.block(bottom).size) / 2
-    return abs(p[0] - q[0]) < reach and abs(p[1] - q[1]) < reach and p[2] > q[2]
+    # Over it by more than a touch, and above by more than half a block: a block touching it
+    # from the side, or standing on its neighbour, is not on it.
+    over = reach - STANDS_OVER
+    return abs(p[0] - q[0]) < over and abs(p[1] - q[1]) < over and p[2] - q[2] > reach / 2

@@ -20,6 +20,7 @@ import numpy as np
 from mmrf_cli.core.geometry import (
     Pose,
     compose_pose,
+    cube_upright,
     gripper_yaw,
     quat_angle,
     quat_conjugate,
@@ -223,10 +224,10 @@ class Executor:
 
 
 def measured_poses(state: NumericState) -> dict[str, Pose]:
-    """Block name -> measured pose."""
+    """Block name -> measured pose, upright as planning sees a cube (:func:`cube_upright`)."""
     out: dict[str, Pose] = {}
     for i, name in enumerate(state.blocks):
-        (x, y, z), (qx, qy, qz, qw) = state.positions[i], state.orientations[i]
+        (x, y, z), (qx, qy, qz, qw) = state.positions[i], cube_upright(state.orientations[i])
         out[name] = ((float(x), float(y), float(z)), (float(qx), float(qy), float(qz), float(qw)))
     return out
 

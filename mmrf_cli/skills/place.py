@@ -10,7 +10,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from mmrf_cli.core.geometry import relative_pose
+from mmrf_cli.core.geometry import cube_upright, relative_pose
 from mmrf_cli.core.subtask import GripperCommand, Motion, PlanState, Subtask, SubtaskType
 from mmrf_cli.skills.execution import ExecutionFailure, check_held, measured_poses
 from mmrf_cli.skills.primitives import Carry, gripper_pose
@@ -84,7 +84,7 @@ class Place(Skill):
             state.gripper_position,
             state.gripper_orientation,
             state.positions[i],
-            state.orientations[i],
+            cube_upright(state.orientations[i]),  # as the placement was planned
         )
         target = placement_pose(ctl.world.scenario, placement, measured_poses(state))
         path = ctl.aim(path, held, target, f"the placement on {placement.surface}")

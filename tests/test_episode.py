@@ -290,3 +290,27 @@ def test_a_block_hemmed_in_is_freed_first_and_the_scheduler_keeps_that_order():
     picks = [s for s in result.executed if s.startswith("pick")]
     assert picks[-1] == "pick a" and len(picks) >= 2
     assert result.tamp_replans == 0  # no shortcut past the freeing subtasks was tried
+
+
+# Near the table's corner IK from above lands on another branch of the arm, and a place that
+# cannot release alternates with the move_hold before it.
+CORNER_TOWER = """\
+name: corner_tower
+seed: 5734
+blocks:
+  yellow: {size: 0.05, position: [0.41, 0.17], yaw: 1.092}
+  blue: {size: 0.04, position: [0.27, 0.36]}
+  red: {size: 0.05, on: blue, yaw: -1.026}
+goal: [hand-empty, on blue yellow, on red blue]
+limits: {time: 150}
+"""
+
+
+def test_a_tower_built_from_the_corner_reaches_its_goal_without_a_loop():
+    from mmrf_cli.loop.failure_streak import GIVE_UP_AFTER
+    from mmrf_cli.scenario.loader import parse_scenario
+
+    scenario = parse_scenario(CORNER_TOWER, SCENARIOS / "corner_tower.yaml")
+    result = Episode(scenario, clock=ThinkingClock(Clock.MODEL)).run()
+    assert result.success, result.failure_reason
+    assert max(result.executed.count(s) for s in set(result.executed)) < 2 * GIVE_UP_AFTER

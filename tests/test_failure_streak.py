@@ -17,10 +17,12 @@ def test_the_same_failure_escalates_to_a_replan_then_to_giving_up():
     assert all(s is Escalation.RETRY for s in steps[: REPLAN_AFTER - 1])
 
 
-def test_a_success_or_another_subtask_starts_the_count_again():
+def test_a_success_starts_the_count_again_and_other_subtasks_do_not():
     streak = FailureStreak()
     for _ in range(REPLAN_AFTER - 1):
         streak.record(PICK, False)
+        assert streak.record(MOVE, True) is Escalation.RETRY  # run again in between
+    assert streak.record(PICK, False) is Escalation.REPLAN and streak.count == REPLAN_AFTER
     assert streak.record(MOVE, False) is Escalation.RETRY and streak.count == 1
-    streak.record(PICK, False)
     assert streak.record(PICK, True) is Escalation.RETRY and streak.count == 0
+    assert streak.record(PICK, False) is Escalation.RETRY and streak.count == 1

@@ -48,7 +48,9 @@ def random_case(seed: int) -> str:
     else:
         dx, dy = (round(float(v), 3) for v in rng.uniform(-0.08, 0.08, 2))
         act = f"{{displace: {x}, by: [{dx}, {dy}, {round(float(rng.uniform(-1, 1)), 2)}]}}"
-    blocks = ", ".join(f"{n}: {{position: [{px}, {py}]}}" for n, (px, py) in zip(NAMES, spots))
+    blocks = ", ".join(
+        f"{n}: {{position: [{px}, {py}]}}" for n, (px, py) in zip(NAMES, spots, strict=True)
+    )
     return (
         f"name: case{seed}\nseed: {seed}\nblocks: {{{blocks}}}\ngoal: [{', '.join(goal)}]\n"
         f"interference: [{{when: start, do: {act}}}]\nlimits: {{time: 150}}\n"

@@ -203,3 +203,21 @@ def test_success_rate_over_twenty_seeds(name):
             types = [st.type for st in result.plan]
             assert types.count(SubtaskType.PICK) == types.count(SubtaskType.PLACE)
     assert not failures, failures
+
+
+def test_a_measured_state_is_planned_from_as_the_robot_and_cubes_can_be():
+    from dataclasses import replace
+
+    from mmrf_cli.core.geometry import quat_rotate
+    from mmrf_cli.core.panda import Q_UPPER
+
+    scenario = load_scenario(SCENARIOS / "stack_none.yaml")
+    numeric, logic = measured(scenario)
+    q = numeric.q.copy()
+    q[2] = Q_UPPER[2] + 1e-4  # a joint pushed a hair past its limit
+    tipped = numeric.orientations.copy()
+    tipped[0] = [np.sqrt(0.5), 0.0, 0.0, np.sqrt(0.5)]  # the first block on its side
+    start = start_state(replace(numeric, q=q, orientations=tipped), logic)
+    assert start.q[2] == Q_UPPER[2]
+    orn = np.array(start.poses[numeric.blocks[0]][1])
+    assert quat_rotate(orn, np.array([0.0, 0.0, 1.0]))[2] == pytest.approx(1.0)

@@ -30,6 +30,7 @@ import numpy as np
 
 from mmrf_cli.components.state_evaluator import StateEvaluator
 from mmrf_cli.core.geometry import cube_upright
+from mmrf_cli.core.panda import Q_LOWER, Q_UPPER
 from mmrf_cli.core.predicates import Fact
 from mmrf_cli.core.subtask import Grasp, PlanState, Subtask
 from mmrf_cli.errors import MmrfError, PddlError
@@ -301,9 +302,10 @@ def start_state(numeric: NumericState, logic: frozenset[Fact]) -> PlanState:
     """chi_curr for planning: measured poses and joints, the held block's grasp as measured.
 
     A block measured below the table top (sensor noise) is lifted onto it: no block can be
-    inside the table, and planning from such a pose would reject every grasp of it. A block
-    tipped onto a side is planned as the cube it is, upright (:func:`cube_upright`), so it is
-    grasped and built on from above like any other.
+    inside the table, and planning from such a pose would reject every grasp of it; a joint
+    measured past its limit is taken at the limit. A block tipped onto a side is planned as the
+    cube it is, upright (:func:`cube_upright`), so it is grasped and built on from above like
+    any other.
     """
     held = next((f.args[0] for f in logic if f.predicate == "holding"), None)
     upright = np.array([cube_upright(o) for o in numeric.orientations]).reshape(-1, 4)
@@ -315,7 +317,10 @@ def start_state(numeric: NumericState, logic: frozenset[Fact]) -> PlanState:
             z = max(z, float(numeric.sizes[i]) / 2)
         poses[name] = ((x, y, z), tuple(map(float, upright[i])))
     grasp = Grasp.from_state(numeric, held) if held is not None else None
-    return PlanState(poses, tuple(map(float, numeric.q)), grasp)  # type: ignore[arg-type]
+    # pybullet lets a joint pushed by a collision overshoot its limit by a hair; planning from
+    # there would refuse the start.
+    q = np.clip(numeric.q, Q_LOWER, Q_UPPER)
+    return PlanState(poses, tuple(map(float, q)), grasp)  # type: ignore[arg-type]
 
 
 def read_domain(path: Path) -> tuple[str, Domain]:

@@ -213,7 +213,7 @@ class Episode(EpisodeLog):
                 continue
             outcome = self._execute(first, tuple(actual[1:]) if self.fw.look_ahead else ())
             step = self.streak.record(first.ref, bool(outcome))
-            why = f"{first} failed {self.streak.count} times in a row: {outcome.reason}"
+            why = f"{first} failed {self.streak.count} times: {outcome.reason}"
             if step is Escalation.GIVE_UP:
                 return self._fail(f"{why} (at execution level, after {self.t:.1f} s)")
             if step is Escalation.REPLAN and self.fw.tamp_replanning:

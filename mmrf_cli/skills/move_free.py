@@ -5,7 +5,6 @@ from __future__ import annotations
 from typing import TYPE_CHECKING
 
 from mmrf_cli.core.subtask import PlanState, Subtask, SubtaskType
-from mmrf_cli.skills.primitives import gripper_pose
 from mmrf_cli.skills.skill import APPROACH
 from mmrf_cli.skills.skill_result import SkillResult, SkillStatus, Target
 from mmrf_cli.skills.transit import TransitSkill
@@ -23,7 +22,7 @@ class MoveFree(TransitSkill):
     def target(self, tools: Primitives, st: Subtask, start: PlanState) -> Target | SkillResult:
         block, grasp = st.args[0], st.params.grasp
         assert grasp is not None
-        q, why = tools.ik_at(gripper_pose(start.poses[block], grasp, APPROACH), start.q)
+        q, why = tools.ik_above(start.poses[block], grasp, APPROACH, start.q)
         if q is None:
             return SkillResult(SkillStatus.NO_TARGET, reason=f"{st}: approach pose {why}")
         blocked = tools.blocking(q, None, ())

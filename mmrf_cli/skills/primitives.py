@@ -4,6 +4,7 @@ way, straight descents and ascents, transit motions that reuse a still-valid pat
 
 from __future__ import annotations
 
+import math
 from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
@@ -79,6 +80,29 @@ class Primitives:
         if not result:
             return None, f"unreachable (IK error {result.error * 1e3:.1f} mm)"
         return np.asarray(result.q, dtype=float), ""
+
+    def ik_above(
+        self, block_pose: Pose, grasp: Grasp, rise: float, seed: tuple[float, ...]
+    ) -> tuple[np.ndarray | None, str]:
+        """(7,) configuration ``rise`` [m] above a grasp (or placement) of a block at
+        ``block_pose``, on a branch of the arm the straight descent to it stays on.
+
+        IK from ``seed`` may land on a branch from which the descent meets a joint limit and
+        the configuration down there lies on another branch (near the edge of the workspace a
+        joint then turns by a radian over a few centimetres). Then the configuration down
+        there is found first and the one above seeded at it.
+        """
+        q, why = self.ik_at(gripper_pose(block_pose, grasp, rise), seed)
+        if q is None:
+            return q, why
+        down, _ = self.ik_at(gripper_pose(block_pose, grasp, 0.0), tuple(map(float, q)))
+        if down is None or _swing(q, down) <= DESCENT_LIMIT:
+            return q, why
+        down, _ = self.ik_at(gripper_pose(block_pose, grasp, 0.0), seed)
+        up = None
+        if down is not None:
+            up, _ = self.ik_at(gripper_pose(block_pose, grasp, rise), tuple(map(float, down)))
+        return (up, "") if up is not None and _swing(up, down) <= DESCENT_LIMIT else (q, why)
 
     def blocking(
         self, q: np.ndarray, held: Grasp | None, allowed: tuple[str, ...]
@@ -199,3 +223,8 @@ def held_block_pose(world: PlanningWorld, q: np.ndarray, grasp: Grasp) -> Pose:
 
 def _name(held: Grasp | None) -> str:
     return held.block if held is not None else ""
+
+
+def _swing(a: np.ndarray, b: np.ndarray | None) -> float:
+    """The largest joint turn between two configurations [rad]."""
+    return math.inf if b is None else float(np.max(np.abs(np.asarray(a) - np.asarray(b))))

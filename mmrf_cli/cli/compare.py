@@ -7,6 +7,7 @@ from pathlib import Path
 
 import click
 
+from mmrf_cli.cli import stops
 from mmrf_cli.cli.options import FRAMEWORK_NAMES, clock_option, seed_option
 from mmrf_cli.scenario.loader import MAX_COMPUTE, MIN_COMPUTE
 
@@ -63,7 +64,7 @@ def compare(
     FRAMEWORKS default to the paper's rc rlds mmrf. Every finished episode is appended to
     OUT/episodes.jsonl; running the same command again runs only the episodes missing there, so
     an interrupted comparison (Ctrl-C) resumes. Exit status: 0 done, 1 an episode crashed,
-    2 bad input, 130 interrupted.
+    2 bad input, 130 interrupted (Ctrl-C), 143 terminated (SIGTERM).
     """
     from rich.console import Console
     from rich.progress import (
@@ -82,6 +83,7 @@ def compare(
         run_campaign,
         scenario_files,
     )
+    from mmrf_cli.experiments.episodes_file import EPISODES_FILE
     from mmrf_cli.experiments.results_folder import settings, write_results
     from mmrf_cli.experiments.results_table import summarize
 
@@ -124,21 +126,30 @@ def compare(
     if done.error:
         click.echo(f"error: {done.error}; run the same command again to resume", err=True)
         sys.exit(1)
+    episodes = out / EPISODES_FILE
     if done.interrupted:
-        click.echo(
-            f"interrupted: {len(done.records)} of {done.total} episodes are in "
-            f"{out / 'episodes.jsonl'}; run the same command again to resume",
-            err=True,
+        sys.exit(
+            stops.tell(
+                f"{stops.word()}: {len(done.records)} of {done.total} episodes are in "
+                f"{episodes}; run the same command again to resume"
+            )
         )
-        sys.exit(130)
-    summary = summarize(done.records, campaign.frameworks)
-    # Into a file or a pipe: wide enough that no column is cut.
-    wide = Console(width=max(console.width, 200)) if not console.is_terminal else console
-    for table in tables(summary, settings(done.records)):
-        wide.print(table)
-    for line in ratio_lines(summary):
-        click.echo(line)
-    written = write_results(out, campaign, done, summary)
+    try:
+        summary = summarize(done.records, campaign.frameworks)
+        # Into a file or a pipe: wide enough that no column is cut.
+        wide = Console(width=max(console.width, 200)) if not console.is_terminal else console
+        for table in tables(summary, settings(done.records)):
+            wide.print(table)
+        for line in ratio_lines(summary):
+            click.echo(line)
+        written = write_results(out, campaign, done, summary)
+    except KeyboardInterrupt:
+        sys.exit(
+            stops.tell(
+                f"{stops.word()}: all {done.total} episodes are in {episodes}; run the same "
+                "command again to write the tables"
+            )
+        )
     click.echo(
         f"{len(done.records)} episodes ({done.ran} run now, {done.reused} resumed) in "
         f"{done.wall_time:.0f} s; wrote {', '.join(str(p) for p in written)}"

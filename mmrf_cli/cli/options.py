@@ -1,5 +1,5 @@
 """What the commands share: the ``--seed``, ``--clock`` and ``--json`` options, the framework
-names, writing JSON to a file or standard output, and the one error boundary.
+names, writing JSON to a file or standard output, and the one error boundary (stops included).
 
 Only light modules are imported here (the registries hold names, not back-ends), so that
 ``mmrf --help`` stays instant; json is imported when JSON is written.
@@ -12,6 +12,7 @@ from typing import Any, NoReturn, TypeVar
 
 import click
 
+from mmrf_cli.cli import stops
 from mmrf_cli.errors import MmrfError, ScenarioError
 from mmrf_cli.loop.frameworks import FRAMEWORKS
 
@@ -29,11 +30,38 @@ JSON_HINT = "--json takes the file to write the JSON to (use --json - for standa
 class MmrfGroup(click.Group):
     """The ``mmrf`` group; its :meth:`invoke` is the one error boundary of every command."""
 
+    def __call__(self, *args: Any, **kwargs: Any) -> Any:
+        """``mmrf`` run as a program (the console script, ``python -m mmrf_cli.cli``).
+
+        The process's stop signals become the command's (:mod:`mmrf_cli.cli.stops`); tests
+        call :meth:`main`, which leaves their process's handlers alone.
+        """
+        stops.install()
+        try:
+            return self.main(*args, **kwargs)
+        finally:
+            stops.exiting()
+
+    def make_context(
+        self,
+        info_name: str | None,
+        args: list[str],
+        parent: click.Context | None = None,
+        **extra: Any,
+    ) -> click.Context:
+        """The group's context; Ctrl-C while the command line is read stops like any other."""
+        try:
+            return super().make_context(info_name, args, parent, **extra)
+        except KeyboardInterrupt:
+            raise click.exceptions.Exit(stops.tell(stops.word())) from None
+
     def invoke(self, ctx: click.Context) -> Any:
         """Runs the command; bad input the library reports becomes a message and exit 2.
 
         A :class:`ScenarioError` prints each of its findings on its own line on stderr; any
-        other :class:`MmrfError` prints ``error: <message>`` on stderr.
+        other :class:`MmrfError` prints ``error: <message>`` on stderr. Ctrl-C (and SIGTERM,
+        run as a program) prints ``interrupted`` (``terminated``) and exits 130 (143), where
+        the command did not say more itself.
 
         Args:
             ctx: the group's context.
@@ -48,6 +76,8 @@ class MmrfGroup(click.Group):
                 click.echo(str(finding), err=True)
         except MmrfError as e:
             click.echo(f"error: {e}", err=True)
+        except KeyboardInterrupt:
+            ctx.exit(stops.tell(stops.word()))
         ctx.exit(2)
 
 

@@ -6,17 +6,22 @@ motion to a worker the moment its target is known, while the next targets are co
 and then waits once, for all the answers: never once per motion. The motions are dealt the same
 way every cycle (transits, the costly ones, in turn; the straight picks and places in turn), so
 each worker sees the same subtasks again, its remembered verdicts stay useful, and a seeded run
-repeats exactly.
+repeats exactly. The workers die with the process that started them and leave Ctrl-C to it
+(:mod:`mmrf_cli.components.worker_lifetime`).
 """
 
 from __future__ import annotations
 
 import atexit
 import multiprocessing
+import os
+import sys
 from dataclasses import replace
 from multiprocessing.connection import Connection
+from multiprocessing.process import BaseProcess
 from typing import TYPE_CHECKING, Any, NamedTuple
 
+from mmrf_cli.components.worker_lifetime import bind_to_parent, starting_workers
 from mmrf_cli.core.closing import Closing
 from mmrf_cli.core.subtask import Motion, PlanState, Segment, Subtask
 from mmrf_cli.errors import MmrfError
@@ -32,6 +37,8 @@ if TYPE_CHECKING:
 
 #: Time spent shortening each kept path per optimization step [s].
 SHORTEN_BUDGET = 0.005
+#: How long a worker told to stop may take to exit before it is killed [s].
+STOP_GRACE = 5.0
 
 
 class MotionJob(NamedTuple):
@@ -65,17 +72,24 @@ class PlannerPool(Closing):
             raise MmrfError(f"a planner pool needs >= 1 worker, got {workers}")
         ctx = multiprocessing.get_context("spawn")
         self._conns: list[Connection] = []
-        self._procs = []
-        for _ in range(workers):
-            mine, theirs = ctx.Pipe()
-            proc = ctx.Process(
-                target=_serve, args=(theirs, scenario, seed, planner, budget), daemon=True
-            )
-            proc.start()
-            theirs.close()
-            self._conns.append(mine)
-            self._procs.append(proc)
+        self._procs: list[BaseProcess] = []
         self._pending: list[list[int]] = [[] for _ in range(workers)]
+        try:
+            for _ in range(workers):
+                mine, theirs = ctx.Pipe()
+                proc = ctx.Process(
+                    target=_serve,
+                    args=(theirs, os.getpid(), scenario, seed, planner, budget),
+                    daemon=True,
+                )
+                self._conns.append(mine)
+                self._procs.append(proc)
+                with starting_workers():  # Ctrl-C is the parent's: see worker_lifetime
+                    proc.start()
+                theirs.close()
+        except BaseException:
+            self._stop(at_once=True)  # Ctrl-C while they start: nothing to wait for
+            raise
         self._dealt = {True: 0, False: 0}  # transits and others dealt this cycle
         self._tickets = 0
 
@@ -134,18 +148,32 @@ class PlannerPool(Closing):
             ) from None
 
     def close(self) -> None:
-        """Stops the workers."""
+        """Stops the workers: asked to exit, or terminated when the run is being abandoned.
+
+        Jobs still pending, or an exception on its way out (Ctrl-C, an error; ``with`` blocks
+        close while it propagates), mean that no answer is wanted any more, and a worker may be
+        in a search of a whole budget or still starting: it is not waited for.
+        """
+        self._stop(at_once=any(self._pending) or sys.exc_info()[0] is not None)
+
+    def _stop(self, *, at_once: bool) -> None:
+        """Ends every started worker: asked to exit, or terminated; killed if it lingers."""
+        started = [p for p in self._procs if p.pid is not None]
         for conn in self._conns:
             try:
-                conn.send(None)
+                if not at_once:
+                    conn.send(None)
                 conn.close()
             except OSError:
                 pass
-        for proc in self._procs:
-            proc.join(timeout=5)
-            if proc.is_alive():
+        for proc in started:
+            if at_once:
                 proc.terminate()
-        self._conns, self._procs = [], []
+            proc.join(timeout=STOP_GRACE)
+            if proc.is_alive():
+                proc.kill()
+                proc.join()
+        self._conns, self._procs, self._pending = [], [], []
 
 
 def anytime(
@@ -166,7 +194,10 @@ def anytime(
     return Motion((replace(seg, path=shorter, sweep=None),), motion.planning_time), gain
 
 
-def _serve(conn: Connection, scenario: Scenario, seed: int, planner: str, budget: float) -> None:
+def _serve(
+    conn: Connection, parent: int, scenario: Scenario, seed: int, planner: str, budget: float
+) -> None:
+    bind_to_parent(parent)
     world = PlanningWorld(scenario, seed=seed)
     skills = Skills(
         scenario, world, MotionPlanner(world, seed=seed), planner=planner, budget=budget
@@ -183,4 +214,7 @@ def _serve(conn: Connection, scenario: Scenario, seed: int, planner: str, budget
         ticket, job = message
         before = skills.meter.total
         result = skills.motion(*job)
-        conn.send((ticket, result, skills.meter.total - before))
+        try:
+            conn.send((ticket, result, skills.meter.total - before))
+        except OSError:  # the parent is gone or gave up on this cycle
+            return

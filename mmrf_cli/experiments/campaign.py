@@ -11,20 +11,16 @@ scenario or changing the clock runs its episodes again.
 from __future__ import annotations
 
 import hashlib
-import itertools
-import multiprocessing
 import os
-import signal
 import time
 from collections.abc import Callable, Sequence
-from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
-from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, NamedTuple
 
 from mmrf_cli.errors import MmrfError, UnknownNameError
 from mmrf_cli.experiments.episodes_file import EPISODES_FILE, append, load_records
+from mmrf_cli.experiments.worker_pool import WorkerDied, run_in_workers
 from mmrf_cli.loop.frameworks import FRAMEWORKS
 from mmrf_cli.scenario import Clock
 
@@ -258,10 +254,10 @@ def run_campaign(
                 for job in missing:
                     keep(job, run_job(job))
             else:
-                _run_pool(missing, min(workers, len(missing)), keep)
-        except KeyboardInterrupt:
+                run_in_workers(run_job, missing, min(workers, len(missing)), keep)
+        except KeyboardInterrupt:  # SIGTERM too, where the command line makes it one
             interrupted = True
-        except BrokenProcessPool as e:
+        except WorkerDied as e:
             # A worker killed from outside (out of memory, a signal) takes its episode along.
             error = f"a worker process died ({e}); the finished episodes are kept"
     everything = {**done, **fresh}
@@ -276,38 +272,6 @@ def run_campaign(
         time.perf_counter() - t0,
         error,
     )
-
-
-def _run_pool(missing: Sequence[Job], workers: int, keep: Callable[[Job, dict], None]) -> None:
-    """Runs jobs in worker processes, at most ``workers`` in flight; Ctrl-C cancels the rest."""
-    # spawn: each worker starts its own pybullet and OMPL from nothing.
-    pool = ProcessPoolExecutor(
-        workers, mp_context=multiprocessing.get_context("spawn"), initializer=_ignore_sigint
-    )
-    pending: dict[Future, Job] = {}
-    queue = iter(missing)
-    try:
-        for job in itertools.islice(queue, 2 * workers):
-            pending[pool.submit(run_job, job)] = job
-        while pending:
-            finished, _ = wait(pending, return_when=FIRST_COMPLETED)
-            for future in finished:
-                keep(pending.pop(future), future.result())
-            for job in itertools.islice(queue, 2 * workers - len(pending)):
-                pending[pool.submit(run_job, job)] = job
-    except BaseException:
-        for future in pending:
-            future.cancel()
-        for process in list(getattr(pool, "_processes", {}).values()):
-            process.terminate()  # an episode can take minutes; its partial run is worthless
-        pool.shutdown(wait=False, cancel_futures=True)
-        raise
-    pool.shutdown()
-
-
-def _ignore_sigint() -> None:
-    # Ctrl-C reaches the whole process group; the parent alone decides what stops.
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
 def available_cores() -> int:

@@ -41,7 +41,7 @@ from mmrf_cli.sim.world import World
 
 #: Random scenarios per run of the suite: a run takes 1-3 s of CPU (one that ends at its time
 #: limit about 10 s), so the suite takes about two minutes.
-MAX_EXAMPLES = 60
+MAX_EXAMPLES = 90
 #: Physics time the final scene is left alone to show that a reached goal lasts [s].
 AFTERMATH = 1.0
 #: Gap up to which a block counts as resting on what is under it: the State Evaluator's
@@ -247,6 +247,60 @@ def describe(outcome: Outcome) -> str:
 def outcome_kind(outcome: Outcome) -> str:
     """success or named failure (for the statistics)."""
     return "success" if outcome.result.success else "named failure"
+
+
+#: Scenarios the random search found breaking a property, kept as they were found (made
+#: minimal): the scenario text and the seed of the run.
+FOUND: dict[str, tuple[str, int]] = {
+    # Green stands on red and must stay there while red moves onto blue: the loop must take
+    # green off first, not plan the same pick of red again and again.
+    "restack-after-moving-the-base": (
+        "blocks:\n"
+        "  red:   {position: [0.45, -0.20]}\n"
+        "  green: {on: red}\n"
+        "  blue:  {position: [0.45, 0.20]}\n"
+        "goal: [on green red, on red blue]\n"
+        "limits: {time: 150}\n",
+        0,
+    ),
+    # Putting red down on the table fails ("the gripper did not open"); the move_hold before
+    # each new try succeeds, and the run must still give up or change its plan, not try the
+    # same two subtasks until its time limit.
+    "a-place-that-keeps-failing": (
+        "blocks:\n"
+        "  yellow: {size: 0.06, position: [0.25, -0.27]}\n"
+        "  red:    {size: 0.04, on: yellow}\n"
+        "goal: [on-table red]\n"
+        "limits: {time: 150}\n",
+        1,
+    ),
+    # A hand held over red, the bottom of a finished tower: the goal holds at the start, and
+    # must still hold once the hand is there.
+    "a-hand-over-a-tower": (
+        "blocks:\n"
+        "  red:  {size: 0.04, position: [0.45, -0.20]}\n"
+        "  blue: {size: 0.05, on: red}\n"
+        "goal: [on blue red]\n"
+        "interference:\n"
+        "  - when: start\n"
+        "    do: {block: red, for: 4.4}\n",
+        0,
+    ),
+}
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", sorted(FOUND))
+def test_scenarios_the_fuzzer_found_end_in_the_goal_or_a_named_failure(
+    name: str, tmp_path: Path
+) -> None:
+    text, seed = FOUND[name]
+    path = tmp_path / f"{name}.yaml"
+    path.write_text(text, encoding="utf-8")
+    scenario = load_scenario(path)
+    outcome = run_scenario(scenario, seed)
+    problems = violations(scenario, outcome)
+    assert not problems, "\n".join([*problems, describe(outcome)])
 
 
 @pytest.mark.slow

@@ -273,7 +273,7 @@ def check_mutated(path: Path, data: bytes) -> list[str]:
         if ln.startswith(f"{path}:") and not summary.match(ln)
     ]
     for line in located(findings, path, data):
-        problems.append(f"validate: not at {path.name}:<line>: {line[:200]}")
+        problems.append(f"validate: not at {path.name}:<line>: {line[:200]!r}")
     try:
         load_scenario(path)
     except ScenarioError:
@@ -293,7 +293,7 @@ def check_mutated(path: Path, data: bytes) -> list[str]:
     if not err:
         problems.append("run says nothing on stderr")
     for line in located(err, path, data):
-        problems.append(f"run: not at {path.name}:<line>: {line[:200]}")
+        problems.append(f"run: not at {path.name}:<line>: {line[:200]!r}")
     return problems
 
 
@@ -311,3 +311,28 @@ def test_a_mutated_scenario_file_is_refused_at_its_file_and_line(kind: str, tmp_
             for problem in check_mutated(path, data):
                 failures.append(f"{source.name} #{k}: {problem}")
     assert not failures, f"{len(failures)} problems:\n" + "\n".join(failures)
+
+
+#: Characters YAML 1.1 reads as line breaks and no editor does (NEL, LINE SEPARATOR,
+#: PARAGRAPH SEPARATOR); the format's line breaks are LF, CRLF and a lone CR.
+NOT_LINE_BREAKS = {"nel": "\x85", "line-separator": "\u2028", "paragraph-separator": "\u2029"}
+
+
+@pytest.mark.parametrize("char", sorted(NOT_LINE_BREAKS))
+def test_a_finding_is_at_the_line_an_editor_shows_whatever_characters_come_before(
+    char: str, tmp_path: Path
+) -> None:
+    """A comment holding NEL, U+2028 or U+2029 before a problem leaves its line as counted by
+    line ends: the number the user looks for in an editor or with ``grep -n``."""
+    failures = []
+    for source in FILES:
+        text = source.read_text(encoding="utf-8").rstrip("\n")
+        text = f"# a note{NOT_LINE_BREAKS[char]}\n{text}\nno_such_key: 1\n"
+        expected = text.count("\n")  # the last line, as counted by line ends
+        path = tmp_path / source.name
+        path.write_text(text, encoding="utf-8")
+        ran = invoke("run", str(path), "--clock", "model")
+        wanted = f"{path}:{expected}: no_such_key:"
+        if crash(ran) or not any(ln.startswith(wanted) for ln in ran.stderr.split("\n")):
+            failures.append(f"{source.name}: wanted {wanted!r}, got {ran.stderr[:300]!r}")
+    assert not failures, "\n".join(failures)

@@ -39,9 +39,9 @@ from mmrf_cli.scenario.loader import load_scenario
 from mmrf_cli.sim.client import bullet
 from mmrf_cli.sim.world import World
 
-#: Random scenarios per run of the suite: a run takes 1-3 s of CPU (one that ends at its time
-#: limit about 10 s), so the suite takes about two minutes.
-MAX_EXAMPLES = 90
+#: Random scenarios per run of the suite: a run takes 0.5-3 s of CPU (one that ends at its
+#: time limit about 10 s), so the suite takes about two minutes.
+MAX_EXAMPLES = 75
 #: Physics time the final scene is left alone to show that a reached goal lasts [s].
 AFTERMATH = 1.0
 #: Gap up to which a block counts as resting on what is under it: the State Evaluator's

@@ -53,9 +53,17 @@ def test_an_alias_bomb_stops_at_the_value_limit_quickly():
     assert time.perf_counter() - t0 < 5.0
 
 
-def test_a_huge_file_is_refused_before_it_is_parsed():
+def test_a_huge_file_is_refused_before_it_is_parsed_at_the_line_that_passes_the_limit():
     (f,) = findings(BASE + "#" * MAX_CHARS)
     assert f.code == "too-large"
+    assert f.line == BASE.count("\n") + 1
+
+
+@pytest.mark.parametrize("hidden", ["\x85", "\u2028", "\u2029"])
+def test_a_line_break_no_editor_shows_does_not_shift_the_lines(hidden):
+    text = f"# a note{hidden} more\n" + BASE + "no_such_key: 1\n"
+    (f,) = findings(text)
+    assert f.line == text.count("\n") and "no_such_key" in f.message
 
 
 @pytest.mark.parametrize(

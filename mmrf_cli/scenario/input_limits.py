@@ -21,12 +21,20 @@ NOT_PRINTABLE = re.compile(
     "[^\x09\x0a\x0d\x20-\x7e\x85\xa0-\ud7ff\ue000-\ufffd\U00010000-\U0010ffff]"
 )
 
-#: What YAML counts as a line break (a lone carriage return is one, as in old Mac files).
-LINE_BREAK = re.compile("\r\n|[\r\n\x85\u2028\u2029]")
+#: A line break: LF, CRLF, or a lone CR (old Mac files), as editors and ``grep -n`` count.
+LINE_BREAK = re.compile("\r\n|[\r\n]")
+#: What YAML 1.1 also reads as a line break but no editor shows as one: NEL, LINE SEPARATOR,
+#: PARAGRAPH SEPARATOR. Read as spaces, so lines are numbered as the user sees them.
+HIDDEN_BREAK = re.compile("[\x85\u2028\u2029]")
+
+
+def visible_lines(text: str) -> str:
+    """``text`` with :data:`HIDDEN_BREAK` characters as spaces (same length, same indices)."""
+    return HIDDEN_BREAK.sub(" ", text)
 
 
 def line_and_column(text: str, index: int) -> tuple[int, int]:
-    """The 1-based line and column of ``text[index]``, counting line breaks as YAML does."""
+    """The 1-based line and column of ``text[index]``, counting :data:`LINE_BREAK` s."""
     starts = [m.end() for m in LINE_BREAK.finditer(text, 0, index)]
     return len(starts) + 1, index - (starts[-1] if starts else 0) + 1
 
@@ -35,8 +43,12 @@ def text_finding(text: str, path: Path | None) -> Finding | None:
     """What makes ``text`` unreadable before any YAML is parsed: its size, or a character that
     YAML does not allow (with its line and column)."""
     if len(text) > MAX_CHARS:
-        message = f"the file has {len(text):,} characters; a scenario has at most {MAX_CHARS:,}"
-        return Finding(path, 0, "", message, code="too-large")
+        line, column = line_and_column(text, MAX_CHARS)
+        message = (
+            f"the file has {len(text):,} characters; a scenario has at most {MAX_CHARS:,}, "
+            "which this line passes"
+        )
+        return Finding(path, line, "", message, column=column, code="too-large")
     bad = NOT_PRINTABLE.search(text)
     if bad is None:
         return None

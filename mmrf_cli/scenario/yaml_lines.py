@@ -26,6 +26,7 @@ from mmrf_cli.scenario.input_limits import (
     text_finding,
     too_deep,
     unprintable,
+    visible_lines,
 )
 from mmrf_cli.scenario.yaml_schema import Loader
 
@@ -80,6 +81,7 @@ def read_yaml(text: str, path: Path | None = None) -> YamlDocument:
     bad = text_finding(text, path)
     if bad is not None:
         return YamlDocument(None, {}, (bad,), syntax_ok=False)
+    text = visible_lines(text)
     loader = Loader(text)
     try:
         root = loader.get_single_node()

@@ -139,6 +139,16 @@ def test_block_holds_a_hand_over_the_block_that_foils_a_grasp(world: World) -> N
         assert _xyz(world, "red")[2] > 0.2
 
 
+def test_a_hand_over_a_block_with_another_on_it_is_held_over_both(world: World) -> None:
+    before = {n: _xyz(world, n) for n in ("blue", "yellow")}
+    world.apply(Action(ActionKind.BLOCK, "blue", duration=2.0), settle=0.0)
+    (hand,) = world.obstacles
+    assert hand.position[2] - hand.half_extents[2] > world.block_aabb("yellow")[1][2]
+    world.run(1.0)  # the tower still stands
+    for name, xyz in before.items():
+        assert np.allclose(_xyz(world, name), xyz, atol=2e-3)
+
+
 def test_the_hand_disappears_when_its_time_is_up(world: World) -> None:
     world.apply(Action(ActionKind.BLOCK, "green", duration=0.5), settle=0.0)
     end = world.obstacles[0].until

@@ -88,7 +88,9 @@ def apply_interference(world: Scene, action: Action, *, settle: float = 0.2) -> 
             _set_down(world, name, action.at[0], action.at[1], yaw)
     else:
         assert action.duration is not None
-        top = _top(world, name)
+        # Over whatever stands on the block too: a hand inside a tower would knock it over.
+        on_it = set(world.block_names()) - set(_others(world, name))
+        top = max(_top(world, b) for b in on_it)
         hz = world.hand_half_extents[2]
         world.add_obstacle(name, (pos[0], pos[1], top + HAND_GAP + hz), action.duration)
     if settle > 0:

@@ -105,3 +105,10 @@ def test_plan_json_dash_prints_only_the_json_on_stdout_and_the_table_on_stderr()
     plan = json.loads(run.stdout)
     assert plan["scenario"] == "stack_none" and plan["success"]
     assert "stack_none: nominal plan" in run.stderr and "status: solved" in run.stderr
+
+
+def test_a_number_of_worker_processes_beyond_reason_is_a_usage_error():
+    result = CliRunner().invoke(
+        main, ["run", str(SCENARIOS / "stack_none.yaml"), "--workers", "100000"]
+    )
+    assert result.exit_code == 2 and "100000 is not in the range 0<=x<=64" in result.output

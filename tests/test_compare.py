@@ -167,6 +167,7 @@ def test_bad_input_exits_2_with_the_reason(tmp_path):
         (["--compute-scale", "inf"], "inf is not in the range"),
         (["--out", ""], "give a folder for the results"),
         (["--out", "/dev/null"], "cannot make the results folder /dev/null"),
+        (["--jobs", "100000"], "100000 is not in the range 1<=x<=64"),
     ],
 )
 def test_every_bad_option_exits_2_before_anything_runs(option, says):

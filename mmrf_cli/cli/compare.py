@@ -8,7 +8,7 @@ from pathlib import Path
 import click
 
 from mmrf_cli.cli import stops
-from mmrf_cli.cli.options import FRAMEWORK_NAMES, clock_option, seed_option
+from mmrf_cli.cli.options import FRAMEWORK_NAMES, MAX_PROCESSES, clock_option, seed_option
 from mmrf_cli.scenario.loader import MAX_COMPUTE, MIN_COMPUTE
 
 
@@ -27,7 +27,7 @@ from mmrf_cli.scenario.loader import MAX_COMPUTE, MIN_COMPUTE
 )
 @click.option(
     "--jobs",
-    type=click.IntRange(min=1),
+    type=click.IntRange(min=1, max=MAX_PROCESSES),
     default=None,
     help="Episodes run at once, in worker processes [default: the cores available].",
 )

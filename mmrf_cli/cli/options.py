@@ -23,6 +23,8 @@ FRAMEWORK_NAMES: list[str] = sorted(FRAMEWORKS)
 
 #: The ``--json`` value that means standard output.
 STDOUT = "-"
+#: Worker processes an option may ask for at most: more is a typo, not a machine.
+MAX_PROCESSES = 64
 #: Added to every complaint about a ``--json`` value.
 JSON_HINT = "--json takes the file to write the JSON to (use --json - for standard output)"
 

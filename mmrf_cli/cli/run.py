@@ -9,6 +9,7 @@ import click
 
 from mmrf_cli.cli.options import (
     FRAMEWORK_NAMES,
+    MAX_PROCESSES,
     clock_option,
     json_option,
     seed_option,
@@ -32,7 +33,7 @@ from mmrf_cli.motion.control_modes import CONTROL_MODES, DEFAULT_CONTROL_MODE
 @clock_option("the scenario's")
 @click.option(
     "--workers",
-    type=click.IntRange(min=0),
+    type=click.IntRange(min=0, max=MAX_PROCESSES),
     default=0,
     show_default=True,
     help="Subtask Planner worker processes.",

@@ -228,7 +228,7 @@ goal: [on a b]
 interference: [{when: start, do: {put: b, on: a}}, {when: start, do: {put: c, on: b}}]
 """
 
-KNOCKED_ONTO_ITS_SIDE = """name: knocked_over
+HAND_OVER_A_TOWER = """name: knocked_over
 seed: 84
 blocks: {yellow: {position: [0.624, -0.144]}, red: {position: [0.401, 0.353], yaw: 0.39},
          blue: {position: [0.57, -0.336], yaw: 0.205}}
@@ -248,13 +248,13 @@ def test_a_tower_put_on_the_block_to_pick_is_taken_apart_and_the_goal_reached():
     assert picks[:3] == ["pick c", "pick b", "pick a"]
 
 
-def test_a_block_knocked_onto_its_side_is_built_on_as_the_cube_it_is():
+def test_a_hand_over_the_bottom_of_a_tower_leaves_it_standing_and_the_goal_is_reached():
     from mmrf_cli.scenario.loader import parse_scenario
 
-    scenario = parse_scenario(KNOCKED_ONTO_ITS_SIDE, SCENARIOS / "knocked_over.yaml")
+    scenario = parse_scenario(HAND_OVER_A_TOWER, SCENARIOS / "knocked_over.yaml")
     result = Episode(scenario, clock=ThinkingClock(Clock.MODEL)).run()
     assert result.success, result.failure_reason
-    assert result.tamp_replans >= 1
+    assert result.executed.count("place red blue") == 1  # red was never knocked off blue
 
 
 TOUCHING = """\

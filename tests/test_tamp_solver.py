@@ -8,6 +8,7 @@ from conftest import SCENARIOS, STACK_PLAN
 
 from mmrf_cli.components.state_evaluator import StateEvaluator
 from mmrf_cli.components.tamp_solver import TampSolver, TampStatus, plan_scenario, start_state
+from mmrf_cli.core.geometry import quat_rotate
 from mmrf_cli.core.predicates import Fact
 from mmrf_cli.core.subtask import SubtaskType
 from mmrf_cli.scenario.loader import load_scenario, parse_scenario
@@ -119,6 +120,21 @@ def test_a_block_found_in_the_way_feeds_back_into_the_search():
     assert result.searches == 2
     steps = written(result)
     assert steps.index("pick yellow") < steps.index("place green red")
+
+
+def test_a_block_knocked_onto_its_side_is_built_on_as_the_upright_cube_it_is():
+    scenario = load_scenario(SCENARIOS / "stack_none.yaml")
+
+    def tip(world):
+        (x, y, z), _ = world.block_pose("red")
+        world.set_block_pose("red", (x, y, z + 0.001), (np.sqrt(0.5), 0.0, 0.0, np.sqrt(0.5)))
+        world.run(0.3)
+
+    numeric, logic = measured(scenario, act=tip)
+    assert abs(quat_rotate(numeric.orientations[numeric.index("red")], [0, 0, 1])[2]) < 0.01
+    result = solve(scenario, numeric, logic)  # checked again inside, at a fine resolution
+    assert result.status is TampStatus.SOLVED, result.reason
+    assert "place green red" in written(result)
 
 
 def test_warm_start_after_a_slight_displacement_reuses_bindings():

@@ -314,3 +314,25 @@ def test_a_tower_built_from_the_corner_reaches_its_goal_without_a_loop():
     result = Episode(scenario, clock=ThinkingClock(Clock.MODEL)).run()
     assert result.success, result.failure_reason
     assert max(result.executed.count(s) for s in set(result.executed)) < 2 * GIVE_UP_AFTER
+
+
+# IK from the arm's pose after the first tower lands above yellow on a branch its descent
+# cannot stay on; the approach is found from below instead.
+TWO_TOWERS_AT_THE_EDGE = """\
+name: two_towers
+blocks:
+  blue: {size: 0.05, position: [0.30, -0.37], yaw: -1.375}
+  yellow: {size: 0.04, position: [0.35, -0.13], yaw: -0.442}
+  red: {size: 0.05, position: [0.49, 0.21], yaw: -1.571}
+  green: {size: 0.05, position: [0.41, -0.28]}
+goal: [on red green, on yellow blue]
+limits: {time: 150}
+"""
+
+
+def test_a_pick_near_the_edge_of_the_workspace_descends_on_one_branch_of_the_arm():
+    from mmrf_cli.scenario.loader import parse_scenario
+
+    scenario = parse_scenario(TWO_TOWERS_AT_THE_EDGE, SCENARIOS / "two_towers.yaml")
+    result = Episode(scenario, clock=ThinkingClock(Clock.MODEL)).run()
+    assert result.success, result.failure_reason

@@ -10,6 +10,7 @@ from typing import TYPE_CHECKING, NamedTuple
 import numpy as np
 
 from mmrf_cli.core.geometry import Pose, compose_pose, quat_conjugate, quat_rotate
+from mmrf_cli.core.panda import HOME_Q
 from mmrf_cli.core.subtask import Grasp, GripperCommand, Motion, PlanState, Segment, Subtask
 from mmrf_cli.skills.skill_result import SkillResult, SkillStatus, Target, obstructed
 from mmrf_cli.skills.work import WorkMeter
@@ -90,7 +91,7 @@ class Primitives:
         IK from ``seed`` may land on a branch from which the descent meets a joint limit and
         the configuration down there lies on another branch (near the edge of the workspace a
         joint then turns by a radian over a few centimetres). Then the configuration down
-        there is found first and the one above seeded at it.
+        there is found first, from ``seed`` and else from home, and the one above seeded at it.
         """
         q, why = self.ik_at(gripper_pose(block_pose, grasp, rise), seed)
         if q is None:
@@ -98,11 +99,14 @@ class Primitives:
         down, _ = self.ik_at(gripper_pose(block_pose, grasp, 0.0), tuple(map(float, q)))
         if down is None or _swing(q, down) <= DESCENT_LIMIT:
             return q, why
-        down, _ = self.ik_at(gripper_pose(block_pose, grasp, 0.0), seed)
-        up = None
-        if down is not None:
+        for start in (seed, tuple(map(float, HOME_Q))):
+            down, _ = self.ik_at(gripper_pose(block_pose, grasp, 0.0), start)
+            if down is None:
+                continue
             up, _ = self.ik_at(gripper_pose(block_pose, grasp, rise), tuple(map(float, down)))
-        return (up, "") if up is not None and _swing(up, down) <= DESCENT_LIMIT else (q, why)
+            if up is not None and _swing(up, down) <= DESCENT_LIMIT:
+                return up, ""
+        return q, why
 
     def blocking(
         self, q: np.ndarray, held: Grasp | None, allowed: tuple[str, ...]

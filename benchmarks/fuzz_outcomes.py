@@ -61,12 +61,12 @@ def main() -> None:
             broken = violations(scenario, outcome)
             result = outcome.result
             kind = "success" if result.success else "named failure"
-            if broken:
-                kind = (
-                    "livelock"
-                    if any(b.startswith("livelock") for b in broken)
-                    else "property broken"
-                )
+            if any(b.startswith("the run raised") for b in broken):
+                kind = "traceback"  # caught by the loop and turned into its failure reason
+            elif any(b.startswith("livelock") for b in broken):
+                kind = "livelock"
+            elif broken:
+                kind = "property broken"
             record.update(outcome=kind, reason=result.failure_reason, violations=broken)
             if result.failure_reason:
                 reasons[re.sub(r"\d+(\.\d+)?", "N", result.failure_reason)[:100]] += 1

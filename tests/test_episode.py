@@ -336,3 +336,25 @@ def test_a_pick_near_the_edge_of_the_workspace_descends_on_one_branch_of_the_arm
     scenario = parse_scenario(TWO_TOWERS_AT_THE_EDGE, SCENARIOS / "two_towers.yaml")
     result = Episode(scenario, clock=ThinkingClock(Clock.MODEL)).run()
     assert result.success, result.failure_reason
+
+
+def test_a_fault_of_the_program_mid_run_fails_the_run_and_its_json_is_written(
+    tmp_path, monkeypatch
+):
+    from click.testing import CliRunner
+
+    from mmrf_cli.cli import main
+
+    def broken(self, subtask, rest):
+        raise RuntimeError("a bug")
+
+    monkeypatch.setattr(Episode, "_execute", broken)
+    out = tmp_path / "run.json"
+    scenario = str(SCENARIOS / "stack_none.yaml")
+    ran = CliRunner().invoke(main, ["run", scenario, "--clock", "model", "--json", str(out)])
+    assert ran.exit_code == 1 and "Traceback" not in ran.output
+    record = json.loads(out.read_text())
+    assert not record["success"]
+    assert record["failure_reason"].startswith("internal error after ")
+    assert "RuntimeError('a bug')" in record["failure_reason"]
+    assert record["events"]  # the initial plan, at least

@@ -204,6 +204,8 @@ def violations(scenario: Scenario, outcome: Outcome) -> list[str]:
         reason = result.failure_reason or ""
         if not reason.strip():
             found.append("the run failed without a reason")
+        elif reason.startswith("internal error"):
+            found.append(f"the run raised: {reason}")
         elif not any(re.search(rf"\b{re.escape(n)}\b", reason) for n in names):
             found.append(f"the failure names no subtask or block: {reason!r}")
     for what, tried in (("ran", result.executed), ("was tried", attempts(result))):

@@ -16,7 +16,6 @@ from __future__ import annotations
 import time
 from collections.abc import Callable
 from dataclasses import replace
-from typing import Any
 
 from mmrf_cli.components.robot_controller import ControllerStatus, ExecutionResult, RobotController
 from mmrf_cli.components.state_evaluator import StateEvaluator, goal_reached, lost_block
@@ -97,7 +96,11 @@ class Episode(EpisodeLog):
     # -- the run ---------------------------------------------------------------------------
 
     def run(self) -> EpisodeResult:
-        """Runs the episode to the goal, a failure or the time limit; never raises on failure."""
+        """Runs the episode to the goal, a failure or the time limit; never raises on failure.
+
+        An exception once the loop runs is a fault of this program, not of the input: the run
+        fails with it ("internal error after t s: ..."), its result kept like any other.
+        """
         wall0 = time.perf_counter()
         sc = self.scenario
         with World(sc, seed=self.seed) as world, PlanningWorld(sc, seed=self.seed) as pw:
@@ -115,7 +118,10 @@ class Episode(EpisodeLog):
                     world, mode=self.control, kinematics=pw.kinematics
                 ) as controller:
                     self.controller = controller
-                    self._loop(wall0, start.numeric)
+                    try:
+                        self._loop(wall0, start.numeric)
+                    except Exception as exc:  # a fault of ours mid-run: a failure, on record
+                        self._fail(f"internal error after {self.t:.1f} s: {exc!r}")
                 activity = self.activity
                 self.result.planner_cycles = activity.cycles
                 self.result.planner_busy = activity.busy
@@ -374,10 +380,6 @@ class Episode(EpisodeLog):
         what = "replanned" if replan else "initial plan"
         searches = f"{found.searches} search{'es' if found.searches != 1 else ''}"
         self._log("tamp", f"{what}: {len(found.plan)} subtasks ({searches}, {cost:.2f} s)")
-
-    def _interfere(self, action: Any) -> None:
-        detail = self.world.apply(action, settle=0.0)
-        self._log("interference", detail)
 
     def _hold(self, duration: float) -> None:
         """The robot holds still while the world goes on."""

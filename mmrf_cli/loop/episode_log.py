@@ -11,15 +11,18 @@ if TYPE_CHECKING:
     from collections.abc import Callable
 
     from mmrf_cli.core.subtask import Subtask
+    from mmrf_cli.scenario import Action
+    from mmrf_cli.sim.world import World
 
 
 class EpisodeLog:
     """The record and live view of an episode; :class:`~mmrf_cli.loop.episode.Episode` sets
-    ``result``, ``view`` and ``observer``, and ``t`` once execution starts."""
+    ``result``, ``view``, ``observer`` and ``world``, and ``t`` once execution starts."""
 
     result: EpisodeResult
     view: View
     observer: Callable[[View], None] | None
+    world: World
 
     @property
     def _now(self) -> float:
@@ -34,6 +37,10 @@ class EpisodeLog:
         self.result.events.append(event)
         self.view.events.append(event)
         self._notify()
+
+    def _interfere(self, action: Action) -> None:
+        """A person acts on the world, now; the log says what was done."""
+        self._log("interference", self.world.apply(action, settle=0.0))
 
     def _fail(self, reason: str) -> None:
         self.result.failure_reason = reason

@@ -43,6 +43,9 @@ def test_the_default_campaign_is_the_papers_experiment():
 def test_trial_i_uses_the_base_seed_plus_i():
     jobs = Campaign(("mmrf",), (SLIGHT,), trials=3, seed=10).jobs()
     assert [(j.trial, j.seed) for j in jobs] == [(0, 10), (1, 11), (2, 12)]
+    # every trial's seed is one `mmrf run --seed` takes, to repeat it
+    jobs = Campaign(("mmrf",), (SLIGHT,), trials=2, seed=2**32 - 1).jobs()
+    assert [j.seed for j in jobs] == [2**32 - 1, 0]
 
 
 def test_bad_campaigns_name_the_bad_value():

@@ -112,7 +112,7 @@ def seed_option() -> Callable[[F], F]:
         type=click.IntRange(min=0, max=2**32 - 1),
         default=None,
         help="World and sampler seed; for compare the base seed, trial i using seed + i "
-        "[default: the scenario's].",
+        "(mod 2^32) [default: the scenario's].",
     )
 
 

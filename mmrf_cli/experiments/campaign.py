@@ -23,6 +23,7 @@ from mmrf_cli.experiments.episodes_file import EPISODES_FILE, append, load_recor
 from mmrf_cli.experiments.worker_pool import WorkerDied, run_in_workers
 from mmrf_cli.loop.frameworks import FRAMEWORKS
 from mmrf_cli.scenario import Clock
+from mmrf_cli.scenario.ranges import SEED
 
 #: The paper's experiment (Section IV): two domains x three interference levels.
 PAPER_CONDITIONS: tuple[str, ...] = tuple(
@@ -49,7 +50,7 @@ class Job(NamedTuple):
         scenario: the scenario's name.
         framework: a key of :data:`~mmrf_cli.loop.frameworks.FRAMEWORKS`.
         trial: 0-based trial number.
-        seed: the scenario's seed plus ``trial``.
+        seed: the scenario's seed plus ``trial``, mod 2^32.
         clock: measured or model.
         compute_scale: factor on the price of thinking.
     """
@@ -96,7 +97,8 @@ class Campaign:
     Attributes:
         frameworks: framework keys, in the table's row order.
         scenarios: scenario files.
-        trials: trials per (scenario, framework); trial i uses the scenario's seed + i.
+        trials: trials per (scenario, framework); trial i uses the scenario's seed + i (mod
+            2^32, so that every trial's seed is one ``mmrf run --seed`` takes).
         clock: measured or model; None: each scenario's own.
         compute_scale: factor on the price of thinking; None: each scenario's own.
         seed: base seed instead of each scenario's.
@@ -149,7 +151,7 @@ class Campaign:
                             scenario.name,
                             framework,
                             trial,
-                            base + trial,
+                            (base + trial) % (SEED[1] + 1),
                             clock,
                             float(scale),
                         )

@@ -358,3 +358,32 @@ def test_a_fault_of_the_program_mid_run_fails_the_run_and_its_json_is_written(
     assert record["failure_reason"].startswith("internal error after ")
     assert "RuntimeError('a bug')" in record["failure_reason"]
     assert record["events"]  # the initial plan, at least
+
+
+# A held block carried with the wrist turned by half a turn: pybullet keeps stale finger contacts
+# whose normals then pin the opening fingers, unless they are dropped first.
+TURNED_IN_THE_HAND = """\
+name: turned_in_the_hand
+seed: 65536
+blocks:
+  blue: {size: 0.05, position: [0.48, 0.10], yaw: -0.837}
+  red: {size: 0.06, position: [0.57, -0.29]}
+  green: {size: 0.05, position: [0.27, 0.39], yaw: 1.312}
+  yellow: {size: 0.06, on: blue}
+goal: [on red yellow, on-table blue, on-table yellow, on green blue]
+interference:
+  - {when: start, do: {put: yellow, at: [0.30, -0.20]}}
+  - {when: {at: 12.3}, do: {restore: green}}
+  - {when: {at: 16.5}, do: {restore: green}}
+layout_jitter: 0.005
+limits: {time: 150}
+"""
+
+
+def test_a_block_turned_with_the_wrist_is_released_where_it_is_placed():
+    from mmrf_cli.scenario.loader import parse_scenario
+
+    scenario = parse_scenario(TURNED_IN_THE_HAND, SCENARIOS / "turned.yaml")
+    result = Episode(scenario, clock=ThinkingClock(Clock.MODEL)).run()
+    assert result.success, result.failure_reason
+    assert not any("did not open" in e.detail for e in result.events)

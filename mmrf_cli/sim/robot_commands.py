@@ -63,7 +63,14 @@ class RobotCommands:
         self._send_motors()
 
     def open_gripper(self) -> None:
-        """Opens the fingers (0.04 m each)."""
+        """Opens the fingers (0.04 m each), dropping their cached contacts with the blocks first.
+
+        Bullet keeps a cached contact's normal in world coordinates: after a held block has
+        turned with the wrist, a contact the narrow phase no longer finds points the wrong way,
+        and the opening finger reads as sinking into the block, pinned there (the deepest
+        contact is always kept). The next step finds the real contacts afresh.
+        """
+        self._drop_finger_contacts()
         m = self._motors
         self._motors = MotorCommand(m.arm_q, m.arm_qdot, FINGER_OPEN, FINGER_MAX_FORCE)
         self._send_motors()
@@ -118,6 +125,13 @@ class RobotCommands:
         p.setJointMotorControlArray(
             robot, ARM_JOINTS, p.TORQUE_CONTROL, forces=tau.tolist(), physicsClientId=cid
         )
+
+    def _drop_finger_contacts(self) -> None:
+        p, robot, cid = self._p, self.bodies.robot, self.client
+        for block in self.bodies.blocks.values():
+            for link in FINGER_JOINTS:  # a finger's link index is its joint's
+                p.setCollisionFilterPair(robot, block, link, -1, 0, physicsClientId=cid)
+                p.setCollisionFilterPair(robot, block, link, -1, 1, physicsClientId=cid)
 
     def _send_motors(self) -> None:
         p, m, robot, cid = self._p, self._motors, self.bodies.robot, self.client

@@ -284,9 +284,7 @@ class TampSolver:
         """The previous subtasks when they still reach the goal from ``logic``, else None."""
         if not previous:
             return None
-        objects = {b.name: ("block",) for b in self.scenario.blocks}
-        objects.update((r.name, ("region",)) for r in self.scenario.regions)
-        replay = SymbolicReplay(self.domain, objects)
+        replay = SymbolicReplay(self.domain, self.scenario.object_types())
         facts = _with_solver_facts(logic, self.scenario)
         for st in previous:
             # The whole precondition, not L_P: only ``clear`` says nothing stands on a block.

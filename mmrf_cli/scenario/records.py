@@ -289,6 +289,12 @@ class Scenario:
 
         raise UnknownNameError("region", name, [r.name for r in self.regions])
 
+    def object_types(self) -> dict[str, tuple[str, ...]]:
+        """Every block and region name -> its PDDL type, as the problems declare them."""
+        out: dict[str, tuple[str, ...]] = {b.name: ("block",) for b in self.blocks}
+        out.update((r.name, ("region",)) for r in self.regions)
+        return out
+
     def start_positions(self) -> dict[str, tuple[float, float, float]]:
         """Centre (x, y, z) [m] of every block at the start, stacks resolved, without jitter."""
         out: dict[str, tuple[float, float, float]] = {}

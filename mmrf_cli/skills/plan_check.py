@@ -145,10 +145,7 @@ def _symbolic(
     world: PlanningWorld | None,
 ) -> list[str]:
     actions = [GroundAction(s.action, tuple(s.args)) for s in plan]
-    objects = {}
-    if world is not None:
-        objects = {b.name: ("block",) for b in world.scenario.blocks}
-        objects.update((r.name, ("region",)) for r in world.scenario.regions)
+    objects = world.scenario.object_types() if world is not None else {}
     try:
         inferred = infer_objects(domain, (*start_logic, *goal), actions)
         objects = {**inferred, **objects}

@@ -107,7 +107,7 @@ def test_put_in_a_region_finds_a_free_spot_inside(world: World) -> None:
 def test_block_holds_a_hand_over_the_block_that_foils_a_grasp(world: World) -> None:
     top = world.block_aabb("red")[1][2]
     world.apply(Action(ActionKind.BLOCK, "red", duration=3.0), settle=0.0)
-    (hand,) = world.obstacles
+    (hand,) = world.hands
     assert hand.block == "red" and hand.until == pytest.approx(world.time + 3.0)
     assert np.allclose(hand.position[:2], _xyz(world, "red")[:2])
     assert hand.position[2] - hand.half_extents[2] > top
@@ -128,7 +128,7 @@ def test_block_holds_a_hand_over_the_block_that_foils_a_grasp(world: World) -> N
         assert world.gripper_width < 0.005
         assert _xyz(world, "red")[2] == pytest.approx(0.025, abs=1e-3)
         world.run(hand.until - world.time)
-        assert world.obstacles == ()
+        assert world.hands == ()
         # with the hand gone the same grasp works
         world.open_gripper()
         world.move_to(down.q, 1.0)
@@ -142,7 +142,7 @@ def test_block_holds_a_hand_over_the_block_that_foils_a_grasp(world: World) -> N
 def test_a_hand_over_a_block_with_another_on_it_is_held_over_both(world: World) -> None:
     before = {n: _xyz(world, n) for n in ("blue", "yellow")}
     world.apply(Action(ActionKind.BLOCK, "blue", duration=2.0), settle=0.0)
-    (hand,) = world.obstacles
+    (hand,) = world.hands
     assert hand.position[2] - hand.half_extents[2] > world.block_aabb("yellow")[1][2]
     world.run(1.0)  # the tower still stands
     for name, xyz in before.items():
@@ -151,11 +151,11 @@ def test_a_hand_over_a_block_with_another_on_it_is_held_over_both(world: World) 
 
 def test_the_hand_disappears_when_its_time_is_up(world: World) -> None:
     world.apply(Action(ActionKind.BLOCK, "green", duration=0.5), settle=0.0)
-    end = world.obstacles[0].until
+    end = world.hands[0].until
     world.run(0.49)
-    assert len(world.obstacles) == 1
+    assert len(world.hands) == 1
     world.run(0.02)
-    assert world.obstacles == () and world.time >= end
+    assert world.hands == () and world.time >= end
 
 
 def test_unknown_names_raise_with_the_choices(world: World) -> None:

@@ -173,14 +173,14 @@ def test_a_hand_over_the_block_fails_the_pick_and_the_retry_succeeds(stack, worl
         assert controller.execute(plan[0])
         (x, y, _), _ = world.block_pose("green")
         top = world.block_aabb("green")[1][2]
-        world.add_obstacle("green", (x, y, top + HAND_GAP + world.hand_half_extents[2]), 3.0)
+        world.add_hand("green", (x, y, top + HAND_GAP + world.hand_half_extents[2]), 3.0)
         failed = controller.execute(plan[1])
         assert failed.status is ControllerStatus.FAILED
         assert failed.reason.startswith("pick green: the arm is blocked on the way down")
         assert not controller.busy
         assert_safe_above(world, "green")
         assert np.abs(world.q - plan[1].motion.start).max() < 2e-3
-        while world.obstacles:
+        while world.hands:
             world.step()
         retry = controller.execute(plan[1])
     assert retry, retry.reason
@@ -192,7 +192,7 @@ def test_a_hand_in_the_way_of_a_transit_stops_the_arm(stack, world):
     transit = plan[0]
     with PlanningWorld(world.scenario) as pw:
         middle = pw.kinematics.fk(transit.motion.segments[0].path.mean(axis=0))[0]
-    world.add_obstacle("green", middle, 5.0)
+    world.add_hand("green", middle, 5.0)
     with RobotController(world) as controller:
         result = controller.execute(transit)
         assert result.status is ControllerStatus.FAILED

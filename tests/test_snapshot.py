@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pytest
 
-from mmrf_cli.core.snapshot import Obstacle, WorldSnapshot
+from mmrf_cli.core.snapshot import Hand, WorldSnapshot
 from mmrf_cli.errors import UnknownNameError
 from mmrf_cli.scenario import Block, Scenario
 from mmrf_cli.sim.world import World
@@ -19,7 +19,7 @@ SCENE = Scenario(name="s", domain=Path("blocks.pddl"), blocks=(Block("a", positi
 @pytest.fixture(scope="module")
 def snap() -> WorldSnapshot:
     with World(SCENE) as world:
-        world.add_obstacle("a", (0.5, 0.0, 0.1), duration=1.0)
+        world.add_hand("a", (0.5, 0.0, 0.1), duration=1.0)
         world.step(5)
         return world.snapshot(exact=False)
 
@@ -30,8 +30,8 @@ def test_snapshot_is_frozen_and_complete(snap: WorldSnapshot) -> None:
     assert snap.steps == 5 and snap.time == pytest.approx(5 / 240)
     assert len(snap.joint_positions) == len(snap.joint_velocities) == 9
     assert snap.gripper_width == pytest.approx(sum(snap.joint_positions[7:]))
-    assert [o for _, o in snap.obstacles] == [
-        Obstacle("a", (0.5, 0.0, 0.1), snap.obstacles[0][1].half_extents, 1.0)
+    assert [o for _, o in snap.hands] == [
+        Hand("a", (0.5, 0.0, 0.1), snap.hands[0][1].half_extents, 1.0)
     ]
     assert snap.state_id == -1
 

@@ -168,16 +168,16 @@ def test_snapshot_restore_is_exact(exact: bool) -> None:
     with World(noisy, seed=3) as world:
         world.set_block_pose("green", (0.4, 0.15, 0.2), (0.1, 0.2, 0.0, 0.97))
         world.step(30)  # the block is in the air, falling
-        world.add_obstacle("red", (0.6, -0.2, 0.2), duration=0.5)  # gone during the commands
+        world.add_hand("red", (0.6, -0.2, 0.2), duration=0.5)  # gone during the commands
         snap = world.snapshot(exact=exact)
         at_snapshot = _everything(world)
         _commands(world)
         first = _everything(world)
-        assert not np.allclose(first, at_snapshot) and world.obstacles == ()
+        assert not np.allclose(first, at_snapshot) and world.hands == ()
         for _ in range(2):
             world.restore(snap)
             restored = _everything(world)
-            assert [o.until for o in world.obstacles] == [pytest.approx(30 / 240 + 0.5)]
+            assert [o.until for o in world.hands] == [pytest.approx(30 / 240 + 0.5)]
             _commands(world)
             again = _everything(world)
             if exact:
@@ -202,14 +202,14 @@ def test_snapshot_restores_into_another_world_and_survives_pickling() -> None:
 
 def test_snapshot_keeps_temporary_obstacles() -> None:
     with World(STACK) as world:
-        world.add_obstacle("red", (0.5, -0.2, 0.1), duration=0.5)
+        world.add_hand("red", (0.5, -0.2, 0.1), duration=0.5)
         snap = world.snapshot()
         world.run(1.0)
-        assert world.obstacles == ()
+        assert world.hands == ()
         world.restore(snap)
-        assert len(world.obstacles) == 1 and world.obstacles[0].until == pytest.approx(0.5)
+        assert len(world.hands) == 1 and world.hands[0].until == pytest.approx(0.5)
         world.run(0.6)
-        assert world.obstacles == ()
+        assert world.hands == ()
 
 
 def test_misuse_raises_clear_errors() -> None:

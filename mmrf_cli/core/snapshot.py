@@ -1,4 +1,4 @@
-"""Frozen records of the physics world's evolving state: snapshots and temporary obstacles.
+"""Frozen records of the physics world's evolving state: snapshots and a person's hands.
 
 A :class:`WorldSnapshot` is a plain value: :meth:`mmrf_cli.sim.world.World.restore` puts a world
 back into it, and :meth:`mmrf_cli.sim.planning_world.PlanningWorld.set_snapshot` copies its block
@@ -35,8 +35,8 @@ class BodyState:
 
 
 @dataclass(frozen=True)
-class Obstacle:
-    """A temporary static box, e.g. a person's hand held over a block.
+class Hand:
+    """A temporary static box: a person's hand held over a block (the ``block`` action).
 
     Attributes:
         block: the block it is held over.
@@ -79,9 +79,11 @@ class WorldSnapshot:
         joint_positions: positions of the 9 movable joints (7 arm, 2 fingers) [rad, m].
         joint_velocities: their velocities [rad/s, m/s].
         gripper_width: sum of the finger positions [m].
-        obstacles: temporary obstacles present, with their pool slot.
+        hands: the hands held over blocks now, with their pool slot.
         motors: the motor targets in force.
         noise_state: state of the sensor-noise generator.
+        obstacles: (name, state) of every scenario obstacle, in scenario order (moving ones
+            move; the velocities are those of their scripted motion).
         state_id: pybullet in-memory state (contacts included) for an exact restore in the
             same world, or -1.
         origin: (process id, world serial) of the world it was taken in.
@@ -93,9 +95,10 @@ class WorldSnapshot:
     joint_positions: tuple[float, ...]
     joint_velocities: tuple[float, ...]
     gripper_width: float
-    obstacles: tuple[tuple[int, Obstacle], ...]
+    hands: tuple[tuple[int, Hand], ...]
     motors: MotorCommand
     noise_state: dict[str, Any]
+    obstacles: tuple[tuple[str, BodyState], ...] = ()
     state_id: int = -1
     origin: tuple[int, int] = (0, 0)
 
@@ -111,6 +114,13 @@ class WorldSnapshot:
             if n == name:
                 return s.position, s.orientation
         raise UnknownNameError("block", name, [n for n, _ in self.blocks])
+
+    def obstacle_pose(self, name: str) -> Pose:
+        """((x, y, z), quaternion) of obstacle ``name`` in the snapshot."""
+        for n, s in self.obstacles:
+            if n == name:
+                return s.position, s.orientation
+        raise UnknownNameError("obstacle", name, [n for n, _ in self.obstacles])
 
 
 def _rebuild(values: dict[str, Any]) -> WorldSnapshot:

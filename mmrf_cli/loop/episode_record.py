@@ -50,6 +50,8 @@ class EpisodeResult:
         planning_pause: simulated seconds the robot held still for thinking [s].
         path_length: joint-space length of the arm's executed motion [rad].
         ee_path_length: length of the grasp point's executed path [m].
+        obstacle_contacts: times a robot link began touching an obstacle (0 is the target).
+        guard_stops: times the Robot Controller stopped short of an obstacle in its way.
         wall_time: wall seconds of the whole run [s].
         initial_planning_time: wall seconds of the initial TAMP plan (not counted) [s].
         clock: measured or model.
@@ -71,6 +73,8 @@ class EpisodeResult:
     planning_pause: float = 0.0
     path_length: float = 0.0
     ee_path_length: float = 0.0
+    obstacle_contacts: int = 0
+    guard_stops: int = 0
     wall_time: float = 0.0
     initial_planning_time: float = 0.0
     clock: str = "measured"
@@ -96,6 +100,8 @@ class EpisodeResult:
             "planning_pause": round(self.planning_pause, 3),
             "path_length": round(self.path_length, 4),
             "ee_path_length": round(self.ee_path_length, 4),
+            "obstacle_contacts": self.obstacle_contacts,
+            "guard_stops": self.guard_stops,
             "wall_time": round(self.wall_time, 3),
             "initial_planning_time": round(self.initial_planning_time, 3),
             "clock": self.clock,

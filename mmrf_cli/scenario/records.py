@@ -121,6 +121,60 @@ class Region:
         return abs(x - self.center[0]) <= hx and abs(y - self.center[1]) <= hy
 
 
+class Shape(str, Enum):
+    """The shape of an obstacle."""
+
+    BOX = "box"
+    CYLINDER = "cylinder"  # upright: its axis is vertical
+
+
+@dataclass(frozen=True)
+class Obstacle:
+    """A body the robot must never touch: a wall, a shelf, a post, a person's arm.
+
+    Obstacles are not objects of the task (no PDDL names them): they are in every collision
+    check, and the ``move`` and ``reach`` actions of the timeline move them.
+
+    Attributes:
+        name: unique name (no block or region has it).
+        shape: box or upright cylinder.
+        size: (x, y, z) extent [m] before the yaw; a cylinder's x and y are its diameter.
+        position: (x, y, z) centre at the start [m].
+        yaw: rotation about z [rad].
+        color: RGBA in [0, 1].
+    """
+
+    name: str
+    shape: Shape
+    size: tuple[float, float, float]
+    position: tuple[float, float, float]
+    yaw: float = 0.0
+    color: tuple[float, float, float, float] = (0.55, 0.55, 0.6, 1.0)
+
+    @property
+    def half_extents(self) -> tuple[float, float, float]:
+        """(x, y, z) half sizes [m]."""
+        return (self.size[0] / 2, self.size[1] / 2, self.size[2] / 2)
+
+    @property
+    def radius(self) -> float:
+        """A cylinder's radius [m] (for a box: half its x extent)."""
+        return self.size[0] / 2
+
+    def footprint(self, position: tuple[float, float] | None = None) -> list[tuple[float, float]]:
+        """The (x, y) corners [m] of its footprint (a cylinder's: of its square), turned by its
+        yaw, with its centre at ``position`` (default: where it starts)."""
+        import math
+
+        cx, cy = position if position is not None else self.position[:2]
+        hx, hy = self.size[0] / 2, self.size[1] / 2
+        c, s = math.cos(self.yaw), math.sin(self.yaw)
+        return [
+            (cx + dx * hx * c - dy * hy * s, cy + dx * hx * s + dy * hy * c)
+            for dx, dy in ((-1, -1), (1, -1), (1, 1), (-1, 1))
+        ]
+
+
 class TriggerKind(str, Enum):
     """When an interference event fires."""
 
@@ -159,6 +213,8 @@ class ActionKind(str, Enum):
     RESTORE = "restore"  # put a block back where it started (middle)
     PUT = "put"  # put a block onto another, into a region or at a point (heavy)
     BLOCK = "block"  # hold a hand over a block for a while: grasps fail
+    MOVE = "move"  # move an obstacle along waypoints at a speed; it stays at the last one
+    REACH = "reach"  # move an obstacle along waypoints, hold, and bring it back the same way
 
 
 @dataclass(frozen=True)
@@ -172,7 +228,11 @@ class Action:
         on: for ``put``: the block it is put onto.
         region: for ``put``: the region it is put into.
         at: for ``put``: the (x, y) table point it is put at [m].
-        duration: for ``block``: how long the hand stays [s].
+        duration: for ``block``: how long the hand stays [s]; for ``reach``: how long the
+            obstacle stays at the last waypoint before it comes back [s].
+        path: for ``move`` and ``reach``: the waypoints its centre goes through, in order,
+            from where it is when the event fires: (x, y, z) [m].
+        speed: for ``move`` and ``reach``: how fast its centre moves along them [m/s].
     """
 
     kind: ActionKind
@@ -182,6 +242,8 @@ class Action:
     region: str | None = None
     at: tuple[float, float] | None = None
     duration: float | None = None
+    path: tuple[tuple[float, float, float], ...] | None = None
+    speed: float | None = None
 
     def __str__(self) -> str:
         if self.kind is ActionKind.DISPLACE:
@@ -193,6 +255,16 @@ class Action:
             return f"restore {self.target}"
         if self.kind is ActionKind.BLOCK:
             return f"block {self.target} for {self.duration:g} s"
+        if self.kind in (ActionKind.MOVE, ActionKind.REACH):
+            assert self.path is not None
+            x, y, z = self.path[-1]
+            text = f"{self.kind.value} {self.target} to ({x:.2f}, {y:.2f}, {z:.2f}) m"
+            if len(self.path) > 1:
+                text += f" through {len(self.path) - 1} waypoint{'s' * (len(self.path) > 2)}"
+            text += f" at {self.speed:g} m/s"
+            if self.kind is ActionKind.REACH:
+                text += f", {self.duration:g} s there, and back"
+            return text
         if self.on is not None:
             return f"put {self.target} on {self.on}"
         if self.region is not None:
@@ -244,6 +316,7 @@ class Scenario:
         robot, table: the arm and the table.
         blocks: the blocks, in the order given (a block standing on another comes after it).
         regions: the regions.
+        obstacles: the obstacles, in the order given.
         goal: facts that must hold at the end.
         interference: the timeline, in file order.
         layout_jitter: std of a random (x, y) offset added to each table-standing block per
@@ -262,6 +335,7 @@ class Scenario:
     table: Table = field(default_factory=Table)
     blocks: tuple[Block, ...] = ()
     regions: tuple[Region, ...] = ()
+    obstacles: tuple[Obstacle, ...] = ()
     goal: tuple[Fact, ...] = ()
     interference: tuple[Interference, ...] = ()
     layout_jitter: float = 0.0
@@ -288,6 +362,15 @@ class Scenario:
         from mmrf_cli.errors import UnknownNameError
 
         raise UnknownNameError("region", name, [r.name for r in self.regions])
+
+    def obstacle(self, name: str) -> Obstacle:
+        """Returns the obstacle called ``name``; raises UnknownNameError otherwise."""
+        for o in self.obstacles:
+            if o.name == name:
+                return o
+        from mmrf_cli.errors import UnknownNameError
+
+        raise UnknownNameError("obstacle", name, [o.name for o in self.obstacles])
 
     def object_types(self) -> dict[str, tuple[str, ...]]:
         """Every block and region name -> its PDDL type, as the problems declare them."""

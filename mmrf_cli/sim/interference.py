@@ -15,7 +15,7 @@ from typing import Protocol
 import numpy as np
 
 from mmrf_cli.core.geometry import Pose, footprint, overlap, quaternion_yaw, yaw_quaternion
-from mmrf_cli.core.snapshot import Obstacle, Vec3
+from mmrf_cli.core.snapshot import Hand, Vec3
 from mmrf_cli.errors import MmrfError
 from mmrf_cli.scenario import Action, ActionKind, Region, Scenario
 
@@ -44,7 +44,7 @@ class Scene(Protocol):
         self, name: str, position: Sequence[float], orientation: Sequence[float]
     ) -> None: ...
 
-    def add_obstacle(self, block: str, position: Sequence[float], duration: float) -> Obstacle: ...
+    def add_hand(self, block: str, position: Sequence[float], duration: float) -> Hand: ...
 
     def run(self, duration: float) -> None: ...
 
@@ -92,7 +92,7 @@ def apply_interference(world: Scene, action: Action, *, settle: float = 0.2) -> 
         on_it = set(world.block_names()) - set(_others(world, name))
         top = max(_top(world, b) for b in on_it)
         hz = world.hand_half_extents[2]
-        world.add_obstacle(name, (pos[0], pos[1], top + HAND_GAP + hz), action.duration)
+        world.add_hand(name, (pos[0], pos[1], top + HAND_GAP + hz), action.duration)
     if settle > 0:
         world.run(settle)
     return str(action)

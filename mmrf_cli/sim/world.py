@@ -25,7 +25,7 @@ from mmrf_cli.core.panda import (
     HOME_Q,
     MOVABLE_JOINTS,
 )
-from mmrf_cli.core.snapshot import BodyState, MotorCommand, Obstacle, Vec3, WorldSnapshot
+from mmrf_cli.core.snapshot import BodyState, MotorCommand, Hand, Vec3, WorldSnapshot
 from mmrf_cli.core.state import NumericState
 from mmrf_cli.errors import MmrfError
 from mmrf_cli.scenario import Action, Scenario
@@ -72,7 +72,7 @@ class World(ClientOwner, RobotCommands):
         size = max((b.size for b in scenario.blocks), default=0.05)
         self.hand_half_extents: Vec3 = (size / 2 + 0.03, size / 2 + 0.03, HAND_THICKNESS / 2)
         self._hands = [add_box(cid, self.hand_half_extents) for _ in scenario.blocks or (0,)]
-        self._obstacles: dict[int, Obstacle] = {}
+        self._hands_present: dict[int, Hand] = {}
         self._next_expiry = math.inf
         self._steps = 0
         self._motors = MotorCommand(tuple(HOME_Q), (0.0,) * 7, FINGER_OPEN, FINGER_MAX_FORCE)
@@ -91,7 +91,7 @@ class World(ClientOwner, RobotCommands):
         return self._steps
 
     def step(self, n: int = 1) -> None:
-        """Advances physics by ``n`` steps; temporary obstacles whose time is up disappear.
+        """Advances physics by ``n`` steps; hands whose time is up withdraw.
 
         Args:
             n: number of steps (>= 0).
@@ -103,7 +103,7 @@ class World(ClientOwner, RobotCommands):
             step(physicsClientId=cid)
             self._steps += 1
             if self.time >= self._next_expiry:
-                self._expire_obstacles()
+                self._expire_hands()
 
     def run(self, duration: float) -> None:
         """Advances physics by ``duration`` [s], rounded to whole steps."""
@@ -213,11 +213,11 @@ class World(ClientOwner, RobotCommands):
         p.resetBaseVelocity(body, (0, 0, 0), (0, 0, 0), physicsClientId=cid)
 
     @property
-    def obstacles(self) -> tuple[Obstacle, ...]:
-        """The temporary obstacles present now."""
-        return tuple(self._obstacles.values())
+    def hands(self) -> tuple[Hand, ...]:
+        """The hands held over blocks now."""
+        return tuple(self._hands_present.values())
 
-    def add_obstacle(self, block: str, position: Sequence[float], duration: float) -> Obstacle:
+    def add_hand(self, block: str, position: Sequence[float], duration: float) -> Hand:
         """Holds a static "hand" box (:attr:`hand_half_extents`) at ``position`` for ``duration``.
 
         One hand per block: a new one over the same block replaces the old one.
@@ -228,32 +228,32 @@ class World(ClientOwner, RobotCommands):
             duration: how long it stays [s] (> 0); :meth:`step` removes it afterwards.
 
         Returns:
-            The obstacle.
+            The hand.
         """
         self.block_id(block)
         if not duration > 0:
-            raise MmrfError(f"an obstacle needs a duration > 0 s, got {duration}")
+            raise MmrfError(f"a hand needs a duration > 0 s, got {duration}")
         slot = self.block_names().index(block) if self.scenario.blocks else 0
         x, y, z = (float(v) for v in position)
-        ob = Obstacle(block, (x, y, z), self.hand_half_extents, self.time + duration)
-        self._place_obstacle(slot, ob)
+        ob = Hand(block, (x, y, z), self.hand_half_extents, self.time + duration)
+        self._place_hand(slot, ob)
         return ob
 
-    def _place_obstacle(self, slot: int, ob: Obstacle | None) -> None:
+    def _place_hand(self, slot: int, ob: Hand | None) -> None:
         p, cid = self._p, self.client
         hand = self._hands[slot]
         pos = parking_spot(hand) if ob is None else ob.position
         p.resetBasePositionAndOrientation(hand, pos, (0, 0, 0, 1), physicsClientId=cid)
         if ob is None:
-            self._obstacles.pop(slot, None)
+            self._hands_present.pop(slot, None)
         else:
-            self._obstacles[slot] = ob
-        self._next_expiry = min((o.until for o in self._obstacles.values()), default=math.inf)
+            self._hands_present[slot] = ob
+        self._next_expiry = min((o.until for o in self._hands_present.values()), default=math.inf)
 
-    def _expire_obstacles(self) -> None:
-        for slot, ob in list(self._obstacles.items()):
+    def _expire_hands(self) -> None:
+        for slot, ob in list(self._hands_present.items()):
             if ob.until <= self.time:
-                self._place_obstacle(slot, None)
+                self._place_hand(slot, None)
 
     def apply(self, action: Action, *, settle: float = 0.2) -> str:
         """Applies an interference action as a person would (see :mod:`mmrf_cli.sim.interference`).
@@ -269,7 +269,7 @@ class World(ClientOwner, RobotCommands):
 
     # ----- snapshots ------------------------------------------------------------------------
     def snapshot(self, *, exact: bool = True) -> WorldSnapshot:
-        """Copies everything that evolves: bodies, joints, motors, obstacles, clock, noise.
+        """Copies everything that evolves: bodies, joints, motors, hands, obstacles, clock, noise.
 
         Args:
             exact: also keep pybullet's in-memory state (contact caches included), so that a
@@ -296,7 +296,7 @@ class World(ClientOwner, RobotCommands):
             joint_positions=tuple(float(v) for v in jp),
             joint_velocities=tuple(float(v) for v in jv),
             gripper_width=float(jp[7:].sum()),
-            obstacles=tuple(sorted(self._obstacles.items())),
+            hands=tuple(sorted(self._hands_present.items())),
             motors=self._motors,
             noise_state=copy.deepcopy(self._noise.bit_generator.state),
             state_id=state_id,
@@ -331,10 +331,10 @@ class World(ClientOwner, RobotCommands):
                 MOVABLE_JOINTS, snapshot.joint_positions, snapshot.joint_velocities, strict=True
             ):
                 p.resetJointState(self.bodies.robot, j, qj, vj, physicsClientId=cid)
-        for slot in list(self._obstacles):
-            self._place_obstacle(slot, None)
-        for slot, ob in snapshot.obstacles:
-            self._place_obstacle(slot, ob)
+        for slot in list(self._hands_present):
+            self._place_hand(slot, None)
+        for slot, ob in snapshot.hands:
+            self._place_hand(slot, ob)
         self._steps = snapshot.steps
         self._motors = snapshot.motors
         self._send_motors()

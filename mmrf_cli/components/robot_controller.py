@@ -10,12 +10,14 @@ placement on the surface where it is now), then the gripper closes (and holds 0.
 lifting) or opens (until it is open).
 
 Execution failures (paper, Fig. 5) end the subtask with status FAILED and a reason naming it:
-the gripper closed on nothing or on something else, the block did not rise with the gripper,
-a carried block slipped out, the block did not come to rest where it was placed, the arm was
+the gripper closed on nothing or on something else, the block did not rise with the gripper, a
+carried block slipped out, the block did not come to rest where it was placed, the arm was
 blocked, the block moved more than :data:`~mmrf_cli.skills.execution.RETARGET_LIMIT` since
-planning. The robot is then left safe: for pick and place, gripper open (a place still holding
-keeps it) and back at the subtask's start above the block; elsewhere, held still where it is.
-A failure is not a plan failure: the loop runs the subtask again when its preconditions hold.
+planning, an obstacle came into the way (the guard, :mod:`mmrf_cli.skills.guard`, looks at the
+coming stretch of every path 20 times a second and stops the arm on its path short of it). The
+robot is then left safe: for pick and place, gripper open (a place still holding keeps it) and
+back at the subtask's start above the block; elsewhere, held still where it is. A failure is not
+a plan failure: the loop runs the subtask again when its preconditions hold.
 
 Stepping contract (the loop owns the clock and the world)::
 
@@ -61,6 +63,7 @@ from mmrf_cli.sim.kinematics import Kinematics
 from mmrf_cli.sim.scene import add_robot
 from mmrf_cli.sim.world import World
 from mmrf_cli.skills.execution import OPEN_TIME, ExecutionFailure, Executor, is_open
+from mmrf_cli.skills.guard import ObstacleGuard
 from mmrf_cli.skills.registry import skill_of
 
 
@@ -84,6 +87,7 @@ class ExecutionResult:
         max_error: largest joint tracking error, max over joints and steps [rad].
         mean_error: mean over steps of the largest joint error [rad].
         path_length: joint-space length of the executed arm trajectory [rad].
+        stopped_for: the obstacle the arm stopped short of ("" when none did).
     """
 
     subtask: str
@@ -93,6 +97,7 @@ class ExecutionResult:
     max_error: float
     mean_error: float
     path_length: float
+    stopped_for: str = ""
 
     def __bool__(self) -> bool:
         """Whether the subtask was done."""
@@ -139,7 +144,8 @@ class RobotController(Closing):
         self.mode = mode
         law = make_law(mode, world, natural_frequency=natural_frequency)
         self._tracker = Tracker(world, law, self.speed)
-        self._executor = Executor(world, self._tracker, self._kin)
+        self._guard = ObstacleGuard(world) if world.scenario.obstacles else None
+        self._executor = Executor(world, self._tracker, self._kin, self._guard)
         self._kinematics = kinematics
         self._model: _KinematicsModel | None = None
         self._program: Iterator[None] | None = None
@@ -184,6 +190,7 @@ class RobotController(Closing):
         self._subtask = subtask
         self._result = None
         self._reason = ""
+        self._stopped_for = ""
         self._start_time = self.world.time
         self._executor.begin()
         self._tracker.reset()
@@ -249,7 +256,9 @@ class RobotController(Closing):
         return self._result
 
     def close(self) -> None:
-        """Frees the private kinematics client, if one was built."""
+        """Frees the private kinematics client and the guard's planning world, if built."""
+        if self._guard is not None:
+            self._guard.close()
         if self._model is not None:
             self._model.close()
             self._model = None
@@ -267,6 +276,7 @@ class RobotController(Closing):
             tracker.max_error,
             tracker.mean_error,
             tracker.path_length,
+            self._stopped_for,
         )
         self._program = None
         self._executor.phase = "idle"
@@ -278,6 +288,7 @@ class RobotController(Closing):
             yield from skill_of(st).execute(self._executor, st)
         except ExecutionFailure as failure:
             self._reason = f"{st}: {failure.reason}"
+            self._stopped_for = failure.obstacle
             self._tracker.stop()
             yield from self._recover(failure)
 

@@ -318,7 +318,8 @@ def start_state(numeric: NumericState, logic: frozenset[Fact]) -> PlanState:
     # pybullet lets a joint pushed by a collision overshoot its limit by a hair; planning from
     # there would refuse the start.
     q = np.clip(numeric.q, Q_LOWER, Q_UPPER)
-    return PlanState(poses, tuple(map(float, q)), grasp)  # type: ignore[arg-type]
+    obstacles = numeric.obstacle_poses()
+    return PlanState(poses, tuple(map(float, q)), grasp, obstacles)  # type: ignore[arg-type]
 
 
 def read_domain(path: Path) -> tuple[str, Domain]:

@@ -52,6 +52,41 @@ class Hand:
 
 
 @dataclass(frozen=True)
+class ObstacleMotion:
+    """A scripted motion of an obstacle: its centre along a polyline, piecewise linear in time.
+
+    Attributes:
+        obstacle: the obstacle's name.
+        times: (K,) increasing simulated times [s] at which it is at each point.
+        points: (K,) (x, y, z) centres [m]; two equal points in a row make a hold.
+    """
+
+    obstacle: str
+    times: tuple[float, ...]
+    points: tuple[Vec3, ...]
+
+    @property
+    def until(self) -> float:
+        """When it ends, at its last point [s]."""
+        return self.times[-1]
+
+    def at(self, t: float) -> tuple[Vec3, Vec3]:
+        """(centre [m], velocity [m/s]) at simulated time ``t`` [s] (held at both ends)."""
+        times, points = self.times, self.points
+        if t <= times[0]:
+            return points[0], (0.0, 0.0, 0.0)
+        if t >= times[-1]:
+            return points[-1], (0.0, 0.0, 0.0)
+        k = next(i for i in range(1, len(times)) if t < times[i])
+        t0, t1 = times[k - 1], times[k]
+        a, b = points[k - 1], points[k]
+        u = (t - t0) / (t1 - t0)
+        pos = tuple(a[i] + u * (b[i] - a[i]) for i in range(3))
+        vel = tuple((b[i] - a[i]) / (t1 - t0) for i in range(3))
+        return pos, vel  # type: ignore[return-value]
+
+
+@dataclass(frozen=True)
 class MotorCommand:
     """The motor targets in force; a restore re-sends them (pybullet does not save them).
 
@@ -82,8 +117,9 @@ class WorldSnapshot:
         hands: the hands held over blocks now, with their pool slot.
         motors: the motor targets in force.
         noise_state: state of the sensor-noise generator.
-        obstacles: (name, state) of every scenario obstacle, in scenario order (moving ones
-            move; the velocities are those of their scripted motion).
+        obstacles: (name, state) of every scenario obstacle, in scenario order (the
+            velocities are those of their scripted motion).
+        motions: the obstacles' scripted motions under way.
         state_id: pybullet in-memory state (contacts included) for an exact restore in the
             same world, or -1.
         origin: (process id, world serial) of the world it was taken in.
@@ -99,6 +135,7 @@ class WorldSnapshot:
     motors: MotorCommand
     noise_state: dict[str, Any]
     obstacles: tuple[tuple[str, BodyState], ...] = ()
+    motions: tuple[ObstacleMotion, ...] = ()
     state_id: int = -1
     origin: tuple[int, int] = (0, 0)
 

@@ -29,6 +29,9 @@ class NumericState:
         table_center: (2,) table centre (x, y) [m]; its top is z = 0.
         table_size: (2,) table extent (x, y) [m].
         time: simulated time the state was measured at [s].
+        obstacles: obstacle names, in scenario order; index k of every per-obstacle array.
+        obstacle_positions: (M, 3) obstacle centres [m].
+        obstacle_orientations: (M, 4) obstacle orientations, quaternions (x, y, z, w).
     """
 
     blocks: tuple[str, ...]
@@ -45,6 +48,19 @@ class NumericState:
     table_center: np.ndarray = field(default_factory=lambda: np.array([0.4, 0.0]))
     table_size: np.ndarray = field(default_factory=lambda: np.array([1.2, 1.6]))
     time: float = 0.0
+    obstacles: tuple[str, ...] = ()
+    obstacle_positions: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
+    obstacle_orientations: np.ndarray = field(default_factory=lambda: np.zeros((0, 4)))
+
+    def obstacle_poses(self) -> dict[str, tuple[tuple[float, ...], tuple[float, ...]]]:
+        """Obstacle name -> measured ((x, y, z) [m], quaternion)."""
+        return {
+            name: (
+                tuple(map(float, self.obstacle_positions[k])),
+                tuple(map(float, self.obstacle_orientations[k])),
+            )
+            for k, name in enumerate(self.obstacles)
+        }
 
     def index(self, block: str) -> int:
         """Index of ``block`` in the per-block arrays; raises UnknownNameError otherwise."""

@@ -108,11 +108,14 @@ class PlanState:
         poses: block name -> pose, every block of the scene.
         q: (7,) arm joint angles [rad].
         held: the block in the gripper and how it sits there, or None.
+        obstacles: obstacle name -> pose, as measured when the chain of states began (no
+            subtask moves an obstacle).
     """
 
     poses: Mapping[str, Pose]
     q: tuple[float, ...]
     held: Grasp | None = None
+    obstacles: Mapping[str, Pose] = field(default_factory=dict)
 
     def moved(self, block: str, pose: Pose) -> PlanState:
         """A copy with ``block`` at ``pose``."""
@@ -124,12 +127,14 @@ class PlanState:
 
     def same_as(self, other: PlanState, pose: float, q: float, turn: float) -> bool:
         """Whether ``other`` is this state up to small differences: the same held block and
-        grasp, the arm within ``q`` [rad] in every joint, every block within ``pose`` [m]
-        and turned by less than ``turn`` [rad]."""
+        grasp, the arm within ``q`` [rad] in every joint, every block and obstacle within
+        ``pose`` [m] and turned by less than ``turn`` [rad]."""
         import numpy as np
 
         a, b = self.held, other.held
         if (a is None) != (b is None) or self.poses.keys() != other.poses.keys():
+            return False
+        if self.obstacles.keys() != other.obstacles.keys():
             return False
         if np.max(np.abs(np.subtract(self.q, other.q))) > q:
             return False
@@ -148,7 +153,9 @@ class PlanState:
             )
         ):
             return False
-        return all(near(*self.poses[n], *other.poses[n]) for n in self.poses)
+        return all(near(*self.poses[n], *other.poses[n]) for n in self.poses) and all(
+            near(*self.obstacles[n], *other.obstacles[n]) for n in self.obstacles
+        )
 
 
 class GripperCommand(str, Enum):

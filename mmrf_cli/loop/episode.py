@@ -123,6 +123,7 @@ class Episode(EpisodeLog):
                     except Exception as exc:  # a fault of ours mid-run: a failure, on record
                         self._fail(f"internal error after {self.t:.1f} s: {exc!r}")
                 activity = self.activity
+                self.result.obstacle_contacts = len(world.obstacle_contacts)
                 self.result.planner_cycles = activity.cycles
                 self.result.planner_busy = activity.busy
                 self.result.planner_work = activity.work.counts()
@@ -218,6 +219,13 @@ class Episode(EpisodeLog):
                     self._interfere(ev.do)
                 continue
             outcome = self._execute(first, tuple(actual[1:]) if self.fw.look_ahead else ())
+            if outcome.stopped_for:
+                # The arm stopped short of an obstacle in its way: no fault of the plan's, so
+                # it never escalates; the motion is planned again around it from here, once
+                # the robot has held still a moment (what comes at it may go by).
+                self.result.guard_stops += 1
+                self._hold(HOLD)
+                continue
             step = self.streak.record(first.ref, bool(outcome))
             why = f"{first} failed {self.streak.count} times: {outcome.reason}"
             if step is Escalation.GIVE_UP:

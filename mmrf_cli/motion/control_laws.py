@@ -19,7 +19,10 @@ Measured on a real transit at speed 0.3 (``benchmarks/bench_controller.py``): ma
 
 A :class:`Tracker` follows joint paths with a law: rest-to-rest quintics from the measured
 configuration (a small offset between plan and arm never jerks), then a hold of the end until
-the arm settles; it keeps the tracking figures. A law hands the arm back with
+the arm settles; it keeps the tracking figures. A :class:`Watch` may look at the coming stretch
+of the reference every few steps; when it sees something in the way, the tracker stops the arm
+on its planned path within the speed-scaled acceleration limits (:func:`stop_profile`)
+and ends the motion with the watch's :class:`Halt`. A law hands the arm back with
 :meth:`TrackingLaw.release`: the world's position motors then hold it, so the world can be
 stepped with no controller in the loop.
 """
@@ -28,13 +31,13 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Generator
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, NamedTuple, Protocol
 
 import numpy as np
 
-from mmrf_cli.core.panda import ARM_MAX_FORCE
+from mmrf_cli.core.panda import ARM_MAX_FORCE, QDDOT_MAX
 from mmrf_cli.errors import MmrfError
-from mmrf_cli.motion.trajectory import time_parameterize
+from mmrf_cli.motion.trajectory import Trajectory, time_parameterize
 
 if TYPE_CHECKING:
     from mmrf_cli.sim.world import World
@@ -47,6 +50,74 @@ MAX_WN_DT = 0.3
 SETTLE_TOLERANCE = 1e-3
 #: ... or this many steps after its reference ended.
 SETTLE_STEPS = 60
+
+
+#: The stop profile's peak deceleration per unit of v0 / T: v(t) = v0 (1 - 3 s^2 + 2 s^3).
+STOP_PEAK = 1.5
+
+
+class Halt(NamedTuple):
+    """Why a :class:`Watch` stopped a motion.
+
+    Attributes:
+        obstacle: what is in the way.
+        ahead: how far ahead on the reference it was seen [s].
+        distance: its distance from the arm there [m] (negative: penetration).
+    """
+
+    obstacle: str
+    ahead: float
+    distance: float
+
+
+class Watch(Protocol):
+    """Looks at the coming stretch of a motion's reference while the tracker follows it."""
+
+    #: Physics steps between two looks.
+    period: int
+
+    def look(self, refs: np.ndarray, k: int, dt: float) -> Halt | None:
+        """Whether to stop: ``refs`` is the (n + 1, 7) reference [rad], one row per step of
+        ``dt`` [s]; the arm is at row ``k`` now."""
+        ...
+
+
+def stop_profile(
+    traj: Trajectory, t0: float, speed: float, dt: float
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The reference that brings the arm to rest on ``traj``'s own path from its time ``t0``.
+
+    The trajectory's clock is slowed from its rate to 0 as r(t) = 1 - 3 s^2 + 2 s^3, s = t / T
+    (smooth at both ends), so the arm stays on the planned path and stops T / 2 of trajectory
+    time further on. T starts as the shortest that keeps the deceleration of the present
+    velocity within ``speed`` times the acceleration limits, and grows until every sample of
+    the profile is within them.
+
+    Args:
+        traj: the trajectory being tracked.
+        t0: its time now [s].
+        speed: fraction of the acceleration limits, in (0, 1].
+        dt: step [s].
+
+    Returns:
+        (m + 1, 7) positions [rad], velocities [rad/s] and accelerations [rad/s^2], one row per
+        step from now to rest (one row when already at rest).
+    """
+    q0, v0, _ = traj.sample(t0)
+    limit = speed * QDDOT_MAX
+    T = STOP_PEAK * float(np.max(np.abs(v0) / limit))
+    if dt > T:
+        return q0[None, :], np.zeros((1, 7)), np.zeros((1, 7))
+    for _ in range(8):
+        s = np.minimum(np.arange(math.ceil(T / dt) + 1) * dt / T, 1.0)[:, None]
+        rate, rate_dot = 1 - 3 * s**2 + 2 * s**3, (6 * s**2 - 6 * s) / T
+        q, v, a = traj.sample_many(t0 + T * (s - s**3 + s**4 / 2)[:, 0])
+        qd, qdd = v * rate, a * rate**2 + v * rate_dot  # the chain rule through the slowed clock
+        worst = float(np.max(np.abs(qdd) / limit))
+        if worst <= 1.0 + 1e-6:
+            break
+        T *= max(worst, 1.05)
+    return q, qd, qdd
 
 
 class TrackingLaw:
@@ -179,8 +250,8 @@ class Tracker:
         self.law.release(self.hold_q)
 
     def follow(
-        self, path: np.ndarray, *, stall: float | None = None
-    ) -> Generator[None, None, None]:
+        self, path: np.ndarray, *, stall: float | None = None, watch: Watch | None = None
+    ) -> Generator[None, None, float | Halt | None]:
         """Tracks the quintic trajectory through ``path`` from the measured configuration,
         then holds its end until the arm is within SETTLE_TOLERANCE or SETTLE_STEPS passed.
 
@@ -188,9 +259,11 @@ class Tracker:
             path: (K, 7) waypoints [rad]; the first is replaced by the measured q.
             stall: a tracking error above this [rad] means the arm is blocked: the motion
                 stops there, leaving the present step's commands unset; None: never.
+            watch: looks ahead every ``watch.period`` steps while the reference moves; when
+                it halts, the arm is stopped on its path (:func:`stop_profile`) and held.
 
         Returns (as the generator's value): the tracking error [rad] that stopped the motion,
-        or None when it ran to its end.
+        the watch's Halt, or None when it ran to its end.
         """
         positions, velocities = self.world.joint_state()
         path = np.array(path, dtype=float)
@@ -208,10 +281,32 @@ class Tracker:
                 return error
             if k >= n and error < SETTLE_TOLERANCE:
                 return None
+            if watch is not None and k < n and k % watch.period == 0:
+                halt = watch.look(refs_q, k, dt)
+                if halt is not None:
+                    yield from self._stop(traj, k * dt, stall)
+                    return halt
             self.law.command(positions, velocities, refs_q[j], refs_qd[j], refs_qdd[j])
             self.hold_q = refs_q[j]
             yield
         return None
+
+    def _stop(
+        self, traj: Trajectory, t0: float, stall: float | None
+    ) -> Generator[None, None, None]:
+        """Brings the reference to rest on ``traj``'s path from its time ``t0`` [s], then
+        holds until the arm settles there."""
+        qs, qds, qdds = stop_profile(traj, t0, self.speed, self.world.time_step)
+        for i in range(len(qs) + SETTLE_STEPS):
+            positions, velocities = self.world.joint_state()
+            j = min(i, len(qs) - 1)
+            error = self._record(positions[:7], qs[j])
+            if (stall is not None and error > stall) or (i >= len(qs) and error < SETTLE_TOLERANCE):
+                break
+            # the profile's last row is at rest: held until the arm settles on it
+            self.law.command(positions, velocities, qs[j], qds[j], qdds[j])
+            self.hold_q = qs[j]
+            yield
 
     def hold(
         self, steps: int, until: Callable[[np.ndarray], bool] | None = None

@@ -5,16 +5,23 @@ numeric state (or a world snapshot) says, and a check only moves the arm and ask
 narrow phase. One check costs ~50 us (see ``benchmarks/bench_collision.py``).
 
 What counts as a collision:
-- any robot link penetrating (distance < 0) the table, a block, or another robot link, except
+- any robot link penetrating (distance < 0) the table, a block, an obstacle, or another robot
+  link, except
   the robot base against the table, and the wrist link 6 against the hand (link 8), whose meshes
   overlap in every configuration (parent-child link pairs are never checked);
-- a held block penetrating the table, another block or the arm (links 0-6) by more than
+- a held block penetrating the table, another block, an obstacle or the arm (links 0-6) by more
+  than
   ``held_tolerance`` (3.5 mm). The tolerance is deliberate: at the grasp and at the placement
   the held block touches its support, and a block lifted from beside a block it touches turns
   slightly on the joint-space line of its ascent (2.5-2.8 mm into the neighbour at a corner,
   measured); neither contact may reject the configuration. The held block against the hand
   and fingers never counts: they hold it;
-- nothing that touches a block named in ``allowed`` (e.g. the block about to be grasped).
+- nothing that touches a block named in ``allowed`` (e.g. the block about to be grasped); an
+  obstacle is never allowed.
+
+Obstacles stand where the last numeric state (or :meth:`PlanningWorld.set_obstacles`) put them:
+the planning world follows their measured poses, never a script. They are grown by
+``obstacle_clearance`` (1 cm) on every side, so that planned paths keep that far from them.
 
 The fingers stand open in a free check and at the held block's width when holding one.
 
@@ -24,7 +31,7 @@ Near misses (distance >= 0) that pybullet's contact query also reports never cou
 from __future__ import annotations
 
 import math
-from collections.abc import Collection, Sequence
+from collections.abc import Collection, Mapping, Sequence
 from typing import NamedTuple
 
 import numpy as np
@@ -48,6 +55,10 @@ from mmrf_cli.sim.kinematics import Kinematics
 from mmrf_cli.sim.scene import SceneBodies, add_box, build_scene, parking_spot, start_poses
 
 HELD_TOLERANCE = 3.5e-3  # [m] penetration of a held block that still counts as touching
+#: Every obstacle is grown by this on every side [m]: planned paths keep this far from its
+#: measured surface, so the Robot Controller's tracking error (< 1e-3 rad, about a millimetre
+#: at the hand) and its guard, which checks the true size, never meet it.
+OBSTACLE_CLEARANCE = 0.01
 #: Robot links that hold a block and so never collide with it.
 _GRIPPING_LINKS = (HAND_LINK, *FINGER_JOINTS)
 
@@ -77,10 +88,16 @@ class PlanningWorld(ClientOwner):
         scenario: the scene's geometry.
         seed: seed of the kinematics' random IK restarts.
         held_tolerance: penetration of a held block that still counts as touching [m].
+        obstacle_clearance: how much every obstacle is grown on every side [m].
     """
 
     def __init__(
-        self, scenario: Scenario, *, seed: int = 0, held_tolerance: float = HELD_TOLERANCE
+        self,
+        scenario: Scenario,
+        *,
+        seed: int = 0,
+        held_tolerance: float = HELD_TOLERANCE,
+        obstacle_clearance: float = OBSTACLE_CLEARANCE,
     ) -> None:
         self._p = p = bullet()
         self.scenario = scenario
@@ -88,10 +105,14 @@ class PlanningWorld(ClientOwner):
         cid = self._open_client()
         poses = start_poses(scenario)
         self._poses = dict(poses)
-        self.bodies: SceneBodies = build_scene(cid, scenario, poses, planning=True)
+        self.bodies: SceneBodies = build_scene(
+            cid, scenario, poses, planning=True, obstacle_clearance=obstacle_clearance
+        )
         self.kinematics = Kinematics(cid, self.bodies.robot, seed)
         self._names = {self.bodies.table: "table", self.bodies.robot: "robot"}
         self._names.update({body: name for name, body in self.bodies.blocks.items()})
+        self._names.update({body: name for name, body in self.bodies.obstacles.items()})
+        self._obstacle_poses: dict[str, Pose] = {}
         # A held block is stood in for by a dynamic proxy box of its size (static bodies never
         # collide with static ones, and the table and the blocks are static).
         self._proxies: dict[float, int] = {}
@@ -124,14 +145,68 @@ class PlanningWorld(ClientOwner):
         )
 
     def set_state(self, state: NumericState) -> None:
-        """Puts every block where ``state`` measures it (unknown names raise)."""
+        """Puts every block and obstacle where ``state`` measures it (unknown names raise)."""
         for i, name in enumerate(state.blocks):
             self.set_block_pose(name, state.positions[i], state.orientations[i])
+        self.set_obstacles(state.obstacle_poses())
 
     def set_snapshot(self, snapshot: WorldSnapshot) -> None:
-        """Puts every block where a physics-world snapshot has it."""
+        """Puts every block and obstacle where a physics-world snapshot has it."""
         for name, body_state in snapshot.blocks:
             self.set_block_pose(name, body_state.position, body_state.orientation)
+        self.set_obstacles({n: (s.position, s.orientation) for n, s in snapshot.obstacles})
+
+    def set_obstacles(self, poses: Mapping[str, Pose]) -> None:
+        """Puts each named obstacle at its pose ((3,) centre [m], (4,) quaternion); the others
+        stay where they are (unknown names raise)."""
+        p, cid = self._p, self.client
+        for name, (pos, orn) in poses.items():
+            if name not in self.bodies.obstacles:
+                self.scenario.obstacle(name)  # raises UnknownNameError with the choices
+            pose = (tuple(map(float, pos)), tuple(map(float, orn)))
+            if self._obstacle_poses.get(name) == pose:
+                continue
+            self._obstacle_poses[name] = pose  # type: ignore[assignment]
+            p.resetBasePositionAndOrientation(
+                self.bodies.obstacles[name], pose[0], pose[1], physicsClientId=cid
+            )
+
+    def obstacle_pose(self, name: str) -> Pose:
+        """The pose obstacle ``name`` has in this world."""
+        if name not in self.bodies.obstacles:
+            self.scenario.obstacle(name)
+        if name not in self._obstacle_poses:
+            pos, orn = self._p.getBasePositionAndOrientation(
+                self.bodies.obstacles[name], physicsClientId=self.client
+            )
+            self._obstacle_poses[name] = (tuple(pos), tuple(orn))  # type: ignore[assignment]
+        return self._obstacle_poses[name]
+
+    def nearest_obstacle(
+        self, q: Sequence[float], held: Grasp | None, margins: Mapping[str, float]
+    ) -> tuple[str, float] | None:
+        """The obstacle nearer the arm at ``q`` (holding ``held``) than its margin, if any.
+
+        Args:
+            q: (7,) joint angles [rad].
+            held: the block in the gripper, or None.
+            margins: obstacle name -> distance it must keep from the arm and the held block
+                [m] (>= 0); obstacles not named are not checked.
+
+        Returns:
+            (obstacle, signed distance [m]) of the first one found too near, else None.
+        """
+        self._check_args(q, held)
+        proxy = self._pose(q, held)
+        p, cid = self._p, self.client
+        movers = [self.bodies.robot] if proxy is None else [self.bodies.robot, proxy]
+        for name, margin in margins.items():
+            body = self.bodies.obstacles[name]
+            for mover in movers:
+                points = p.getClosestPoints(mover, body, margin, physicsClientId=cid)
+                if points:
+                    return name, min(c[8] for c in points)
+        return None
 
     def block_pose(self, name: str) -> Pose:
         """The pose block ``name`` has in this world."""

@@ -2,7 +2,8 @@
 
 Both worlds build the same geometry from a :class:`~mmrf_cli.scenario.Scenario`: a static table
 box whose top is the plane z = 0, the Panda with a fixed base on it, the blocks as cubes made
-with ``createMultiBody`` (pybullet_data's cube URDF has a unit inertia), and, in the physics
+with ``createMultiBody`` (pybullet_data's cube URDF has a unit inertia), the obstacles as static
+boxes and upright cylinders (a moving one is moved kinematically), and, in the physics
 world only, the regions as flat markers without collision. Every call names its client:
 nothing here touches pybullet's default client.
 """
@@ -17,7 +18,7 @@ import numpy as np
 
 from mmrf_cli.core.geometry import Pose, yaw_quaternion
 from mmrf_cli.core.panda import FINGER_JOINTS, FINGER_OPEN, HOME_Q
-from mmrf_cli.scenario import Block, Region, Robot, Scenario, Table
+from mmrf_cli.scenario import Block, Obstacle, Region, Robot, Scenario, Shape, Table
 from mmrf_cli.sim.client import bullet
 
 PANDA_URDF = "franka_panda/panda.urdf"
@@ -72,6 +73,7 @@ class SceneBodies:
         blocks: block name -> body id, in scenario order.
         regions: region name -> marker body id (empty in the planning world).
         gear: id of the constraint coupling the fingers, or None.
+        obstacles: obstacle name -> body id, in scenario order.
     """
 
     client: int
@@ -80,6 +82,52 @@ class SceneBodies:
     blocks: Mapping[str, int] = field(default_factory=dict)
     regions: Mapping[str, int] = field(default_factory=dict)
     gear: int | None = None
+    obstacles: Mapping[str, int] = field(default_factory=dict)
+
+
+def obstacle_pose(obstacle: Obstacle) -> Pose:
+    """An obstacle's start pose: ((x, y, z) centre [m], its yaw as a quaternion)."""
+    return obstacle.position, yaw_quaternion(obstacle.yaw)
+
+
+def add_obstacle(cid: int, obstacle: Obstacle, *, inflate: float = 0.0) -> int:
+    """Adds an obstacle at its start pose: a static box or upright cylinder.
+
+    Static bodies take no forces: a moving obstacle is moved kinematically (its pose and
+    velocity set every step), and the blocks it meets are pushed by the contact.
+
+    Args:
+        cid: client id.
+        obstacle: the obstacle.
+        inflate: grow it by this on every side [m] (the planning world's clearance).
+
+    Returns:
+        The body id.
+    """
+    p = bullet()
+    if obstacle.shape is Shape.CYLINDER:
+        r, h = obstacle.radius + inflate, obstacle.size[2] + 2 * inflate
+        col = p.createCollisionShape(p.GEOM_CYLINDER, radius=r, height=h, physicsClientId=cid)
+        vis = p.createVisualShape(
+            p.GEOM_CYLINDER, radius=r, length=h, rgbaColor=obstacle.color, physicsClientId=cid
+        )
+    else:
+        half = tuple(v + inflate for v in obstacle.half_extents)
+        col = p.createCollisionShape(p.GEOM_BOX, halfExtents=half, physicsClientId=cid)
+        vis = p.createVisualShape(
+            p.GEOM_BOX, halfExtents=half, rgbaColor=obstacle.color, physicsClientId=cid
+        )
+    position, orientation = obstacle_pose(obstacle)
+    body = p.createMultiBody(
+        baseMass=0.0,
+        baseCollisionShapeIndex=col,
+        baseVisualShapeIndex=vis,
+        basePosition=position,
+        baseOrientation=orientation,
+        physicsClientId=cid,
+    )
+    p.changeDynamics(body, -1, lateralFriction=TABLE_FRICTION, physicsClientId=cid)
+    return body
 
 
 def add_table(cid: int, table: Table) -> int:
@@ -239,7 +287,12 @@ def add_region_marker(cid: int, region: Region) -> int:
 
 
 def build_scene(
-    cid: int, scenario: Scenario, poses: Mapping[str, Pose], *, planning: bool
+    cid: int,
+    scenario: Scenario,
+    poses: Mapping[str, Pose],
+    *,
+    planning: bool,
+    obstacle_clearance: float = 0.0,
 ) -> SceneBodies:
     """Builds a scenario's whole scene in one client.
 
@@ -249,6 +302,7 @@ def build_scene(
         poses: block name -> pose, for every block.
         planning: build for collision checking: static blocks, robot self-collision on, no
             finger gear and no region markers.
+        obstacle_clearance: grow every obstacle by this on every side [m].
 
     Returns:
         The ids of everything built.
@@ -258,6 +312,9 @@ def build_scene(
     gear = None if planning else finger_gear(cid, robot)
     blocks = {b.name: add_block(cid, b, poses[b.name], static=planning) for b in scenario.blocks}
     regions = {} if planning else {r.name: add_region_marker(cid, r) for r in scenario.regions}
+    obstacles = {
+        o.name: add_obstacle(cid, o, inflate=obstacle_clearance) for o in scenario.obstacles
+    }
     return SceneBodies(
         client=cid,
         robot=robot,
@@ -265,4 +322,5 @@ def build_scene(
         blocks=MappingProxyType(blocks),
         regions=MappingProxyType(regions),
         gear=gear,
+        obstacles=MappingProxyType(obstacles),
     )

@@ -3,7 +3,9 @@
 Blocks are real rigid bodies with their mass and friction; the Panda is torque-capable
 (inertia from the URDF) and position-controlled here; grasps hold by friction alone. The world
 keeps the simulated clock, measures the numeric state, and can be snapshotted and restored
-exactly (see :meth:`World.snapshot`). Interference actions are applied with :meth:`World.apply`.
+exactly (see :meth:`World.snapshot`). Interference actions are applied with :meth:`World.apply`;
+the obstacles move and their contacts with the robot are counted by
+:class:`~mmrf_cli.sim.obstacle_driver.ObstacleDriver`.
 """
 
 from __future__ import annotations
@@ -25,12 +27,13 @@ from mmrf_cli.core.panda import (
     HOME_Q,
     MOVABLE_JOINTS,
 )
-from mmrf_cli.core.snapshot import BodyState, MotorCommand, Hand, Vec3, WorldSnapshot
+from mmrf_cli.core.snapshot import BodyState, Hand, MotorCommand, Vec3, WorldSnapshot
 from mmrf_cli.core.state import NumericState
 from mmrf_cli.errors import MmrfError
-from mmrf_cli.scenario import Action, Scenario
+from mmrf_cli.scenario import Action, ActionKind, Scenario
 from mmrf_cli.sim.client import ClientOwner, bullet
 from mmrf_cli.sim.interference import apply_interference
+from mmrf_cli.sim.obstacle_driver import ObstacleDriver
 from mmrf_cli.sim.robot_commands import RobotCommands
 from mmrf_cli.sim.scene import SceneBodies, add_box, build_scene, parking_spot, start_poses
 
@@ -73,6 +76,7 @@ class World(ClientOwner, RobotCommands):
         self.hand_half_extents: Vec3 = (size / 2 + 0.03, size / 2 + 0.03, HAND_THICKNESS / 2)
         self._hands = [add_box(cid, self.hand_half_extents) for _ in scenario.blocks or (0,)]
         self._hands_present: dict[int, Hand] = {}
+        self._driver = ObstacleDriver(cid, scenario, self.bodies.obstacles, self.bodies.robot)
         self._next_expiry = math.inf
         self._steps = 0
         self._motors = MotorCommand(tuple(HOME_Q), (0.0,) * 7, FINGER_OPEN, FINGER_MAX_FORCE)
@@ -98,10 +102,15 @@ class World(ClientOwner, RobotCommands):
         """
         if n < 0:
             raise MmrfError(f"cannot step a negative number of times ({n})")
-        step, cid = self._p.stepSimulation, self.client
+        step, cid, drive = self._p.stepSimulation, self.client, self._driver
+        watch = bool(drive.bodies)
         for _ in range(n):
+            if drive.moving:
+                drive.advance((self._steps + 1) * self.time_step)
             step(physicsClientId=cid)
             self._steps += 1
+            if watch:
+                drive.touch(self.time)
             if self.time >= self._next_expiry:
                 self._expire_hands()
 
@@ -134,6 +143,30 @@ class World(ClientOwner, RobotCommands):
         lo, hi = self._p.getAABB(self.block_id(name), physicsClientId=self.client)
         return tuple(lo), tuple(hi)  # type: ignore[return-value]
 
+    def obstacle_pose(self, name: str) -> Pose:
+        """True ((x, y, z) [m], quaternion) of obstacle ``name``."""
+        if name not in self.bodies.obstacles:
+            self.scenario.obstacle(name)  # raises UnknownNameError with the choices
+        pos, orn = self._p.getBasePositionAndOrientation(
+            self.bodies.obstacles[name], physicsClientId=self.client
+        )
+        return tuple(pos), tuple(orn)  # type: ignore[return-value]
+
+    def measure_obstacles(self, *, noise: bool = True) -> tuple[np.ndarray, np.ndarray]:
+        """(M, 3) measured centres [m] and (M, 4) quaternions of the obstacles, in scenario
+        order; with ``noise``, the scenario's sensor noise on the centres (as blocks have it)."""
+        poses = [self.obstacle_pose(n) for n in self.bodies.obstacles]
+        positions = np.array([pp for pp, _ in poses], dtype=float).reshape(-1, 3)
+        std = self.scenario.sensing.position_noise
+        if noise and std > 0 and poses:
+            positions = positions + self._noise.normal(0.0, std, positions.shape)
+        return positions, np.array([o for _, o in poses], dtype=float).reshape(-1, 4)
+
+    @property
+    def obstacle_contacts(self) -> tuple[tuple[float, str, int], ...]:
+        """Every robot-obstacle contact begun so far: (time [s], obstacle, robot link)."""
+        return tuple(self._driver.contact_log)
+
     def joint_state(self) -> tuple[np.ndarray, np.ndarray]:
         """(9,) positions and (9,) velocities of the movable joints (7 arm, 2 fingers)."""
         states = self._p.getJointStates(
@@ -163,8 +196,8 @@ class World(ClientOwner, RobotCommands):
 
         Args:
             noise: add the scenario's Gaussian sensor noise (std
-                ``scenario.sensing.position_noise`` [m]) to the measured block positions;
-                joint readings are exact.
+                ``scenario.sensing.position_noise`` [m]) to the measured block and obstacle
+                positions; joint readings are exact.
 
         Returns:
             The state at the present simulated time.
@@ -175,6 +208,7 @@ class World(ClientOwner, RobotCommands):
         std = self.scenario.sensing.position_noise
         if noise and std > 0:
             positions = positions + self._noise.normal(0.0, std, positions.shape)
+        o_positions, o_orientations = self.measure_obstacles(noise=noise)
         joints, _ = self.joint_state()
         gpos, gorn = self.grasp_pose()
         regions = self.scenario.regions
@@ -193,6 +227,9 @@ class World(ClientOwner, RobotCommands):
             table_center=np.array(self.scenario.table.center, dtype=float),
             table_size=np.array(self.scenario.table.size, dtype=float),
             time=self.time,
+            obstacles=tuple(self.bodies.obstacles),
+            obstacle_positions=o_positions,
+            obstacle_orientations=o_orientations,
         )
 
     # ----- changing the scene ---------------------------------------------------------------
@@ -262,9 +299,15 @@ class World(ClientOwner, RobotCommands):
             action: what to do.
             settle: physics time to let the scene settle afterwards [s]; it advances the clock.
 
+        ``move`` and ``reach`` start the obstacle's motion and return at once: it goes on with
+        every :meth:`step` (``settle`` does not apply).
+
         Returns:
             A short description for the event log.
         """
+        if action.kind in (ActionKind.MOVE, ActionKind.REACH):
+            motion = self._driver.start(action, self.time)
+            return f"{action} (for {motion.until - self.time:.1f} s)"
         return apply_interference(self, action, settle=settle)
 
     # ----- snapshots ------------------------------------------------------------------------
@@ -299,6 +342,8 @@ class World(ClientOwner, RobotCommands):
             hands=tuple(sorted(self._hands_present.items())),
             motors=self._motors,
             noise_state=copy.deepcopy(self._noise.bit_generator.state),
+            obstacles=self._driver.states(),
+            motions=self._driver.motions,
             state_id=state_id,
             origin=self._origin,
         )
@@ -335,6 +380,7 @@ class World(ClientOwner, RobotCommands):
             self._place_hand(slot, None)
         for slot, ob in snapshot.hands:
             self._place_hand(slot, ob)
+        self._driver.restore(snapshot.obstacles, snapshot.motions)
         self._steps = snapshot.steps
         self._motors = snapshot.motors
         self._send_motors()

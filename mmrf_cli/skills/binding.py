@@ -252,7 +252,9 @@ class Binder:
                 yaw = gripper_yaw(self.skills.world.kinematics.fk(q)[1])
                 fresh = grasps(block, state.poses[block], yaw, self.rng)
         else:
-            fresh = placements(self.scenario, block, st.args[1], state.poses, self.rng)
+            fresh = placements(
+                self.scenario, block, st.args[1], state.poses, self.rng, obstacles=state.obstacles
+            )
         if prior is None:
             return fresh
         return _chain_first(prior, fresh)

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Iterator
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -31,11 +32,14 @@ from mmrf_cli.core.geometry import (
 )
 from mmrf_cli.core.panda import FINGER_OPEN
 from mmrf_cli.core.state import NumericState
-from mmrf_cli.core.subtask import Subtask
-from mmrf_cli.motion.control_laws import Tracker
+from mmrf_cli.core.subtask import Grasp, Subtask
+from mmrf_cli.motion.control_laws import Halt, Tracker
 from mmrf_cli.motion.trajectory import GRIPPER_TIME
 from mmrf_cli.sim.kinematics import Kinematics
 from mmrf_cli.sim.world import World
+
+if TYPE_CHECKING:
+    from mmrf_cli.skills.guard import ObstacleGuard
 
 #: A block (or surface) farther than this from where it was planned is not chased [m].
 RETARGET_LIMIT = 0.06
@@ -67,13 +71,17 @@ class ExecutionFailure(Exception):
         reason: what went wrong, in words (the subtask's name is added by the controller).
         safe_q: (7,) configuration to go back to [rad], or None to hold still where it is.
         open_gripper: open the gripper first.
+        obstacle: the obstacle the arm stopped short of, if that is what happened.
     """
 
-    def __init__(self, reason: str, safe_q: np.ndarray | None, open_gripper: bool) -> None:
+    def __init__(
+        self, reason: str, safe_q: np.ndarray | None, open_gripper: bool, obstacle: str = ""
+    ) -> None:
         super().__init__(reason)
         self.reason = reason
         self.safe_q = safe_q
         self.open_gripper = open_gripper
+        self.obstacle = obstacle
 
 
 class Executor:
@@ -84,14 +92,21 @@ class Executor:
         world: the physics world.
         tracker: follows joint paths with the controller's tracking law.
         kinematics: gives the IK for re-aimed descents (built on first use).
+        guard: checks the coming stretch of every path against the measured obstacles, or
+            None (a scene without obstacles).
     """
 
     def __init__(
-        self, world: World, tracker: Tracker, kinematics: Callable[[], Kinematics]
+        self,
+        world: World,
+        tracker: Tracker,
+        kinematics: Callable[[], Kinematics],
+        guard: ObstacleGuard | None = None,
     ) -> None:
         self.world = world
         self.tracker = tracker
         self._kinematics = kinematics
+        self.guard = guard
         #: What the arm is doing: idle, transit, approach, close, open, retreat, recover.
         self.phase = "idle"
         self._aimed = np.zeros(3)  # where the last descent aims the gripper [m]
@@ -113,12 +128,25 @@ class Executor:
         *,
         back: np.ndarray | None = None,
         open_gripper: bool = False,
+        held: Grasp | None = None,
     ) -> Iterator[None]:
-        """Tracks the (K, 7) ``path`` [rad] as ``phase``; a blocked arm fails the subtask
-        ("the arm is blocked ``where``"), leaving it ``back`` at a configuration (the gripper
-        opened first if ``open_gripper``) or, with no ``back``, where it is."""
+        """Tracks the (K, 7) ``path`` [rad] as ``phase`` (carrying ``held``); a blocked arm
+        fails the subtask ("the arm is blocked ``where``"), leaving it ``back`` at a
+        configuration (the gripper opened first if ``open_gripper``) or, with no ``back``,
+        where it is. An obstacle the guard sees ahead stops the arm on its path and fails
+        the subtask naming it, the arm held where it stopped."""
         self.phase = phase
-        error = yield from self.tracker.follow(path, stall=STALL_ERROR)
+        watch = self.guard.watch(held) if self.guard is not None else None
+        error = yield from self.tracker.follow(path, stall=STALL_ERROR, watch=watch)
+        if isinstance(error, Halt):
+            where_to = f"{error.ahead:.2f} s ahead" if error.ahead > 0 else "where the arm is"
+            raise ExecutionFailure(
+                f"stopped short of the obstacle {error.obstacle} {where}: the path "
+                f"{where_to} comes within {max(error.distance, 0.0) * 100:.1f} cm of it",
+                None,
+                False,
+                obstacle=error.obstacle,
+            )
         if error is not None:
             raise ExecutionFailure(
                 f"the arm is blocked {where} (tracking error {error:.3f} rad): "

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
 from typing import TYPE_CHECKING
 
 from mmrf_cli.core.subtask import PlanState, Subtask, SubtaskType
@@ -28,4 +29,4 @@ class MoveFree(TransitSkill):
         blocked = tools.blocking(q, None, ())
         if blocked is not None:
             return blocked
-        return Target(q, PlanState(start.poses, tuple(map(float, q)), None))
+        return Target(q, replace(start, q=tuple(map(float, q)), held=None))

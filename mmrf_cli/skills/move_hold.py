@@ -3,6 +3,7 @@ Section III-A)."""
 
 from __future__ import annotations
 
+from dataclasses import replace
 from typing import TYPE_CHECKING
 
 from mmrf_cli.core.subtask import PlanState, Subtask, SubtaskType
@@ -37,4 +38,9 @@ class MoveHold(TransitSkill):
         if blocked is not None:
             return blocked
         carried = held_block_pose(tools.world, q, grasp)
-        return Target(q, PlanState({**start.poses, block: carried}, tuple(map(float, q)), grasp))
+        return Target(
+            q,
+            replace(
+                start, poses={**start.poses, block: carried}, q=tuple(map(float, q)), held=grasp
+            ),
+        )

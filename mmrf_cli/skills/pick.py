@@ -5,6 +5,7 @@ differs between the start and end states."""
 from __future__ import annotations
 
 from collections.abc import Collection, Iterator
+from dataclasses import replace
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -49,7 +50,7 @@ class Pick(Skill):
         if q is None:
             return SkillResult(SkillStatus.NO_TARGET, reason=f"{st}: grasp pose {why}")
         carried = held_block_pose(tools.world, np.asarray(q0), grasp)
-        return Target(q, PlanState({**start.poses, block: carried}, q0, grasp))
+        return Target(q, replace(start, poses={**start.poses, block: carried}, q=q0, held=grasp))
 
     def motion(
         self, tools: Primitives, st: Subtask, start: PlanState, target: Target, prior: Motion | None
@@ -83,7 +84,7 @@ class Pick(Skill):
         self._check_grip(ctl, st, safe)
         path = ctl.retreat(np.array(up.path, dtype=float))
         before = ctl.sense()
-        yield from ctl.follow(path, up.kind, "on the way up")
+        yield from ctl.follow(path, up.kind, "on the way up", held=grasp)
         self._check_lifted(ctl, st, before)
 
     def may_touch(self, st: Subtask, blocks: Collection[str]) -> frozenset[str]:

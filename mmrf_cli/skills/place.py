@@ -6,12 +6,13 @@ from __future__ import annotations
 
 import math
 from collections.abc import Collection, Iterator
+from dataclasses import replace
 from typing import TYPE_CHECKING
 
 import numpy as np
 
 from mmrf_cli.core.geometry import cube_upright, relative_pose
-from mmrf_cli.core.subtask import GripperCommand, Motion, PlanState, Subtask, SubtaskType
+from mmrf_cli.core.subtask import Grasp, GripperCommand, Motion, PlanState, Subtask, SubtaskType
 from mmrf_cli.skills.execution import ExecutionFailure, check_held, measured_poses
 from mmrf_cli.skills.primitives import Carry, gripper_pose
 from mmrf_cli.skills.samplers import PLACE_GAP, obstructions, placement_pose
@@ -53,7 +54,7 @@ class Place(Skill):
         # Released a hair above its support, the block drops onto it.
         (x, y, z), orn = pose
         rest = ((x, y, z - PLACE_GAP), orn)
-        return Target(q, PlanState({**start.poses, block: rest}, q0, None), pose)
+        return Target(q, replace(start, poses={**start.poses, block: rest}, q=q0, held=None), pose)
 
     def motion(
         self, tools: Primitives, st: Subtask, start: PlanState, target: Target, prior: Motion | None
@@ -88,7 +89,8 @@ class Place(Skill):
         )
         target = placement_pose(ctl.world.scenario, placement, measured_poses(state))
         path = ctl.aim(path, held, target, f"the placement on {placement.surface}")
-        yield from ctl.follow(path, down.kind, "on the way down", back=safe)
+        carried = Grasp(block, tuple(map(float, held[0])), tuple(map(float, held[1])))
+        yield from ctl.follow(path, down.kind, "on the way down", back=safe, held=carried)
         ctl.check_reach(safe, open_gripper=False)
         yield from ctl.open_gripper()
         path = ctl.retreat(np.array(up.path, dtype=float))

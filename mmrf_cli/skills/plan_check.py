@@ -115,11 +115,13 @@ def check_plan(
     checked = 0
     if world is not None and start is not None:
         saved = {b.name: world.block_pose(b.name) for b in world.scenario.blocks}
+        obstacles = {o.name: world.obstacle_pose(o.name) for o in world.scenario.obstacles}
         try:
             motion_problems, checked = _MotionReplay(world, resolution).run(tuple(plan), start)
         finally:
             for name, (position, orientation) in saved.items():
                 world.set_block_pose(name, position, orientation)
+            world.set_obstacles(obstacles)
         problems += motion_problems
     status = CheckStatus.INVALID if problems else CheckStatus.VALID
     return PlanCheck(status, tuple(problems), checked)
@@ -221,6 +223,7 @@ class _MotionReplay:
         return self.problems, checked
 
     def _set_poses(self, what: str, state: PlanState) -> None:
+        self.world.set_obstacles(state.obstacles)
         for block, (position, orientation) in state.poses.items():
             if block not in self.blocks:
                 self.problems.append(

@@ -67,11 +67,13 @@ class Primitives:
         self.meter = WorkMeter()
 
     def set_scene(self, start: PlanState) -> None:
-        """Puts the planning world's blocks where ``start`` has them (the held one travels)."""
+        """Puts the planning world's blocks and obstacles where ``start`` has them (the held
+        block travels)."""
         held = start.held.block if start.held is not None else None
         for name, (pos, orn) in start.poses.items():
             if name != held:
                 self.world.set_block_pose(name, pos, orn)
+        self.world.set_obstacles(start.obstacles)
 
     def ik_at(self, pose: Pose, seed: tuple[float, ...]) -> tuple[np.ndarray | None, str]:
         """(7,) configuration reaching a gripper pose, seeded at ``seed``; or None and why."""

@@ -34,6 +34,11 @@ if TYPE_CHECKING:
 PLACE_GAP = 0.002
 #: Clearance kept between a placed block and its neighbours [m].
 NEIGHBOUR_CLEARANCE = 0.01
+#: Clearance kept between a placed block and an obstacle [m]: the fingers, open 4 cm wider
+#: than a 5 cm block, reach 2 cm beyond its sides.
+OBSTACLE_CLEARANCE = 0.025
+#: Corners of the polygon standing in for a cylinder's circular footprint (circumscribed).
+_CIRCLE_CORNERS = 12
 #: Table placements stay within this distance band from the robot base [m].
 TABLE_REACH = (0.35, 0.65)
 TABLE = "table"
@@ -105,13 +110,15 @@ def placements(
     poses: Mapping[str, Pose],
     rng: np.random.Generator,
     tries: int = 40,
+    obstacles: Mapping[str, Pose] | None = None,
 ) -> Iterator[Placement]:
     """Relative placements of ``block`` onto ``surface``, collision-free in the current scene.
 
     On a block: centred on it, aligned with it first, then turned by random yaws. In a region:
     its centre first, then uniform points whose footprint lies wholly inside. On the table:
     uniform points within reach, outside every region. Candidates whose footprint comes within
-    :data:`NEIGHBOUR_CLEARANCE` of another block at the same height are skipped.
+    :data:`NEIGHBOUR_CLEARANCE` of another block at the same height, or within
+    :data:`OBSTACLE_CLEARANCE` of an obstacle at its height, are skipped.
 
     Args:
         scenario: the scene's geometry.
@@ -120,7 +127,9 @@ def placements(
         poses: where every block is now (``block`` itself is ignored).
         rng: draws the candidates.
         tries: candidates drawn at most; the fitting ones among them are yielded.
+        obstacles: obstacle name -> pose now (default: none is considered).
     """
+    obstacles = obstacles or {}
     size = scenario.block(block).size
     others = [(n, p) for n, p in poses.items() if n not in (block, surface)]
     if surface in poses:
@@ -128,7 +137,7 @@ def placements(
         for i in range(tries):
             yaw = 0.0 if i == 0 else float(rng.uniform(-math.pi / 4, math.pi / 4))
             candidate = Placement(surface, (0.0, 0.0, lift), yaw_quaternion(yaw))
-            if _fits(scenario, block, candidate, poses):
+            if _fits(scenario, block, candidate, poses, obstacles):
                 yield candidate
         return
     z = size / 2 + PLACE_GAP
@@ -148,7 +157,7 @@ def placements(
             else:
                 rel = (float(rng.uniform(-hx, hx)), float(rng.uniform(-hy, hy)), z)
         candidate = Placement(surface, rel, (0.0, 0.0, 0.0, 1.0))
-        if _fits(scenario, block, candidate, poses):
+        if _fits(scenario, block, candidate, poses, obstacles):
             drawn.append(candidate)
     # Roomiest first: far from the other blocks, so fingers and later blocks find space.
     yield from sorted(drawn, key=lambda c: -_clearance(scenario, c, poses, others))
@@ -181,9 +190,58 @@ def _table_point(scenario: Scenario, size: float, rng: np.random.Generator) -> t
     return scenario.table.center
 
 
-def _fits(scenario: Scenario, block: str, placement: Placement, poses: Mapping[str, Pose]) -> bool:
-    """Whether the placed block keeps clear of every other block near its height."""
-    return not _side_by_side(scenario, block, placement, poses, NEIGHBOUR_CLEARANCE)
+def _fits(
+    scenario: Scenario,
+    block: str,
+    placement: Placement,
+    poses: Mapping[str, Pose],
+    obstacles: Mapping[str, Pose],
+) -> bool:
+    """Whether the placed block keeps clear of every other block and obstacle near its height."""
+    if _side_by_side(scenario, block, placement, poses, NEIGHBOUR_CLEARANCE):
+        return False
+    return not obstacles or not in_obstacles(scenario, block, placement, poses, obstacles)
+
+
+def in_obstacles(
+    scenario: Scenario,
+    block: str,
+    placement: Placement,
+    poses: Mapping[str, Pose],
+    obstacles: Mapping[str, Pose],
+    clearance: float = OBSTACLE_CLEARANCE,
+) -> tuple[str, ...]:
+    """Obstacles at the placed block's height whose footprint comes within ``clearance`` [m]
+    of the placed block's footprint (or whose bottom lies within ``clearance`` above its top)."""
+    (x, y, z), orn = placement_pose(scenario, placement, poses)
+    size = scenario.block(block).size
+    fp = footprint(x, y, quaternion_yaw(orn), size)
+    out = []
+    for name, (opos, oorn) in obstacles.items():
+        shape = scenario.obstacle(name)
+        half_z = shape.size[2] / 2
+        if opos[2] - half_z >= z + size / 2 + clearance or opos[2] + half_z <= z - size / 2:
+            continue
+        if overlap(fp, obstacle_footprint(scenario, name, (opos, oorn)), clearance):
+            out.append(name)
+    return tuple(out)
+
+
+def obstacle_footprint(scenario: Scenario, name: str, pose: Pose) -> np.ndarray:
+    """(K, 2) corners [m] of obstacle ``name``'s footprint at ``pose``: its turned rectangle,
+    or for a cylinder a polygon around its circle."""
+    from mmrf_cli.scenario import Shape
+
+    shape = scenario.obstacle(name)
+    (x, y, _), orn = pose
+    if shape.shape is Shape.CYLINDER:
+        k = np.arange(_CIRCLE_CORNERS) * (2 * math.pi / _CIRCLE_CORNERS)
+        r = shape.radius / math.cos(math.pi / _CIRCLE_CORNERS)
+        return np.stack([x + r * np.cos(k), y + r * np.sin(k)], axis=1)
+    c, s = math.cos(quaternion_yaw(tuple(orn))), math.sin(quaternion_yaw(tuple(orn)))
+    hx, hy = shape.size[0] / 2, shape.size[1] / 2
+    local = np.array([[hx, hy], [-hx, hy], [-hx, -hy], [hx, -hy]])
+    return local @ np.array([[c, s], [-s, c]]) + np.array([x, y])
 
 
 def obstructions(

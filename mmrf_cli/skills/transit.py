@@ -34,6 +34,6 @@ class TransitSkill(Skill):
             path = np.array(seg.path, dtype=float)
             if i == 0:
                 ctl.check_start(path[0])
-            yield from ctl.follow(path, seg.kind, "on its way")
+            yield from ctl.follow(path, seg.kind, "on its way", held=seg.held)
             if seg.held is not None and seg.kind == "transit":
                 check_held(ctl, st, "slipped out of the gripper", open_gripper=True)

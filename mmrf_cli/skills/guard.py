@@ -1,0 +1,152 @@
+"""The Robot Controller's look-out: the coming stretch of a motion checked against the
+measured obstacles while the arm moves, so that it stops short of one in its way.
+
+The paper never switches a subtask mid-execution; a real robot must still not drive into a
+person's arm. Every :data:`LOOK_PERIOD` the :class:`ObstacleGuard` measures the obstacles (the
+same, optionally noisy, measurement the State Evaluator reads) and checks the reference of the
+next :data:`HORIZON` against them, in a planning world of its own where the obstacles have
+their true size. A moving obstacle (one measured to move between two looks) is checked where
+it will be if it keeps its velocity, with a margin for what it can do before the next look; a
+still one only for contact, as the Subtask Planner already kept its paths clear of it (its
+planning world inflates obstacles by :data:`~mmrf_cli.sim.planning_world.OBSTACLE_CLEARANCE`).
+When the stretch ahead comes too near, the tracker stops the arm on its path
+(:func:`mmrf_cli.motion.control_laws.stop_profile`) and the subtask fails naming the obstacle.
+
+The horizon: stopping from the Panda's velocity limits within its acceleration limits (both
+scaled by the same speed fraction) takes at most 1.5 max(qdot_max / qddot_max) = 0.44 s of
+motion (joint 2: 2.175 rad/s at 7.5 rad/s^2), and the arm covers at most another look period
+before the next look sees anything: 0.6 s covers both with a margin. A still obstacle whose
+measurement has not changed is not checked twice at the same configuration, so a static scene
+costs one check per configuration of the reference.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from mmrf_cli.core.closing import Closing
+from mmrf_cli.core.subtask import Grasp
+from mmrf_cli.motion.control_laws import Halt
+from mmrf_cli.sim.planning_world import PlanningWorld
+from mmrf_cli.sim.world import World
+
+#: How often the guard looks while the arm moves [s] (20 Hz).
+LOOK_PERIOD = 0.05
+#: How far ahead on the reference it looks [s] (see the module docstring).
+HORIZON = 0.6
+#: Spacing of the checked configurations along the reference [physics steps]: at the Panda's
+#: full speed 3/240 s is 0.03 rad, finer than the 1 cm margin a moving obstacle keeps.
+STRIDE = 3
+#: Distance a moving obstacle must keep from the arm, besides what it covers until the next
+#: look [m].
+MOVING_MARGIN = 0.02
+#: Measured displacement below this many noise deviations between two looks is noise, not
+#: motion: two measurements of a still obstacle differ by more once in 4000 times.
+NOISE_DEVIATIONS = 4.5 * 2**0.5
+#: Measured displacement below this between two looks is no motion, without noise [m].
+STILL = 1e-4
+
+
+class ObstacleGuard(Closing):
+    """Checks the coming stretch of the arm's reference against the measured obstacles.
+
+    Args:
+        world: the physics world (the obstacles are measured there).
+    """
+
+    def __init__(self, world: World) -> None:
+        self.world = world
+        self.names = tuple(o.name for o in world.scenario.obstacles)
+        self.period = max(1, round(LOOK_PERIOD / world.time_step))
+        self._checker: PlanningWorld | None = None
+        self._last: tuple[float, np.ndarray] | None = None  # (time, (M, 3) positions) measured
+        self._velocity = np.zeros((len(self.names), 3))
+        self._held: Grasp | None = None
+        self._refs: np.ndarray | None = None
+        self._clear_to = 0  # rows of the reference found clear of the still obstacles
+        self._checked_at: np.ndarray | None = None  # obstacle positions they were checked at
+        self._still: np.ndarray | None = None  # which obstacles were still then
+        self.looks = 0
+        self.checks = 0
+
+    def watch(self, held: Grasp | None) -> ObstacleGuard:
+        """This guard, watching the next motion (with ``held`` in the gripper)."""
+        self._held, self._refs = held, None
+        return self
+
+    def look(self, refs: np.ndarray, k: int, dt: float) -> Halt | None:
+        """Whether the reference ``refs`` ((n + 1, 7) [rad], one row per step ``dt`` [s]) comes
+        too near an obstacle within HORIZON of its row ``k``."""
+        if not self.names:
+            return None
+        self.looks += 1
+        checker = self._world()
+        positions, orientations = self._measure()
+        moving = np.linalg.norm(self._velocity, axis=1) > 0
+        if self._refs is not refs:
+            self._refs, self._clear_to, self._checked_at = refs, k, None
+        end = min(len(refs) - 1, k + math.ceil(HORIZON / dt))
+        still = ~moving
+        if (
+            self._checked_at is None
+            or self._still is None
+            or np.any(still != self._still)
+            or np.any(
+                np.linalg.norm(positions[still] - self._checked_at[still], axis=1)
+                > self._tolerance()
+            )
+        ):
+            self._clear_to = k  # a still obstacle is measured elsewhere, or newly still
+        self._checked_at, self._still = positions.copy(), still
+        rows = range(k, end + 1, STRIDE)
+        for row in rows:
+            ahead = (row - k) * dt
+            margins: dict[str, float] = {}
+            poses = {}
+            for i, name in enumerate(self.names):
+                if moving[i]:
+                    centre = positions[i] + self._velocity[i] * ahead
+                    poses[name] = (tuple(centre), tuple(orientations[i]))
+                    speed = float(np.linalg.norm(self._velocity[i]))
+                    margins[name] = MOVING_MARGIN + speed * self.period * dt
+                elif row >= self._clear_to:
+                    poses[name] = (tuple(positions[i]), tuple(orientations[i]))
+                    margins[name] = 0.0
+            if not margins:
+                continue
+            checker.set_obstacles(poses)
+            self.checks += 1
+            near = checker.nearest_obstacle(refs[row], self._held, margins)
+            if near is not None:
+                return Halt(near[0], ahead, near[1])
+        self._clear_to = max(self._clear_to, end + 1)
+        return None
+
+    def close(self) -> None:
+        """Frees the guard's planning world, if one was built."""
+        if self._checker is not None:
+            self._checker.close()
+            self._checker = None
+
+    def _world(self) -> PlanningWorld:
+        if self._checker is None:
+            self._checker = PlanningWorld(self.world.scenario, obstacle_clearance=0.0)
+        return self._checker
+
+    def _tolerance(self) -> float:
+        return max(STILL, NOISE_DEVIATIONS * self.world.scenario.sensing.position_noise)
+
+    def _measure(self) -> tuple[np.ndarray, np.ndarray]:
+        """(M, 3) measured obstacle centres [m] and (M, 4) orientations; updates the
+        velocities from the last look (a displacement within the noise is no motion)."""
+        now = self.world.time
+        positions, orientations = self.world.measure_obstacles()
+        if self._last is not None and now > self._last[0]:
+            then, before = self._last
+            moved = positions - before
+            distance = np.linalg.norm(moved, axis=1, keepdims=True)
+            self._velocity = np.where(distance > self._tolerance(), moved / (now - then), 0.0)
+        self._last = (now, positions)
+        return positions, orientations

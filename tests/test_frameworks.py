@@ -35,6 +35,40 @@ def test_the_registry_holds_the_papers_frameworks_and_the_ablations():
         Episode(load_scenario(SCENARIOS / "stack_none.yaml"), framework="rdls")
 
 
+def test_rlds_raw_is_rlds_with_paths_as_found():
+    from dataclasses import fields
+
+    from mmrf_cli.cli.options import FRAMEWORK_NAMES
+
+    rlds, raw = FRAMEWORKS["rlds"], FRAMEWORKS["rlds-raw"]
+    differ = {f.name for f in fields(rlds) if getattr(rlds, f.name) != getattr(raw, f.name)}
+    assert differ == {"name", "summary", "raw_paths"}
+    assert raw.raw_paths and not rlds.raw_paths
+    assert not any(f.raw_paths for f in FRAMEWORKS.values() if f.name != "rlds-raw")
+    assert "rlds-raw" in FRAMEWORK_NAMES
+
+
+def test_the_switch_reaches_the_subtask_planners_skills():
+    from mmrf_cli.components.subtask_planner import SubtaskPlanner
+    from mmrf_cli.sim.planning_world import PlanningWorld
+
+    scenario = load_scenario(SCENARIOS / "stack_none.yaml")
+    with PlanningWorld(scenario) as pw:
+        with SubtaskPlanner(scenario, pw, raw_paths=True) as raw:
+            assert raw.skills.shorten is False
+        with SubtaskPlanner(scenario, pw) as planner:
+            assert planner.skills.shorten is True
+
+
+def test_rlds_raw_appears_in_the_compare_help():
+    from click.testing import CliRunner
+
+    from mmrf_cli.cli.main import main
+
+    out = CliRunner().invoke(main, ["compare", "--help"], terminal_width=200).output
+    assert "rlds-raw" in out
+
+
 def test_rc_copes_with_slight_interference():
     result = run("stack_slight", "rc")
     assert result.success, result.failure_reason

@@ -133,6 +133,25 @@ def test_rrtconnect_goes_around_a_tower(tower: PlanningWorld) -> None:
     assert np.median([r.length for r in results]) < 0.6 * np.median([r.length_raw for r in results])
 
 
+def test_a_raw_query_returns_the_searched_path_as_found(tower: PlanningWorld) -> None:
+    """shorten=False: the path around the tower as RRT-Connect found it (length = length_raw),
+    longer than the rope-shortened one of the same seed, and both free at 0.005 rad."""
+    start, goal = _above(tower, "red"), _above(tower, "green")
+    raw = MotionPlanner(tower, seed=3).plan(start, goal, shorten=False)
+    short = MotionPlanner(tower, seed=3).plan(start, goal)
+    assert raw and short and not raw.straight_line
+    np.testing.assert_allclose(raw.path[[0, -1]], [start, goal])
+    assert raw.length == pytest.approx(raw.length_raw) == pytest.approx(path_length(raw.path))
+    assert raw.length_raw == pytest.approx(short.length_raw)  # the same search
+    assert raw.length > short.length
+    assert _free(tower, raw.path) and _free(tower, short.path)
+    # Where the straight line is free, it stays the straight line.
+    a, b = _above(tower, "red"), _above(tower, "spare")
+    line = MotionPlanner(tower).plan(a, b, shorten=False)
+    assert line.straight_line
+    np.testing.assert_allclose(line.path, [a, b])
+
+
 def test_returned_paths_are_free_when_rechecked_finely(tower: PlanningWorld) -> None:
     """Random top-down poses among the tower and cubes, a third of them carrying a cube: no
     returned path collides at any configuration of a 0.005 rad re-check, although the first

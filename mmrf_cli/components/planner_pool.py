@@ -63,10 +63,18 @@ class PlannerPool(Closing):
         planner: OMPL planner name.
         budget: time budget of one motion [s].
         workers: number of processes (>= 1).
+        shorten: rope-shorten searched transit paths (False: as found).
     """
 
     def __init__(
-        self, scenario: Scenario, *, seed: int, planner: str, budget: float, workers: int
+        self,
+        scenario: Scenario,
+        *,
+        seed: int,
+        planner: str,
+        budget: float,
+        workers: int,
+        shorten: bool = True,
     ) -> None:
         if workers < 1:
             raise MmrfError(f"a planner pool needs >= 1 worker, got {workers}")
@@ -79,7 +87,7 @@ class PlannerPool(Closing):
                 mine, theirs = ctx.Pipe()
                 proc = ctx.Process(
                     target=_serve,
-                    args=(theirs, os.getpid(), scenario, seed, planner, budget),
+                    args=(theirs, os.getpid(), scenario, seed, planner, budget, shorten),
                     daemon=True,
                 )
                 self._conns.append(mine)
@@ -195,13 +203,18 @@ def anytime(
 
 
 def _serve(
-    conn: Connection, parent: int, scenario: Scenario, seed: int, planner: str, budget: float
+    conn: Connection,
+    parent: int,
+    scenario: Scenario,
+    seed: int,
+    planner: str,
+    budget: float,
+    shorten: bool = True,
 ) -> None:
     bind_to_parent(parent)
     world = PlanningWorld(scenario, seed=seed)
-    skills = Skills(
-        scenario, world, MotionPlanner(world, seed=seed), planner=planner, budget=budget
-    )
+    motion = MotionPlanner(world, seed=seed)
+    skills = Skills(scenario, world, motion, planner=planner, budget=budget, shorten=shorten)
     # OMPL objects alive at interpreter exit make nanobind complain: drop them first.
     atexit.register(lambda: skills.__dict__.clear())
     while True:

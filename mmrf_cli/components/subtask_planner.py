@@ -101,6 +101,7 @@ class SubtaskPlanner(Closing):
         planner: OMPL planner name.
         budget: time budget of one motion [s].
         workers: worker processes for the motions (0: plan them here, in order).
+        raw_paths: transit paths as the OMPL planner found them, not rope-shortened.
     """
 
     def __init__(
@@ -112,6 +113,7 @@ class SubtaskPlanner(Closing):
         planner: str = "rrtconnect",
         budget: float = 1.0,
         workers: int = 0,
+        raw_paths: bool = False,
     ) -> None:
         if workers < 0:
             raise MmrfError(f"workers must be >= 0, got {workers}")
@@ -119,12 +121,24 @@ class SubtaskPlanner(Closing):
         self.world = world
         self.workers = workers
         self.motion_planner = MotionPlanner(world, seed=seed)
-        self.skills = Skills(scenario, world, self.motion_planner, planner=planner, budget=budget)
+        self.skills = Skills(
+            scenario,
+            world,
+            self.motion_planner,
+            planner=planner,
+            budget=budget,
+            shorten=not raw_paths,
+        )
         self.binder = Binder(scenario, self.skills, np.random.default_rng(seed))
         self._pool: PlannerPool | None = None
         if workers:
             self._pool = PlannerPool(
-                scenario, seed=seed, planner=planner, budget=budget, workers=workers
+                scenario,
+                seed=seed,
+                planner=planner,
+                budget=budget,
+                workers=workers,
+                shorten=not raw_paths,
             )
 
     def cycle(

@@ -109,7 +109,10 @@ class Episode(EpisodeLog):
             self.t0 = world.time
             self.solver = TampSolver(sc, pw, seed=self.seed)
             self.scheduler = SubtaskScheduler(SCHEDULER, domain=self.solver.domain)
-            with SubtaskPlanner(sc, pw, seed=self.seed, workers=self.workers) as planner:
+            raw = self.fw.raw_paths
+            with SubtaskPlanner(
+                sc, pw, seed=self.seed, workers=self.workers, raw_paths=raw
+            ) as planner:
                 self.planner = planner
                 self.activity = PlannerActivity(
                     planner, self.clock, optimize=self.fw.optimize, recheck=RECHECK

@@ -8,6 +8,10 @@ same components, by name.
 - ``mmrf``: the scheduler, the Subtask Planner over the whole P_a every cycle beside execution,
   optimizing; a subtask starts once a cycle over all of P_a has passed (the paper's rule).
 - ``mmrf-prefix`` (ablation): a subtask starts as soon as its own motion is verified.
+- ``rlds-raw`` (ablation): RLDS with RRT-Connect's paths as they come, not rope-shortened
+  (the straight line when it is free, else the searched path as found): the raw RRT paths the
+  paper's Fig. 7 sets against MMRF's optimized ones. Every other framework's motion planner
+  rope-shortens a searched path before returning it.
 
 The TAMP Solver's trigger is the same for every framework that has one, as in the paper's
 experiment setting (Section IV-B): it replans when the scheduler finds no actual plan for 20 s or
@@ -38,6 +42,8 @@ class Framework:
             planner's patience.
         prefix: the first subtask starts once its own motion is verified, while the rest of
             P_a is still being verified (False: once a cycle over all of P_a has passed).
+        raw_paths: transit paths are executed as the OMPL planner found them, with no rope
+            shortcut or other shortening (False: every searched path is rope-shortened).
     """
 
     name: str
@@ -49,6 +55,7 @@ class Framework:
     shorten_once: bool = False
     replan_at_once: bool = False
     prefix: bool = False
+    raw_paths: bool = False
 
 
 FRAMEWORKS: dict[str, Framework] = {
@@ -86,6 +93,13 @@ FRAMEWORKS: dict[str, Framework] = {
             look_ahead=False,
             optimize=False,
             shorten_once=True,
+        ),
+        Framework(
+            "rlds-raw",
+            "RLDS with RRT-Connect's paths as found: no shortening at all (the paper's baseline)",
+            look_ahead=False,
+            optimize=False,
+            raw_paths=True,
         ),
         Framework(
             "mmrf-eager",

@@ -5,8 +5,9 @@ rad, as ``PlanningWorld.check_motion``), and every segment of a returned path wa
 A first search checks every 0.02 rad, four times cheaper; should a stretch of its path fail at
 ``resolution``, it runs again at ``resolution``, as anytime planners do at once (their paths
 lie taut along obstacles). Searched paths are shortened by a rope shortcut (each state joined
-to the farthest it reaches). Sampling misses contacts thinner than its step:
-``benchmarks/bench_motion.py`` counts paths that touch something when checked 5x finer.
+to the farthest it reaches), unless the query asks for the path as found (``shorten=False``).
+Sampling misses contacts thinner than its step: ``benchmarks/bench_motion.py`` counts paths
+that touch something when checked 5x finer.
 
 Repeatability: the k-th query of a planner seeded s draws its random numbers (OMPL's
 process-wide generator; numpy's in ``shorten``) from (s, k): the same queries in the same
@@ -63,7 +64,8 @@ class MotionResult(NamedTuple):
         status: SOLVED, or why not.
         path: (K, 7) waypoints [rad], K >= 2, start to goal; None unless SOLVED.
         length_raw: joint-space length of the path as found [rad] (nan unless SOLVED).
-        length: joint-space length of ``path``, after shortening [rad] (nan unless SOLVED).
+        length: joint-space length of ``path``, after shortening if any [rad] (nan unless
+            SOLVED).
         time: wall time of the query [s].
         checks: collision checks made (PlanningWorld.check calls).
         planner: the planner's name (also when the straight line did it).
@@ -157,6 +159,7 @@ class MotionPlanner:
         allowed: Collection[str] = (),
         planner: str = DEFAULT_PLANNER,
         budget: float = 1.0,
+        shorten: bool = True,
     ) -> MotionResult:
         """A collision-free joint path from ``q_start`` to ``q_goal``.
 
@@ -167,6 +170,8 @@ class MotionPlanner:
             planner: a name in :data:`PLANNERS`.
             budget: search time [s], > 0; shortening adds a few to tens of ms, a (rare) second
                 search at the fine resolution at least 0.1 s.
+            shorten: rope-shorten a searched path (False: the path as the planner found it,
+                checked at ``resolution`` all the same; ``length`` then equals ``length_raw``).
 
         Returns:
             A MotionResult (a colliding start or goal and a failed search are statuses).
@@ -183,7 +188,8 @@ class MotionPlanner:
         self._queries += 1
         t0 = time.perf_counter()
         checker = _Checker(self.world, held, allowed)
-        status, path, raw, detail = self._plan(a, b, checker, PLANNERS[planner], t0 + budget)
+        spec = PLANNERS[planner]
+        status, path, raw, detail = self._plan(a, b, checker, spec, t0 + budget, shorten)
         lengths = [path_length(p) if p is not None else math.nan for p in (raw, path)]
         straight = status is MotionStatus.SOLVED and not detail
         dt = time.perf_counter() - t0
@@ -232,7 +238,13 @@ class MotionPlanner:
 
     # ----- private --------------------------------------------------------------------------
     def _plan(
-        self, a: np.ndarray, b: np.ndarray, checker: _Checker, spec: PlannerSpec, deadline: float
+        self,
+        a: np.ndarray,
+        b: np.ndarray,
+        checker: _Checker,
+        spec: PlannerSpec,
+        deadline: float,
+        shorten: bool = True,
     ) -> tuple[MotionStatus, np.ndarray | None, np.ndarray | None, str]:
         """(status, path, path as found, OMPL's word: "" for the straight line) of a query."""
         if not checker(a.tolist()):
@@ -254,7 +266,7 @@ class MotionPlanner:
             raw, detail = self._search(line, checker, spec, res, remaining)
             if raw is None:
                 break
-            short = self._rope(raw, checker)
+            short = self._rope(raw, checker) if shorten else None
             if short is not None:
                 return MotionStatus.SOLVED, short, raw, detail
             if checker.dense(raw, self.resolution, first=False):

@@ -48,6 +48,7 @@ class Primitives:
         motion: the motion planner on that world.
         planner: OMPL planner name for free and holding motions.
         budget: time budget of one motion [s].
+        shorten: rope-shorten searched transit paths (False: RRT's paths as found).
     """
 
     def __init__(
@@ -58,12 +59,14 @@ class Primitives:
         *,
         planner: str = "rrtconnect",
         budget: float = 1.0,
+        shorten: bool = True,
     ) -> None:
         self.scenario = scenario
         self.world = world
         self.motion_planner = motion
         self.planner = planner
         self.budget = budget
+        self.shorten = shorten
         self.meter = WorkMeter()
 
     def set_scene(self, start: PlanState) -> None:
@@ -197,7 +200,12 @@ class Primitives:
         if path is None:
             with self.meter.measure("search"):
                 result = self.motion_planner.plan(
-                    q0, q_goal, held=held, planner=self.planner, budget=self.budget
+                    q0,
+                    q_goal,
+                    held=held,
+                    planner=self.planner,
+                    budget=self.budget,
+                    shorten=self.shorten,
                 )
             if result.path is None:
                 return SkillResult(

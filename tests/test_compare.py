@@ -16,8 +16,12 @@ from conftest import REPO_ROOT, SCENARIOS
 from mmrf_cli.cli import main
 from mmrf_cli.errors import MmrfError, ScenarioError, UnknownNameError
 from mmrf_cli.experiments.campaign import (
+    OBSTACLE_CONDITIONS,
     PAPER_CONDITIONS,
+    SUITES,
     Campaign,
+    Suite,
+    campaign_scenarios,
     condition_of,
     paper_scenarios,
     run_campaign,
@@ -26,6 +30,7 @@ from mmrf_cli.experiments.campaign import (
 from mmrf_cli.experiments.episodes_file import EPISODES_FILE, load_records
 
 SLIGHT = SCENARIOS / "stack_slight.yaml"
+LEVELS_AND_NONE = ("none", "slight", "middle", "heavy")
 
 
 def test_the_default_campaign_is_the_papers_experiment():
@@ -38,6 +43,68 @@ def test_the_default_campaign_is_the_papers_experiment():
         (d, lv) for d in ("stack", "rearrange") for lv in ("slight", "middle", "heavy")
     }
     assert sorted({j.seed for j in jobs}) == [0, 1, 2, 3, 4]  # the scenarios' seed 0, plus i
+
+
+def test_the_suites_paper_obstacles_and_all():
+    assert list(SUITES) == ["paper", "obstacles", "all"]
+    assert SUITES["paper"].files() == paper_scenarios()
+    assert campaign_scenarios() == paper_scenarios()  # the default
+    assert set(OBSTACLE_CONDITIONS) == {
+        *(f"{d}_wall_{lv}" for d in ("stack", "rearrange") for lv in LEVELS_AND_NONE),
+        "cross_move",
+        "cross_place",
+    }
+    assert SUITES["all"].names == PAPER_CONDITIONS + OBSTACLE_CONDITIONS
+
+
+def test_a_suite_with_files_missing_names_every_one(tmp_path):
+    (tmp_path / "stack_wall_none.yaml").write_text("")
+    with pytest.raises(MmrfError, match="the obstacles suite's scenario files are missing") as e:
+        SUITES["obstacles"].files(tmp_path)
+    missing = str(e.value)
+    assert str(tmp_path / "cross_move.yaml") in missing
+    assert str(tmp_path / "rearrange_wall_heavy.yaml") in missing
+    assert str(tmp_path / "stack_wall_none.yaml") not in missing
+
+
+def test_a_suites_globs_add_further_files_after_its_names(tmp_path):
+    for name in (*OBSTACLE_CONDITIONS, "stack_wall_extra", "cross_zigzag", "stack_slight"):
+        (tmp_path / f"{name}.yaml").write_text("")
+    files = SUITES["obstacles"].files(tmp_path)
+    assert [p.stem for p in files] == [*OBSTACLE_CONDITIONS, "stack_wall_extra", "cross_zigzag"]
+
+
+def test_a_suite_and_globs_together_are_their_union_in_order(tmp_path):
+    for name in (*PAPER_CONDITIONS, "stack_none"):
+        (tmp_path / f"{name}.yaml").write_text("")
+    paths = campaign_scenarios(
+        ("paper",),
+        [str(tmp_path / "stack_*.yaml"), str(tmp_path / "stack_none.yaml")],
+        folder=tmp_path,
+    )
+    stems = [p.stem for p in paths]
+    assert stems == [*PAPER_CONDITIONS, "stack_none"]  # each once, the suite's first
+    with pytest.raises(UnknownNameError, match="did you mean 'paper'"):
+        campaign_scenarios(("papr",), folder=tmp_path)
+
+
+def test_condition_of_splits_the_level_off_obstacle_scenarios():
+    assert condition_of("stack_wall_heavy") == ("stack_wall", "heavy")
+    assert condition_of("rearrange_wall_none") == ("rearrange_wall", "none")
+    assert condition_of("cross_move") == ("cross_move", "")
+    assert condition_of("stack_slight") == ("stack", "slight")
+
+
+def test_the_suite_option_is_in_the_help_and_a_missing_file_exits_2(monkeypatch):
+    r = CliRunner().invoke(main, ["compare", "--help"], terminal_width=200)
+    assert r.exit_code == 0 and "--suite [paper|obstacles|all]" in r.output
+    gone = Suite("obstacles", "test", ("stack_wall_nowhere", "cross_nowhere"))
+    monkeypatch.setitem(SUITES, "obstacles", gone)
+    r = CliRunner().invoke(main, ["compare", "rc", "--suite", "obstacles"])
+    assert r.exit_code == 2, r.output
+    assert "stack_wall_nowhere.yaml" in r.output and "cross_nowhere.yaml" in r.output
+    r = CliRunner().invoke(main, ["compare", "rc", "--suite", "walls"])
+    assert r.exit_code == 2 and "'walls' is not one of" in r.output
 
 
 def test_trial_i_uses_the_base_seed_plus_i():
@@ -218,7 +285,8 @@ def test_the_printed_tables_agree_with_the_csv_markdown_and_json_files(tmp_path)
     for row, cell in zip(details, summary["cells"], strict=True):
         assert row[3].startswith(f"{cell['successes']}/{cell['trials']}")
         assert row[4] == f"{cell['subtasks_executed']:.1f}"
-        assert row[7] == f"{cell['path_length']:.2f}"
+        assert row[7] == f"{cell['path_length']:.2f} ± {cell['path_std']:.2f}"
+        assert row[9] == str(cell["obstacle_contacts"])
     assert summary["campaign"]["clock"] == ["model"] and summary["episodes"] == 4
     assert summary["machine"]["cores"] >= 1
     md = (tmp_path / "table.md").read_text().splitlines()

@@ -10,10 +10,13 @@ import statistics
 from hypothesis import given
 from hypothesis import strategies as st
 
+from mmrf_cli.cli.compare_view import ratio_lines
 from mmrf_cli.experiments.results_table import (
     CSV_COLUMNS,
+    DETAIL_TITLE,
     PAPER_TABLE_I,
     detail_rows,
+    markdown,
     paper_ratio,
     paper_rows,
     summarize,
@@ -21,8 +24,21 @@ from mmrf_cli.experiments.results_table import (
 )
 
 
-def record(scenario, framework, seed, time=None, subtasks=8, replans=0, pause=0.1, path=7.0):
+def record(
+    scenario,
+    framework,
+    seed,
+    time=None,
+    subtasks=8,
+    replans=0,
+    pause=0.1,
+    path=7.0,
+    contacts=None,
+):
+    """A hand-made episode record; without ``contacts``, one written before the field."""
+    extra = {} if contacts is None else {"obstacle_contacts": contacts, "guard_stops": 0}
     return {
+        **extra,
         "scenario": scenario,
         "framework": framework,
         "seed": seed,
@@ -136,3 +152,92 @@ def test_a_cells_statistics_follow_from_its_trials(times):
         spread = statistics.stdev(ok) if len(ok) > 1 else 0.0
         assert abs(cell.completion_std - spread) < 1e-6 * max(1.0, spread)
         assert min(ok) - 1e-9 <= cell.completion_mean <= max(ok) + 1e-9
+
+
+def test_the_executed_path_is_a_mean_and_std_over_all_trials_and_contacts_a_total():
+    records = [
+        record("stack_wall_heavy", "rlds-raw", 0, 40.0, path=12.0, contacts=2),
+        record("stack_wall_heavy", "rlds-raw", 1, None, path=9.0, contacts=0),
+        record("stack_wall_heavy", "rlds-raw", 2, 44.0, path=15.0, contacts=3),
+    ]
+    cell = summarize(records).cell("stack_wall", "rlds-raw", "heavy")
+    assert cell.path_length == 12.0  # the failed trial counts too
+    assert cell.path_std == statistics.stdev([12.0, 9.0, 15.0])
+    assert cell.path == "12.00 ± 3.00"
+    assert cell.obstacle_contacts == 5
+    row = cell.row()
+    assert (row["path_length"], row["path_std"], row["obstacle_contacts"]) == (12.0, 3.0, 5)
+    header, rows = detail_rows(summarize(records))
+    assert header[-3:] == ["path [rad]", "grasp path [m]", "contacts"]
+    assert rows[0][-3:] == ["12.00 ± 3.00", "4.00", "5"]
+
+
+def test_records_without_the_contact_field_read_0():
+    old = [record("stack_slight", "mmrf", 0, 15.0), record("stack_slight", "mmrf", 1, 16.0)]
+    assert all("obstacle_contacts" not in r for r in old)
+    cell = summarize([*old, record("stack_slight", "mmrf", 2, 17.0, contacts=4)]).cell(
+        "stack", "mmrf", "slight"
+    )
+    assert cell.obstacle_contacts == 4
+    one = summarize(old[:1]).cell("stack", "mmrf", "slight")
+    assert (one.obstacle_contacts, one.path_std, one.path) == (0, 0.0, "7.00 ± 0.00")
+    missing_path = {k: v for k, v in old[0].items() if k != "path_length"}
+    assert summarize([missing_path]).cell("stack", "mmrf", "slight").path_length == 0.0
+
+
+def test_the_new_columns_are_in_the_csv_json_and_markdown():
+    s = summarize([record("cross_move", "mmrf", 0, 20.0, path=5.0, contacts=1)])
+    row = next(csv.DictReader(io.StringIO(s.to_csv())))
+    assert (row["path_std"], row["obstacle_contacts"]) == ("0.0", "1")
+    cell = json.loads(json.dumps(s.to_dict()))["cells"][0]
+    assert (cell["path_std"], cell["obstacle_contacts"]) == (0.0, 1)
+    md = markdown(s, "clock model")
+    assert DETAIL_TITLE in md and "| contacts |" in md and "| 5.00 ± 0.00 |" in md
+
+
+def test_the_executed_path_ratio_beside_the_completion_time_ratio():
+    s = summarize(
+        [
+            record("stack_heavy", "mmrf", 0, 30.0, path=9.0),
+            record("stack_heavy", "rlds", 0, 40.0, path=12.0),
+            record("cross_place", "mmrf", 0, 20.0, path=3.0),
+            record("cross_place", "rlds", 0, None, path=6.0),
+        ]
+    )
+    assert s.path_ratio("stack", "heavy") == 0.75 and s.path_ratio("cross_place", "") == 0.5
+    assert s.to_dict()["mmrf_over_rlds_path"] == {"stack_heavy": 0.75, "cross_place": 0.5}
+    assert ratio_lines(s) == [
+        "MMRF / RLDS completion time, stack heavy: 0.75 (paper 0.69)",
+        "MMRF / RLDS executed path, stack heavy: 0.75",
+        "MMRF / RLDS executed path, cross_place: 0.50",  # RLDS never finished: no time ratio
+    ]
+
+
+def test_obstacle_scenarios_are_domains_of_their_own_in_the_campaigns_order():
+    """Wall scenarios split into (stack_wall, level), crossing ones have no level; domains
+    come in the records' order even when the scenarios' seeds would interleave them."""
+    records = [
+        record("stack_wall_heavy", "mmrf", 5, 30.0),
+        record("stack_wall_none", "mmrf", 5, 20.0),
+        record("rearrange_wall_slight", "mmrf", 3, 40.0),
+        record("cross_move", "mmrf", 0, 10.0),
+        record("stack_slight", "mmrf", 9, 15.0),
+    ]
+    s = summarize(records)
+    assert s.domains == ("stack_wall", "rearrange_wall", "cross_move", "stack")
+    assert s.levels == ("none", "slight", "heavy", "")
+    header, rows = table_rows(s)
+    assert header == ["domain", "framework", "none", "slight", "heavy", "-"]
+    assert rows == [
+        ["stack_wall", "mmrf", "20.0 ± 0.0", "", "30.0 ± 0.0", ""],
+        ["rearrange_wall", "mmrf", "", "40.0 ± 0.0", "", ""],
+        ["cross_move", "mmrf", "", "", "", "10.0 ± 0.0"],
+        ["stack", "mmrf", "", "15.0 ± 0.0", "", ""],
+    ]
+    assert [r[:3] for r in detail_rows(s)[1]] == [
+        ["stack_wall", "mmrf", "none"],
+        ["stack_wall", "mmrf", "heavy"],
+        ["rearrange_wall", "mmrf", "slight"],
+        ["cross_move", "mmrf", "-"],
+        ["stack", "mmrf", "slight"],
+    ]

@@ -9,6 +9,7 @@ import click
 
 from mmrf_cli.cli import stops
 from mmrf_cli.cli.options import FRAMEWORK_NAMES, MAX_PROCESSES, clock_option, seed_option
+from mmrf_cli.experiments.campaign import DEFAULT_SUITE, SUITES
 from mmrf_cli.scenario.loader import MAX_COMPUTE, MIN_COMPUTE
 
 
@@ -19,8 +20,16 @@ from mmrf_cli.scenario.loader import MAX_COMPUTE, MIN_COMPUTE
     "patterns",
     multiple=True,
     metavar="GLOB",
-    help="Scenario files to run (a glob; repeatable) [default: the paper's six conditions, "
-    "scenarios/{stack,rearrange}_{slight,middle,heavy}.yaml].",
+    help="Scenario files to run (a glob; repeatable; with --suite, added to its files) "
+    f"[default: --suite {DEFAULT_SUITE}].",
+)
+@click.option(
+    "--suite",
+    type=click.Choice(list(SUITES)),
+    default=None,
+    help="Scenario files by name: "
+    + "; ".join(f"{s.name}: {s.summary}" for s in SUITES.values())
+    + f" [default: {DEFAULT_SUITE}, unless --scenarios is given]. Missing files are an error.",
 )
 @click.option(
     "--trials", type=click.IntRange(min=1), default=5, show_default=True, help="Trials per cell."
@@ -52,6 +61,7 @@ from mmrf_cli.scenario.loader import MAX_COMPUTE, MIN_COMPUTE
 def compare(
     frameworks: tuple[str, ...],
     patterns: tuple[str, ...],
+    suite: str | None,
     trials: int,
     jobs: int | None,
     out: Path,
@@ -61,7 +71,10 @@ def compare(
 ) -> None:
     """Run frameworks over scenarios and trials and print the paper's Table I as measured here.
 
-    FRAMEWORKS default to the paper's rc rlds mmrf. Every finished episode is appended to
+    FRAMEWORKS default to the paper's rc rlds mmrf. The scenarios are those of --suite and
+    --scenarios together, in that order, each once; without either, the paper's six conditions
+    (--suite paper; --suite obstacles runs the wall and crossing scenarios, --suite all both).
+    Every finished episode is appended to
     OUT/episodes.jsonl; running the same command again runs only the episodes missing there, so
     an interrupted comparison (Ctrl-C) resumes. Exit status: 0 done, 1 an episode crashed,
     2 bad input, 130 interrupted (Ctrl-C), 143 terminated (SIGTERM).
@@ -79,16 +92,15 @@ def compare(
     from mmrf_cli.experiments.campaign import (
         PAPER_FRAMEWORKS,
         Campaign,
-        paper_scenarios,
+        campaign_scenarios,
         run_campaign,
-        scenario_files,
     )
     from mmrf_cli.experiments.episodes_file import EPISODES_FILE
     from mmrf_cli.experiments.results_folder import settings, write_results
     from mmrf_cli.experiments.results_table import summarize
 
     console = Console()
-    paths = scenario_files(patterns) if patterns else paper_scenarios()
+    paths = campaign_scenarios((suite,) if suite else (), patterns)
     campaign = Campaign(
         frameworks or PAPER_FRAMEWORKS, paths, trials, clock_mode, compute_scale, seed
     )

@@ -12,6 +12,7 @@ from rich.text import Text
 
 from mmrf_cli.experiments.campaign import Job
 from mmrf_cli.experiments.results_table import (
+    DETAIL_TITLE,
     Summary,
     detail_rows,
     paper_ratio,
@@ -40,7 +41,7 @@ def tables(summary: Summary, subtitle: str) -> list[Group]:
             *table_rows(summary),
             text_columns=2,
         ),
-        _table("Per cell: success and means over all trials", *detail_rows(summary), 3),
+        _table(DETAIL_TITLE, *detail_rows(summary), 3),
     ]
     header, rows = paper_rows(summary)
     if rows:
@@ -49,16 +50,19 @@ def tables(summary: Summary, subtitle: str) -> list[Group]:
 
 
 def ratio_lines(summary: Summary) -> list[str]:
-    """MMRF's mean completion time over RLDS's, per condition, with the paper's."""
+    """Per condition, MMRF's mean completion time over RLDS's, with the paper's, and MMRF's
+    mean executed path over RLDS's (joint space, all trials)."""
     lines = []
     for domain, level in summary.compared():
-        ours = summary.ratio(domain, level)
-        if ours is None:
-            continue
-        theirs = paper_ratio(domain, level)
-        paper = f" (paper {theirs:.2f})" if theirs is not None else ""
         name = f"{domain} {level}".strip()
-        lines.append(f"MMRF / RLDS completion time, {name}: {ours:.2f}{paper}")
+        ours = summary.ratio(domain, level)
+        if ours is not None:
+            theirs = paper_ratio(domain, level)
+            paper = f" (paper {theirs:.2f})" if theirs is not None else ""
+            lines.append(f"MMRF / RLDS completion time, {name}: {ours:.2f}{paper}")
+        path = summary.path_ratio(domain, level)
+        if path is not None:
+            lines.append(f"MMRF / RLDS executed path, {name}: {path:.2f}")
     return lines
 
 

@@ -2,8 +2,10 @@
 
 Rows are domain x framework and columns interference levels, as in the paper. Completion time
 is the mean +- sample standard deviation over a cell's successful trials (``n/a`` where none
-succeeded). A second table gives, per cell, the success rate and the means over all its trials
-of subtasks executed, TAMP replans, planning pause and the executed path's length.
+succeeded). A second table gives, per cell, the success rate; the means over all its trials
+of subtasks executed, TAMP replans, planning pause and the executed path's length (joint space,
+with its sample standard deviation; and at the grasp point); and the robot-obstacle contacts,
+summed over all its trials. Records written before a field existed count it as 0.
 """
 
 from __future__ import annotations
@@ -53,8 +55,13 @@ CSV_COLUMNS = (
     "tamp_replans",
     "planning_pause",
     "path_length",
+    "path_std",
     "ee_path_length",
+    "obstacle_contacts",
 )
+
+#: The second table's title: what its numbers are over.
+DETAIL_TITLE = "Per cell: success; means over all trials (path ± std); contacts: total"
 
 
 @dataclass(frozen=True)
@@ -75,6 +82,10 @@ class Cell:
         path_length: mean joint-space length of the executed motion [rad].
         ee_path_length: mean length of the grasp point's executed path [m].
         completion_times: the successful trials' completion times [s], in trial order.
+        path_std: sample standard deviation of the executed motion's joint-space length over
+            all trials [rad] (0 for one).
+        obstacle_contacts: times a robot link began touching an obstacle, summed over all
+            trials.
     """
 
     domain: str
@@ -90,6 +101,8 @@ class Cell:
     path_length: float
     ee_path_length: float
     completion_times: tuple[float, ...]
+    path_std: float = 0.0
+    obstacle_contacts: int = 0
 
     @property
     def success_rate(self) -> float:
@@ -102,6 +115,11 @@ class Cell:
         if self.completion_mean is None or self.completion_std is None:
             return "n/a"
         return f"{self.completion_mean:.1f} ± {self.completion_std:.1f}"
+
+    @property
+    def path(self) -> str:
+        """The executed joint-space path over all trials: ``7.22 ± 0.03`` [rad]."""
+        return f"{self.path_length:.2f} ± {self.path_std:.2f}"
 
     def row(self) -> dict[str, Any]:
         """The cell as a CSV row (:data:`CSV_COLUMNS`), numbers rounded as printed."""
@@ -118,7 +136,9 @@ class Cell:
             "tamp_replans": round(self.tamp_replans, 1),
             "planning_pause": round(self.planning_pause, 2),
             "path_length": round(self.path_length, 2),
+            "path_std": round(self.path_std, 2),
             "ee_path_length": round(self.ee_path_length, 2),
+            "obstacle_contacts": self.obstacle_contacts,
         }
 
 
@@ -158,11 +178,19 @@ class Summary:
             return None
         return ca.completion_mean / cb.completion_mean
 
+    def path_ratio(self, domain: str, level: str, a: str = "mmrf", b: str = "rlds") -> float | None:
+        """Mean executed joint-space path of framework ``a`` over that of ``b`` (all trials)."""
+        ca, cb = self.cell(domain, a, level), self.cell(domain, b, level)
+        if ca is None or cb is None or not cb.path_length:
+            return None
+        return ca.path_length / cb.path_length
+
     def to_dict(self) -> dict[str, Any]:
-        """JSON-ready: every cell (with its completion times) and the MMRF/RLDS ratios."""
-        ratios = {
-            f"{d}_{lv}" if lv else d: _round(self.ratio(d, lv), 3) for d, lv in self.compared()
-        }
+        """JSON-ready: every cell (with its completion times) and the MMRF/RLDS ratios of
+        completion time and of executed path."""
+        conditions = [(f"{d}_{lv}" if lv else d, d, lv) for d, lv in self.compared()]
+        ratios = {name: _round(self.ratio(d, lv), 3) for name, d, lv in conditions}
+        path_ratios = {name: _round(self.path_ratio(d, lv), 3) for name, d, lv in conditions}
         return {
             "domains": list(self.domains),
             "frameworks": list(self.frameworks),
@@ -172,6 +200,7 @@ class Summary:
                 for c in self.ordered()
             ],
             "mmrf_over_rlds": ratios,
+            "mmrf_over_rlds_path": path_ratios,
         }
 
     def ordered(self) -> list[Cell]:
@@ -202,13 +231,14 @@ def summarize(records: Iterable[dict[str, Any]], frameworks: Sequence[str] = ())
         frameworks: row order; frameworks not named come after, in order of appearance.
     """
     groups: dict[tuple[str, str, str], list[dict[str, Any]]] = {}
-    domains: list[str] = []
+    records = list(records)
+    # Domains in the order the records come (a campaign's: scenario by scenario), not by seed:
+    # scenarios with different seeds would interleave.
+    domains = list(dict.fromkeys(condition_of(r["scenario"])[0] for r in records))
     seen: list[str] = list(frameworks)
     for r in sorted(records, key=lambda r: (r.get("trial", 0), r["seed"])):
         domain, level = condition_of(r["scenario"])
         groups.setdefault((domain, r["framework"], level), []).append(r)
-        if domain not in domains:
-            domains.append(domain)
         if r["framework"] not in seen:
             seen.append(r["framework"])
     present = {level for _, _, level in groups}
@@ -233,6 +263,10 @@ def _cell(domain: str, framework: str, level: str, records: list[dict[str, Any]]
     def avg(key: str) -> float:
         return sum(float(r.get(key) or 0.0) for r in records) / n
 
+    paths = [float(r.get("path_length") or 0.0) for r in records]
+    mean_path = sum(paths) / n
+    path_std = math.sqrt(sum((p - mean_path) ** 2 for p in paths) / (n - 1)) if n > 1 else 0.0
+    contacts = sum(int(r.get("obstacle_contacts") or 0) for r in records)
     return Cell(
         domain,
         framework,
@@ -247,6 +281,8 @@ def _cell(domain: str, framework: str, level: str, records: list[dict[str, Any]]
         avg("path_length"),
         avg("ee_path_length"),
         times,
+        path_std,
+        contacts,
     )
 
 
@@ -278,6 +314,7 @@ def detail_rows(summary: Summary) -> tuple[list[str], list[list[str]]]:
         "pause [s]",
         "path [rad]",
         "grasp path [m]",
+        "contacts",
     ]
     rows = []
     for c in summary.ordered():
@@ -290,8 +327,9 @@ def detail_rows(summary: Summary) -> tuple[list[str], list[list[str]]]:
                 f"{c.subtasks_executed:.1f}",
                 f"{c.tamp_replans:.1f}",
                 f"{c.planning_pause:.2f}",
-                f"{c.path_length:.2f}",
+                c.path,
                 f"{c.ee_path_length:.2f}",
+                str(c.obstacle_contacts),
             ]
         )
     return header, rows
@@ -326,7 +364,7 @@ def markdown(summary: Summary, subtitle: str) -> str:
 
     out = [f"Completion time [s], mean ± std over successful trials ({subtitle})", ""]
     out += table(*table_rows(summary))
-    out += ["", "Per cell: success and means over all trials", ""]
+    out += ["", DETAIL_TITLE, ""]
     out += table(*detail_rows(summary))
     header, rows = paper_rows(summary)
     if rows:

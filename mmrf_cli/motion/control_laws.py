@@ -54,6 +54,9 @@ SETTLE_STEPS = 60
 
 #: The stop profile's peak deceleration per unit of v0 / T: v(t) = v0 (1 - 3 s^2 + 2 s^3).
 STOP_PEAK = 1.5
+#: Lengthenings of a stop at most until it is within the acceleration limits (each by 10 %
+#: more than the worst excess).
+STOP_TRIES = 30
 
 
 class Halt(NamedTuple):
@@ -108,7 +111,7 @@ def stop_profile(
     T = STOP_PEAK * float(np.max(np.abs(v0) / limit))
     if dt > T:
         return q0[None, :], np.zeros((1, 7)), np.zeros((1, 7))
-    for _ in range(8):
+    for _ in range(STOP_TRIES):
         s = np.minimum(np.arange(math.ceil(T / dt) + 1) * dt / T, 1.0)[:, None]
         rate, rate_dot = 1 - 3 * s**2 + 2 * s**3, (6 * s**2 - 6 * s) / T
         q, v, a = traj.sample_many(t0 + T * (s - s**3 + s**4 / 2)[:, 0])
@@ -116,7 +119,7 @@ def stop_profile(
         worst = float(np.max(np.abs(qdd) / limit))
         if worst <= 1.0 + 1e-6:
             break
-        T *= max(worst, 1.05)
+        T *= 1.1 * worst
     return q, qd, qdd
 
 

@@ -42,9 +42,12 @@ STRIDE = 3
 #: Distance a moving obstacle must keep from the arm, besides what it covers until the next
 #: look [m].
 MOVING_MARGIN = 0.02
-#: Measured displacement below this many noise deviations between two looks is noise, not
-#: motion: two measurements of a still obstacle differ by more once in 4000 times.
+#: Measured displacement below this many noise deviations is noise, not motion: two
+#: measurements of a still obstacle differ by more once in 4000 times.
 NOISE_DEVIATIONS = 4.5 * 2**0.5
+#: How far back the guard compares measurements to see an obstacle move [s]: with sensor noise
+#: a slow motion shows only over a longer baseline (at 5 mm of noise, 0.13 m/s over 0.25 s).
+BASELINE = 0.25
 #: Measured displacement below this between two looks is no motion, without noise [m].
 STILL = 1e-4
 
@@ -61,7 +64,7 @@ class ObstacleGuard(Closing):
         self.names = tuple(o.name for o in world.scenario.obstacles)
         self.period = max(1, round(LOOK_PERIOD / world.time_step))
         self._checker: PlanningWorld | None = None
-        self._last: tuple[float, np.ndarray] | None = None  # (time, (M, 3) positions) measured
+        self._history: list[tuple[float, np.ndarray]] = []  # (time, (M, 3) positions) measured
         self._velocity = np.zeros((len(self.names), 3))
         self._held: Grasp | None = None
         self._refs: np.ndarray | None = None
@@ -140,13 +143,18 @@ class ObstacleGuard(Closing):
 
     def _measure(self) -> tuple[np.ndarray, np.ndarray]:
         """(M, 3) measured obstacle centres [m] and (M, 4) orientations; updates the
-        velocities from the last look (a displacement within the noise is no motion)."""
+        velocities: an obstacle moves when it is measured farther than the noise allows from
+        where it was a look ago, or else from where it was up to BASELINE ago."""
         now = self.world.time
         positions, orientations = self.world.measure_obstacles()
-        if self._last is not None and now > self._last[0]:
-            then, before = self._last
+        history = [(t, p) for t, p in self._history if now - t <= BASELINE and t < now]
+        velocity = np.zeros_like(positions)
+        found = np.zeros(len(positions), dtype=bool)
+        for then, before in reversed(history):  # the shortest baseline first
             moved = positions - before
-            distance = np.linalg.norm(moved, axis=1, keepdims=True)
-            self._velocity = np.where(distance > self._tolerance(), moved / (now - then), 0.0)
-        self._last = (now, positions)
+            far = ~found & (np.linalg.norm(moved, axis=1) > self._tolerance())
+            velocity[far] = moved[far] / (now - then)
+            found |= far
+        self._velocity = velocity
+        self._history = [*history, (now, positions)]
         return positions, orientations

@@ -83,7 +83,7 @@ def test_a_still_scene_lets_the_transit_through_and_checks_each_configuration_on
 
 
 def test_no_guard_without_obstacles(planned):
-    scenario, plan, seed = planned
+    scenario, _, seed = planned
     bare = replace(scenario, obstacles=())
     with World(bare, seed=seed) as world, RobotController(world) as controller:
         assert controller._guard is None

@@ -68,7 +68,7 @@ def test_a_moving_obstacle_pushes_a_block_by_physics_and_stops_where_its_script_
         world.step(24)
         world.apply(move("wall", (0.45, -0.25, 0.05), speed=0.3))
         world.run(1.0)
-        (x, y, z), _ = world.block_pose("red")
+        (x, _, z), _ = world.block_pose("red")
         assert world.obstacle_pose("wall")[0] == pytest.approx((0.45, -0.25, 0.05), abs=1e-9)
         # pushed ahead of the wall's face (x 0.47), not through it, and left on the table
         assert 0.49 < x < 0.53 and z == pytest.approx(0.025, abs=2e-3)

@@ -4,6 +4,8 @@ A block's footprint is its square turned by its yaw. It must lie on the table, a
 whose heights overlap (stacks excepted: a block and the one it stands on only touch) may touch
 but not overlap; the square test is exact (separating axes), so close rotated blocks are fine.
 Regions are axis-aligned rectangles: on the table, and touching but not overlapping each other.
+Obstacles (:mod:`mmrf_cli.scenario.obstacles`) are measured as :class:`Outline`: a turned
+rectangle or a circle, between two heights.
 """
 
 from __future__ import annotations
@@ -71,7 +73,7 @@ def _reach(f: Footprint, ux: float, uy: float) -> float:
 
 def check_blocks_geometry(
     out: _Reporter, blocks: Sequence[Block], ok: Iterable[str], table: Table | None
-) -> None:
+) -> dict[str, Footprint]:
     """Reports blocks off the table and blocks overlapping each other.
 
     Args:
@@ -79,6 +81,9 @@ def check_blocks_geometry(
         blocks: in stack order (a block after the one it stands on).
         ok: names of the blocks read without a problem; only those (and stacks of them) are checked.
         table: the table; None when it could not be read (nothing is checked against it).
+
+    Returns:
+        The footprint of every block checked (at its start, stacks resolved), by name.
     """
     good = set(ok)
     placed: dict[str, Footprint] = {}
@@ -116,6 +121,7 @@ def check_blocks_geometry(
                     f"{b.name} on {a.name} with 'on: {a.name}'",
                     "overlap",
                 )
+    return placed
 
 
 def check_regions_geometry(out: _Reporter, regions: Sequence[Region], table: Table | None) -> None:
@@ -149,3 +155,119 @@ def check_regions_geometry(out: _Reporter, regions: Sequence[Region], table: Tab
                     "regions may touch but not overlap",
                     "overlap",
                 )
+
+
+# -- outlines: turned rectangles and circles ------------------------------------------------------
+
+
+class Outline(NamedTuple):
+    """A body seen from above, between two heights: centre x, y [m]; half sizes hx, hy [m]
+    before the yaw [rad]; bottom and top z0, z1 [m]; ``round``: a circle of radius hx."""
+
+    x: float
+    y: float
+    hx: float
+    hy: float
+    yaw: float
+    z0: float
+    z1: float
+    round: bool = False
+
+    def corners(self, x: float | None = None, y: float | None = None) -> list[tuple[float, float]]:
+        """The rectangle's corners (a circle's: of its square), with its centre at (x, y)."""
+        cx, cy = self.x if x is None else x, self.y if y is None else y
+        c, s = math.cos(self.yaw), math.sin(self.yaw)
+        return [
+            (cx + dx * self.hx * c - dy * self.hy * s, cy + dx * self.hx * s + dy * self.hy * c)
+            for dx, dy in ((-1, -1), (1, -1), (1, 1), (-1, 1))
+        ]
+
+    def margins(self) -> tuple[float, float]:
+        """Half sides (x, y) [m] of its axis-aligned bounding box."""
+        if self.round:
+            return self.hx, self.hx
+        c, s = abs(math.cos(self.yaw)), abs(math.sin(self.yaw))
+        return self.hx * c + self.hy * s, self.hx * s + self.hy * c
+
+
+def block_outline(f: Footprint) -> Outline:
+    """A placed block as an outline."""
+    return Outline(f.x, f.y, f.half, f.half, f.yaw, f.z0, f.z1)
+
+
+def heights_overlap(a: Outline, b: Outline) -> bool:
+    """Whether the two height spans overlap deeper than TOUCH."""
+    return min(a.z1, b.z1) - max(a.z0, b.z0) > TOUCH
+
+
+def outlines_overlap(a: Outline, b: Outline) -> bool:
+    """Whether two footprints overlap deeper than TOUCH: separating axes for two rectangles,
+    the distance of the centres for circles."""
+    if a.round and b.round:
+        return math.hypot(b.x - a.x, b.y - a.y) < a.hx + b.hx - TOUCH
+    if a.round or b.round:
+        circle, box = (a, b) if a.round else (b, a)
+        return distance_to(box, circle.x, circle.y) < circle.hx - TOUCH
+    for yaw in (a.yaw, b.yaw):
+        for ux, uy in ((math.cos(yaw), math.sin(yaw)), (-math.sin(yaw), math.cos(yaw))):
+            gap = abs((b.x - a.x) * ux + (b.y - a.y) * uy)
+            if gap >= _shadow(a, ux, uy) + _shadow(b, ux, uy) - TOUCH:
+                return False
+    return True
+
+
+def _shadow(o: Outline, ux: float, uy: float) -> float:
+    c, s = math.cos(o.yaw), math.sin(o.yaw)
+    return o.hx * abs(ux * c + uy * s) + o.hy * abs(-ux * s + uy * c)
+
+
+def distance_to(o: Outline, px: float, py: float) -> float:
+    """Horizontal distance [m] from the point (px, py) to the footprint (0 inside it)."""
+    return swept_distance(o, (o.x, o.y), (o.x, o.y), (px, py))
+
+
+def swept_distance(
+    o: Outline, start: tuple[float, float], end: tuple[float, float], point: tuple[float, float]
+) -> float:
+    """Horizontal distance [m] from ``point`` to the area the footprint sweeps when its centre
+    goes straight from ``start`` to ``end`` (its yaw kept); 0 when the point is in it."""
+    if o.round:
+        return max(0.0, _segment_distance(start, end, point) - o.hx)
+    hull = _convex_hull([*o.corners(*start), *o.corners(*end)])
+    edges = list(zip(hull, hull[1:] + hull[:1], strict=True))
+    if all(_cross(a, b, point) >= 0 for a, b in edges):
+        return 0.0
+    return min(_segment_distance(a, b, point) for a, b in edges)
+
+
+def _cross(o: tuple[float, float], a: tuple[float, float], b: tuple[float, float]) -> float:
+    return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+
+
+def _convex_hull(points: list[tuple[float, float]]) -> list[tuple[float, float]]:
+    """The convex hull, counter-clockwise (Andrew's monotone chain)."""
+    pts = sorted(set(points))
+
+    def half(seq: Iterable[tuple[float, float]]) -> list[tuple[float, float]]:
+        out: list[tuple[float, float]] = []
+        for p in seq:
+            while len(out) >= 2 and _cross(out[-2], out[-1], p) <= 0:
+                out.pop()
+            out.append(p)
+        return out[:-1]
+
+    return half(pts) + half(reversed(pts))
+
+
+def _segment_distance(
+    a: tuple[float, float], b: tuple[float, float], p: tuple[float, float]
+) -> float:
+    """Distance [m] from the point p to the segment a-b."""
+    dx, dy = b[0] - a[0], b[1] - a[1]
+    length2 = dx * dx + dy * dy
+    t = (
+        0.0
+        if length2 == 0
+        else max(0.0, min(1.0, ((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / length2))
+    )
+    return math.hypot(p[0] - a[0] - t * dx, p[1] - a[1] - t * dy)

@@ -11,7 +11,7 @@ import re
 
 from mmrf_cli.errors import did_you_mean
 from mmrf_cli.scenario import COLORS, Block, Region, Table
-from mmrf_cli.scenario.geometry import check_blocks_geometry, check_regions_geometry
+from mmrf_cli.scenario.geometry import Footprint, check_blocks_geometry, check_regions_geometry
 from mmrf_cli.scenario.names import RESERVED_NAMES, Names
 from mmrf_cli.scenario.ranges import (
     ANGLE,
@@ -25,7 +25,7 @@ from mmrf_cli.scenario.ranges import (
 )
 from mmrf_cli.scenario.yaml_lines import Fields, describe
 
-#: Block and region names: lower case because PDDL names are case-insensitive.
+#: Block, region and obstacle names: lower case because PDDL names are case-insensitive.
 NAME_PATTERN = re.compile(r"^[a-z][a-z0-9_-]*$")
 BLOCK_KEYS = ("size", "color", "position", "yaw", "on", "mass", "friction")
 REGION_KEYS = ("center", "size", "color")
@@ -39,6 +39,8 @@ class LayoutReader:
 
     def __init__(self, fields: Fields, names: Names) -> None:
         self.f, self.names = fields, names
+        #: The blocks checked against the table and each other, at their start (stacks resolved).
+        self.placed: dict[str, Footprint] = {}
 
     def blocks(self, value: object, table: Table | None) -> tuple[Block, ...]:
         """Reads the blocks; ``table`` is None when it could not be read."""
@@ -56,7 +58,7 @@ class LayoutReader:
         ok: set[str] = set()  # read without a problem: only those take part in geometry checks
         for name, spec in specs.items():
             key = f"blocks.{name}"
-            if not self._name(name, key, "block"):
+            if not self.check_name(name, key, "block"):
                 continue
             self.names.add(name, "block", key)
             before = len(self.f.findings)
@@ -66,7 +68,7 @@ class LayoutReader:
                 if len(self.f.findings) == before:
                     ok.add(name)
         order = self._stack_order(blocks, set(self.names.of("block")))
-        check_blocks_geometry(self.f, [blocks[n] for n in order], ok, table)
+        self.placed = check_blocks_geometry(self.f, [blocks[n] for n in order], ok, table)
         return tuple(blocks[n] for n in order)
 
     def regions(self, value: object, table: Table | None) -> tuple[Region, ...]:
@@ -82,7 +84,7 @@ class LayoutReader:
         regions: list[Region] = []
         for name, spec in (specs or {}).items():
             key = f"regions.{name}"
-            if not self._name(name, key, "region") or not self.names.add(name, "region", key):
+            if not self.check_name(name, key, "region") or not self.names.add(name, "region", key):
                 continue
             region = self.f.mapping(spec, key, REGION_KEYS, ("center", "size")) or {}
             center = (
@@ -94,14 +96,15 @@ class LayoutReader:
                 self.f.vector(region["size"], f"{key}.size", **EXTENT) if "size" in region else None
             )
             color = (
-                self._color(region["color"], f"{key}.color") if "color" in region else Region.color
+                self.color(region["color"], f"{key}.color") if "color" in region else Region.color
             )
             if center is not None and size is not None and color is not None:
                 regions.append(Region(name, center, size, color))  # type: ignore[arg-type]
         check_regions_geometry(self.f, regions, table)
         return tuple(regions)
 
-    def _name(self, name: str, key: str, kind: str) -> bool:
+    def check_name(self, name: str, key: str, kind: str) -> bool:
+        """Whether ``name`` may name a ``kind``; reports and returns False otherwise."""
         if name in RESERVED_NAMES:
             self.f.error(
                 key,
@@ -120,7 +123,8 @@ class LayoutReader:
             return False
         return True
 
-    def _color(self, value: object, key: str) -> tuple[float, float, float, float] | None:
+    def color(self, value: object, key: str) -> tuple[float, float, float, float] | None:
+        """A colour name or [r, g, b(, a)], as RGBA."""
         if isinstance(value, str):
             name = self.f.choice(value, key, tuple(COLORS), "colour")
             return COLORS[name] if name is not None else None
@@ -140,7 +144,7 @@ class LayoutReader:
             if field in spec:
                 fields[field] = self.f.number(spec[field], f"{key}.{field}", **bounds)
         if "color" in spec:
-            fields["color"] = self._color(spec["color"], f"{key}.color")
+            fields["color"] = self.color(spec["color"], f"{key}.color")
         if ("position" in spec) == ("on" in spec):
             given = "both" if "position" in spec else "neither"
             self.f.error(

@@ -26,6 +26,7 @@ from mmrf_cli.scenario.goal import GoalReader
 from mmrf_cli.scenario.input_limits import not_utf8
 from mmrf_cli.scenario.layout import LayoutReader
 from mmrf_cli.scenario.names import Names
+from mmrf_cli.scenario.obstacles import ObstacleReader
 from mmrf_cli.scenario.ranges import (
     COMPUTE_SCALE,
     COORDINATE,
@@ -51,6 +52,7 @@ TOP_KEYS = (
     "table",
     "blocks",
     "regions",
+    "obstacles",
     "goal",
     "interference",
     "layout_jitter",
@@ -146,6 +148,7 @@ class _ScenarioReader(Fields):
         super().__init__(doc, path)
         names = Names(self)
         self.layout = LayoutReader(self, names)
+        self.obstacles = ObstacleReader(self, names, self.layout)
         self.goal = GoalReader(self, names)
         self.timeline = TimelineReader(self, names)
 
@@ -166,9 +169,16 @@ class _ScenarioReader(Fields):
         before = len(self.findings)
         table = self._table(top.get("table"))
         on = table if len(self.findings) == before else None  # checks against a table read well
+        before = len(self.findings)
         robot = self._robot(top.get("robot"), on)
+        # obstacles keep clear of a robot base read well
+        bad_base = any(
+            f.key == "robot" or f.key.startswith("robot.base") for f in self.findings[before:]
+        )
+        base = None if bad_base else robot.base
         blocks = self.layout.blocks(top["blocks"], on) if "blocks" in top else ()
         regions = self.layout.regions(top.get("regions"), on)
+        obstacles = self.obstacles.read(top.get("obstacles"), on, self.layout.placed, base)
         goal = self.goal.read(top["goal"]) if "goal" in top else ()
         before = len(self.findings)
         limits = self._section(top, "limits", LIMIT_KEYS, Limits, **DURATION)
@@ -179,6 +189,8 @@ class _ScenarioReader(Fields):
             on,
             {b.name: b for b in blocks},
             None if bad_limit else limits.time,
+            obstacles=self.obstacles.checked,
+            base=base,
         )
         jitter = self._number(top, "layout_jitter", 0.0, **DEVIATION)
         sensing = self._section(top, "sensing", SENSING_KEYS, Sensing, **DEVIATION)
@@ -197,6 +209,7 @@ class _ScenarioReader(Fields):
             table=table,
             blocks=blocks,
             regions=regions,
+            obstacles=obstacles,
             goal=goal,
             interference=interference,
             layout_jitter=jitter,

@@ -1,8 +1,10 @@
 """The names of a scenario's objects, and the reading of what names them.
 
-Blocks and regions share one name space (they are all PDDL objects). An argument that names an
-object must name one of the right kind: a block, a region, or for a surface (where a block can be
-put) a block, a region or ``table``. Subtasks are written ``pick blue``, ``place green red``.
+Blocks, regions and obstacles share one name space; blocks and regions are PDDL objects,
+obstacles are not (no goal or subtask names one, only the ``move`` and ``reach`` actions). An
+argument that names an object must name one of the right kind: a block, a region, an obstacle,
+or for a surface (where a block can be put) a block, a region or ``table``. Subtasks are
+written ``pick blue``, ``place green red``.
 """
 
 from __future__ import annotations
@@ -15,7 +17,9 @@ from mmrf_cli.scenario.yaml_lines import Fields, describe
 
 #: The table as a surface a subtask or predicate may name.
 TABLE = "table"
-#: Names a block or region may not take: the table surface and YAML's special words.
+#: The kinds of object that are surfaces a block can be put on (besides the table).
+SURFACE_KINDS = ("block", "region")
+#: Names a block, region or obstacle may not take: the table surface and YAML's special words.
 RESERVED_NAMES = ("false", "null", "table", "true")
 
 
@@ -24,12 +28,17 @@ def form(word: str, kinds: Sequence[str]) -> str:
     return " ".join([word, *(f"<{k}>" for k in kinds)])
 
 
+def _a(noun: str) -> str:
+    """``a block``, ``an obstacle``."""
+    return f"{'an' if noun[0] in 'aeiou' else 'a'} {noun}"
+
+
 class Names:
     """The scenario's object names and the readers of what refers to them."""
 
     def __init__(self, fields: Fields) -> None:
         self.f = fields
-        self.kind: dict[str, str] = {}  # name -> "block" | "region"
+        self.kind: dict[str, str] = {}  # name -> "block" | "region" | "obstacle"
         self._key: dict[str, str] = {}
 
     def add(self, name: str, kind: str, key: str) -> bool:
@@ -38,8 +47,9 @@ class Names:
             other = self.kind[name]
             self.f.error(
                 key,
-                f"{name!r} is already the name of a {other} (line "
-                f"{self.f.line(self._key[name])}); blocks and regions need different names",
+                f"{name!r} is already the name of {_a(other)} (line "
+                f"{self.f.line(self._key[name])}); blocks, regions and obstacles need "
+                "different names",
                 "duplicate-name",
             )
             return False
@@ -49,7 +59,7 @@ class Names:
     def of(self, kind: str) -> list[str]:
         """The names of one kind; for "surface": blocks, regions and the table."""
         if kind == "surface":
-            return [*self.kind, TABLE]
+            return [*(n for n, k in self.kind.items() if k in SURFACE_KINDS), TABLE]
         return [n for n, k in self.kind.items() if k == kind]
 
     def argument(self, arg: str, kind: str, key: str, written: str) -> bool:
@@ -59,11 +69,10 @@ class Names:
         choices = self.of(kind)
         valid = f" ({kind}s: {', '.join(choices) or 'none'})"
         if arg in self.kind or arg == TABLE:
-            actual = self.kind.get(arg, "the table")
-            article = "" if arg == TABLE else "a "
+            actual = "the table" if arg == TABLE else _a(self.kind[arg])
             self.f.error(
                 key,
-                f"{arg!r} is {article}{actual}, but '{written}' needs a {kind} there{valid}",
+                f"{arg!r} is {actual}, but '{written}' needs {_a(kind)} there{valid}",
                 "wrong-kind",
             )
         else:

@@ -17,7 +17,8 @@ import math
 Bounds = dict[str, float]
 
 #: Any x or y of a point [m]: the table centre, the robot base, a block position, a region
-#: centre, a ``put ... at`` point (each must also lie on the table).
+#: centre, a ``put ... at`` point (each must also lie on the table); and any x, y or z of an
+#: obstacle's position or waypoint (its footprint on the table, its bottom not below the top).
 COORDINATE: Bounds = {"ge": -10.0, "le": 10.0}
 #: A side of the table or of a region [m]: 10 m is a room, far beyond the arm's reach.
 EXTENT: Bounds = {"gt": 0.0, "le": 10.0}
@@ -42,6 +43,15 @@ PUSH: Bounds = {"ge": -1.0, "le": 1.0}
 DURATION: Bounds = {"gt": 0.0, "le": 3600.0}
 #: ``at`` [s after execution started]; it must also come before ``limits.time``.
 MOMENT: Bounds = {"ge": 0.0, "le": 3600.0}
+#: A side or the height of an obstacle [m]: from a post to a wall as high as a person.
+OBSTACLE_SIZE: Bounds = {"gt": 0.0, "le": 2.0}
+#: The radius of a cylindrical obstacle [m]: a column up to 2 m across, as wide as the sides.
+OBSTACLE_RADIUS: Bounds = {"gt": 0.0, "le": 1.0}
+#: How fast a ``move`` or ``reach`` carries an obstacle [m/s]: a person's hand moves about
+#: 1 m/s; much faster, the physics steps it through the blocks it should push.
+OBSTACLE_SPEED: Bounds = {"gt": 0.0, "le": 2.0}
+#: How long a ``reach`` holds the obstacle at its last waypoint [s]: up to an hour, as ``for``.
+HOLD: Bounds = {"ge": 0.0, "le": 3600.0}
 #: ``compute_scale``: from a computer a thousand times faster to one ten thousand times slower
 #: (a planning call then costs minutes of simulated time).
 COMPUTE_SCALE: Bounds = {"ge": 1e-3, "le": 1e4}
@@ -52,5 +62,9 @@ SEED = (0, 2**32 - 1)
 MAX_BLOCKS = 64
 #: Most regions: the overlap check compares every pair.
 MAX_REGIONS = 64
+#: Most obstacles: every one is in every collision check of the arm.
+MAX_OBSTACLES = 64
+#: Most waypoints of a ``move`` or ``reach``: a person's gesture needs a few.
+MAX_WAYPOINTS = 50
 #: Most interference events: a run checks every pending one at every step.
 MAX_EVENTS = 1000

@@ -3,7 +3,12 @@
 Each event is ``{when: <trigger>, do: <action>}`` and fires once. Triggers: ``start`` (right after
 the initial plan is made), ``{at: <seconds>}``, ``{before: <subtask>}``, ``{after: <subtask>}``.
 Actions: ``{displace: <block>, by: [dx, dy(, dyaw)]}``, ``{restore: <block>}``,
-``{put: <block>, on: <block> | in: <region> | at: [x, y]}``, ``{block: <block>, for: <seconds>}``.
+``{put: <block>, on: <block> | in: <region> | at: [x, y]}``, ``{block: <block>, for: <seconds>}``,
+and for an obstacle ``{move: <obstacle>, to: <waypoint> | through: [<waypoint>, ...],
+speed: <m/s>}`` (it stays at the last waypoint) and ``{reach: <obstacle>, to | through, speed,
+hold: <seconds>}`` (it holds there, then comes back the same way), a waypoint being ``[x, y]``
+(at the obstacle's start height) or ``[x, y, z]`` of its centre. Waypoints are checked by
+:func:`mmrf_cli.scenario.obstacles.check_path`.
 """
 
 from __future__ import annotations
@@ -12,11 +17,31 @@ from collections.abc import Mapping
 from dataclasses import replace
 
 from mmrf_cli.errors import did_you_mean
-from mmrf_cli.scenario import Action, ActionKind, Block, Interference, Table, Trigger, TriggerKind
+from mmrf_cli.scenario import (
+    Action,
+    ActionKind,
+    Block,
+    Interference,
+    Obstacle,
+    Table,
+    Trigger,
+    TriggerKind,
+)
 from mmrf_cli.scenario.geometry import off_table
 from mmrf_cli.scenario.names import Names
-from mmrf_cli.scenario.ranges import ANGLE, COORDINATE, DURATION, MAX_EVENTS, MOMENT, PUSH
-from mmrf_cli.scenario.yaml_lines import Fields, describe
+from mmrf_cli.scenario.obstacles import check_path
+from mmrf_cli.scenario.ranges import (
+    ANGLE,
+    COORDINATE,
+    DURATION,
+    HOLD,
+    MAX_EVENTS,
+    MAX_WAYPOINTS,
+    MOMENT,
+    OBSTACLE_SPEED,
+    PUSH,
+)
+from mmrf_cli.scenario.yaml_lines import Fields, describe, is_number
 
 #: The keys each kind of action takes (its own name first).
 ACTION_KEYS: dict[str, tuple[str, ...]] = {
@@ -24,8 +49,15 @@ ACTION_KEYS: dict[str, tuple[str, ...]] = {
     "restore": ("restore",),
     "put": ("put", "on", "in", "at"),
     "block": ("block", "for"),
+    "move": ("move", "to", "through", "speed"),
+    "reach": ("reach", "to", "through", "speed", "hold"),
 }
-_ACTION_REQUIRED = {"displace": ("by",), "block": ("for",)}
+_ACTION_REQUIRED = {"displace": ("by",), "block": ("for",), "move": ("speed",), "reach": ("speed",)}
+#: The actions that move an obstacle (the others act on a block).
+OBSTACLE_ACTIONS = ("move", "reach")
+#: How long a ``reach`` holds at its last waypoint when ``hold`` is left out [s].
+DEFAULT_HOLD = 1.0
+_WAYPOINT = "[x, y] or [x, y, z]"
 _TRIGGER_FORMS = "start, {at: <seconds>}, {before: <subtask>} or {after: <subtask>}"
 
 
@@ -34,6 +66,8 @@ class TimelineReader:
 
     def __init__(self, fields: Fields, names: Names) -> None:
         self.f, self.names = fields, names
+        self._obstacles: Mapping[str, Obstacle] = {}
+        self._base: tuple[float, float] | None = None
 
     def read(
         self,
@@ -41,6 +75,9 @@ class TimelineReader:
         table: Table | None,
         blocks: Mapping[str, Block],
         time_limit: float | None = None,
+        *,
+        obstacles: Mapping[str, Obstacle] | None = None,
+        base: tuple[float, float] | None = None,
     ) -> tuple[Interference, ...]:
         """Reads the interference timeline (file order).
 
@@ -50,7 +87,12 @@ class TimelineReader:
             blocks: the blocks read, by name.
             time_limit: ``limits.time`` [s], which an ``at`` must come before; None when it
                 could not be read.
+            obstacles: the obstacles read and placed without a problem, by name; a ``move``
+                or ``reach`` of another one gives no action (its problems are reported).
+            base: the robot base, None when it could not be read (paths are not checked
+                against the robot's column then).
         """
+        self._obstacles, self._base = obstacles or {}, base
         if value is None:
             return ()
         if not isinstance(value, list):
@@ -139,12 +181,16 @@ class TimelineReader:
         if spec is None:
             return None
         target = spec[kind]
+        takes = "obstacle" if kind in OBSTACLE_ACTIONS else "block"
         if not isinstance(target, str):
+            article = "an" if takes == "obstacle" else "a"
             self.f.error(
-                f"{key}.{kind}", f"expected the name of a block, got {describe(target)}", "type"
+                f"{key}.{kind}",
+                f"expected the name of {article} {takes}, got {describe(target)}",
+                "type",
             )
             target = None
-        elif not self.names.argument(target, "block", f"{key}.{kind}", f"{kind} {target}"):
+        elif not self.names.argument(target, takes, f"{key}.{kind}", f"{kind} {target}"):
             target = None
         # The rest is read even without a target, so that its problems are found too.
         action: Action | None = None
@@ -160,6 +206,9 @@ class TimelineReader:
             action = Action(ActionKind.RESTORE, "")
         elif kind == "put":
             action = self._put(spec, key, target or "", table, blocks)
+        elif kind in OBSTACLE_ACTIONS:
+            obstacle = self._obstacles.get(target) if target is not None else None
+            action = self._motion(spec, key, kind, obstacle, table)
         if action is None or target is None:
             return None
         return replace(action, target=target)
@@ -227,3 +276,74 @@ class TimelineReader:
         if where == "on":
             return Action(ActionKind.PUT, target, on=arg)
         return Action(ActionKind.PUT, target, region=arg)
+
+    def _motion(
+        self, spec: dict, key: str, kind: str, obstacle: Obstacle | None, table: Table | None
+    ) -> Action | None:
+        """``move`` / ``reach``: its waypoints, speed and hold, and the path checked; the path is
+        read without an ``obstacle`` too (then no action), so that its problems are found."""
+        ways = [k for k in ("to", "through") if k in spec]
+        points: list[tuple[float, ...] | None] | None = None
+        keys: list[str] = []
+        if len(ways) != 1:
+            self.f.error(
+                key,
+                f"{kind} takes exactly one of 'to: {_WAYPOINT}' (one waypoint) or 'through: "
+                f"[{_WAYPOINT}, ...]' (1 to {MAX_WAYPOINTS} waypoints), got "
+                f"{', '.join(ways) or 'none'}",
+                "action",
+            )
+        elif ways[0] == "to":
+            keys = [f"{key}.to"]
+            points = [self.f.vector(spec["to"], keys[0], _WAYPOINT, (2, 3), **COORDINATE)]
+        else:
+            points, keys = self._waypoints(spec["through"], f"{key}.through")
+        speed = (
+            self.f.number(spec["speed"], f"{key}.speed", **OBSTACLE_SPEED)
+            if "speed" in spec
+            else None
+        )
+        hold = (
+            self.f.number(spec["hold"], f"{key}.hold", **HOLD) if "hold" in spec else DEFAULT_HOLD
+        )
+        if points is None or None in points or obstacle is None:
+            return None
+        z = obstacle.position[2]  # a waypoint [x, y] keeps the start height
+        path = tuple((*p, z)[:3] for p in points if p is not None)
+        if not check_path(self.f, obstacle, path, keys, table, self._base):
+            return None
+        if speed is None or hold is None:
+            return None
+        return Action(
+            ActionKind(kind),
+            obstacle.name,
+            path=path,  # type: ignore[arg-type]
+            speed=speed,
+            duration=hold if kind == "reach" else None,
+        )
+
+    def _waypoints(
+        self, value: object, key: str
+    ) -> tuple[list[tuple[float, ...] | None] | None, list[str]]:
+        """``through``: a list of 1 to MAX_WAYPOINTS waypoints; (None, []) when it is not."""
+        if not isinstance(value, list) or (value and all(is_number(v) for v in value)):
+            hint = "; one waypoint is 'to: [x, y]'" if isinstance(value, list) else ""
+            self.f.error(
+                key,
+                f"expected a list of waypoints [{_WAYPOINT}, ...], got {describe(value)}{hint}",
+                "type",
+            )
+            return None, []
+        if not 1 <= len(value) <= MAX_WAYPOINTS:
+            self.f.error(
+                key,
+                f"expected 1 to {MAX_WAYPOINTS} waypoints, got {len(value)}",
+                "range",
+            )
+            return None, []
+        keys = [f"{key}[{i}]" for i in range(len(value))]
+        points = [
+            self.f.vector(v, k, _WAYPOINT, (2, 3), **COORDINATE)
+            for v, k in zip(value, keys, strict=True)
+        ]
+        return points, keys

@@ -23,10 +23,12 @@ from mmrf_cli.scenario import (
     Clock,
     Interference,
     Limits,
+    Obstacle,
     Region,
     Robot,
     Scenario,
     Sensing,
+    Shape,
     Table,
     Trigger,
     TriggerKind,
@@ -75,7 +77,10 @@ def _scenario_strategy(draw: st.DrawFn) -> Scenario:
         )
     )
     n_regions = draw(st.integers(0, min(2, len(names) - 1)))
-    region_names, block_names = names[:n_regions], names[n_regions:]
+    n_obstacles = draw(st.integers(0, min(3, len(names) - n_regions - 1)))
+    region_names = names[:n_regions]
+    obstacle_names = names[n_regions : n_regions + n_obstacles]
+    block_names = names[n_regions + n_obstacles :]
     color = st.one_of(
         st.sampled_from(list(COLORS.values())),
         st.tuples(*[st.floats(0, 1)] * 3).map(lambda c: (*c, 1.0)),
@@ -112,6 +117,29 @@ def _scenario_strategy(draw: st.DrawFn) -> Scenario:
         )
         for k, name in enumerate(region_names)
     )
+    # Obstacles in a band beyond the blocks' grid (y0 + 0.9), far from the robot base in the
+    # table's corner, small enough never to overlap each other or leave the table.
+    obstacles: list[Obstacle] = []
+    band = st.floats(x0 + 0.1, x0 + 0.5)
+    for k, name in enumerate(obstacle_names):
+        shape = draw(st.sampled_from(Shape))
+        height = draw(st.floats(0.02, 0.5))
+        if shape is Shape.BOX:
+            size = (draw(st.floats(0.02, 0.08)), draw(st.floats(0.02, 0.08)), height)
+        else:
+            radius = draw(st.floats(0.01, 0.04))
+            size = (2 * radius, 2 * radius, height)
+        z = height / 2 + draw(st.one_of(st.just(0.0), st.floats(0, 0.5)))
+        obstacles.append(
+            Obstacle(
+                name,
+                shape,
+                size,
+                (x0 + 0.1 + 0.2 * k, y0 + 0.9, z),
+                yaw=draw(st.one_of(st.just(0.0), st.floats(-math.pi, math.pi))),
+                color=draw(st.one_of(st.just(Obstacle.color), color)),
+            )
+        )
     # A consistent goal: a tower of some blocks, the others on the table or in a region.
     order = draw(st.permutations(block_names))
     height = draw(st.integers(1, len(order)))
@@ -187,17 +215,29 @@ def _scenario_strategy(draw: st.DrawFn) -> Scenario:
                 st.sampled_from(region_names),
             )
         )
+    for o in obstacles:
+        lift = st.floats(o.size[2] / 2, o.size[2] / 2 + 0.5)
+        path = st.lists(st.tuples(band, st.just(y0 + 0.9), lift), min_size=1, max_size=4)
+        speed = st.floats(0.01, 2.0)
+        common = {"target": st.just(o.name), "path": path.map(tuple), "speed": speed}
+        actions.append(st.builds(Action, st.just(ActionKind.MOVE), **common))
+        actions.append(
+            st.builds(Action, st.just(ActionKind.REACH), **common, duration=st.floats(0, 60))
+        )
     events = draw(st.lists(st.builds(Interference, trigger, st.one_of(actions)), max_size=4))
     source = draw(st.sampled_from([None, SCENARIOS / "generated.yaml"]))
+    far_corner = (x0 + table.size[0] - 0.1, y0 + 0.1)  # at least 0.34 m from every obstacle
+    base = far_corner if obstacles else table.center
     return Scenario(
         name=draw(PRINTABLE.filter(str.strip)),
         domain=draw(st.sampled_from([DEFAULT_DOMAIN, Path(__file__).resolve()])),
         description=draw(st.text(alphabet=PRINTABLE_CHARS)),
         seed=draw(st.integers(0, 2**32 - 1)),
-        robot=Robot(base=table.center, speed=draw(st.floats(0.01, 1.0))),
+        robot=Robot(base=base, speed=draw(st.floats(0.01, 1.0))),
         table=table,
         blocks=tuple(blocks),
         regions=regions,
+        obstacles=tuple(obstacles),
         goal=tuple(goal),
         interference=tuple(events),
         layout_jitter=draw(st.floats(0, 0.05, **finite)),
@@ -228,3 +268,31 @@ def test_any_edit_gives_a_scenario_or_findings(start: int, cut: int, insert: str
         parse_scenario(text, PATH)
     except ScenarioError as exc:  # never another exception: bad input gets findings
         assert exc.findings and all(f.message and f.path == PATH for f in exc.findings)
+
+
+OBSTACLES = """\
+obstacles:
+  wall: {shape: box, size: [0.04, 0.50, 0.30], position: [0.75, 0.0], yaw: 0.3, color: gray}
+  post: {shape: cylinder, radius: 0.03, height: 0.40, position: [0.40, 0.60]}
+  arm:  {size: [0.50, 0.08, 0.08], position: [0.45, 0.75, 0.20], color: [0.9, 0.7, 0.6]}
+"""
+
+
+def test_round_trip_of_obstacles_and_their_actions() -> None:
+    text = BASE.replace("goal:", OBSTACLES + "goal:") + (
+        "  - when: {at: 2.0}\n"
+        "    do: {move: arm, to: [0.45, 0.10], speed: 0.3}\n"
+        "  - when: {before: place green red}\n"
+        "    do: {reach: arm, through: [[0.45, 0.40], [0.45, 0.05, 0.18]], speed: 0.5}\n"
+    )
+    s = parse_scenario(text, PATH)
+    dumped = dump_scenario(s)
+    assert "  post: {shape: cylinder, radius: 0.03, height: 0.4, position: [0.4, 0.6, 0.2]}" in (
+        dumped
+    )
+    assert "yaw: 0.3, color: gray}" in dumped and "color: [0.9, 0.7, 0.6]" in dumped
+    assert "do: {move: arm, to: [0.45, 0.1, 0.2], speed: 0.3}" in dumped
+    assert "speed: 0.5, hold: 1.0}" in dumped
+    again = parse_scenario(dumped, PATH)
+    assert without_lines(again) == without_lines(s)
+    assert dump_scenario(again) == dumped

@@ -18,8 +18,10 @@ from mmrf_cli.scenario import (
     Action,
     ActionKind,
     Block,
+    Obstacle,
     Region,
     Scenario,
+    Shape,
     Trigger,
     TriggerKind,
 )
@@ -81,6 +83,20 @@ def _region(r: Region) -> dict[str, object]:
     return spec
 
 
+def _obstacle(o: Obstacle) -> dict[str, object]:
+    spec: dict[str, object] = {"shape": o.shape.value}
+    if o.shape is Shape.CYLINDER:
+        spec.update(radius=o.radius, height=o.size[2])
+    else:
+        spec["size"] = o.size
+    spec["position"] = o.position
+    if o.yaw:
+        spec["yaw"] = o.yaw
+    if o.color != Obstacle.color:
+        spec["color"] = _color(o.color)
+    return spec
+
+
 def _trigger(t: Trigger) -> object:
     if t.kind is TriggerKind.START:
         return "start"
@@ -98,6 +114,12 @@ def _action(a: Action) -> dict[str, object]:
         spec["for"] = a.duration
     elif a.kind is ActionKind.PUT:
         spec.update({"on": a.on} if a.on else {"in": a.region} if a.region else {"at": a.at})
+    elif a.kind in (ActionKind.MOVE, ActionKind.REACH):
+        assert a.path is not None
+        spec.update({"to": a.path[0]} if len(a.path) == 1 else {"through": a.path})
+        spec["speed"] = a.speed
+        if a.kind is ActionKind.REACH:
+            spec["hold"] = a.duration
     return spec
 
 
@@ -141,6 +163,9 @@ def dump_scenario(scenario: Scenario, *, base: Path | None = None) -> str:
     if s.regions:
         lines.append("regions:")
         lines.extend(f"  {_flow(r.name)}: {_flow(_region(r))}" for r in s.regions)
+    if s.obstacles:
+        lines.append("obstacles:")
+        lines.extend(f"  {_flow(o.name)}: {_flow(_obstacle(o))}" for o in s.obstacles)
     lines.append("goal:")
     lines.extend(f"  - {_flow(str(f))}" for f in s.goal)
     if s.interference:

@@ -72,3 +72,16 @@ def check(
 def without_lines(s: Scenario) -> Scenario:
     """The scenario with the file lines of its events zeroed (they depend on the layout)."""
     return replace(s, interference=tuple(replace(e, line=0) for e in s.interference))
+
+
+#: BASE with obstacles: a wall beyond the blocks, a post on the left, a person's arm floating
+#: at the far edge.
+WITH_OBSTACLES = BASE.replace(
+    "goal:",
+    """\
+obstacles:
+  wall: {shape: box, size: [0.04, 0.50, 0.30], position: [0.80, 0.0], color: gray}
+  post: {shape: cylinder, radius: 0.03, height: 0.40, position: [0.20, 0.40]}
+  arm:  {size: [0.50, 0.08, 0.08], position: [0.45, 0.75, 0.20], color: pink}
+goal:""",
+)

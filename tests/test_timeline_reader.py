@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from scenario_text import BASE, check, findings_of, line_of
+from scenario_text import BASE, WITH_OBSTACLES, check, findings_of, line_of
 
 from mmrf_cli.scenario import (
     Action,
@@ -183,3 +183,137 @@ def test_a_thousand_and_one_events_are_refused() -> None:
     text = BASE.replace(BASE[BASE.index("  - when:") :], events)
     (f,) = findings_of(text)
     assert (f.key, f.code) == ("interference", "range") and "at most 1000" in f.message
+
+
+# -- move and reach: obstacles along waypoints ----------------------------------------------------
+
+OLD = "{displace: blue, by: [0.04, 0.03]}"
+DO = "interference[0].do"
+
+
+def _check(new: str, key: str, *says: str) -> None:
+    check(OLD, new, key, *says, base=WITH_OBSTACLES)
+
+
+def test_move_and_reach_load_with_their_paths() -> None:
+    events = (
+        "  - when: {at: 2.0}\n"
+        "    do: {move: arm, to: [0.45, 0.10], speed: 0.3}\n"
+        "  - when: {before: place green red}\n"
+        "    do: {reach: arm, through: [[0.45, 0.40], [0.45, 0.05, 0.18]], speed: 0.5, "
+        "hold: 1.5}\n"
+        "  - when: start\n"
+        "    do: {reach: post, to: [0.25, 0.45], speed: 1}\n"
+    )
+    s = parse_scenario(WITH_OBSTACLES + events)
+    move, reach, default = (e.do for e in s.interference[1:])
+    # a waypoint [x, y] keeps the obstacle's start z
+    assert move == Action(ActionKind.MOVE, "arm", path=((0.45, 0.1, 0.2),), speed=0.3)
+    assert reach == Action(
+        ActionKind.REACH,
+        "arm",
+        path=((0.45, 0.4, 0.2), (0.45, 0.05, 0.18)),
+        speed=0.5,
+        duration=1.5,
+    )
+    assert default.duration == 1.0 and default.path == ((0.25, 0.45, 0.2),)
+
+
+def test_move_needs_a_known_obstacle() -> None:
+    f = check(
+        OLD,
+        "{move: arms, to: [0.45, 0.1], speed: 1}",
+        f"{DO}.move",
+        "unknown obstacle 'arms' in 'move arms'",
+        "did you mean 'arm'?",
+        base=WITH_OBSTACLES,
+    )
+    assert f.code == "unknown-name"
+    f = check(
+        OLD,
+        "{move: red, to: [0.45, 0.1], speed: 1}",
+        f"{DO}.move",
+        "'red' is a block, but 'move red' needs an obstacle there (obstacles: wall, post, arm)",
+        base=WITH_OBSTACLES,
+    )
+    assert f.code == "wrong-kind"
+    _check("{reach: 3, to: [0.45, 0.1], speed: 1}", f"{DO}.reach", "the name of an obstacle")
+    _check("{displace: wall, by: [0.04, 0.03]}", f"{DO}.displace", "needs a block there")
+    _check(
+        "{restore: arm}", f"{DO}.restore", "'arm' is an obstacle, but 'restore arm' needs a block"
+    )
+
+
+def test_a_path_leaving_the_tables_space() -> None:
+    f = check(
+        OLD,
+        "{move: arm, through: [[0.45, 0.40], [0.4, 0.95]], speed: 1}",
+        f"{DO}.through[1]",
+        "a path leaving the table's space: waypoint 2 (0.4, 0.95) puts arm off the table",
+        "valid: a 0.5 x 0.08 m box needs its centre within x in [0.05, 0.75], y in [-0.76, 0.76]",
+        base=WITH_OBSTACLES,
+    )
+    assert f.code == "off-table"
+    f = check(
+        OLD,
+        "{move: arm, to: [0.45, 0.40, 0.01], speed: 1}",
+        f"{DO}.to",
+        "waypoint 1 (0.45, 0.4, 0.01) puts arm's bottom at z = -0.03 m, below the table top",
+        base=WITH_OBSTACLES,
+    )
+    assert f.code == "range"
+
+
+def test_a_path_through_the_robots_column() -> None:
+    f = check(
+        OLD,
+        "{reach: post, to: [-0.15, -0.2], speed: 1}",
+        f"{DO}.to",
+        "a path through the robot's column: going from its start (0.2, 0.4, 0.2) to waypoint 1 "
+        "(-0.15, -0.2, 0.2), post passes",
+        "keep it at least 0.15 m from the base (0, 0) below z = 1 m",
+        base=WITH_OBSTACLES,
+    )
+    assert f.code == "overlap"
+    _check(
+        "{move: post, through: [[0.1, -0.3], [0.5, -0.3]], speed: 1}",
+        f"{DO}.through[0]",
+        "from its start (0.2, 0.4, 0.2) to waypoint 1",
+    )
+    # lifted over the arm's column first, it may cross it
+    s = parse_scenario(
+        WITH_OBSTACLES.replace(
+            OLD, "{move: post, through: [[0.2, 0.4, 1.3], [-0.15, -0.2, 1.3]], speed: 1}"
+        )
+    )
+    assert s.interference[0].do.path[-1] == (-0.15, -0.2, 1.3)
+
+
+def test_move_needs_a_speed_and_one_way_to_give_the_path() -> None:
+    f = check(OLD, "{move: arm, to: [0.45, 0.1]}", DO, "missing key 'speed'", base=WITH_OBSTACLES)
+    assert f.code == "missing-key"
+    f = check(
+        OLD,
+        "{move: arm, to: [0.45, 0.1], through: [[0.45, 0.1]], speed: 1}",
+        DO,
+        "move takes exactly one of 'to: [x, y] or [x, y, z]' (one waypoint) or 'through: ",
+        "(1 to 50 waypoints), got to, through",
+        base=WITH_OBSTACLES,
+    )
+    assert f.code == "action"
+    _check("{reach: arm, speed: 1}", DO, "got none")
+    _check("{move: arm, to: [0.45, 0.1], speed: 2.5}", f"{DO}.speed", "in (0, 2]")
+    _check("{move: arm, to: [0.45, 0.1], speed: 0}", f"{DO}.speed", "in (0, 2]")
+    _check("{reach: arm, to: [0.45, 0.1], speed: 1, hold: -1}", f"{DO}.hold", "in [0, 3600]")
+    _check("{move: arm, to: [0.45, 0.1], speed: 1, hold: 1}", f"{DO}.hold", "unknown key 'hold'")
+    _check("{move: arm, to: [0.45], speed: 1}", f"{DO}.to", "expected [x, y] or [x, y, z]")
+    _check("{move: arm, through: [0.45, 0.1], speed: 1}", f"{DO}.through", "'to: [x, y]'")
+    _check("{move: arm, through: [], speed: 1}", f"{DO}.through", "1 to 50 waypoints, got 0")
+    far = ", ".join(["[0.45, 0.1]"] * 51)
+    _check(f"{{move: arm, through: [{far}], speed: 1}}", f"{DO}.through", "got 51")
+    _check("{move: arm, through: [[0.45, 11]], speed: 1}", f"{DO}.through[0][1]", "[-10, 10]")
+
+
+def test_the_path_of_an_unknown_obstacle_is_read_too() -> None:
+    text = WITH_OBSTACLES.replace(OLD, "{move: arms, to: [0.45], speed: 5}")
+    assert [f.key for f in findings_of(text)] == [f"{DO}.move", f"{DO}.to", f"{DO}.speed"]

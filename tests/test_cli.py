@@ -112,3 +112,18 @@ def test_a_number_of_worker_processes_beyond_reason_is_a_usage_error():
         main, ["run", str(SCENARIOS / "stack_none.yaml"), "--workers", "100000"]
     )
     assert result.exit_code == 2 and "100000 is not in the range 0<=x<=64" in result.output
+
+
+def test_run_on_a_bad_obstacle_prints_its_finding_and_exits_2(tmp_path):
+    scene = tmp_path / "scene.yaml"
+    scene.write_text(
+        "name: s\n"
+        "blocks:\n  red: {size: 0.05, color: red, position: [0.5, -0.2]}\n"
+        "obstacles:\n  wall: {size: [0.04, 0.5, 0.3], position: [0.52, -0.2]}\n"
+        "goal:\n  - on-table red\n"
+    )
+    run = _mmrf("run", scene)
+    assert run.returncode == 2, run.stdout + run.stderr
+    assert "Traceback" not in run.stderr and run.stdout == ""
+    (line,) = run.stderr.splitlines()
+    assert line.startswith(f"{scene}:5: obstacles.wall.position: wall overlaps block red (line 3)")

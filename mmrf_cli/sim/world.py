@@ -25,7 +25,7 @@ from mmrf_cli.core.panda import (
     HOME_Q,
     MOVABLE_JOINTS,
 )
-from mmrf_cli.core.snapshot import BodyState, MotorCommand, Hand, Vec3, WorldSnapshot
+from mmrf_cli.core.snapshot import BodyState, Hand, MotorCommand, Vec3, WorldSnapshot
 from mmrf_cli.core.state import NumericState
 from mmrf_cli.errors import MmrfError
 from mmrf_cli.scenario import Action, Scenario

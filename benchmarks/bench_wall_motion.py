@@ -59,7 +59,9 @@ def main() -> None:
                 continue
             times.append(result.time)
             lengths.append(result.length)
-            raws.append(MotionPlanner(pw, seed=seed).plan(q_a, q_b, held=held, shorten=False).length)
+            raws.append(
+                MotionPlanner(pw, seed=seed).plan(q_a, q_b, held=held, shorten=False).length
+            )
             rows = interpolate(result.path, FINE)
             touching += not all(pw.check(q, held) for q in rows)
         best = np.inf

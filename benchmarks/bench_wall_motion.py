@@ -1,6 +1,7 @@
 """A motion around a wall: RRT-Connect then shortening, against a long RRT* run.
 
 Run: python benchmarks/bench_wall_motion.py [--seeds N] [--star-seeds M] [--star-budget S]
+[--shorten B]
 
 The query is the one the TAMP Solver plans first over the wall of
 ``scenarios/stack_wall_none.yaml``: ``move_hold green red``, green held 0.1 m above its block,
@@ -8,7 +9,9 @@ to 0.1 m above red, the wall standing between them (its straight joint-space lin
 Prints the median and p95 wall time of the default planner (RRT-Connect, then the rope
 shortcut), the median and spread of its path lengths, the shortest path of M RRT* runs of S
 seconds each, the ratio of the median shortened path to it, the raw (unshortened) RRT-Connect
-lengths for comparison, and the fraction of returned paths that touch the wall or anything
+lengths for comparison (with ``--shorten B``: each path then shortened further for B seconds
+by ``MotionPlanner.shorten``, the anytime step MMRF's Subtask Planner takes, and timed with
+it), and the fraction of returned paths that touch the wall or anything
 else when re-checked every 0.001 rad (five times finer than the planner).
 """
 
@@ -22,6 +25,7 @@ from pathlib import Path
 import numpy as np
 
 from mmrf_cli.components.tamp_solver import plan_scenario
+from mmrf_cli.core.path import path_length
 from mmrf_cli.motion.motion_planner import MotionPlanner
 from mmrf_cli.motion.path_sampling import interpolate
 from mmrf_cli.scenario.loader import load_scenario
@@ -36,6 +40,7 @@ def main() -> None:
     ap.add_argument("--seeds", type=int, default=30, help="RRT-Connect queries (seeds)")
     ap.add_argument("--star-seeds", type=int, default=3, help="long RRT* runs")
     ap.add_argument("--star-budget", type=float, default=20.0, help="seconds per RRT* run")
+    ap.add_argument("--shorten", type=float, default=0.0, help="seconds of further shortening")
     args = ap.parse_args()
     scenario = load_scenario(SCENARIO)
     planned = plan_scenario(scenario)
@@ -53,16 +58,21 @@ def main() -> None:
         print(f"query: move_hold green red over the wall; straight line free: {line}")
         times, lengths, raws, touching = [], [], [], 0
         for seed in range(args.seeds):
-            result = MotionPlanner(pw, seed=seed).plan(q_a, q_b, held=held, budget=5.0)
+            planner = MotionPlanner(pw, seed=seed)
+            t0 = time.perf_counter()
+            result = planner.plan(q_a, q_b, held=held, budget=5.0)
             if not result:
                 print(f"  seed {seed}: {result.status.value} {result.detail}")
                 continue
-            times.append(result.time)
-            lengths.append(result.length)
+            path = result.path
+            if args.shorten > 0:
+                path = planner.shorten(path, held=held, budget=args.shorten)
+            times.append(time.perf_counter() - t0)
+            lengths.append(path_length(path))
             raws.append(
                 MotionPlanner(pw, seed=seed).plan(q_a, q_b, held=held, shorten=False).length
             )
-            rows = interpolate(result.path, FINE)
+            rows = interpolate(path, FINE)
             touching += not all(pw.check(q, held) for q in rows)
         best = np.inf
         for seed in range(args.star_seeds):

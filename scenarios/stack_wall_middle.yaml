@@ -1,5 +1,5 @@
 name: stack_wall_middle
-description: Stack green on red and blue on green over a 24 cm wall that stands between red and the other two; green is put back where it started once on red (middle).
+description: Stack green on red and blue on green over a 22 cm wall that stands between red and the other two; green is put back where it started once on red (middle).
 seed: 0
 robot:
   model: panda
@@ -15,7 +15,7 @@ blocks:
   yellow: {size: 0.05, color: yellow, position: [0.35, -0.35], mass: 0.1}
 obstacles:
   # Every straight line from green or blue to red crosses it: the arm goes over or around.
-  wall: {shape: box, size: [0.40, 0.03, 0.24], position: [0.50, -0.03], color: gray}
+  wall: {shape: box, size: [0.40, 0.03, 0.22], position: [0.50, -0.03], color: gray}
 goal:
   - on green red
   - on blue green

@@ -1,0 +1,68 @@
+"""The obstacle scenarios: walls that block the straight lines, and a person's arm crossing the
+robot's path; checked independently of the planner (fine re-checks, the physics' contacts)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from conftest import SCENARIOS
+
+from mmrf_cli.components.robot_controller import ControllerStatus, RobotController
+from mmrf_cli.components.tamp_solver import plan_scenario
+from mmrf_cli.loop.clock import ThinkingClock
+from mmrf_cli.loop.episode import Episode
+from mmrf_cli.motion.path_sampling import interpolate
+from mmrf_cli.scenario import Clock
+from mmrf_cli.scenario.loader import load_scenario
+from mmrf_cli.sim.planning_world import PlanningWorld
+from mmrf_cli.sim.start import settled_start
+from mmrf_cli.sim.world import World
+
+FINE = 0.001  # [rad], five times finer than the planner checks
+
+
+def touches(pw: PlanningWorld, q: np.ndarray, held, obstacle: str) -> bool:
+    return any(c.b == obstacle for c in pw.collisions(q, held))
+
+
+def test_every_planned_and_executed_path_keeps_clear_of_the_wall():
+    scenario = load_scenario(SCENARIOS / "stack_wall_none.yaml")
+    planned = plan_scenario(scenario)
+    assert planned.result, planned.result.reason
+    plan = planned.result.plan
+    # true size, no clearance: what the physics has
+    with PlanningWorld(scenario, obstacle_clearance=0.0) as pw:
+        hold = next(st for st in plan if str(st) == "move_hold green red")
+        ends = np.array([hold.start.q, hold.end.q])
+        assert any(touches(pw, q, hold.start.held, "wall") for q in interpolate(ends, 0.01))
+        for st in plan:
+            for seg in st.motion.segments:
+                for q in interpolate(np.asarray(seg.path), FINE):
+                    assert not touches(pw, q, seg.held, "wall"), f"{st} touches the wall"
+        executed = []
+        with World(scenario, seed=planned.seed) as world, RobotController(world) as controller:
+            settled_start(world)
+            for st in plan:
+                controller.start(st)
+                while controller.step() is ControllerStatus.RUNNING:
+                    world.step()
+                    executed.append(world.q)
+                assert controller.result, controller.result.reason
+            assert world.obstacle_contacts == ()
+        for q in executed[::4]:
+            assert not touches(pw, q, None, "wall")
+
+
+@pytest.mark.parametrize("framework", ["mmrf", "rlds", "rc"])
+@pytest.mark.parametrize("name", ["cross_move", "cross_place"])
+def test_an_arm_crossing_the_path_stops_the_robot_short_and_the_run_reaches_its_goal(
+    name, framework
+):
+    scenario = load_scenario(SCENARIOS / f"{name}.yaml")
+    result = Episode(scenario, framework=framework, clock=ThinkingClock(Clock.MODEL)).run()
+    assert result.success, result.failure_reason
+    assert result.obstacle_contacts == 0
+    assert result.guard_stops >= 1
+    obstacle = scenario.obstacles[0].name
+    stops = [e for e in result.events if f"stopped short of the obstacle {obstacle}" in e.detail]
+    assert len(stops) == result.guard_stops

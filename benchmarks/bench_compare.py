@@ -14,8 +14,9 @@ import argparse
 import tempfile
 from pathlib import Path
 
-from mmrf_cli.experiments.campaign import Campaign, paper_scenarios, run_campaign
+from mmrf_cli.experiments.campaign import Campaign, run_campaign
 from mmrf_cli.experiments.results_table import paper_ratio, summarize
+from mmrf_cli.experiments.suites import paper_scenarios
 
 TARGET = 600.0  # [s]
 

@@ -15,19 +15,16 @@ from conftest import REPO_ROOT, SCENARIOS
 
 from mmrf_cli.cli import main
 from mmrf_cli.errors import MmrfError, ScenarioError, UnknownNameError
-from mmrf_cli.experiments.campaign import (
+from mmrf_cli.experiments.campaign import Campaign, condition_of, run_campaign, run_job
+from mmrf_cli.experiments.episodes_file import EPISODES_FILE, load_records
+from mmrf_cli.experiments.suites import (
     OBSTACLE_CONDITIONS,
     PAPER_CONDITIONS,
     SUITES,
-    Campaign,
     Suite,
     campaign_scenarios,
-    condition_of,
     paper_scenarios,
-    run_campaign,
-    run_job,
 )
-from mmrf_cli.experiments.episodes_file import EPISODES_FILE, load_records
 
 SLIGHT = SCENARIOS / "stack_slight.yaml"
 LEVELS_AND_NONE = ("none", "slight", "middle", "heavy")

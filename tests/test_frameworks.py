@@ -6,8 +6,9 @@ import pytest
 from conftest import SCENARIOS
 
 from mmrf_cli.errors import UnknownNameError
-from mmrf_cli.experiments.campaign import Campaign, paper_scenarios, run_campaign
+from mmrf_cli.experiments.campaign import Campaign, run_campaign
 from mmrf_cli.experiments.results_table import summarize
+from mmrf_cli.experiments.suites import paper_scenarios
 from mmrf_cli.loop.clock import ThinkingClock
 from mmrf_cli.loop.episode import Episode
 from mmrf_cli.loop.frameworks import FRAMEWORKS

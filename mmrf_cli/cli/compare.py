@@ -9,7 +9,7 @@ import click
 
 from mmrf_cli.cli import stops
 from mmrf_cli.cli.options import FRAMEWORK_NAMES, MAX_PROCESSES, clock_option, seed_option
-from mmrf_cli.experiments.campaign import DEFAULT_SUITE, SUITES
+from mmrf_cli.experiments.suites import DEFAULT_SUITE, SUITES
 from mmrf_cli.scenario.loader import MAX_COMPUTE, MIN_COMPUTE
 
 
@@ -89,15 +89,11 @@ def compare(
     )
 
     from mmrf_cli.cli.compare_view import episode_line, ratio_lines, tables
-    from mmrf_cli.experiments.campaign import (
-        PAPER_FRAMEWORKS,
-        Campaign,
-        campaign_scenarios,
-        run_campaign,
-    )
+    from mmrf_cli.experiments.campaign import PAPER_FRAMEWORKS, Campaign, run_campaign
     from mmrf_cli.experiments.episodes_file import EPISODES_FILE
     from mmrf_cli.experiments.results_folder import settings, write_results
     from mmrf_cli.experiments.results_table import summarize
+    from mmrf_cli.experiments.suites import campaign_scenarios
 
     console = Console()
     paths = campaign_scenarios((suite,) if suite else (), patterns)

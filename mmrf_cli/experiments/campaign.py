@@ -7,8 +7,7 @@ it does not find there, so an interrupted one resumes where it stopped. A record
 when the scenario file's content, the framework, the seed and the clock are the same: editing a
 scenario or changing the clock runs its episodes again.
 
-The scenario files come from globs, from a named suite (:data:`SUITES`: ``paper``,
-``obstacles``, ``all``), or both (:func:`campaign_scenarios`).
+The scenario files come from :mod:`mmrf_cli.experiments.suites`.
 """
 
 from __future__ import annotations
@@ -16,93 +15,23 @@ from __future__ import annotations
 import hashlib
 import os
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, NamedTuple
 
 from mmrf_cli.errors import MmrfError, UnknownNameError
 from mmrf_cli.experiments.episodes_file import EPISODES_FILE, append, load_records
+from mmrf_cli.experiments.suites import LEVELS
+from mmrf_cli.experiments.worker_pool import WorkerDied, run_in_workers
 from mmrf_cli.loop.frameworks import FRAMEWORKS
 from mmrf_cli.scenario import Clock
 from mmrf_cli.scenario.ranges import SEED
 
-#: The paper's experiment (Section IV): two domains x three interference levels.
-PAPER_CONDITIONS: tuple[str, ...] = tuple(
-    f"{domain}_{level}"
-    for domain in ("stack", "rearrange")
-    for level in ("slight", "middle", "heavy")
-)
 #: The frameworks of the paper's Table I.
 PAPER_FRAMEWORKS: tuple[str, ...] = ("rc", "rlds", "mmrf")
 #: Trials per cell in the paper.
 PAPER_TRIALS = 5
-#: The project's scenario folder.
-SCENARIO_DIR: Path = Path(__file__).resolve().parents[2] / "scenarios"
-#: Interference levels, in the order of the table's columns.
-LEVELS: tuple[str, ...] = ("none", "slight", "middle", "heavy")
-#: The obstacle scenarios: a wall in each domain at every level, and the crossing ones.
-OBSTACLE_CONDITIONS: tuple[str, ...] = (
-    *(f"{domain}_wall_{level}" for domain in ("stack", "rearrange") for level in LEVELS),
-    "cross_move",
-    "cross_place",
-)
-
-
-@dataclass(frozen=True)
-class Suite:
-    """A named set of scenario files in the scenario folder.
-
-    Attributes:
-        name: registry key (``mmrf compare --suite``).
-        summary: one line for help texts.
-        names: the scenarios it must hold (file stems), in order; missing ones are an error.
-        globs: file patterns in the folder whose further matches join, sorted, after ``names``.
-    """
-
-    name: str
-    summary: str
-    names: tuple[str, ...]
-    globs: tuple[str, ...] = ()
-
-    def files(self, folder: Path = SCENARIO_DIR) -> tuple[Path, ...]:
-        """The suite's files in ``folder``, each once.
-
-        Raises:
-            MmrfError: some of :attr:`names` are missing (every one named).
-        """
-        paths = [folder / f"{name}.yaml" for name in self.names]
-        missing = [str(p) for p in paths if not p.is_file()]
-        if missing:
-            raise MmrfError(
-                f"the {self.name} suite's scenario files are missing: {', '.join(missing)}"
-            )
-        for pattern in self.globs:
-            paths.extend(p for p in sorted(folder.glob(pattern)) if p.is_file() and p not in paths)
-        return tuple(paths)
-
-
-#: The suites ``mmrf compare --suite`` runs.
-SUITES: dict[str, Suite] = {
-    s.name: s
-    for s in (
-        Suite("paper", "the paper's six conditions (Table I)", PAPER_CONDITIONS),
-        Suite(
-            "obstacles",
-            "the obstacle scenarios: *_wall_*.yaml and cross_*.yaml",
-            OBSTACLE_CONDITIONS,
-            ("*_wall_*.yaml", "cross_*.yaml"),
-        ),
-        Suite(
-            "all",
-            "the paper's six conditions and the obstacle scenarios",
-            PAPER_CONDITIONS + OBSTACLE_CONDITIONS,
-            ("*_wall_*.yaml", "cross_*.yaml"),
-        ),
-    )
-}
-#: The suite run when neither a suite nor globs are given.
-DEFAULT_SUITE = "paper"
 
 
 class Job(NamedTuple):
@@ -223,39 +152,6 @@ class Campaign:
         return jobs
 
 
-def paper_scenarios(folder: Path = SCENARIO_DIR) -> tuple[Path, ...]:
-    """The six scenario files of the paper's experiment.
-
-    Raises:
-        MmrfError: one of them is missing from ``folder``.
-    """
-    return SUITES["paper"].files(folder)
-
-
-def campaign_scenarios(
-    suites: Sequence[str] = (), patterns: Sequence[str] = (), folder: Path = SCENARIO_DIR
-) -> tuple[Path, ...]:
-    """The files of the named suites, then those the globs match, in order, each once; the
-    default suite when neither is given.
-
-    Raises:
-        UnknownNameError: an unknown suite.
-        MmrfError: a suite's files are missing, or a glob matches no file.
-    """
-    if not suites and not patterns:
-        suites = (DEFAULT_SUITE,)
-    found: list[Path] = []
-    for name in suites:
-        if name not in SUITES:
-            raise UnknownNameError("suite", name, SUITES)
-        found.extend(SUITES[name].files(folder))
-    found.extend(scenario_files(patterns) if patterns else ())
-    unique: dict[Path, Path] = {}
-    for path in found:
-        unique.setdefault(path.resolve(), path)
-    return tuple(unique.values())
-
-
 class CampaignRun(NamedTuple):
     """What :func:`run_campaign` did.
 
@@ -307,9 +203,6 @@ def run_campaign(
     Raises:
         ScenarioError: a scenario file is invalid; found before anything runs or is written.
     """
-    # Here, not at the top: ``mmrf compare --help`` reads SUITES without multiprocessing.
-    from mmrf_cli.experiments.worker_pool import WorkerDied, run_in_workers
-
     t0 = time.perf_counter()
     workers = available_cores() if jobs is None else jobs
     if workers < 1:
@@ -406,20 +299,3 @@ def run_job(job: Job) -> dict[str, Any]:
     record = result.to_dict()
     record.update(identity)
     return record
-
-
-def scenario_files(patterns: Sequence[str]) -> tuple[Path, ...]:
-    """Files matching the globs, in order, each once.
-
-    Raises:
-        MmrfError: a glob matches no file.
-    """
-    import glob
-
-    found: list[Path] = []
-    for pattern in patterns:
-        matches = sorted(Path(p) for p in glob.glob(pattern, recursive=True) if Path(p).is_file())
-        if not matches:
-            raise MmrfError(f"--scenarios {pattern!r} matches no file")
-        found.extend(m for m in matches if m not in found)
-    return tuple(found)

@@ -55,22 +55,6 @@ def off_table(table: Table, margin: float, margin_y: float | None = None) -> str
     return f"x in [{cx - hx:.3g}, {cx + hx:.3g}], y in [{cy - hy:.3g}, {cy + hy:.3g}]"
 
 
-def squares_overlap(a: Footprint, b: Footprint) -> bool:
-    """Whether two turned squares overlap deeper than TOUCH (separating-axis test)."""
-    for yaw in (a.yaw, b.yaw):
-        for ux, uy in ((math.cos(yaw), math.sin(yaw)), (-math.sin(yaw), math.cos(yaw))):
-            gap = abs((b.x - a.x) * ux + (b.y - a.y) * uy)
-            if gap >= _reach(a, ux, uy) + _reach(b, ux, uy) - TOUCH:
-                return False
-    return True
-
-
-def _reach(f: Footprint, ux: float, uy: float) -> float:
-    """Half the length of the square's shadow on the unit axis (ux, uy)."""
-    c, s = math.cos(f.yaw), math.sin(f.yaw)
-    return f.half * (abs(ux * c + uy * s) + abs(-ux * s + uy * c))
-
-
 def check_blocks_geometry(
     out: _Reporter, blocks: Sequence[Block], ok: Iterable[str], table: Table | None
 ) -> dict[str, Footprint]:
@@ -110,8 +94,8 @@ def check_blocks_geometry(
     feet = list(placed.values())
     for i, a in enumerate(feet):
         for b in feet[i + 1 :]:
-            heights_overlap = min(a.z1, b.z1) - max(a.z0, b.z0) > TOUCH
-            if heights_overlap and squares_overlap(a, b):
+            outline_a, outline_b = block_outline(a), block_outline(b)
+            if heights_overlap(outline_a, outline_b) and outlines_overlap(outline_a, outline_b):
                 apart = math.hypot(b.x - a.x, b.y - a.y)
                 out.error(
                     b.key,

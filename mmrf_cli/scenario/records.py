@@ -161,19 +161,6 @@ class Obstacle:
         """A cylinder's radius [m] (for a box: half its x extent)."""
         return self.size[0] / 2
 
-    def footprint(self, position: tuple[float, float] | None = None) -> list[tuple[float, float]]:
-        """The (x, y) corners [m] of its footprint (a cylinder's: of its square), turned by its
-        yaw, with its centre at ``position`` (default: where it starts)."""
-        import math
-
-        cx, cy = position if position is not None else self.position[:2]
-        hx, hy = self.size[0] / 2, self.size[1] / 2
-        c, s = math.cos(self.yaw), math.sin(self.yaw)
-        return [
-            (cx + dx * hx * c - dy * hy * s, cy + dx * hx * s + dy * hy * c)
-            for dx, dy in ((-1, -1), (1, -1), (1, 1), (-1, 1))
-        ]
-
 
 class TriggerKind(str, Enum):
     """When an interference event fires."""

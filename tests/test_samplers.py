@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 from itertools import islice
 
 import numpy as np
@@ -11,15 +12,20 @@ from conftest import SCENARIOS
 
 from mmrf_cli.core.geometry import (
     compose_pose,
+    footprint,
+    overlap,
     quaternion_yaw,
     top_down_orientation,
     yaw_quaternion,
 )
+from mmrf_cli.scenario import Obstacle, Shape
 from mmrf_cli.scenario.loader import load_scenario
 from mmrf_cli.skills.samplers import (
     NEIGHBOUR_CLEARANCE,
+    OBSTACLE_CLEARANCE,
     PLACE_GAP,
     grasps,
+    obstacle_footprint,
     obstructions,
     placement_pose,
     placements,
@@ -131,3 +137,28 @@ def test_a_full_region_yields_nothing():
     ):
         poses[name] = ((cx + dx, cy + dy, 0.025), yaw_quaternion(0.0))
     assert list(placements(REARRANGE, "red", "left", poses, np.random.default_rng(0))) == []
+
+
+def test_placements_keep_clear_of_obstacles_box_and_cylinder():
+    scenario = load_scenario(SCENARIOS / "rearrange_wall_none.yaml")
+    wall = scenario.obstacle("right_wall")
+    poses = {b.name: ((*b.position, b.size / 2), (0.0, 0.0, 0.0, 1.0)) for b in scenario.blocks}
+    obstacles = {"right_wall": (wall.position, (0.0, 0.0, 0.0, 1.0))}
+    rng = np.random.default_rng(3)
+    found = list(placements(scenario, "blue", "right", poses, rng, 200, obstacles=obstacles))
+    assert found
+    wall_fp = obstacle_footprint(scenario, "right_wall", obstacles["right_wall"])
+    for p in found:
+        (x, y, _), orn = placement_pose(scenario, p, poses)
+        block = footprint(x, y, quaternion_yaw(orn), 0.05)
+        assert not overlap(block, wall_fp, OBSTACLE_CLEARANCE - 1e-9)
+    # without the obstacles, the same draws come as close as the region allows
+    free = list(placements(scenario, "blue", "right", poses, np.random.default_rng(3), 200))
+    assert len(free) > len(found)
+    # a cylinder's footprint is a polygon around its circle
+    post = Obstacle("post", Shape.CYLINDER, (0.1, 0.1, 0.3), (0.4, 0.3, 0.15))
+    round_fp = obstacle_footprint(
+        replace(scenario, obstacles=(post,)), "post", (post.position, (0, 0, 0, 1))
+    )
+    radii = np.hypot(round_fp[:, 0] - 0.4, round_fp[:, 1] - 0.3)
+    assert np.all(radii >= 0.05)

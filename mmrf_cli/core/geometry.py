@@ -158,10 +158,14 @@ def grasp_orientation(block_orientation: np.ndarray, current_orientation: np.nda
     return top_down_orientation(yaw)
 
 
-def footprint(x: float, y: float, yaw: float, size: float) -> np.ndarray:
-    """(4, 2) corners [m] of a cube's square footprint centred at (x, y), turned by ``yaw``."""
-    c, s, h = math.cos(yaw), math.sin(yaw), size / 2
-    local = np.array([[h, h], [-h, h], [-h, -h], [h, -h]])
+def footprint(
+    x: float, y: float, yaw: float, size: float, size_y: float | None = None
+) -> np.ndarray:
+    """(4, 2) corners [m] of a footprint centred at (x, y), turned by ``yaw``: a cube's square
+    of side ``size``, or a box's ``size`` x ``size_y`` rectangle."""
+    c, s = math.cos(yaw), math.sin(yaw)
+    h, k = size / 2, (size if size_y is None else size_y) / 2
+    local = np.array([[h, k], [-h, k], [-h, -k], [h, -k]])
     return local @ np.array([[c, s], [-s, c]]) + np.array([x, y])
 
 

@@ -238,10 +238,7 @@ def obstacle_footprint(scenario: Scenario, name: str, pose: Pose) -> np.ndarray:
         k = np.arange(_CIRCLE_CORNERS) * (2 * math.pi / _CIRCLE_CORNERS)
         r = shape.radius / math.cos(math.pi / _CIRCLE_CORNERS)
         return np.stack([x + r * np.cos(k), y + r * np.sin(k)], axis=1)
-    c, s = math.cos(quaternion_yaw(tuple(orn))), math.sin(quaternion_yaw(tuple(orn)))
-    hx, hy = shape.size[0] / 2, shape.size[1] / 2
-    local = np.array([[hx, hy], [-hx, hy], [-hx, -hy], [hx, -hy]])
-    return local @ np.array([[c, s], [-s, c]]) + np.array([x, y])
+    return footprint(x, y, quaternion_yaw(tuple(orn)), shape.size[0], shape.size[1])
 
 
 def obstructions(

@@ -18,7 +18,7 @@ from mmrf_cli.scenario.loader import parse_scenario
 from mmrf_cli.sim.planning_world import PlanningWorld
 from mmrf_cli.sim.start import settled_start
 from mmrf_cli.sim.world import World
-from mmrf_cli.skills.guard import ObstacleGuard
+from mmrf_cli.skills.guard import STRIDE, ObstacleGuard
 
 TEXT = """
 blocks:
@@ -79,7 +79,7 @@ def test_a_still_scene_lets_the_transit_through_and_checks_each_configuration_on
         steps = result.duration / world.time_step
     assert result, result.reason
     # One check per STRIDE steps of the reference, not one per look and row of the horizon.
-    assert guard.checks <= steps / 3 + 2 * guard.looks**0 + 5
+    assert guard.checks <= steps / STRIDE + 7
 
 
 def test_no_guard_without_obstacles(planned):

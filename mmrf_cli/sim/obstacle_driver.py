@@ -86,11 +86,6 @@ class ObstacleDriver:
         self.contact_log: list[tuple[float, str, int]] = []
 
     @property
-    def contacts(self) -> int:
-        """Robot-obstacle contacts begun so far."""
-        return len(self.contact_log)
-
-    @property
     def motions(self) -> tuple[ObstacleMotion, ...]:
         """The scripted motions under way."""
         return tuple(self._motions.values())

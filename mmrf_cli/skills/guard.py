@@ -70,7 +70,7 @@ class ObstacleGuard(Closing):
         self._refs: np.ndarray | None = None
         self._clear_to = 0  # rows of the reference found clear of the still obstacles
         self._checked_at: np.ndarray | None = None  # obstacle positions they were checked at
-        self._still: np.ndarray | None = None  # which obstacles were still then
+        self._still = np.ones(len(self.names), dtype=bool)  # which obstacles were still then
         self.looks = 0
         self.checks = 0
 
@@ -88,13 +88,12 @@ class ObstacleGuard(Closing):
         checker = self._world()
         positions, orientations = self._measure()
         moving = np.linalg.norm(self._velocity, axis=1) > 0
+        still = ~moving
         if self._refs is not refs:
             self._refs, self._clear_to, self._checked_at = refs, k, None
         end = min(len(refs) - 1, k + math.ceil(HORIZON / dt))
-        still = ~moving
         if (
-            self._checked_at is None
-            or self._still is None
+            self._checked_at is None  # a new motion (``_still`` is set with it)
             or np.any(still != self._still)
             or np.any(
                 np.linalg.norm(positions[still] - self._checked_at[still], axis=1)

@@ -356,12 +356,13 @@ class Episode(EpisodeLog):
         return outcome
 
     def _expected_end(self, subtask: Subtask) -> PlanState:
-        """chi_end of the running subtask as planned, with every other block as measured."""
+        """chi_end of the running subtask as planned, with every other block and every
+        obstacle as measured."""
         assert subtask.end is not None
         measured, _ = self._measure()
         own = subtask.args[0]
         poses = {**measured.poses, own: subtask.end.poses[own]}
-        return replace(subtask.end, poses=poses)
+        return replace(subtask.end, poses=poses, obstacles=measured.obstacles)
 
     def _meter_sample(self) -> None:
         self.meter.add(self.world.q, self.world.grasp_pose()[0])

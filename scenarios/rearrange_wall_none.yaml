@@ -15,8 +15,8 @@ blocks:
   yellow: {size: 0.05, color: yellow, position: [0.50, -0.10], mass: 0.1}
   purple: {size: 0.05, color: purple, position: [0.65,  0.12], mass: 0.1}
 regions:
-  left:  {center: [0.45,  0.30], size: [0.20, 0.20]}
-  right: {center: [0.45, -0.30], size: [0.20, 0.20]}
+  left:  {center: [0.45,  0.33], size: [0.20, 0.26]}
+  right: {center: [0.45, -0.33], size: [0.20, 0.26]}
 obstacles:
   # The inner wall of each bin, between it and the blocks: every straight line into a bin
   # crosses one.

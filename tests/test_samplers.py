@@ -14,6 +14,7 @@ from mmrf_cli.core.geometry import (
     compose_pose,
     footprint,
     overlap,
+    quat_conjugate,
     quaternion_yaw,
     top_down_orientation,
     yaw_quaternion,
@@ -162,3 +163,39 @@ def test_placements_keep_clear_of_obstacles_box_and_cylinder():
     )
     radii = np.hypot(round_fp[:, 0] - 0.4, round_fp[:, 1] - 0.3)
     assert np.all(radii >= 0.05)
+
+
+def test_placements_beside_a_wall_put_first_those_the_hand_and_wrist_clear():
+    """Carried by a grasp, the bin's placements where the arm setting the block down misses
+    the 18 cm bin wall come first: checked by IK and collision in the planning world."""
+    from mmrf_cli.core.subtask import Grasp
+    from mmrf_cli.sim.planning_world import PlanningWorld
+    from mmrf_cli.skills.primitives import gripper_pose
+
+    scenario = load_scenario(SCENARIOS / "rearrange_wall_none.yaml")
+    poses = {b.name: ((*b.position, b.size / 2), (0.0, 0.0, 0.0, 1.0)) for b in scenario.blocks}
+    obstacles = {o.name: (o.position, (0.0, 0.0, 0.0, 1.0)) for o in scenario.obstacles}
+    # held with the fingers across x, as a block at yaw 0 is picked from home
+    grasp = Grasp(
+        "blue", (0.0, 0.0, 0.0), tuple(map(float, quat_conjugate(top_down_orientation(0.0))))
+    )
+
+    def free_rate(found):
+        ok = 0
+        with PlanningWorld(scenario, seed=0) as pw:
+            for p in found:
+                pos, orn = gripper_pose(placement_pose(scenario, p, poses), grasp, 0.0)
+                ik = pw.kinematics.ik(np.array(pos), np.array(orn))
+                ok += bool(ik) and pw.check(ik.q)
+        return ok / len(found)
+
+    def first(seed, **kw):
+        rng = np.random.default_rng(seed)
+        found = placements(scenario, "blue", "right", poses, rng, obstacles=obstacles, **kw)
+        return list(islice(found, 8))
+
+    # over five seeds: 0.80 of the first eight are free with the grasp, 0.43 without
+    aware = np.mean([free_rate(first(seed, grasp=grasp)) for seed in range(5)])
+    blind = np.mean([free_rate(first(seed)) for seed in range(5)])
+    assert aware >= 0.7
+    assert aware >= blind + 0.2

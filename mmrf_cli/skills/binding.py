@@ -18,7 +18,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from mmrf_cli.core.geometry import gripper_yaw
-from mmrf_cli.core.subtask import PlanState, Subtask, SubtaskParams
+from mmrf_cli.core.subtask import Grasp, PlanState, Subtask, SubtaskParams
 from mmrf_cli.errors import MmrfError
 from mmrf_cli.skills.registry import skill_of
 from mmrf_cli.skills.samplers import grasps, placements
@@ -166,7 +166,8 @@ class Binder:
                 if key is None or key in values:
                     continue
                 prior_value = getattr(prior.params, kind) if prior is not None else None
-                samplers[key] = self._sampler(kind, st, state, prior_value)
+                grasp = values.get(gkey) if gkey is not None else None
+                samplers[key] = self._sampler(kind, st, state, prior_value, grasp)
                 values[key] = next(samplers[key], None)
                 if prior_value is not None and values[key] is prior_value:
                     reused_params += 1
@@ -242,7 +243,11 @@ class Binder:
             tuple(progress),
         )
 
-    def _sampler(self, kind: str, st: Subtask, state: PlanState, prior: object) -> Iterator[object]:
+    def _sampler(
+        self, kind: str, st: Subtask, state: PlanState, prior: object, grasp: object = None
+    ) -> Iterator[object]:
+        """The sampler of a grasp or a placement of ``st``; a placement's knows the grasp that
+        carries the block there (``grasp``, else the one holding it now), for the hand."""
         block = st.args[0]
         if kind == "grasp":
             if state.held is not None and state.held.block == block:
@@ -252,8 +257,16 @@ class Binder:
                 yaw = gripper_yaw(self.skills.world.kinematics.fk(q)[1])
                 fresh = grasps(block, state.poses[block], yaw, self.rng)
         else:
+            if grasp is None and state.held is not None and state.held.block == block:
+                grasp = state.held
             fresh = placements(
-                self.scenario, block, st.args[1], state.poses, self.rng, obstacles=state.obstacles
+                self.scenario,
+                block,
+                st.args[1],
+                state.poses,
+                self.rng,
+                obstacles=state.obstacles,
+                grasp=grasp if isinstance(grasp, Grasp) else None,
             )
         if prior is None:
             return fresh

@@ -19,6 +19,9 @@ from mmrf_cli.core.geometry import (
     compose_pose,
     footprint,
     overlap,
+    quat_conjugate,
+    quat_multiply,
+    quat_rotate,
     quaternion_yaw,
     relative_pose,
     top_down_orientation,
@@ -37,6 +40,19 @@ NEIGHBOUR_CLEARANCE = 0.01
 #: Clearance kept between a placed block and an obstacle [m]: the fingers, open 4 cm wider
 #: than a 5 cm block, reach 2 cm beyond its sides.
 OBSTACLE_CLEARANCE = 0.025
+#: Half sides [m] of the hand and wrist seen from above, across and along the finger axis
+#: (the Panda hand's collision box is 7.2 x 21.2 cm; link 7 above it stays inside 9 x 22 cm).
+HAND_HALF = (0.045, 0.11)
+#: Height [m] of the hand's underside above the grasp point (the fingers reach below it).
+HAND_BOTTOM = 0.035
+#: The wrist seen from above: a disc of this radius [m] whose centre is this far from the
+#: hand's axis towards the robot base (where joint 6 sits, 8.8 cm off the flange axis, in the
+#: elbow-up solutions IK finds), from this height [m] above the grasp point up.
+WRIST_RADIUS = 0.07
+WRIST_OFFSET = 0.088
+WRIST_BOTTOM = 0.13
+#: Clearance kept between the hand's outline and an obstacle when it sets a block down [m].
+HAND_CLEARANCE = 0.015
 #: Corners of the polygon standing in for a cylinder's circular footprint (circumscribed).
 _CIRCLE_CORNERS = 12
 #: Table placements stay within this distance band from the robot base [m].
@@ -111,6 +127,7 @@ def placements(
     rng: np.random.Generator,
     tries: int = 40,
     obstacles: Mapping[str, Pose] | None = None,
+    grasp: Grasp | None = None,
 ) -> Iterator[Placement]:
     """Relative placements of ``block`` onto ``surface``, collision-free in the current scene.
 
@@ -120,6 +137,11 @@ def placements(
     :data:`NEIGHBOUR_CLEARANCE` of another block at the same height, or within
     :data:`OBSTACLE_CLEARANCE` of an obstacle at its height, are skipped.
 
+    With the grasp that carries the block there, the hand is considered too: a region or
+    table point is tried a quarter turn round as well (a cube looks the same, the hand does
+    not), and the placements where the hand's outline keeps clear of every obstacle standing
+    higher than its underside come first, the others after them.
+
     Args:
         scenario: the scene's geometry.
         block: the block to place.
@@ -128,8 +150,40 @@ def placements(
         rng: draws the candidates.
         tries: candidates drawn at most; the fitting ones among them are yielded.
         obstacles: obstacle name -> pose now (default: none is considered).
+        grasp: the grasp the block is placed with (default: the hand is not considered).
     """
     obstacles = obstacles or {}
+    drawn = _candidates(scenario, block, surface, poses, rng, tries, obstacles)
+    if grasp is None or not obstacles:
+        yield from drawn
+        return
+    turns = (0.0,) if surface in poses else (0.0, math.pi / 2)
+    clear, blocked = [], []
+    for candidate in drawn:
+        for yaw in turns:
+            turned = candidate
+            if yaw:
+                turned = candidate._replace(orientation=yaw_quaternion(yaw))
+            if not hand_in_obstacles(scenario, turned, poses, obstacles, grasp):
+                clear.append(turned)
+                break
+        else:
+            blocked.append(candidate)
+    yield from clear
+    yield from blocked
+
+
+def _candidates(
+    scenario: Scenario,
+    block: str,
+    surface: str,
+    poses: Mapping[str, Pose],
+    rng: np.random.Generator,
+    tries: int,
+    obstacles: Mapping[str, Pose],
+) -> Iterator[Placement]:
+    """The fitting placements of :func:`placements`, in its order (without the hand); lazy on
+    a block, so the draws the caller never asks for are never made."""
     size = scenario.block(block).size
     others = [(n, p) for n, p in poses.items() if n not in (block, surface)]
     if surface in poses:
@@ -227,6 +281,46 @@ def in_obstacles(
     return tuple(out)
 
 
+def hand_in_obstacles(
+    scenario: Scenario,
+    placement: Placement,
+    poses: Mapping[str, Pose],
+    obstacles: Mapping[str, Pose],
+    grasp: Grasp,
+    clearance: float = HAND_CLEARANCE,
+) -> tuple[str, ...]:
+    """Obstacles in the way of the hand and wrist setting the block down by ``placement``
+    held by ``grasp``: those standing higher than the hand's underside whose footprint comes
+    within ``clearance`` [m] of the hand's outline (:data:`HAND_HALF`), and those standing
+    higher than the wrist (:data:`WRIST_BOTTOM`) that come as near its disc."""
+    (x, y, z), orn = placement_pose(scenario, placement, poses)
+    # The grasp is the block's pose in the gripper frame: gripper = block * grasp^-1.
+    gripper = quat_multiply(np.asarray(orn), quat_conjugate(np.asarray(grasp.orientation)))
+    gx, gy, gz = np.array([x, y, z]) - quat_rotate(gripper, np.asarray(grasp.position))
+    ax, ay, _ = quat_rotate(gripper, np.array([0.0, 1.0, 0.0]))  # the finger axis
+    across, along = HAND_HALF
+    hand = footprint(gx, gy, math.atan2(ay, ax), 2 * along, 2 * across)
+    bx, by = scenario.robot.base
+    to_base = math.atan2(by - gy, bx - gx)
+    wx, wy = gx + WRIST_OFFSET * math.cos(to_base), gy + WRIST_OFFSET * math.sin(to_base)
+    wrist = _disc(wx, wy, WRIST_RADIUS)
+    out = []
+    for name, (opos, oorn) in obstacles.items():
+        top = opos[2] + scenario.obstacle(name).size[2] / 2
+        outline = obstacle_footprint(scenario, name, (opos, oorn))
+        hits_hand = top > gz + HAND_BOTTOM and overlap(hand, outline, clearance)
+        if hits_hand or (top > gz + WRIST_BOTTOM and overlap(wrist, outline, clearance)):
+            out.append(name)
+    return tuple(out)
+
+
+def _disc(x: float, y: float, radius: float) -> np.ndarray:
+    """(K, 2) corners [m] of a polygon around the circle of ``radius`` centred at (x, y)."""
+    k = np.arange(_CIRCLE_CORNERS) * (2 * math.pi / _CIRCLE_CORNERS)
+    r = radius / math.cos(math.pi / _CIRCLE_CORNERS)
+    return np.stack([x + r * np.cos(k), y + r * np.sin(k)], axis=1)
+
+
 def obstacle_footprint(scenario: Scenario, name: str, pose: Pose) -> np.ndarray:
     """(K, 2) corners [m] of obstacle ``name``'s footprint at ``pose``: its turned rectangle,
     or for a cylinder a polygon around its circle."""
@@ -235,9 +329,7 @@ def obstacle_footprint(scenario: Scenario, name: str, pose: Pose) -> np.ndarray:
     shape = scenario.obstacle(name)
     (x, y, _), orn = pose
     if shape.shape is Shape.CYLINDER:
-        k = np.arange(_CIRCLE_CORNERS) * (2 * math.pi / _CIRCLE_CORNERS)
-        r = shape.radius / math.cos(math.pi / _CIRCLE_CORNERS)
-        return np.stack([x + r * np.cos(k), y + r * np.sin(k)], axis=1)
+        return _disc(x, y, shape.radius)
     return footprint(x, y, quaternion_yaw(tuple(orn)), shape.size[0], shape.size[1])
 
 

@@ -78,6 +78,9 @@ class PlannerActivity:
         self.latest: Verdict | None = None  # the newest verdict known
         self.running: Verdict | None = None  # begun, not known yet
         self._input: _Input | None = None
+        # (verdict, input, whether the verdict is stale for it): asked every physics step,
+        # answered once per pair.
+        self._stale: tuple[Verdict | None, _Input, bool] | None = None
         self._free_at = 0.0
         self.cycles = 0  # cycles begun (verifications and anytime steps)
         self.busy = 0.0  # simulated seconds the planner worked [s]
@@ -165,7 +168,12 @@ class PlannerActivity:
         begin = max(self._free_at, wanted.since)
         if begin > now:
             return None
-        stale = done is None or not self._same(done.refs, done.start, wanted.refs, wanted.start)
+        memo = self._stale
+        if memo is not None and memo[0] is done and memo[1] is wanted:
+            stale = memo[2]
+        else:
+            stale = done is None or not self._same(done.refs, done.start, wanted.refs, wanted.start)
+            self._stale = (done, wanted, stale)
         retry = done is not None and not done.result and now - done.ready >= self.recheck
         if stale or retry:
             if retry and not stale:

@@ -38,11 +38,12 @@
                  (forall (?s - block) (when (on ?b ?s) (not (on ?b ?s))))
                  (forall (?r - region) (not (in ?b ?r)))
                  (forall (?s - surface) (when (obstructs ?b ?s) (not (obstructs ?b ?s))))
-                 ; what ?b stood on or was in the way of is clear once nothing else is
+                 ; what ?b stood on or was in the way of is clear once nothing else is:
+                 ; no other block in its way, and none standing on it
                  (forall (?s - surface)
                    (when (and (or (on ?b ?s) (obstructs ?b ?s))
                               (forall (?x - block)
-                                (or (= ?x ?b) (not (obstructs ?x ?s)))))
+                                (or (= ?x ?b) (and (not (obstructs ?x ?s)) (not (on ?x ?s))))))
                      (clear ?s)))))
 
   (:action move_hold

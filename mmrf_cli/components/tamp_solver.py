@@ -34,7 +34,7 @@ from mmrf_cli.core.panda import Q_LOWER, Q_UPPER
 from mmrf_cli.core.predicates import Fact
 from mmrf_cli.core.subtask import Grasp, PlanState, Subtask
 from mmrf_cli.errors import MmrfError, PddlError
-from mmrf_cli.logic import symbolic
+from mmrf_cli.logic import symbolic, transfers
 from mmrf_cli.logic.problem import make_problem
 from mmrf_cli.logic.subtask_logic import SymbolicReplay, regress_preconditions, subtasks_of
 from mmrf_cli.motion.motion_planner import MotionPlanner
@@ -201,8 +201,12 @@ class TampSolver:
                     frozenset(solver_facts),
                 )
                 problem_init = problem.init
-                found = symbolic.solve(
-                    self.domain_text, problem.to_pddl(), search=self.search, timeout=max(left, 0.5)
+                found = transfers.search(
+                    self.domain,
+                    self.domain_text,
+                    problem,
+                    search=self.search,
+                    timeout=max(left, 0.5),
                 )
                 search_time += found.time
                 searches += 1

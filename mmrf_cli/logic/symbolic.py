@@ -1,17 +1,23 @@
-"""Symbolic planning with Fast Downward, through the driver the ``up-fast-downward`` wheel carries.
+"""Symbolic planning with Fast Downward, from the ``up-fast-downward`` wheel.
 
-Each search runs the driver as a subprocess in a temporary folder of its own (it writes
-``output.sas`` and ``sas_plan`` into its working directory), under a wall-clock timeout. Search
+Each search runs in a temporary folder of its own (Fast Downward writes ``output.sas`` and
+``sas_plan`` into its working directory), under a wall-clock timeout. A configuration given by
+search options is translated in this process by the wheel's own translator (one Python start
+less, 0.1 s on this machine), and its search binary then runs as a subprocess. An alias
+(``lama-first``) goes through the wheel's driver, which knows what the alias means. Search
 configurations are registered by name in :data:`SEARCHES`.
 """
 
 from __future__ import annotations
 
 import contextlib
+import importlib
 import importlib.util
+import io
 import subprocess
 import sys
 import tempfile
+import threading
 import time
 from dataclasses import dataclass
 from enum import Enum
@@ -105,6 +111,7 @@ def solve(
     *,
     search: str = DEFAULT_SEARCH,
     timeout: float = 20.0,
+    options: tuple[str, ...] | None = None,
 ) -> SearchResult:
     """Searches a plan for a PDDL problem.
 
@@ -113,6 +120,8 @@ def solve(
         problem: PDDL problem text.
         search: a key of :data:`SEARCHES`.
         timeout: wall-clock limit of the whole call [s].
+        options: Fast Downward options to run instead of ``SEARCHES[search]`` (the result
+            still names ``search``), e.g. a search that suits a compiled task.
 
     Returns:
         The result; a missing plan is a status, not an exception.
@@ -125,10 +134,13 @@ def solve(
         raise UnknownNameError("search configuration", search, SEARCHES)
     if not timeout > 0:
         raise MmrfError(f"timeout must be > 0 s, got {timeout!r}")
-    return _solve(fast_downward_driver(), domain, problem, search, timeout)
+    config = SEARCHES[search] if options is None else tuple(options)
+    return _solve(fast_downward_driver(), domain, problem, search, config, timeout)
 
 
-def _solve(driver: Path, domain: str, problem: str, search: str, timeout: float) -> SearchResult:
+def _solve(
+    driver: Path, domain: str, problem: str, search: str, config: tuple[str, ...], timeout: float
+) -> SearchResult:
     start = time.perf_counter()
 
     def done(status: SearchStatus, **kw: object) -> SearchResult:
@@ -138,16 +150,25 @@ def _solve(driver: Path, domain: str, problem: str, search: str, timeout: float)
         folder = Path(tmp)
         (folder / "domain.pddl").write_text(domain)
         (folder / "problem.pddl").write_text(problem)
-        # The alias must come before the files; search options after them.
-        config = list(SEARCHES[search])
-        if config[0] == "--alias":
+        if config[0] == "--alias":  # the alias must come before the files
             cmd = [sys.executable, str(driver), *config, "domain.pddl", "problem.pddl"]
         else:
-            cmd = [sys.executable, str(driver), "domain.pddl", "problem.pddl", *config]
+            failure = _translate(driver, folder)
+            if failure:
+                return done(SearchStatus.ERROR, reason=f"Fast Downward's translator: {failure}")
+            search_binary = driver.parent / "builds" / "release" / "bin" / "downward"
+            cmd = [str(search_binary), *config, "--internal-plan-file", "sas_plan"]
         try:
-            proc = subprocess.run(
-                cmd, cwd=folder, capture_output=True, text=True, timeout=timeout, check=False
-            )
+            with (folder / "output.sas").open() if cmd[0] != sys.executable else _no_input() as sas:
+                proc = subprocess.run(
+                    cmd,
+                    cwd=folder,
+                    stdin=sas,
+                    capture_output=True,
+                    text=True,
+                    timeout=max(timeout - (time.perf_counter() - start), 0.05),
+                    check=False,
+                )
         except subprocess.TimeoutExpired:
             return done(SearchStatus.TIMEOUT, reason=f"no plan within {timeout:g} s")
         code = proc.returncode
@@ -162,6 +183,35 @@ def _solve(driver: Path, domain: str, problem: str, search: str, timeout: float)
             return done(SearchStatus.ERROR, reason="Fast Downward ran out of memory")
         tail = "\n".join((proc.stdout + proc.stderr).strip().splitlines()[-5:])
         return done(SearchStatus.ERROR, reason=f"Fast Downward exit code {code}: {tail}")
+
+
+#: The translator keeps its options in a module global: one translation at a time.
+_TRANSLATING = threading.Lock()
+
+
+@contextlib.contextmanager
+def _no_input() -> object:
+    yield subprocess.DEVNULL
+
+
+def _translate(driver: Path, folder: Path) -> str:
+    """Translates ``folder``'s domain.pddl and problem.pddl into its output.sas with the
+    wheel's translator, in this process; "" when done, else what went wrong."""
+    bin_dir = str(driver.parent / "builds" / "release" / "bin")
+    if bin_dir not in sys.path:
+        sys.path.append(bin_dir)
+    files = [str(folder / "domain.pddl"), str(folder / "problem.pddl")]
+    with _TRANSLATING, contextlib.redirect_stdout(io.StringIO()) as out:
+        try:
+            options = importlib.import_module("fast_downward.translate.options")
+            main = importlib.import_module("fast_downward.translate.main")
+            options.set_options([*files, "--sas-file", str(folder / "output.sas")])
+            main.main()
+        except SystemExit as e:  # the translator's own exit codes
+            return f"exit code {e.code}: {out.getvalue().strip()[-300:]}"
+        except Exception as e:  # a translator crash is reported, not raised
+            return f"{type(e).__name__}: {e}"
+    return ""
 
 
 def parse_plan(text: str) -> tuple[tuple[GroundAction, ...], float]:

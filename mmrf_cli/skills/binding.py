@@ -30,7 +30,8 @@ from mmrf_cli.skills.work import Work
 if TYPE_CHECKING:
     from mmrf_cli.scenario import Scenario
 
-#: Subtask plannings of one chain at most before it is given up.
+#: Subtask plannings of one chain at most before it is given up, beyond one per subtask (a
+#: chain of 64 subtasks gets 124).
 MAX_BINDINGS = 60
 #: A block reaches this far over another's edge at least to stand on it [m].
 STANDS_OVER = 0.002
@@ -158,7 +159,7 @@ class Binder:
             if time.perf_counter() > deadline:
                 return BindFailure(i, "out of time while binding")
             bindings += 1
-            if bindings > MAX_BINDINGS:
+            if bindings > MAX_BINDINGS + len(chain):
                 return BindFailure(i, "no params found that make it feasible")
             st, state, prior = chain[i], states[i], priors[i]
             gkey, pkey = groups[i]

@@ -55,6 +55,9 @@ WRIST_BOTTOM = 0.13
 HAND_CLEARANCE = 0.015
 #: Corners of the polygon standing in for a cylinder's circular footprint (circumscribed).
 _CIRCLE_CORNERS = 12
+#: Gap between neighbouring cells of a region's lattice [m]: the open fingers releasing a 5 cm
+#: block reach up to 4.5 cm past its sides (their collision boxes).
+PACK_GAP = 0.05
 #: Table placements stay within this distance band from the robot base [m].
 TABLE_REACH = (0.35, 0.65)
 TABLE = "table"
@@ -196,6 +199,15 @@ def _candidates(
         return
     z = size / 2 + PLACE_GAP
     drawn: list[Placement] = []
+    if surface != TABLE:
+        # The cells of a lattice first: packed so, a region takes as many blocks as fit with
+        # a finger's room between them, which random points do not find once it fills up.
+        cells = [
+            Placement(surface, (x, y, z), (0.0, 0.0, 0.0, 1.0))
+            for x, y in _lattice(scenario.region(surface).size, size)
+        ]
+        fitting = [c for c in cells if _fits(scenario, block, c, poses, obstacles)]
+        yield from sorted(fitting, key=lambda c: -_clearance(scenario, c, poses, others))
     for i in range(tries):
         if surface == TABLE:
             x, y = _table_point(scenario, size, rng)
@@ -215,6 +227,16 @@ def _candidates(
             drawn.append(candidate)
     # Roomiest first: far from the other blocks, so fingers and later blocks find space.
     yield from sorted(drawn, key=lambda c: -_clearance(scenario, c, poses, others))
+
+
+def _lattice(region: tuple[float, float], size: float) -> list[tuple[float, float]]:
+    """Centres (x, y) [m] of a lattice in a region's frame: cells of ``size`` with
+    :data:`PACK_GAP` between them, as many as the region holds, centred in it."""
+    axes = []
+    for side in region:
+        k = int((side - size) // (size + PACK_GAP)) + 1 if side >= size else 0
+        axes.append((np.arange(k) - (k - 1) / 2) * (size + PACK_GAP))
+    return [(float(x), float(y)) for x in axes[0] for y in axes[1]]
 
 
 def _clearance(

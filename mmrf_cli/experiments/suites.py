@@ -1,5 +1,5 @@
 """The scenario files a campaign runs: the paper's conditions, the obstacle scenarios, named
-suites of them (:data:`SUITES`: ``paper``, ``obstacles``, ``all``) and globs
+suites of them (:data:`SUITES`: ``paper``, ``obstacles``, ``all``, ``scale``) and globs
 (:func:`campaign_scenarios`). Nothing here runs an episode, so ``mmrf compare --help`` reads the
 suites without the loop's imports.
 """
@@ -22,6 +22,11 @@ PAPER_CONDITIONS: tuple[str, ...] = tuple(
 SCENARIO_DIR: Path = Path(__file__).resolve().parents[2] / "scenarios"
 #: Interference levels, in the order of the table's columns.
 LEVELS: tuple[str, ...] = ("none", "slight", "middle", "heavy")
+#: The scale scenarios (issue: towers and rearrangements beyond the paper's 4 and 5 blocks).
+SCALE_CONDITIONS: tuple[str, ...] = tuple(
+    f"scale/{name}"
+    for name in ("tower_8", "tower_10", "tower_12", "rearrange_8", "rearrange_12", "rearrange_16")
+)
 #: The obstacle scenarios: a wall in each domain at every level, and the crossing ones.
 OBSTACLE_CONDITIONS: tuple[str, ...] = (
     *(f"{domain}_wall_{level}" for domain in ("stack", "rearrange") for level in LEVELS),
@@ -79,6 +84,12 @@ SUITES: dict[str, Suite] = {
             "the paper's six conditions and the obstacle scenarios",
             PAPER_CONDITIONS + OBSTACLE_CONDITIONS,
             ("*_wall_*.yaml", "cross_*.yaml"),
+        ),
+        Suite(
+            "scale",
+            "towers of 8-12 and rearranging 8-16 blocks: scale/*.yaml",
+            SCALE_CONDITIONS,
+            ("scale/*.yaml",),
         ),
     )
 }

@@ -18,9 +18,9 @@ blocks:
   b6: {size: 0.05, color: cyan, position: [0.450, 0.055], mass: 0.1}
   b7: {size: 0.05, color: magenta, position: [0.450, 0.165], mass: 0.1}
   b8: {size: 0.05, color: white, position: [0.560, -0.165], mass: 0.1}
-  b9: {size: 0.05, color: black, position: [0.560, -0.055], mass: 0.1}
-  b10: {size: 0.05, color: gray, position: [0.560, 0.055], mass: 0.1}
-  b11: {size: 0.05, color: brown, position: [0.560, 0.165], mass: 0.1}
+  b9: {size: 0.05, color: red, position: [0.560, -0.055], mass: 0.1}
+  b10: {size: 0.05, color: green, position: [0.560, 0.055], mass: 0.1}
+  b11: {size: 0.05, color: blue, position: [0.560, 0.165], mass: 0.1}
 regions:
   left:  {center: [0.38,  0.37], size: [0.26, 0.26]}
   right: {center: [0.38, -0.37], size: [0.26, 0.26]}

@@ -18,13 +18,13 @@ blocks:
   b6: {size: 0.05, color: cyan, position: [0.450, 0.055], mass: 0.1}
   b7: {size: 0.05, color: magenta, position: [0.450, 0.165], mass: 0.1}
   b8: {size: 0.05, color: white, position: [0.560, -0.165], mass: 0.1}
-  b9: {size: 0.05, color: black, position: [0.560, -0.055], mass: 0.1}
-  b10: {size: 0.05, color: gray, position: [0.560, 0.055], mass: 0.1}
-  b11: {size: 0.05, color: brown, position: [0.560, 0.165], mass: 0.1}
-  b12: {size: 0.05, color: pink, position: [0.670, -0.165], mass: 0.1}
-  b13: {size: 0.05, color: red, position: [0.670, -0.055], mass: 0.1}
-  b14: {size: 0.05, color: green, position: [0.670, 0.055], mass: 0.1}
-  b15: {size: 0.05, color: blue, position: [0.670, 0.165], mass: 0.1}
+  b9: {size: 0.05, color: red, position: [0.560, -0.055], mass: 0.1}
+  b10: {size: 0.05, color: green, position: [0.560, 0.055], mass: 0.1}
+  b11: {size: 0.05, color: blue, position: [0.560, 0.165], mass: 0.1}
+  b12: {size: 0.05, color: yellow, position: [0.670, -0.165], mass: 0.1}
+  b13: {size: 0.05, color: purple, position: [0.670, -0.055], mass: 0.1}
+  b14: {size: 0.05, color: orange, position: [0.670, 0.055], mass: 0.1}
+  b15: {size: 0.05, color: cyan, position: [0.670, 0.165], mass: 0.1}
 regions:
   left:  {center: [0.38,  0.37], size: [0.26, 0.26]}
   right: {center: [0.38, -0.37], size: [0.26, 0.26]}

@@ -18,7 +18,7 @@ blocks:
   b6: {size: 0.05, color: cyan, position: [0.460, -0.160], mass: 0.1}
   b7: {size: 0.05, color: magenta, position: [0.570, -0.160], mass: 0.1}
   b8: {size: 0.05, color: white, position: [0.680, -0.160], mass: 0.1}
-  b9: {size: 0.05, color: black, position: [0.350, -0.050], mass: 0.1}
+  b9: {size: 0.05, color: red, position: [0.350, -0.050], mass: 0.1}
 goal:
   - on b1 b0
   - on b2 b1

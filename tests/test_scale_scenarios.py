@@ -46,4 +46,9 @@ def test_mmrf_reaches_the_goal_through_the_interference(name):
     scenario = load_scenario(SCALE / f"{name}.yaml")
     result = Episode(scenario, seed=0, clock=ThinkingClock(Clock.MODEL)).run()
     assert result.success, result.failure_reason
-    assert result.subtasks_executed > SHORTEST[name]  # the interference cost extra moves
+    if name.startswith("tower"):
+        # the top taken off goes back on (4 subtasks), and the gripper, which was above the
+        # next block when it went, moves there again
+        assert result.subtasks_executed == SHORTEST[name] + 5
+    else:  # b15, put onto b0, is moved off it first
+        assert result.executed.index("pick b15") < result.executed.index("pick b0")

@@ -77,7 +77,7 @@ def replays(problem, plan) -> bool:
     return bool(replay(DOMAIN, model, steps))
 
 
-@pytest.mark.parametrize("seed", range(60))
+@pytest.mark.parametrize("seed", range(100))
 def test_transfer_plans_are_shortest_and_valid_in_the_blocks_domain(seed):
     """Against the plain optimal search (A* with h_max on the blocks domain itself) on random
     states of 3-4 blocks: the same plan length, and the expanded plan replays to the goal."""

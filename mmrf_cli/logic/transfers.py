@@ -14,14 +14,17 @@ Why a shortest transfer plan is a shortest subtask plan:
   a block without putting it down at a target it moved to. So its subtasks pair up into the two
   halves. A half may start part-way only where the gripper is above the block or the target
   already; the cheaper ``*_at`` actions stand for those starts.
-- A block is put onto another block only where the goal wants it there (the static
-  ``goal-on``). The table takes any block at the same cost and never stands in anyone's way, so
-  a shortest plan needs no other stacking. Leaving those actions out keeps the task small: 16
-  blocks ground to a few hundred actions instead of thousands.
+- A block is put onto another block or into a region only where the goal wants it there (the
+  static ``goal-on`` and ``goal-in``), or where the gripper holding it is above already. The
+  table takes any block at the same cost and never stands in anyone's way, so a shortest plan
+  needs nothing else, and a block set aside goes to the table, not into a region the goal
+  needs room in. Leaving the other actions out keeps the task small: 16 blocks ground to a
+  few hundred actions instead of thousands.
 - ``obstructs x s`` (a sampler found x in the way of s) becomes ``pending x s``. Taking x up
   deletes it, and a zero-cost ``unblock`` action, one per obstructed surface, makes that surface
   ``free`` once none of its obstructors is pending. This is the blocks domain's "clear once
-  nothing else obstructs it", written without conditions.
+  nothing else obstructs it", written without conditions. A block put down somewhere is free
+  again, as a place makes it clear in the blocks domain.
 
 :func:`expand` turns a transfer plan back into the domain's own actions. :func:`search` replays
 the result in the blocks domain (:mod:`mmrf_cli.pddl.plan`), independently of this
@@ -64,16 +67,24 @@ _SOURCES = {
     # On nothing the State Evaluator names (leaning on another block, say): still picked.
     "loose": ("", "(loose ?b)", "(not (loose ?b))"),
 }
-# Where a held block is put down: (parameters, precondition, effect, the place action).
+# Where a held block is put down: (parameters, where the goal wants it, precondition, effect,
+# the place action).
 _TARGETS = {
     "block": (
         "?to - block",
-        "(goal-on ?b ?to) (clear ?to) (free ?to)",
+        "(goal-on ?b ?to)",
+        "(clear ?to) (free ?to)",
         "(on ?b ?to) (not (clear ?to))",
         "place",
     ),
-    "region": ("?to - region", "(free ?to)", "(in ?b ?to) (on-table ?b)", "place_in"),
-    "table": ("", "", "(on-table ?b)", "place_on_table"),
+    "region": (
+        "?to - region",
+        "(goal-in ?b ?to)",
+        "(free ?to)",
+        "(in ?b ?to) (on-table ?b)",
+        "place_in",
+    ),
+    "table": ("", "", "", "(on-table ?b)", "place_on_table"),
 }
 #: Fast Downward options per search name for a transfer task: with no conditional effects, the
 #: shortest plans come from A* with LM-cut instead of h_max.
@@ -160,7 +171,7 @@ def expand(plan: Sequence[GroundAction]) -> tuple[GroundAction, ...]:
     Raises:
         ValueError: an action that is not one of :func:`compile_task`'s.
     """
-    places = {target: spec[3] for target, spec in _TARGETS.items()}
+    places = {target: spec[4] for target, spec in _TARGETS.items()}
     out: list[GroundAction] = []
     for action in plan:
         half, _, rest = action.name.partition("_")
@@ -196,15 +207,18 @@ def _domain(problem: SymbolicProblem, obstructors: dict[str, list[str]]) -> str:
                 " (forall (?o - surface) (not (gripper-on ?o)))"
                 f" (increase (total-cost) {cost})))"
             )
-    for target, (params, pre, eff, _) in _TARGETS.items():
-        # putdown_*_at: the gripper is above the target already (no move_hold).
+    for target, (params, wanted, pre, eff, _) in _TARGETS.items():
+        # putdown_*_at: the gripper is above the target already (no move_hold). Only a start
+        # can be so, and there, putting the block down where it is may beat the table.
         above = "(gripper-on ?to)" if params else "(gripper-on table)"
-        for suffix, extra, cost in (("", "", 2), ("_at", above, 1)):
+        for suffix, extra, cost in (("", wanted, 2), ("_at", above, 1)):
             actions.append(
                 f"  (:action putdown_{target}{suffix}\n"
                 f"    :parameters ({' '.join(p for p in ('?b - block', params) if p)})\n"
                 f"    :precondition (and (holding ?b) {pre} {extra})\n"
-                f"    :effect (and {eff} (clear ?b) (not (holding ?b)) (hand-empty)"
+                # Put down elsewhere, the block has left what was in its way.
+                f"    :effect (and {eff} (clear ?b) (free ?b) (not (holding ?b)) (hand-empty)"
+                " (forall (?x - block) (not (pending ?x ?b)))"
                 " (forall (?o - surface) (not (gripper-on ?o)))"
                 f" (increase (total-cost) {cost})))"
             )
@@ -225,6 +239,7 @@ def _domain(problem: SymbolicProblem, obstructors: dict[str, list[str]]) -> str:
         "  (:predicates (holding ?b - block) (hand-empty) (gripper-on ?s - surface)\n"
         "    (on ?b - block ?s - block) (in ?b - block ?r - region) (on-table ?b - block)\n"
         "    (clear ?s - surface) (free ?s - surface) (goal-on ?b - block ?s - block)\n"
+        "    (goal-in ?b - block ?r - region)\n"
         "    (pending ?x - block ?s - surface) (loose ?b - block))\n"
         "  (:functions (total-cost) - number)\n" + "\n".join(actions) + ")\n"
     )
@@ -251,6 +266,7 @@ def _problem(problem: SymbolicProblem, obstructors: dict[str, list[str]]) -> str
     }
     facts |= {Fact("pending", (x, s)) for s, xs in obstructors.items() for x in xs}
     facts |= {Fact("goal-on", f.args) for f in problem.goal if f.predicate == "on"}
+    facts |= {Fact("goal-in", f.args) for f in problem.goal if f.predicate == "in"}
     resting = held | {f.args[0] for f in logic if f.predicate in ("on", "on-table")}
     facts |= {Fact("loose", (b,)) for b in problem.blocks if b not in resting}
 

@@ -38,6 +38,10 @@ from mmrf_cli.sim.robot_commands import RobotCommands
 from mmrf_cli.sim.scene import SceneBodies, add_box, build_scene, parking_spot, start_poses
 
 TIME_STEP = 1.0 / 240.0  # [s]
+#: Constraint solver iterations per step. With pybullet's default of 50, a tower of 12 5 cm
+#: blocks standing untouched topples within 10 s; with 100 it stands (3 mm in 20 s), and small
+#: scenes cost the same, as the solver stops at its residual threshold first.
+SOLVER_ITERATIONS = 100
 _SERIALS = itertools.count(1)
 GRAVITY = -9.81  # [m/s^2]
 #: Thickness of the "hand" box that blocks a grasp [m].
@@ -69,7 +73,10 @@ class World(ClientOwner, RobotCommands):
         p, cid = self._p, self._open_client()
         p.setGravity(0, 0, GRAVITY, physicsClientId=cid)
         p.setPhysicsEngineParameter(
-            fixedTimeStep=time_step, deterministicOverlappingPairs=1, physicsClientId=cid
+            fixedTimeStep=time_step,
+            numSolverIterations=SOLVER_ITERATIONS,
+            deterministicOverlappingPairs=1,
+            physicsClientId=cid,
         )
         self.bodies: SceneBodies = build_scene(cid, scenario, self.start_poses, planning=False)
         size = max((b.size for b in scenario.blocks), default=0.05)

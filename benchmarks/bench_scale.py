@@ -2,8 +2,9 @@
 
 Run: python benchmarks/bench_scale.py [--seeds N] [--towers 3,4,...] [--rearranges 4,...]
 
-Per size: the median over the seeds of the initial plan's time (``plan_scenario``: symbolic
-search, binding, motions, plan check), its symbolic search time, and its length against the
+Per size: the median over the seeds of the initial plan's time (the TAMP Solver's solve, as
+``mmrf plan`` reports it: symbolic search, binding, motions, plan check; not the world's
+set-up), its symbolic search time, and its length against the
 shortest. The shortest is known: every block but the tower's base, or every block of a
 rearrangement, starts off its goal and needs one move of 4 subtasks (move_free, pick, move_hold,
 place), and these layouts let each block go straight to its goal, so 4 (N - 1) and 4 N are
@@ -18,7 +19,6 @@ from __future__ import annotations
 
 import argparse
 import statistics
-import time
 from pathlib import Path
 
 import numpy as np
@@ -38,10 +38,8 @@ def measure(scenario, seeds) -> tuple[float, float, int, int]:
     """(median plan time, median search time, plan length of seed 0, solved seeds)."""
     times, searches, length, solved = [], [], -1, 0
     for seed in seeds:
-        t0 = time.perf_counter()
-        planned = plan_scenario(scenario, seed=seed)
-        times.append(time.perf_counter() - t0)
-        result = planned.result
+        result = plan_scenario(scenario, seed=seed).result  # timed inside: the solve only
+        times.append(result.time)
         searches.append(result.search_time)
         solved += bool(result)
         if seed == seeds[0]:

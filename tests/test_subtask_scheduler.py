@@ -259,6 +259,24 @@ def test_the_loops_scheduler_repairs_algorithm_1_where_deletes_break_its_plan(wh
     assert repaired  # the paper's add-only plan does break on these tasks at the start
 
 
+@pytest.mark.parametrize("which", ["stack", "rearrange"])
+def test_following_a_searched_plan_gives_its_rest_without_searching_again(which, request):
+    """One scheduler along the plan, state after state, answers as a fresh scheduler does at
+    each state; once a search made the plan, its rest comes without a node expanded."""
+    task: Task = request.getfixturevalue(which)
+    nominal = regressed(task)
+    along = SubtaskScheduler("paper-repaired", domain=DOMAIN)
+    searched = followed = 0
+    for k in range(len(nominal) + 1):
+        logic = task.after(k)
+        got = along.refine(logic, task.goal, nominal)
+        fresh = SubtaskScheduler("paper-repaired", domain=DOMAIN).refine(logic, task.goal, nominal)
+        assert names(got.plan or ()) == names(fresh.plan or ()), k
+        searched += bool(fresh.nodes)
+        followed += bool(fresh.nodes and not got.nodes)
+    assert searched and followed
+
+
 # -- what the TAMP Solver's geometry found in the way ----------------------------------------
 
 MOVE_B_FIRST = [

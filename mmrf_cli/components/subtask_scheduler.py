@@ -44,6 +44,7 @@ from mmrf_cli.core.predicates import (
 from mmrf_cli.core.subtask import Subtask
 from mmrf_cli.errors import MmrfError, UnknownNameError
 from mmrf_cli.logic.algorithm1 import algorithm1
+from mmrf_cli.logic.schedule_memo import SearchMemo
 from mmrf_cli.logic.schedule_search import DeleteSearch, Schedule
 from mmrf_cli.skills.plan_check import check_plan
 
@@ -231,7 +232,7 @@ def refine_optimal(
 
 
 def _run_optimal(task: Task) -> Schedule:
-    current, goal, nominal, domain, options = task
+    current, goal, nominal, domain, _ = task
     if domain is None:
         raise MmrfError("the optimal scheduler needs the PDDL domain (domain=parse(text).domain)")
     paper, cumu = algorithm1(current, goal, nominal)
@@ -241,7 +242,7 @@ def _run_optimal(task: Task) -> Schedule:
     if paper is None and search.relaxation_is_sound:
         # Algorithm 1 fails only when the add-only closure misses the goal; deletes reach less.
         return Schedule(None, goal - cumu, _unreached(goal - cumu))
-    return search.shortest(paper, options["max_nodes"])
+    return _shortest(task, search, paper)
 
 
 def _delete_search(task: Task) -> DeleteSearch:
@@ -250,6 +251,14 @@ def _delete_search(task: Task) -> DeleteSearch:
     return DeleteSearch(
         task.domain, task.current, task.goal, task.nominal, full, obstructs or frozenset()
     )
+
+
+def _shortest(task: Task, search: DeleteSearch, paper: tuple[Subtask, ...] | None) -> Schedule:
+    memo: SearchMemo | None = task.options.get("memo")
+    if memo is None or task.domain is None:
+        return search.shortest(paper, task.options["max_nodes"])
+    key = (task.goal, task.nominal, task.options.get("obstructs"))
+    return memo.shortest(search, paper, task.options["max_nodes"], key, task.current, task.domain)
 
 
 # -- Algorithm 1, repaired where deletes break it (the loop's) --------------------------------
@@ -271,7 +280,7 @@ def _run_repaired(task: Task) -> Schedule:
         return paper
     # Algorithm 1's add-only look-ahead can order subtasks that do not follow one another once
     # deletes count; the Subtask Planner would then verify a chain that cannot happen.
-    valid = search.shortest(paper.plan, task.options["max_nodes"])
+    valid = _shortest(task, search, paper.plan)
     if not valid.plan:
         return paper
     repaired = [st.ref for st in valid.plan] != [st.ref for st in paper.plan]
@@ -325,6 +334,7 @@ class SubtaskScheduler:
         self._spec = spec
         self._options = _options(max_nodes, full_preconditions)
         self._last: tuple[tuple[object, ...], Schedule] | None = None
+        self._memo = SearchMemo()
 
     def refine(
         self,
@@ -358,7 +368,7 @@ class SubtaskScheduler:
         if self._last is not None and self._last[0] == checked:
             s = self._last[1]
         else:
-            options = {**self._options, "obstructs": checked[3]}
+            options = {**self._options, "obstructs": checked[3], "memo": self._memo}
             s = self._spec.run(Task(*checked[:3], self.domain, options))
             self._last = (checked, s)
         if s.plan is None:

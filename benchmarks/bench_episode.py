@@ -1,11 +1,12 @@
 """Whole MMRF episodes: simulated seconds per wall second for each scenario of a suite.
 
 Run: python benchmarks/bench_episode.py [--seeds N] [--workers W] [--suite paper|obstacles|all]
-[--fresh]
+[--fresh] [--target X]
 
-Target: >= 10x real time. Without --suite: the paper's domains at the four levels. With
---fresh every episode runs in a new process, as ``mmrf run`` does (its lazy imports and first
-calls inside the episode's wall time); without it, one process runs them all.
+Target: >= 10x real time (the scale suite's is 5x: --target 5). Without --suite: the paper's
+domains at the four levels. With --fresh every episode runs in a new process, as ``mmrf run``
+does (its lazy imports and first calls inside the episode's wall time); without it, one
+process runs them all.
 """
 
 from __future__ import annotations
@@ -39,6 +40,7 @@ def main() -> None:
     parser.add_argument("--workers", type=int, default=0)
     parser.add_argument("--suite", choices=sorted(SUITES), default=None)
     parser.add_argument("--fresh", action="store_true", help="each episode in a new process")
+    parser.add_argument("--target", type=float, default=10.0, help="real-time factor to flag")
     args = parser.parse_args()
     files = (
         SUITES[args.suite].files()
@@ -65,7 +67,7 @@ def main() -> None:
         replans = float(np.median([r.tamp_replans for r in runs]))
         print(
             f"{name:<20}{len(ok):>5}/{len(runs)}{sim:>8.1f}{wall:>8.2f}{factor:>8.1f}{replans:>8.0f}"
-            + ("" if factor >= 10 else "  (below 10x)")
+            + ("" if factor >= args.target else f"  (below {args.target:g}x)")
         )
 
 

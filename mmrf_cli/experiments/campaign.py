@@ -243,6 +243,11 @@ def run_campaign(
             # A worker killed from outside (out of memory, a signal) takes its episode along.
             error = f"a worker process died ({e}); the finished episodes are kept"
     everything = {**done, **fresh}
+    if interrupted:
+        # An interrupt between a record's write and its entry here would leave the count one
+        # short of the file: what the file holds is the count.
+        stored, _ = load_records(episodes)
+        everything.update((record_key(r), r) for r in stored if not r.get("crashed"))
     records = [everything[job.key] for job in todo if job.key in everything]
     return CampaignRun(
         records,

@@ -135,7 +135,8 @@ def placements(
     """Relative placements of ``block`` onto ``surface``, collision-free in the current scene.
 
     On a block: centred on it, aligned with it first, then turned by random yaws. In a region:
-    its centre first, then uniform points whose footprint lies wholly inside. On the table:
+    the cells of a lattice that fit, roomiest first; then its centre (unless a cell was it)
+    and uniform points whose footprint lies wholly inside, roomiest first. On the table:
     uniform points within reach, outside every region. Candidates whose footprint comes within
     :data:`NEIGHBOUR_CLEARANCE` of another block at the same height, or within
     :data:`OBSTACLE_CLEARANCE` of an obstacle at its height, are skipped.
@@ -199,6 +200,7 @@ def _candidates(
         return
     z = size / 2 + PLACE_GAP
     drawn: list[Placement] = []
+    cells: list[Placement] = []
     if surface != TABLE:
         # The cells of a lattice first: packed so, a region takes as many blocks as fit with
         # a finger's room between them, which random points do not find once it fills up.
@@ -223,7 +225,7 @@ def _candidates(
             else:
                 rel = (float(rng.uniform(-hx, hx)), float(rng.uniform(-hy, hy)), z)
         candidate = Placement(surface, rel, (0.0, 0.0, 0.0, 1.0))
-        if _fits(scenario, block, candidate, poses, obstacles):
+        if candidate not in cells and _fits(scenario, block, candidate, poses, obstacles):
             drawn.append(candidate)
     # Roomiest first: far from the other blocks, so fingers and later blocks find space.
     yield from sorted(drawn, key=lambda c: -_clearance(scenario, c, poses, others))

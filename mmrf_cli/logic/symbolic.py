@@ -23,7 +23,7 @@ from dataclasses import dataclass
 from enum import Enum
 from functools import lru_cache
 from pathlib import Path
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 from mmrf_cli.errors import MmrfError, UnknownNameError
 
@@ -150,16 +150,17 @@ def _solve(
         folder = Path(tmp)
         (folder / "domain.pddl").write_text(domain)
         (folder / "problem.pddl").write_text(problem)
+        stdin: contextlib.AbstractContextManager[Any] = contextlib.nullcontext(subprocess.DEVNULL)
         if config[0] == "--alias":  # the alias must come before the files
             cmd = [sys.executable, str(driver), *config, "domain.pddl", "problem.pddl"]
         else:
             failure = _translate(driver, folder)
             if failure:
                 return done(SearchStatus.ERROR, reason=f"Fast Downward's translator: {failure}")
-            search_binary = driver.parent / "builds" / "release" / "bin" / "downward"
-            cmd = [str(search_binary), *config, "--internal-plan-file", "sas_plan"]
+            cmd = [str(_bin_dir(driver) / "downward"), *config, "--internal-plan-file", "sas_plan"]
+            stdin = (folder / "output.sas").open()
         try:
-            with (folder / "output.sas").open() if cmd[0] != sys.executable else _no_input() as sas:
+            with stdin as sas:
                 proc = subprocess.run(
                     cmd,
                     cwd=folder,
@@ -189,15 +190,15 @@ def _solve(
 _TRANSLATING = threading.Lock()
 
 
-@contextlib.contextmanager
-def _no_input() -> object:
-    yield subprocess.DEVNULL
+def _bin_dir(driver: Path) -> Path:
+    """The wheel's build folder: the search binary and the translator's package."""
+    return driver.parent / "builds" / "release" / "bin"
 
 
 def _translate(driver: Path, folder: Path) -> str:
     """Translates ``folder``'s domain.pddl and problem.pddl into its output.sas with the
     wheel's translator, in this process; "" when done, else what went wrong."""
-    bin_dir = str(driver.parent / "builds" / "release" / "bin")
+    bin_dir = str(_bin_dir(driver))
     if bin_dir not in sys.path:
         sys.path.append(bin_dir)
     files = [str(folder / "domain.pddl"), str(folder / "problem.pddl")]

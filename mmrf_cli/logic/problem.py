@@ -150,6 +150,16 @@ class SymbolicProblem:
         """The problem as PDDL text, facts sorted so equal problems give equal text."""
         return self._text
 
+    @property
+    def declarations(self) -> str:
+        """The blocks and regions, typed, as PDDL declares them (``a b - block r - region``)."""
+        objects = []
+        if self.blocks:
+            objects.append(" ".join((*self.blocks, "-", BLOCK_TYPE)))
+        if self.regions:
+            objects.append(" ".join((*self.regions, "-", REGION_TYPE)))
+        return " ".join(objects)
+
     @cached_property
     def _text(self) -> str:
         rename = dict(self.spelling)
@@ -157,15 +167,10 @@ class SymbolicProblem:
         def atom(f: Fact) -> str:
             return "(" + " ".join((rename.get(f.predicate, f.predicate), *f.args)) + ")"
 
-        objects = []
-        if self.blocks:
-            objects.append(" ".join((*self.blocks, "-", BLOCK_TYPE)))
-        if self.regions:
-            objects.append(" ".join((*self.regions, "-", REGION_TYPE)))
         init = sorted(self.init, key=lambda f: (f.predicate, f.args))
         return (
             f"(define (problem {self.name}) (:domain {self.domain})\n"
-            f"  (:objects {' '.join(objects)})\n"
+            f"  (:objects {self.declarations})\n"
             f"  (:init {' '.join(atom(f) for f in init)})\n"
             f"  (:goal (and {' '.join(atom(f) for f in self.goal)})))\n"
         )

@@ -41,6 +41,8 @@ from typing import TYPE_CHECKING, NamedTuple
 from mmrf_cli.core.predicates import Fact
 from mmrf_cli.logic import symbolic
 from mmrf_cli.logic.symbolic import GroundAction, SearchResult, SearchStatus
+from mmrf_cli.pddl.parser import parse
+from mmrf_cli.pddl.plan import PlanStep, replay
 
 if TYPE_CHECKING:
     from mmrf_cli.logic.problem import SymbolicProblem
@@ -146,9 +148,6 @@ def search(
 
 def _replays(domain: Domain, problem: SymbolicProblem, plan: Sequence[GroundAction]) -> bool:
     """Whether ``plan`` reaches the goal of ``problem`` in ``domain`` (replayed as VAL does)."""
-    from mmrf_cli.pddl.parser import parse
-    from mmrf_cli.pddl.plan import PlanStep, replay
-
     model = parse(problem.to_pddl()).problem
     if model is None:
         return False
@@ -175,10 +174,10 @@ def expand(plan: Sequence[GroundAction]) -> tuple[GroundAction, ...]:
     out: list[GroundAction] = []
     for action in plan:
         half, _, rest = action.name.partition("_")
-        kind, _, at = rest.partition("_")
-        block = action.args[0] if action.args else ""
         if half == "unblock":
             continue
+        kind, _, at = rest.partition("_")
+        block = action.args[0]
         if half == "takeup" and kind in _SOURCES:
             if not at:
                 out.append(GroundAction("move_free", (block,)))
@@ -235,7 +234,7 @@ def _domain(problem: SymbolicProblem, obstructors: dict[str, list[str]]) -> str:
         "  (:requirements :strips :typing :negative-preconditions :action-costs)\n"
         "  (:types surface - object block region table - surface)\n"
         # The objects are the domain's constants, so that unblock actions can name them.
-        f"  (:constants {' '.join(_objects(problem))} table - table)\n"
+        f"  (:constants {problem.declarations} table - table)\n"
         "  (:predicates (holding ?b - block) (hand-empty) (gripper-on ?s - surface)\n"
         "    (on ?b - block ?s - block) (in ?b - block ?r - region) (on-table ?b - block)\n"
         "    (clear ?s - surface) (free ?s - surface) (goal-on ?b - block ?s - block)\n"
@@ -243,15 +242,6 @@ def _domain(problem: SymbolicProblem, obstructors: dict[str, list[str]]) -> str:
         "    (pending ?x - block ?s - surface) (loose ?b - block))\n"
         "  (:functions (total-cost) - number)\n" + "\n".join(actions) + ")\n"
     )
-
-
-def _objects(problem: SymbolicProblem) -> list[str]:
-    objects = []
-    if problem.blocks:
-        objects.append(" ".join((*problem.blocks, "- block")))
-    if problem.regions:
-        objects.append(" ".join((*problem.regions, "- region")))
-    return objects
 
 
 def _problem(problem: SymbolicProblem, obstructors: dict[str, list[str]]) -> str:

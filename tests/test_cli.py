@@ -32,6 +32,15 @@ def _mmrf(*args: str, cwd=REPO_ROOT) -> subprocess.CompletedProcess:
     )
 
 
+def _bad_input_line(run: subprocess.CompletedProcess) -> str:
+    """The one line a run refused for bad input printed: exit 2, nothing on stdout, no
+    traceback."""
+    assert run.returncode == 2, run.stdout + run.stderr
+    assert "Traceback" not in run.stderr and run.stdout == ""
+    (line,) = run.stderr.splitlines()
+    return line
+
+
 def test_the_help_lists_the_four_commands():
     result = CliRunner().invoke(main, ["--help"])
     assert result.exit_code == 0
@@ -57,10 +66,7 @@ def test_a_scenario_error_prints_its_findings_and_exits_2(tmp_path):
         "blocks:\n  red: {size: 0.05, color: red, position: [0.5, -0.2]}\n"
         "goal:\n  - on-table red\n"
     )
-    run = _mmrf("plan", scene)
-    assert run.returncode == 2, run.stdout + run.stderr
-    assert "Traceback" not in run.stderr and run.stdout == ""
-    (line,) = run.stderr.splitlines()
+    line = _bad_input_line(_mmrf("plan", scene))
     assert line.startswith(f"{scene}:2: domain: domain file not found: {missing}")
 
 
@@ -75,10 +81,7 @@ def test_a_scenario_error_prints_its_findings_and_exits_2(tmp_path):
     ],
 )
 def test_any_other_mmrf_error_prints_error_and_exits_2(args, message):
-    run = _mmrf(*args)
-    assert run.returncode == 2, run.stdout + run.stderr
-    assert "Traceback" not in run.stderr and run.stdout == ""
-    assert run.stderr.splitlines() == [message]
+    assert _bad_input_line(_mmrf(*args)) == message
 
 
 def test_a_json_file_that_cannot_be_written_exits_2_without_a_traceback(tmp_path):
@@ -122,8 +125,5 @@ def test_run_on_a_bad_obstacle_prints_its_finding_and_exits_2(tmp_path):
         "obstacles:\n  wall: {size: [0.04, 0.5, 0.3], position: [0.52, -0.2]}\n"
         "goal:\n  - on-table red\n"
     )
-    run = _mmrf("run", scene)
-    assert run.returncode == 2, run.stdout + run.stderr
-    assert "Traceback" not in run.stderr and run.stdout == ""
-    (line,) = run.stderr.splitlines()
+    line = _bad_input_line(_mmrf("run", scene))
     assert line.startswith(f"{scene}:5: obstacles.wall.position: wall overlaps block red (line 3)")

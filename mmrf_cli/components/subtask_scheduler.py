@@ -255,8 +255,9 @@ def _delete_search(task: Task) -> DeleteSearch:
 
 def _shortest(task: Task, search: DeleteSearch, paper: tuple[Subtask, ...] | None) -> Schedule:
     memo: SearchMemo | None = task.options.get("memo")
-    if memo is None or task.domain is None:
+    if memo is None:  # refine_optimal called on its own, without a SubtaskScheduler
         return search.shortest(paper, task.options["max_nodes"])
+    assert task.domain is not None  # both callers checked
     key = (task.goal, task.nominal, task.options.get("obstructs"))
     return memo.shortest(search, paper, task.options["max_nodes"], key, task.current, task.domain)
 

@@ -13,6 +13,7 @@ from typing import TYPE_CHECKING, NamedTuple
 
 from mmrf_cli.core.predicates import Fact
 from mmrf_cli.core.subtask import Subtask
+from mmrf_cli.logic.schedule_bound import RelaxedBound
 from mmrf_cli.logic.symbolic import GroundAction
 
 if TYPE_CHECKING:
@@ -69,9 +70,10 @@ class DeleteSearch:
     effects make of them. Of several nominal subtasks of one ground action the lowest unused
     one is taken, so a used set names each choice once. A node is dropped when another of the
     same state, with a subset of its used subtasks, took no more steps (every completion of the
-    one is open to the other). The heuristic, the larger of h_max and a goal count over the
-    unused subtasks' L_E (Algorithm 1's add-only relaxation), is admissible and consistent, so
-    the first goal node expanded ends a shortest plan; it also finds dead ends. It is sound only
+    one is open to the other). The heuristic, the larger of h_max and a count of landmark subtasks
+    over the unused subtasks' L_P and L_E (Algorithm 1's add-only relaxation), is admissible,
+    and a node reached in fewer steps is queued again, so the first goal node expanded ends a
+    shortest plan; h_max also finds dead ends. It is sound only
     when every State Evaluator fact an action adds is in its L_E, true of ``pddl/blocks.pddl``
     (its conditional effects add only ``clear``); a domain that adds such facts under ``when``
     or ``forall`` gets a blind search. Ties go to the deeper node, then to the node generated
@@ -128,9 +130,11 @@ class DeleteSearch:
             for idx in members.values()
         ]
         self._group_of = {key: gi for gi, key in enumerate(members)}
-        self._relaxed = [(g.pre, g.eff, g.members) for g in self.groups]
-        self._kmax = max((bin(g.eff & self.goal_mask).count("1") for g in self.groups), default=1)
-        self._kmax = max(self._kmax, 1)
+        self._h = RelaxedBound(
+            [(g.pre, g.eff, g.members) for g in self.groups],
+            self.goal_mask,
+            self.relaxation_is_sound,
+        )
         self._world: Interpretation | None = None
         self._schemas: dict[str, Action] = vocab.actions
         if full_preconditions:
@@ -198,32 +202,6 @@ class DeleteSearch:
             pre = schema.precondition
             ok = self._allowed[key] = pre is None or self._world.holds(pre, binding, atoms)
         return ok
-
-    def _h(self, smask: int, used: int) -> float:
-        """Steps still needed at least from state bits ``smask`` with ``used`` taken (inf:
-        the goal is out of reach even add-only)."""
-        goal = self.goal_mask
-        if smask & goal == goal:
-            return 0
-        if not self.relaxation_is_sound:
-            return 1
-        # h_max by layers; a subtask adding nothing new is left out from the start.
-        left = [(p, e) for p, e, m in self._relaxed if m & ~used and e & ~smask]
-        reached, level = smask, 0
-        while True:
-            new, rest = reached, []
-            for p, e in left:
-                if p & reached == p:
-                    new |= e
-                else:
-                    rest.append((p, e))
-            if new == reached:
-                return math.inf
-            level += 1
-            if new & goal == goal:
-                break
-            reached, left = new, rest
-        return max(level, -(-bin(goal & ~smask).count("1") // self._kmax))
 
     def is_valid(self, plan: Sequence[Subtask]) -> bool:
         """Whether ``plan`` runs with delete effects (each L_P holds) and reaches the goal."""

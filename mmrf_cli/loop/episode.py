@@ -27,13 +27,15 @@ from mmrf_cli.core.state import NumericState
 from mmrf_cli.core.subtask import PlanState, Subtask
 from mmrf_cli.errors import UnknownNameError
 from mmrf_cli.loop.clock import ThinkingClock
-from mmrf_cli.loop.episode_log import EpisodeLog
 from mmrf_cli.loop.episode_record import EpisodeResult, Event, PathMeter, View
 from mmrf_cli.loop.failure_streak import Escalation, FailureStreak
 from mmrf_cli.loop.frameworks import DEFAULT_FRAMEWORK, FRAMEWORKS
 from mmrf_cli.loop.in_the_way import known_in_way, still_in_way
+from mmrf_cli.loop.pacing import Pacing, StepWatcher
 from mmrf_cli.loop.planner_activity import PlannerActivity
 from mmrf_cli.loop.timeline import Timeline
+from mmrf_cli.loop.trace import Trace
+from mmrf_cli.loop.trace_scene import scene_boxes, with_ends
 from mmrf_cli.motion.control_modes import DEFAULT_CONTROL_MODE
 from mmrf_cli.scenario import Scenario
 from mmrf_cli.sim.planning_world import PlanningWorld
@@ -52,7 +54,7 @@ __all__ = ["Episode", "EpisodeResult", "Event", "Observer", "View"]
 Observer = Callable[[View], None]
 
 
-class Episode(EpisodeLog):
+class Episode(Pacing):
     """One run of a framework (MMRF by default) on a scenario.
 
     Args:
@@ -63,6 +65,8 @@ class Episode(EpisodeLog):
         workers: Subtask Planner worker processes.
         control: the Robot Controller's tracking law (impedance or position).
         framework: a key of :data:`mmrf_cli.loop.frameworks.FRAMEWORKS`.
+        watcher: sees the world after every physics step of the run (a video recorder, a
+            paced viewer); it only observes.
     """
 
     def __init__(
@@ -75,6 +79,7 @@ class Episode(EpisodeLog):
         workers: int = 0,
         control: str = DEFAULT_CONTROL_MODE,
         framework: str = DEFAULT_FRAMEWORK,
+        watcher: StepWatcher | None = None,
     ) -> None:
         if framework not in FRAMEWORKS:
             raise UnknownNameError("framework", framework, FRAMEWORKS)
@@ -92,6 +97,8 @@ class Episode(EpisodeLog):
         self.goal = tuple(scenario.goal)
         self.evaluator = StateEvaluator()
         self.meter = PathMeter()
+        self.trace = Trace()
+        self.watcher = watcher
 
     # -- the run ---------------------------------------------------------------------------
 
@@ -107,6 +114,7 @@ class Episode(EpisodeLog):
             self.world, self.pw = world, pw
             start = settled_start(world)
             self.t0 = world.time
+            self.trace.scene = scene_boxes(sc, world)
             self.solver = TampSolver(sc, pw, seed=self.seed)
             self.scheduler = SubtaskScheduler(SCHEDULER, domain=self.solver.domain)
             raw = self.fw.raw_paths
@@ -125,6 +133,7 @@ class Episode(EpisodeLog):
                         self._loop(wall0, start.numeric)
                     except Exception as exc:  # a fault of ours mid-run: a failure, on record
                         self._fail(f"internal error after {self.t:.1f} s: {exc!r}")
+                    self.trace.scene = with_ends(self.trace.scene, world)
                 activity = self.activity
                 self.result.obstacle_contacts = len(world.obstacle_contacts)
                 self.result.planner_cycles = activity.cycles
@@ -132,6 +141,7 @@ class Episode(EpisodeLog):
                 self.result.planner_work = activity.work.counts()
         self.result.path_length = self.meter.joint
         self.result.ee_path_length = self.meter.grasp_point
+        self.result.trace = self.trace.to_dict()
         self.result.wall_time = time.perf_counter() - wall0
         return self.result
 
@@ -177,7 +187,7 @@ class Episode(EpisodeLog):
                         return
                     stuck_since = None
                 else:
-                    self._hold(HOLD)
+                    self._hold(HOLD, label="no actual plan")
                 continue
             stuck_since = None
             if not actual:
@@ -199,7 +209,7 @@ class Episode(EpisodeLog):
                 waited = self.t - infeasible_since
                 patience = 0.0 if self.fw.replan_at_once else limits.planner_patience
                 if not self.fw.tamp_replanning:
-                    self._hold(RECHECK)  # RC: plan and try the same subtask again
+                    self._hold(RECHECK, label="motion infeasible")  # RC: plan, try again
                 elif waited >= patience:
                     self._log(
                         "tamp", f"{bad} infeasible at motion level ({cycle.reason}): replanning"
@@ -211,7 +221,8 @@ class Episode(EpisodeLog):
                 else:
                     # The scene may still change by itself (a person's hand going away): look
                     # again now and then until the patience runs out.
-                    self._hold(min(RECHECK, limits.planner_patience - waited))
+                    wait = min(RECHECK, limits.planner_patience - waited)
+                    self._hold(wait, label="motion infeasible")
                 continue
             infeasible_since = None
             first = cycle.plan[0]
@@ -227,7 +238,7 @@ class Episode(EpisodeLog):
                 # it never escalates; the motion is planned again around it from here, once
                 # the robot has held still a moment (what comes at it may go by).
                 self.result.guard_stops += 1
-                self._hold(HOLD)
+                self._hold(HOLD, label="guard stop")
                 continue
             step = self.streak.record(first.ref, bool(outcome))
             why = f"{first} failed {self.streak.count} times: {outcome.reason}"
@@ -322,6 +333,7 @@ class Episode(EpisodeLog):
         """Runs one subtask to its end; meanwhile the planner verifies the rest of P_a from
         its expected end state."""
         self._mark(subtask, "current")
+        began = self.t
         self.controller.start(subtask)
         beside = rest and subtask.end is not None
         if beside:
@@ -339,17 +351,19 @@ class Episode(EpisodeLog):
             status = self.controller.step()
             if status is not ControllerStatus.RUNNING:
                 break
-            self.world.step()
+            self._step()
             self._meter_sample()
         outcome = self.controller.result
         assert outcome is not None
         self.result.subtasks_executed += 1
         self.result.executed.append(str(subtask))
+        self.trace.span("subtask", began, self.t, str(subtask))
         if outcome:
             self._mark(subtask, "done")
             self._log("execution", f"{subtask} done ({outcome.duration:.1f} s)")
         else:
             self._mark(subtask, "pending")
+            self.trace.moment("failure", self.t, f"{subtask}: {outcome.reason}")
             self._log("execution", f"{subtask} failed: {outcome.reason}; it will be tried again")
         for ev in self.timeline.after(subtask.ref):
             self._interfere(ev.do)
@@ -364,14 +378,12 @@ class Episode(EpisodeLog):
         poses = {**measured.poses, own: subtask.end.poses[own]}
         return replace(subtask.end, poses=poses, obstacles=measured.obstacles)
 
-    def _meter_sample(self) -> None:
-        self.meter.add(self.world.q, self.world.grasp_pose()[0])
-
     def _replan(
         self, current: PlanState, logic: frozenset[Fact], previous: tuple[Subtask, ...]
     ) -> bool:
         found = self.solver.solve(current, logic, self.goal, previous)
-        self._pause(self.clock.cost(found.time, symbolic=found.searches, bind=len(found.plan)))
+        cost = self.clock.cost(found.time, symbolic=found.searches, bind=len(found.plan))
+        self._pause(cost, "replan")
         self.result.tamp_replans += 1
         if not found:
             self._fail(f"TAMP replanning after {self.t:.1f} s: {found.reason}")
@@ -392,18 +404,3 @@ class Episode(EpisodeLog):
         what = "replanned" if replan else "initial plan"
         searches = f"{found.searches} search{'es' if found.searches != 1 else ''}"
         self._log("tamp", f"{what}: {len(found.plan)} subtasks ({searches}, {cost:.2f} s)")
-
-    def _hold(self, duration: float) -> None:
-        """The robot holds still while the world goes on."""
-        steps = max(1, round(duration / self.world.time_step))
-        for _ in range(steps):
-            for ev in self.timeline.due(self.t):
-                self._interfere(ev.do)
-            self.world.step()
-
-    def _pause(self, duration: float) -> None:
-        """Thinking: charged to the clock, the robot holding still."""
-        if duration <= 0:
-            return
-        self.result.planning_pause += duration
-        self._hold(duration)

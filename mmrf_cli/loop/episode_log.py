@@ -11,15 +11,18 @@ if TYPE_CHECKING:
     from collections.abc import Callable
 
     from mmrf_cli.core.subtask import Subtask
+    from mmrf_cli.loop.trace import Trace
     from mmrf_cli.scenario import Action
     from mmrf_cli.sim.world import World
 
 
 class EpisodeLog:
     """The record and live view of an episode; :class:`~mmrf_cli.loop.episode.Episode` sets
-    ``result``, ``view``, ``observer`` and ``world``, and ``t`` once execution starts."""
+    ``result``, ``view``, ``trace``, ``observer`` and ``world``, and ``t`` once execution
+    starts."""
 
     result: EpisodeResult
+    trace: Trace
     view: View
     observer: Callable[[View], None] | None
     world: World
@@ -40,7 +43,9 @@ class EpisodeLog:
 
     def _interfere(self, action: Action) -> None:
         """A person acts on the world, now; the log says what was done."""
-        self._log("interference", self.world.apply(action, settle=0.0))
+        detail = self.world.apply(action, settle=0.0)
+        self._log("interference", detail)
+        self.trace.moment("interference", self._now, detail)
 
     def _fail(self, reason: str) -> None:
         self.result.failure_reason = reason

@@ -60,6 +60,8 @@ class EpisodeResult:
         planner_work: the Subtask Planner's units of work by kind (:mod:`mmrf_cli.skills.work`).
         executed: the subtasks run, in order.
         events: the event log.
+        trace: the timeline, the grasp point's path and the scene, for figures
+            (:class:`mmrf_cli.loop.trace.Trace` as a dict).
     """
 
     scenario: str
@@ -83,6 +85,7 @@ class EpisodeResult:
     planner_work: dict[str, int] = field(default_factory=dict)
     executed: list[str] = field(default_factory=list)
     events: list[Event] = field(default_factory=list)
+    trace: dict[str, Any] = field(default_factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready, every event included."""
@@ -110,6 +113,7 @@ class EpisodeResult:
             "planner_work": dict(self.planner_work),
             "executed": list(self.executed),
             "events": [e.to_dict() for e in self.events],
+            "trace": self.trace,
         }
 
     @classmethod

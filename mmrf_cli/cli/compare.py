@@ -47,7 +47,8 @@ from mmrf_cli.scenario.loader import MAX_COMPUTE, MIN_COMPUTE
     default=Path("results/compare"),
     show_default=True,
     help="Results folder: episodes.jsonl (resumed if present), table.csv, table.md, "
-    "summary.json, completion_times.png.",
+    "summary.json, completion_times.png, and per scenario figure_<scenario>.png (one seed: "
+    "every framework's timeline and grasp-point path).",
 )
 @clock_option("each scenario's")
 @click.option(

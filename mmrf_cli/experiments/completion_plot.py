@@ -2,9 +2,16 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from pathlib import Path
 
 from mmrf_cli.experiments.results_table import Summary
+
+
+def framework_colors(frameworks: Sequence[str]) -> dict[str, str]:
+    """Each framework's colour, by its place in the comparison: the same in every figure of
+    a results folder (matplotlib's default cycle, C0 to C9)."""
+    return {name: f"C{i % 10}" for i, name in enumerate(frameworks)}
 
 
 def plot_completion_times(summary: Summary, path: Path, *, title: str = "") -> Path:
@@ -30,6 +37,7 @@ def plot_completion_times(summary: Summary, path: Path, *, title: str = "") -> P
     n = len(summary.frameworks)
     width = 0.8 / max(n, 1)
     fig, ax = plt.subplots(figsize=(max(6.0, 1.6 * len(groups) + 2), 4.2), dpi=120)
+    colors = framework_colors(summary.frameworks)
     top = max(
         [(c.completion_mean or 0) + (c.completion_std or 0) for c in summary.cells.values()]
         or [1.0]
@@ -47,7 +55,7 @@ def plot_completion_times(summary: Summary, path: Path, *, title: str = "") -> P
             xs.append(x)
             means.append(cell.completion_mean)
             stds.append(cell.completion_std or 0.0)
-        ax.bar(xs, means, width, yerr=stds, capsize=3, label=framework)
+        ax.bar(xs, means, width, yerr=stds, capsize=3, label=framework, color=colors[framework])
     ax.set_xticks(range(len(groups)))
     ax.set_xticklabels([f"{d}\n{lv}" if lv else d for d, lv in groups])
     ax.set_ylabel("completion time [s] (simulated)")

@@ -1,5 +1,6 @@
-"""A comparison's results folder: ``table.csv``, ``table.md``, ``summary.json`` and
-``completion_times.png`` beside the ``episodes.jsonl`` the campaign appends to."""
+"""A comparison's results folder: ``table.csv``, ``table.md``, ``summary.json``,
+``completion_times.png`` and a ``figure_<scenario>.png`` per condition beside the
+``episodes.jsonl`` the campaign appends to."""
 
 from __future__ import annotations
 
@@ -36,12 +37,14 @@ def _shown(path: Path) -> str:
 
 
 def write_results(out: Path, campaign: Campaign, run: CampaignRun, summary: Summary) -> list[Path]:
-    """Writes the table (CSV and Markdown), the summary (campaign, machine, every cell) and the
-    plot.
+    """Writes the table (CSV and Markdown), the summary (campaign, machine, every cell), the
+    plot and each condition's figure (:mod:`mmrf_cli.experiments.compare_figures`; none for a
+    condition whose records hold no trace).
 
     Returns:
         The files written.
     """
+    from mmrf_cli.experiments.compare_figures import write_compare_figures
     from mmrf_cli.experiments.completion_plot import plot_completion_times
 
     records = run.records
@@ -68,7 +71,8 @@ def write_results(out: Path, campaign: Campaign, run: CampaignRun, summary: Summ
     summary_file = out / SUMMARY_FILE
     summary_file.write_text(json.dumps(report, indent=1))
     plot = plot_completion_times(summary, out / PLOT_FILE, title=settings(records))
-    return [table, md, summary_file, plot]
+    figures = write_compare_figures(records, out, summary.frameworks)
+    return [table, md, summary_file, plot, *figures]
 
 
 def machine() -> dict[str, Any]:

@@ -1,4 +1,4 @@
-"""The ``mmrf`` group: the version option and the four commands, under the one error boundary
+"""The ``mmrf`` group: the version option and the five commands, under the one error boundary
 (:class:`mmrf_cli.cli.options.MmrfGroup`)."""
 
 from __future__ import annotations
@@ -11,6 +11,7 @@ from mmrf_cli.cli.options import MmrfGroup
 from mmrf_cli.cli.plan import plan
 from mmrf_cli.cli.run import run
 from mmrf_cli.cli.validate import validate
+from mmrf_cli.cli.view import view
 
 
 @click.group(cls=MmrfGroup, context_settings={"help_option_names": ["-h", "--help"]})
@@ -23,3 +24,4 @@ main.add_command(validate)
 main.add_command(plan)
 main.add_command(run)
 main.add_command(compare)
+main.add_command(view)

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import sys
 from pathlib import Path
+from typing import Any
 
 import click
 
@@ -16,6 +17,7 @@ from mmrf_cli.cli.options import (
     to_stdout,
     write_json,
 )
+from mmrf_cli.cli.run_media import RunMedia, media_options
 from mmrf_cli.loop.frameworks import DEFAULT_FRAMEWORK
 from mmrf_cli.motion.control_modes import CONTROL_MODES, DEFAULT_CONTROL_MODE
 
@@ -46,6 +48,7 @@ from mmrf_cli.motion.control_modes import CONTROL_MODES, DEFAULT_CONTROL_MODE
     help="Robot Controller tracking: joint impedance (computed torque) or position control.",
 )
 @json_option("the result, every event included, as JSON", "the event lines and the summary")
+@media_options
 def run(
     scenario: Path,
     framework: str,
@@ -54,11 +57,19 @@ def run(
     workers: int,
     control: str,
     json_file: str | None,
+    record: Path | None,
+    fps: float,
+    size: tuple[int, int],
+    camera: Any,
+    plot: Path | None,
+    gui: bool,
+    pace: float,
 ) -> None:
     """Run a scenario with the full MMRF loop in headless PyBullet.
 
     Shows the nominal plan against the actual plan live (plain event lines when the output is
-    not a terminal), then a summary. Exit status: 0 goal reached, 1 the run failed (the reason
+    not a terminal), then a summary; --record adds a video, --plot a figure of the run, --gui
+    a window paced at real time. Exit status: 0 goal reached, 1 the run failed (the reason
     says why; the JSON is still written), 2 bad input.
     """
     from contextlib import nullcontext
@@ -93,19 +104,34 @@ def run(
                 click.echo(event_line(event), err=to_stderr)
             printed = len(view.events)
 
-    episode = Episode(
+    run_seed = sc.seed if seed is None else seed
+    media = RunMedia(
         sc,
-        framework=framework,
-        seed=seed,
-        clock=clock,
-        workers=workers,
-        control=control,
-        observer=observer,
+        run_seed,
+        framework,
+        record=record,
+        fps=fps,
+        size=size,
+        camera=camera,
+        gui=gui,
+        pace=pace,
     )
-    with screen:
-        result = episode.run()
-    for line in summary(result):
-        click.echo(line, err=to_stderr)
-    if json_file is not None:
-        write_json(json_file, result.to_dict())
+    with media:
+        episode = Episode(
+            sc,
+            framework=framework,
+            seed=run_seed,
+            clock=clock,
+            workers=workers,
+            control=control,
+            observer=observer,
+            watcher=media.watcher,
+        )
+        with screen:
+            result = episode.run()
+        for line in summary(result):
+            click.echo(line, err=to_stderr)
+        if json_file is not None:
+            write_json(json_file, result.to_dict())
+        media.finish(result, plot, err=to_stderr)
     sys.exit(0 if result.success else 1)

@@ -110,7 +110,10 @@ class Episode(Pacing):
         """
         wall0 = time.perf_counter()
         sc = self.scenario
-        with World(sc, seed=self.seed) as world, PlanningWorld(sc, seed=self.seed) as pw:
+        with (
+            World(sc, seed=self.seed) as world,
+            PlanningWorld(sc, seed=self.seed) as pw,
+        ):
             self.world, self.pw = world, pw
             start = settled_start(world)
             self.t0 = world.time

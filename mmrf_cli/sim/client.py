@@ -10,6 +10,11 @@ import weakref
 from types import ModuleType
 
 from mmrf_cli.core.closing import Closing
+from mmrf_cli.errors import MmrfError
+
+#: The window's size: smaller than pybullet's default 1024x768, which software OpenGL draws
+#: slowly.
+GUI_OPTIONS = "--width=800 --height=600"
 
 
 @functools.cache
@@ -37,16 +42,34 @@ def bullet() -> ModuleType:
     return pybullet
 
 
-def connect() -> int:
-    """Opens a new headless (DIRECT) pybullet client that finds pybullet_data's models.
+def connect(*, gui: bool = False) -> int:
+    """Opens a new pybullet client that finds pybullet_data's models: headless (DIRECT), or
+    a window (GUI; one per process, and it needs a display).
 
     Returns:
         The client id; pass it as ``physicsClientId`` to every call.
+
+    Raises:
+        MmrfError: the window could not be opened (no display).
     """
     p = bullet()
     import pybullet_data
 
-    cid = p.connect(p.DIRECT)
+    if gui:
+        # With software OpenGL (Mesa's llvmpipe: a virtual display, no GPU) the window's
+        # drawing thread takes every core and the run falls to 0.4x real time; on one core
+        # it keeps to real time. A GPU's driver ignores the variable.
+        os.environ.setdefault("LP_NUM_THREADS", "1")
+        cid = p.connect(p.GUI, options=GUI_OPTIONS)
+        if cid < 0:
+            raise MmrfError(
+                "the pybullet window could not be opened: no display "
+                f"(DISPLAY={os.environ.get('DISPLAY', 'unset')}); run without --gui, or "
+                "under a desktop or Xvfb"
+            )
+        p.configureDebugVisualizer(p.COV_ENABLE_GUI, 0, physicsClientId=cid)
+    else:
+        cid = p.connect(p.DIRECT)
     p.setAdditionalSearchPath(pybullet_data.getDataPath(), physicsClientId=cid)
     return cid
 
@@ -58,9 +81,9 @@ class ClientOwner(Closing):
     client: int
     _closed: bool = True
 
-    def _open_client(self) -> int:
+    def _open_client(self, *, gui: bool = False) -> int:
         p = bullet()
-        self.client = connect()
+        self.client = connect(gui=gui)
         self._closed = False
         self._finalizer = weakref.finalize(self, p.disconnect, self.client)
         return self.client

@@ -157,7 +157,7 @@ def add_table(cid: int, table: Table) -> int:
     return body
 
 
-def add_robot(cid: int, robot: Robot, *, self_collision: bool) -> int:
+def add_robot(cid: int, robot: Robot, *, self_collision: bool, visuals: bool = False) -> int:
     """Adds the Panda with a fixed base at ``robot.base`` on the table, at the home pose.
 
     Args:
@@ -165,13 +165,14 @@ def add_robot(cid: int, robot: Robot, *, self_collision: bool) -> int:
         robot: its base position.
         self_collision: load with self-collision (parent-child pairs excluded), for the
             planning world.
+        visuals: load its visual meshes too (for a window; physics is the same without).
 
     Returns:
         The body id.
     """
     p = bullet()
-    # Nothing here renders: without its visual meshes the Panda loads 3-4x faster.
-    flags = p.URDF_USE_INERTIA_FROM_FILE | p.URDF_IGNORE_VISUAL_SHAPES
+    # Headless, nothing needs them: without its visual meshes the Panda loads 3-4x faster.
+    flags = p.URDF_USE_INERTIA_FROM_FILE | (0 if visuals else p.URDF_IGNORE_VISUAL_SHAPES)
     if self_collision:
         flags |= p.URDF_USE_SELF_COLLISION
     body = p.loadURDF(
@@ -294,6 +295,7 @@ def build_scene(
     *,
     planning: bool,
     obstacle_clearance: float = 0.0,
+    visuals: bool = False,
 ) -> SceneBodies:
     """Builds a scenario's whole scene in one client.
 
@@ -304,12 +306,13 @@ def build_scene(
         planning: build for collision checking: static blocks, robot self-collision on, no
             finger gear and no region markers.
         obstacle_clearance: grow every obstacle by this on every side [m].
+        visuals: the robot with its visual meshes (see :func:`add_robot`).
 
     Returns:
         The ids of everything built.
     """
     table = add_table(cid, scenario.table)
-    robot = add_robot(cid, scenario.robot, self_collision=planning)
+    robot = add_robot(cid, scenario.robot, self_collision=planning, visuals=visuals)
     gear = None if planning else finger_gear(cid, robot)
     blocks = {b.name: add_block(cid, b, poses[b.name], static=planning) for b in scenario.blocks}
     regions = {} if planning else {r.name: add_region_marker(cid, r) for r in scenario.regions}

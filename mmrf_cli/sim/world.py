@@ -55,6 +55,7 @@ class World(ClientOwner, RobotCommands):
         scenario: what to build.
         seed: seed of the layout jitter and of the sensor noise.
         time_step: physics step [s].
+        gui: in a pybullet window (needs a display), the robot with its visual meshes.
 
     Example:
         >>> with World(scenario, seed=3) as world:
@@ -62,7 +63,14 @@ class World(ClientOwner, RobotCommands):
         ...     state = world.numeric_state()
     """
 
-    def __init__(self, scenario: Scenario, seed: int = 0, *, time_step: float = TIME_STEP) -> None:
+    def __init__(
+        self,
+        scenario: Scenario,
+        seed: int = 0,
+        *,
+        time_step: float = TIME_STEP,
+        gui: bool = False,
+    ) -> None:
         self._p = bullet()
         self.scenario = scenario
         self.seed = seed
@@ -70,7 +78,7 @@ class World(ClientOwner, RobotCommands):
         layout_seq, noise_seq = np.random.SeedSequence(seed).spawn(2)
         self._noise = np.random.default_rng(noise_seq)
         self.start_poses: dict[str, Pose] = start_poses(scenario, np.random.default_rng(layout_seq))
-        p, cid = self._p, self._open_client()
+        p, cid = self._p, self._open_client(gui=gui)
         p.setGravity(0, 0, GRAVITY, physicsClientId=cid)
         p.setPhysicsEngineParameter(
             fixedTimeStep=time_step,
@@ -78,7 +86,9 @@ class World(ClientOwner, RobotCommands):
             deterministicOverlappingPairs=1,
             physicsClientId=cid,
         )
-        self.bodies: SceneBodies = build_scene(cid, scenario, self.start_poses, planning=False)
+        self.bodies: SceneBodies = build_scene(
+            cid, scenario, self.start_poses, planning=False, visuals=gui
+        )
         size = max((b.size for b in scenario.blocks), default=0.05)
         self.hand_half_extents: Vec3 = (size / 2 + 0.03, size / 2 + 0.03, HAND_THICKNESS / 2)
         self._hands = [add_box(cid, self.hand_half_extents) for _ in scenario.blocks or (0,)]

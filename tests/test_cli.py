@@ -41,11 +41,11 @@ def _bad_input_line(run: subprocess.CompletedProcess) -> str:
     return line
 
 
-def test_the_help_lists_the_four_commands():
+def test_the_help_lists_the_five_commands():
     result = CliRunner().invoke(main, ["--help"])
     assert result.exit_code == 0
     commands = result.output.split("Commands:\n", 1)[1].split()
-    assert {"validate", "plan", "run", "compare"} <= set(commands)
+    assert {"validate", "plan", "run", "compare", "view"} <= set(commands)
 
 
 def test_the_help_is_instant_it_imports_no_numpy_pybullet_or_ompl():

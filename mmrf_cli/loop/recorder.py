@@ -7,8 +7,9 @@ world's state (:meth:`~mmrf_cli.sim.world.World.snapshot` without pybullet's in-
 about 0.2 ms) and changes nothing, so a recorded run under the model clock gives the result an
 unrecorded one gives, event for event. A renderer process holds a world of its own of the same
 scenario and seed; it puts each copied state into it, renders, captions and encodes, on the
-other core while the run goes on. A frame costs it about 14 ms at 320x240, most of it
-pybullet's software renderer; the run itself, about 0.3 ms.
+other core while the run goes on. A frame costs it about 13 ms at 320x240, most of it
+pybullet's software renderer (a frame whose scene has not moved reuses the last image); the
+run itself, about 0.3 ms.
 """
 
 from __future__ import annotations
@@ -29,6 +30,7 @@ from mmrf_cli.sim.camera import Camera, render
 if TYPE_CHECKING:
     import numpy as np
 
+    from mmrf_cli.core.snapshot import WorldSnapshot
     from mmrf_cli.loop.episode_record import View
     from mmrf_cli.scenario import Scenario
     from mmrf_cli.sim.world import World
@@ -198,13 +200,18 @@ def _render_loop(
         with World(scenario, seed=seed) as world:
             sink = _Sink(path, fps)
             done = 0
+            last_key: tuple | None = None
+            image = None
             while True:
                 job = jobs.get()
                 if job is None:
                     break
                 snapshot, top, bottom = job
-                world.restore(snapshot)
-                image = render(world.client, camera, *size)
+                key = _scene_key(snapshot)
+                if key != last_key:  # a still scene (the robot waiting) is drawn once
+                    world.restore(snapshot)
+                    image = render(world.client, camera, *size)
+                    last_key = key
                 sink.add(_captioned(image, size, top, bottom))
                 done += 1
                 reports.put(("frame", done))
@@ -213,6 +220,19 @@ def _render_loop(
         reports.put(("done", done))
     except Exception as exc:  # the parent reports it; a traceback here would say nothing more
         reports.put(("error", f"{type(exc).__name__}: {exc}"))
+
+
+def _scene_key(snapshot: WorldSnapshot) -> tuple:
+    """What a frame shows of a state: poses and joints to 0.1 mm and 1e-4 rad, far below a
+    pixel (about 2 mm at 320x240 across the table)."""
+    blocks = tuple(
+        (name, *(round(v, 4) for v in s.position + s.orientation)) for name, s in snapshot.blocks
+    )
+    obstacles = tuple(
+        (name, *(round(v, 4) for v in s.position + s.orientation)) for name, s in snapshot.obstacles
+    )
+    joints = tuple(round(v, 4) for v in snapshot.joint_positions)
+    return blocks, obstacles, joints, snapshot.hands
 
 
 class _Sink:

@@ -56,6 +56,12 @@ def connect(*, gui: bool = False) -> int:
     import pybullet_data
 
     if gui:
+        if sys.platform.startswith("linux") and not os.environ.get("DISPLAY"):
+            # pybullet's window needs an X server; without one it ends the whole process.
+            raise MmrfError(
+                "no display for the pybullet window (DISPLAY is not set): run on a desktop, "
+                "or under a virtual one (xvfb-run -a mmrf view ...), or use mmrf run --record"
+            )
         # With software OpenGL (Mesa's llvmpipe: a virtual display, no GPU) the window's
         # drawing thread takes every core and the run falls to 0.4x real time; on one core
         # it keeps to real time. A GPU's driver ignores the variable.
@@ -63,9 +69,7 @@ def connect(*, gui: bool = False) -> int:
         cid = p.connect(p.GUI, options=GUI_OPTIONS)
         if cid < 0:
             raise MmrfError(
-                "the pybullet window could not be opened: no display "
-                f"(DISPLAY={os.environ.get('DISPLAY', 'unset')}); run without --gui, or "
-                "under a desktop or Xvfb"
+                f"the pybullet window could not be opened on display {os.environ.get('DISPLAY')!r}"
             )
         p.configureDebugVisualizer(p.COV_ENABLE_GUI, 0, physicsClientId=cid)
     else:

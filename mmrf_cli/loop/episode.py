@@ -17,7 +17,7 @@ import time
 from collections.abc import Callable
 from dataclasses import replace
 
-from mmrf_cli.components.robot_controller import ControllerStatus, ExecutionResult, RobotController
+from mmrf_cli.components.robot_controller import RobotController
 from mmrf_cli.components.state_evaluator import StateEvaluator, goal_reached, lost_block
 from mmrf_cli.components.subtask_planner import CycleResult, SubtaskPlanner
 from mmrf_cli.components.subtask_scheduler import SubtaskScheduler
@@ -31,8 +31,9 @@ from mmrf_cli.loop.episode_record import EpisodeResult, Event, PathMeter, View
 from mmrf_cli.loop.failure_streak import Escalation, FailureStreak
 from mmrf_cli.loop.frameworks import DEFAULT_FRAMEWORK, FRAMEWORKS
 from mmrf_cli.loop.in_the_way import known_in_way, still_in_way
-from mmrf_cli.loop.pacing import Pacing, StepWatcher
+from mmrf_cli.loop.pacing import StepWatcher
 from mmrf_cli.loop.planner_activity import PlannerActivity
+from mmrf_cli.loop.subtask_run import SubtaskRun
 from mmrf_cli.loop.timeline import Timeline
 from mmrf_cli.loop.trace import Trace
 from mmrf_cli.loop.trace_scene import scene_boxes, with_ends
@@ -54,7 +55,7 @@ __all__ = ["Episode", "EpisodeResult", "Event", "Observer", "View"]
 Observer = Callable[[View], None]
 
 
-class Episode(Pacing):
+class Episode(SubtaskRun):
     """One run of a framework (MMRF by default) on a scenario.
 
     Args:
@@ -331,55 +332,6 @@ class Episode(Pacing):
             self.view.actual = order
         self._notify()
         return actual
-
-    def _execute(self, subtask: Subtask, rest: tuple[Subtask, ...]) -> ExecutionResult:
-        """Runs one subtask to its end; meanwhile the planner verifies the rest of P_a from
-        its expected end state."""
-        self._mark(subtask, "current")
-        began = self.t
-        self.controller.start(subtask)
-        beside = rest and subtask.end is not None
-        if beside:
-            self.activity.want(rest, self._expected_end(subtask), self.t)
-        self._meter_sample()
-        while True:
-            due = self.timeline.due(self.t)
-            for ev in due:
-                self._interfere(ev.do)
-            if beside:
-                if due:  # the planner takes the scene as measured now
-                    self.activity.want(rest, self._expected_end(subtask), self.t)
-                else:
-                    self.activity.poll(self.t)
-            status = self.controller.step()
-            if status is not ControllerStatus.RUNNING:
-                break
-            self._step()
-            self._meter_sample()
-        outcome = self.controller.result
-        assert outcome is not None
-        self.result.subtasks_executed += 1
-        self.result.executed.append(str(subtask))
-        self.trace.span("subtask", began, self.t, str(subtask))
-        if outcome:
-            self._mark(subtask, "done")
-            self._log("execution", f"{subtask} done ({outcome.duration:.1f} s)")
-        else:
-            self._mark(subtask, "pending")
-            self.trace.moment("failure", self.t, f"{subtask}: {outcome.reason}")
-            self._log("execution", f"{subtask} failed: {outcome.reason}; it will be tried again")
-        for ev in self.timeline.after(subtask.ref):
-            self._interfere(ev.do)
-        return outcome
-
-    def _expected_end(self, subtask: Subtask) -> PlanState:
-        """chi_end of the running subtask as planned, with every other block and every
-        obstacle as measured."""
-        assert subtask.end is not None
-        measured, _ = self._measure()
-        own = subtask.args[0]
-        poses = {**measured.poses, own: subtask.end.poses[own]}
-        return replace(subtask.end, poses=poses, obstacles=measured.obstacles)
 
     def _replan(
         self, current: PlanState, logic: frozenset[Fact], previous: tuple[Subtask, ...]

@@ -30,7 +30,7 @@ import numpy as np
 
 from mmrf_cli.components.state_evaluator import StateEvaluator
 from mmrf_cli.core.geometry import cube_upright
-from mmrf_cli.core.panda import Q_LOWER, Q_UPPER
+from mmrf_cli.core.panda import GRASPABLE_SIZE, Q_LOWER, Q_UPPER
 from mmrf_cli.core.predicates import Fact
 from mmrf_cli.core.subtask import Grasp, PlanState, Subtask
 from mmrf_cli.errors import MmrfError, PddlError
@@ -199,6 +199,7 @@ class TampSolver:
                     logic,
                     goal,
                     frozenset(solver_facts),
+                    graspable=[b.name for b in self.scenario.blocks if b.size <= GRASPABLE_SIZE],
                 )
                 problem_init = problem.init
                 found = transfers.search(

@@ -29,6 +29,8 @@ QDDOT_MAX = np.array([15.0, 7.5, 10.0, 12.5, 15.0, 20.0, 20.0])
 #: (7,) home configuration: the hand above the table, pointing down [rad].
 HOME_Q = np.array([0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785])
 FINGER_OPEN = 0.04  # [m] per finger
+#: The largest block the open fingers close on with room to spare [m].
+GRASPABLE_SIZE = 2 * FINGER_OPEN - 0.01
 GRIP_FORCE = 20.0  # [N] per finger when closing
 FINGER_MAX_FORCE = 20.0  # [N] per finger when opening or holding a width
 #: Arm joint torque limits [N m] (Franka datasheet).

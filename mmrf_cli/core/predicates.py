@@ -23,7 +23,8 @@ PREDICATE_SIGNATURES: dict[str, tuple[str, ...]] = {
 
 #: Predicates the TAMP Solver states itself (no sensor gives them): they never enter a subtask's
 #: L_P or L_E, so the logic level of a subtask leaves out "nothing stands on the target".
-SOLVER_PREDICATES: frozenset[str] = frozenset({"clear", "obstructs"})
+#: ``graspable b``: b fits between the open fingers (from the scenario's block sizes).
+SOLVER_PREDICATES: frozenset[str] = frozenset({"clear", "obstructs", "graspable"})
 
 
 def normalize_predicate(name: str) -> str:

@@ -37,6 +37,7 @@ class SubtaskType(str, Enum):
     PICK = "pick"
     MOVE_HOLD = "move_hold"
     PLACE = "place"
+    PUSH = "push"
 
     @property
     def signature(self) -> tuple[str, ...]:
@@ -54,6 +55,7 @@ _SIGNATURES = {
     SubtaskType.PICK: ("block",),
     SubtaskType.MOVE_HOLD: ("block", "surface"),
     SubtaskType.PLACE: ("block", "surface"),
+    SubtaskType.PUSH: ("block", "region"),
 }
 
 SUBTASK_TYPES: tuple[str, ...] = tuple(t.value for t in SubtaskType)
@@ -93,7 +95,8 @@ class SubtaskParams:
     Attributes:
         grasp: how the block sits in the gripper (pick, move_hold, place; and move_free, whose
             approach pose is the grasp's, raised).
-        placement: where the block goes on its surface (move_hold, place).
+        placement: where the block goes on its surface (move_hold, place; push, into its
+            region).
     """
 
     grasp: Grasp | None = None

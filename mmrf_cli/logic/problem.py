@@ -8,7 +8,9 @@ The initial state is the logic state ``L_curr`` (State Evaluator facts: ``on-tab
   held, and for every region; a surface some block obstructs is not clear;
 - ``obstructs x s`` for each block ``x`` a sampler found in the way of a grasp of, or a placement
   on, ``s`` (the ``solver_facts``). An obstruction by a block that is now held is dropped: picking
-  the block removed it, as the domain's ``pick`` effect says.
+  the block removed it, as the domain's ``pick`` effect says;
+- ``graspable b`` for each block that fits between the open fingers, in a domain that has the
+  predicate (``pddl/push_blocks.pddl``).
 
 The ``table`` is the domain's constant and is never declared as an object. Facts use the State
 Evaluator's canonical predicate names; a domain that spells a predicate otherwise (``HandEmpty``,
@@ -184,6 +186,7 @@ def make_problem(
     goal: Sequence[Fact],
     solver_facts: Iterable[Fact] = frozenset(),
     *,
+    graspable: Iterable[str] = (),
     name: str = DEFAULT_NAME,
 ) -> SymbolicProblem:
     """Builds the symbolic problem of the current state.
@@ -196,6 +199,9 @@ def make_problem(
             :func:`~mmrf_cli.core.predicates.normalize_predicate` accepts).
         goal: the goal facts, State Evaluator predicates only.
         solver_facts: ``obstructs x s`` facts found by the samplers (``clear`` is computed).
+        graspable: the blocks that fit between the open fingers; stated as ``graspable b``
+            when the domain has that predicate (``pddl/push_blocks.pddl``: only they are
+            picked, the others pushed).
         name: the problem name.
 
     Returns:
@@ -214,12 +220,18 @@ def make_problem(
         dict.fromkeys(_fact(vocab, types, f, "the goal", observed=True) for f in goal)
     )
     obstructions = frozenset(_obstruction(vocab, types, f) for f in solver_facts)
+    fits = frozenset()
+    if "graspable" in vocab.predicates:
+        fits = frozenset(
+            _fact(vocab, types, Fact("graspable", (b,)), "the graspable blocks", observed=False)
+            for b in graspable
+        )
     return SymbolicProblem(
         domain=domain.name,
         blocks=tuple(blocks),
         regions=tuple(regions),
         logic=logic_facts,
-        solver=_solver_facts(tuple(blocks), tuple(regions), logic_facts, obstructions),
+        solver=_solver_facts(tuple(blocks), tuple(regions), logic_facts, obstructions) | fits,
         goal=goal_facts,
         constants=tuple(vocab.constants),
         name=name,

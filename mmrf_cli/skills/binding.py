@@ -336,6 +336,9 @@ def _param_groups(chain: Sequence[Subtask]) -> list[tuple[_Key | None, _Key | No
     for i, (st, skill) in enumerate(zip(chain, skills, strict=True)):
         b = st.args[0]
         pkey: _Key | None = None
+        if not skill.uses_grasp:  # a push: its own placement, no grasp
+            out.append((None, ("placement", i) if skill.uses_placement else None))
+            continue
         if skill.grasps:
             gkey: _Key = ("grasp", i)
             last_grasp[b] = i

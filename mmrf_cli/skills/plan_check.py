@@ -49,7 +49,7 @@ CONTINUITY = 1e-6
 #: Largest error of a placed block's centre height from resting on its surface [m].
 REST_TOLERANCE = 0.002
 #: Segment kinds during which the manipulated objects may be touched.
-_CONTACT_KINDS = frozenset({"approach", "retreat"})
+_CONTACT_KINDS = frozenset({"approach", "push", "retreat"})
 
 
 class CheckStatus(str, Enum):

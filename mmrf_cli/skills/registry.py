@@ -8,10 +8,13 @@ from mmrf_cli.skills.move_free import MoveFree
 from mmrf_cli.skills.move_hold import MoveHold
 from mmrf_cli.skills.pick import Pick
 from mmrf_cli.skills.place import Place
+from mmrf_cli.skills.push import Push
 from mmrf_cli.skills.skill import Skill
 
 #: Subtask type -> its skill.
-SKILLS: dict[SubtaskType, Skill] = {s.type: s for s in (MoveFree(), Pick(), MoveHold(), Place())}
+SKILLS: dict[SubtaskType, Skill] = {
+    s.type: s for s in (MoveFree(), Pick(), MoveHold(), Place(), Push())
+}
 
 
 def skill_of(subtask: Subtask) -> Skill:

@@ -11,9 +11,9 @@ A subtask tau = (type, params, L_P, L_E, f_target, pi_n, u_n, chi_end) is plain 
   checks, how it shares params in a chain, and what its end state must show), which blocks its
   approach and retreat may touch, and what its motion must look like to be executed.
 
-The four skills live in one module each (:mod:`~mmrf_cli.skills.move_free`,
+The skills live in one module each (:mod:`~mmrf_cli.skills.move_free`,
 :mod:`~mmrf_cli.skills.pick`, :mod:`~mmrf_cli.skills.move_hold`,
-:mod:`~mmrf_cli.skills.place`) and are registered by type in
+:mod:`~mmrf_cli.skills.place`, :mod:`~mmrf_cli.skills.push`) and are registered by type in
 :data:`mmrf_cli.skills.registry.SKILLS`; a new type is a new module there.
 """
 
@@ -51,12 +51,18 @@ class Skill:
         holds_after: the block is in the gripper when it ends.
         transit: its motion is one collision-free joint path between two free configurations,
             kept while valid and shortened further every cycle (anytime).
+        uses_grasp: its params hold a grasp (every type but push).
+        uses_placement: its params hold a placement of its own, though it starts with the
+            hand empty (push: where the block goes); a holding type's placement is shared
+            as :mod:`mmrf_cli.skills.binding` says.
     """
 
     type: ClassVar[SubtaskType]
     holding: ClassVar[bool] = False
     holds_after: ClassVar[bool] = False
     transit: ClassVar[bool] = False
+    uses_grasp: ClassVar[bool] = True
+    uses_placement: ClassVar[bool] = False
 
     @property
     def grasps(self) -> bool:

@@ -2,7 +2,8 @@
 ; subtask, push (Lin et al., RA-L 2024, Section III-C, Fig. 3b): the gripper slides a block
 ; across the table into a region. Blocks too large for the open fingers (8 cm) cannot be picked:
 ; the TAMP Solver states graspable for every block that fits, and only those are picked; the
-; others are pushed. A push moves only a block that rests on the table with nothing on it.
+; others are pushed. A push moves only a block that rests on the table with nothing on it; what
+; the pushed block obstructed is clear afterwards, as after a pick.
 ; clear, obstructs and graspable are the TAMP Solver's own facts (see pddl/blocks.pddl).
 (define (domain mmrf-push)
   (:requirements :strips :typing :equality :negative-preconditions :disjunctive-preconditions
@@ -72,4 +73,11 @@
                        (not (in ?b ?r)))
     :effect (and (in ?b ?r)
                  (forall (?o - region) (when (not (= ?o ?r)) (not (in ?b ?o))))
-                 (forall (?o - surface) (not (gripper-on ?o))))))
+                 (forall (?o - surface) (not (gripper-on ?o)))
+                 ; pushed away, ?b is no longer in the way of what it obstructed (as a pick)
+                 (forall (?s - surface) (when (obstructs ?b ?s) (not (obstructs ?b ?s))))
+                 (forall (?s - surface)
+                   (when (and (obstructs ?b ?s)
+                              (forall (?x - block)
+                                (or (= ?x ?b) (and (not (obstructs ?x ?s)) (not (on ?x ?s))))))
+                     (clear ?s))))))

@@ -80,7 +80,7 @@ def test_an_ipc_domain_lists_what_mmrf_cannot_handle(ipc_corpus):
     summary = readiness.summary()
     assert summary[0] == f"actions mapped to subtask types: 0/6 (none for: {', '.join(actions)})"
     assert summary[1] == "predicates with a State Evaluator rule: 1/3 (none for: in-city, at)"
-    assert summary[2] == "subtask types without an action: move_free, move_hold, pick, place"
+    assert summary[2] == "subtask types without an action: move_free, move_hold, pick, place, push"
 
 
 def test_strict_readiness_makes_the_findings_errors_and_checks_arity():

@@ -117,11 +117,16 @@ def test_rearrange_files_are_the_papers_experiment(level: str) -> None:
         assert (do.kind, do.target) == (ActionKind.PUT, unrelated) and do.on in goal_blocks
 
 
+#: Scenarios where a block starts in a region on purpose: the crate in the way of green's place.
+STARTS_IN_A_REGION = {"push_mixed.yaml": "crate"}
+
+
 @pytest.mark.parametrize("path", SCENARIO_FILES, ids=lambda p: p.name)
 def test_layout_is_within_reach_of_the_panda(path: Path) -> None:
     s = load_scenario(path)
     assert s.robot.base == (0.0, 0.0)
-    spots = [b.position for b in s.blocks if b.position is not None]
+    inside = STARTS_IN_A_REGION.get(path.name)
+    spots = [b.position for b in s.blocks if b.position is not None and b.name != inside]
     spots += [r.center for r in s.regions]
     for x, y in spots:
         assert 0.30 <= math.hypot(x, y) <= 0.70 and abs(y) <= 0.4 and x >= 0.25, (x, y)
@@ -129,7 +134,7 @@ def test_layout_is_within_reach_of_the_panda(path: Path) -> None:
         for b in spots[i + 1 :]:
             assert math.dist(a, b) >= 0.12 - 1e-9, (a, b)
     for b in s.blocks:  # no block starts under a region
-        if b.position is not None:
+        if b.position is not None and b.name != inside:
             assert not any(r.contains(*b.position, margin=-b.size / 2) for r in s.regions)
 
 

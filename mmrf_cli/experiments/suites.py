@@ -1,5 +1,5 @@
 """The scenario files a campaign runs: the paper's conditions, the obstacle scenarios, named
-suites of them (:data:`SUITES`: ``paper``, ``obstacles``, ``all``, ``scale``) and globs
+suites of them (:data:`SUITES`: ``paper``, ``obstacles``, ``all``, ``push``, ``scale``) and globs
 (:func:`campaign_scenarios`). Nothing here runs an episode, so ``mmrf compare --help`` reads the
 suites without the loop's imports.
 """
@@ -27,6 +27,9 @@ SCALE_CONDITIONS: tuple[str, ...] = tuple(
     f"scale/{name}"
     for name in ("tower_8", "tower_10", "tower_12", "rearrange_8", "rearrange_12", "rearrange_16")
 )
+#: The push scenarios (pddl/push_blocks.pddl): a crate pushed into a region at every level, and
+#: push together with pick and place.
+PUSH_CONDITIONS: tuple[str, ...] = (*(f"push_{level}" for level in LEVELS), "push_mixed")
 #: The obstacle scenarios: a wall in each domain at every level, and the crossing ones.
 OBSTACLE_CONDITIONS: tuple[str, ...] = (
     *(f"{domain}_wall_{level}" for domain in ("stack", "rearrange") for level in LEVELS),
@@ -84,6 +87,12 @@ SUITES: dict[str, Suite] = {
             "the paper's six conditions and the obstacle scenarios",
             PAPER_CONDITIONS + OBSTACLE_CONDITIONS,
             ("*_wall_*.yaml", "cross_*.yaml"),
+        ),
+        Suite(
+            "push",
+            "the push scenarios: push_*.yaml (a crate too large to grasp, pushed)",
+            PUSH_CONDITIONS,
+            ("push_*.yaml",),
         ),
         Suite(
             "scale",

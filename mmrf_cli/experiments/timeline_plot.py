@@ -25,6 +25,7 @@ SUBTASK_COLORS = {
     "pick": "#b2df8a",
     "move_hold": "#fdbf6f",
     "place": "#cab2d6",
+    "push": "#fb9a99",
 }
 #: Bars of the other lanes.
 LANE_COLORS = {"planning": "#6a3d9a", "replan": "#e31a1c", "hold": "#969696"}

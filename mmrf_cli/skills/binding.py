@@ -5,7 +5,8 @@ re-verifying the actual plan every cycle). Each subtask starts where the one bef
 come from the subtask's prior version first (kept while they work) and from the samplers after;
 a holding episode (move_free b, pick b, move_hold b s, place b s) shares one grasp, and a
 move_hold b s right before place b s shares its placement, so a resampled param restarts the
-chain at its first user. Blocks found in the way are reported only once no sample avoids them.
+chain at its first user. Blocks found in the way are reported only once no sample avoids them;
+when one of them was put down earlier in the chain, it is put elsewhere first.
 """
 
 from __future__ import annotations
@@ -20,6 +21,7 @@ import numpy as np
 from mmrf_cli.core.geometry import gripper_yaw
 from mmrf_cli.core.subtask import Grasp, PlanState, Subtask, SubtaskParams
 from mmrf_cli.errors import MmrfError
+from mmrf_cli.skills.param_groups import ParamKey, param_groups
 from mmrf_cli.skills.registry import skill_of
 from mmrf_cli.skills.samplers import grasps, placements
 from mmrf_cli.skills.skill_result import SkillStatus, Target
@@ -36,7 +38,6 @@ MAX_BINDINGS = 60
 #: A block reaches this far over another's edge at least to stand on it [m].
 STANDS_OVER = 0.002
 
-_Key = tuple[str, int]
 #: Called with (index, subtask with its params, start state, target) once a target is known.
 TargetHook = Callable[[int, Subtask, PlanState, Target], None]
 
@@ -144,10 +145,10 @@ class Binder:
         out: list[Subtask],
         on_target: TargetHook | None,
     ) -> Binding | BindFailure:
-        groups = _param_groups(chain)
-        values: dict[_Key, object] = {}
-        samplers: dict[_Key, Iterator[object]] = {}
-        in_way: dict[_Key, set[str]] = {}
+        groups = param_groups(chain)
+        values: dict[ParamKey, object] = {}
+        samplers: dict[ParamKey, Iterator[object]] = {}
+        in_way: dict[ParamKey, set[str]] = {}
         reused_params = 0
         states = [start]
         targets: list[Target | None] = []
@@ -229,6 +230,13 @@ class Binder:
             if key is None or values[key] is None:
                 surface = st.args[-1] if skill_of(st).holding else st.args[0]
                 found = in_way.get(key, set()) if key is not None else set()
+                moved = _placed_before(chain, groups, i, found, values, samplers)
+                if moved is not None and key is not None:
+                    # A block this chain put down is in the way of every sample: put it
+                    # elsewhere, and sample this subtask afresh after it.
+                    del values[key]
+                    i = min(j for j, g in enumerate(groups) if moved in g)
+                    continue
                 blocks = tuple(sorted(found - {surface, st.args[0]}))
                 reason = result.reason
                 if blocks:  # what stood in the way says more than the last sample's failure
@@ -322,40 +330,26 @@ class Binder:
         return inside, surface
 
 
-def _param_groups(chain: Sequence[Subtask]) -> list[tuple[_Key | None, _Key | None]]:
-    """For each subtask, the keys of the grasp and placement it shares with its neighbours.
-
-    A holding episode shares one grasp: the subtask that grasps a block owns it, the subtasks
-    holding the block after it use it, and a subtask that starts with the hand empty uses the
-    grasp of the next such subtask when that one grasps the same block. A subtask that carries
-    its block on shares its placement with a release of the same arguments right after it.
-    """
-    skills = [skill_of(st) for st in chain]
-    out: list[tuple[_Key | None, _Key | None]] = []
-    last_grasp: dict[str, int] = {}
-    for i, (st, skill) in enumerate(zip(chain, skills, strict=True)):
-        b = st.args[0]
-        pkey: _Key | None = None
-        if not skill.uses_grasp:  # a push: its own placement, no grasp
-            out.append((None, ("placement", i) if skill.uses_placement else None))
+def _placed_before(
+    chain: Sequence[Subtask],
+    groups: list[tuple[ParamKey | None, ParamKey | None]],
+    i: int,
+    in_way: set[str],
+    values: dict[ParamKey, object],
+    samplers: dict[ParamKey, Iterator[object]],
+) -> ParamKey | None:
+    """The placement key of a subtask before ``i`` that put down one of the blocks ``in_way``,
+    moved on to its next sample; None when there is none or its samples are used up."""
+    for j in range(i - 1, -1, -1):
+        st, pkey = chain[j], groups[j][1]
+        if pkey is None or st.args[0] not in in_way or not skill_of(st).releases:
             continue
-        if skill.grasps:
-            gkey: _Key = ("grasp", i)
-            last_grasp[b] = i
-        elif not skill.holding:
-            nxt = next((j for j in range(i + 1, len(chain)) if not skills[j].holding), None)
-            same = nxt is not None and skills[nxt].grasps and chain[nxt].args[0] == b
-            gkey = ("grasp", nxt if same and nxt is not None else i)
-        else:
-            gkey = ("grasp", last_grasp.get(b, -1))
-            if skill.holds_after:
-                nxt_st = chain[i + 1] if i + 1 < len(chain) else None
-                same = nxt_st is not None and skills[i + 1].releases and nxt_st.args == st.args
-                pkey = ("placement", i + 1 if same else i)
-            else:
-                pkey = ("placement", i)
-        out.append((gkey, pkey))
-    return out
+        sampler = samplers.get(pkey)
+        nxt = next(sampler, None) if sampler is not None else None
+        if nxt is not None:
+            values[pkey] = nxt
+            return pkey
+    return None
 
 
 def _chain_first(first: object, rest: Iterator[object]) -> Iterator[object]:

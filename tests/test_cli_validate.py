@@ -10,7 +10,7 @@ import sys
 
 import pytest
 from click.testing import CliRunner
-from conftest import DATA, REPO_ROOT
+from conftest import DATA, PDDL_DIR, REPO_ROOT
 
 from mmrf_cli.cli import main
 
@@ -306,3 +306,17 @@ def test_cr_only_line_endings_are_line_breaks(tmp_path):
     assert result.exit_code == 1
     assert result.output.startswith(f"{domain}:{_line_of(text, '(holdin ?b)')}:")
     assert "undefined predicate" in result.output.splitlines()[0]
+
+
+def test_a_custom_domain_with_an_action_of_no_known_type_is_reported_at_its_line(tmp_path):
+    text = (PDDL_DIR / "push_blocks.pddl").read_text().replace("(:action push", "(:action shove")
+    domain = tmp_path / "shove.pddl"
+    domain.write_text(text)
+    line = text[: text.index("(:action shove")].count("\n") + 1
+    result = _run("--mmrf", domain)
+    assert result.exit_code == 1
+    assert f"{domain}:{line}:3: error: action shove: maps to no MMRF subtask type" in result.output
+    assert "move_free, pick, move_hold, place, push" in result.output
+    assert "subtask types without an action: push" in result.output
+    ready = _run("--mmrf", PDDL_DIR / "push_blocks.pddl")
+    assert ready.exit_code == 0 and "actions mapped to subtask types: 7/7" in ready.output

@@ -112,3 +112,19 @@ def test_the_push_domain_maps_every_action_to_a_subtask_type() -> None:
     assert ready.ready, ready.findings
     assert ready.actions["push"] == "push"
     assert ready.predicates["graspable"] == "solver"
+
+
+def test_pushing_the_crate_out_of_the_small_region_clears_the_way_for_green() -> None:
+    scenario = load_scenario(SCENARIOS / "push_and_place_none.yaml")
+    result = Episode(scenario, seed=0, clock=ThinkingClock(Clock.MODEL, 1.0)).run()
+    assert result.success, result.failure_reason
+    # The first binding finds the crate in the way of green's place; the TAMP Solver plans
+    # the push first (two searches, no replan during execution).
+    assert "(2 searches" in result.events[0].detail
+    assert result.executed == [
+        "push crate left",
+        "move_free green",
+        "pick green",
+        "move_hold green right",
+        "place green right",
+    ]

@@ -118,7 +118,7 @@ def test_rearrange_files_are_the_papers_experiment(level: str) -> None:
 
 
 #: Scenarios where a block starts in a region on purpose: the crate in the way of green's place.
-STARTS_IN_A_REGION = {"push_mixed.yaml": "crate"}
+STARTS_IN_A_REGION = {"push_and_place_none.yaml": "crate"}
 
 
 @pytest.mark.parametrize("path", SCENARIO_FILES, ids=lambda p: p.name)

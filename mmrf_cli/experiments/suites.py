@@ -29,7 +29,7 @@ SCALE_CONDITIONS: tuple[str, ...] = tuple(
 )
 #: The push scenarios (pddl/push_blocks.pddl): a crate pushed into a region at every level, and
 #: push together with pick and place.
-PUSH_CONDITIONS: tuple[str, ...] = (*(f"push_{level}" for level in LEVELS), "push_mixed")
+PUSH_CONDITIONS: tuple[str, ...] = (*(f"push_{level}" for level in LEVELS), "push_and_place_none")
 #: The obstacle scenarios: a wall in each domain at every level, and the crossing ones.
 OBSTACLE_CONDITIONS: tuple[str, ...] = (
     *(f"{domain}_wall_{level}" for domain in ("stack", "rearrange") for level in LEVELS),

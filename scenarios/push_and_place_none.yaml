@@ -1,4 +1,4 @@
-name: push_mixed
+name: push_and_place_none
 description: "Push and pick and place together: the crate (10 cm, too large to grasp) stands in the small right region, where green must go; pushing it into the left region clears the way for green's place."
 domain: ../pddl/push_blocks.pddl
 seed: 0

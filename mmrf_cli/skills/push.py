@@ -89,7 +89,7 @@ class Push(Skill):
         if q_up is None:
             return SkillResult(SkillStatus.NO_TARGET, reason=f"{st}: retreat {why}")
         (_, _, z), orn = start.poses[block]
-        moved = ((*line.goal_xy, z), orn)
+        moved = ((float(line.goal_xy[0]), float(line.goal_xy[1]), z), orn)
         end = replace(start, poses={**start.poses, block: moved}, q=tuple(map(float, q_up)))
         return Target(q_up, end, moved)
 

@@ -43,7 +43,7 @@ def test_the_default_campaign_is_the_papers_experiment():
 
 
 def test_the_suites_paper_obstacles_and_all():
-    assert list(SUITES) == ["paper", "obstacles", "all", "scale"]
+    assert list(SUITES) == ["paper", "obstacles", "all", "push", "scale"]
     assert SUITES["paper"].files() == paper_scenarios()
     assert campaign_scenarios() == paper_scenarios()  # the default
     assert set(OBSTACLE_CONDITIONS) == {
@@ -52,6 +52,13 @@ def test_the_suites_paper_obstacles_and_all():
         "cross_place",
     }
     assert SUITES["all"].names == PAPER_CONDITIONS + OBSTACLE_CONDITIONS
+    assert [p.stem for p in SUITES["push"].files()] == [
+        "push_none",
+        "push_slight",
+        "push_middle",
+        "push_heavy",
+        "push_and_place_none",
+    ]
 
 
 def test_a_suite_with_files_missing_names_every_one(tmp_path):

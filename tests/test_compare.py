@@ -101,7 +101,7 @@ def test_condition_of_splits_the_level_off_obstacle_scenarios():
 
 def test_the_suite_option_is_in_the_help_and_a_missing_file_exits_2(monkeypatch):
     r = CliRunner().invoke(main, ["compare", "--help"], terminal_width=200)
-    assert r.exit_code == 0 and "--suite [paper|obstacles|all|scale]" in r.output
+    assert r.exit_code == 0 and "--suite [paper|obstacles|all|push|scale]" in r.output
     gone = Suite("obstacles", "test", ("stack_wall_nowhere", "cross_nowhere"))
     monkeypatch.setitem(SUITES, "obstacles", gone)
     r = CliRunner().invoke(main, ["compare", "rc", "--suite", "obstacles"])

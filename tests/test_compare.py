@@ -15,8 +15,9 @@ from conftest import REPO_ROOT, SCENARIOS
 
 from mmrf_cli.cli import main
 from mmrf_cli.errors import MmrfError, ScenarioError, UnknownNameError
-from mmrf_cli.experiments.campaign import Campaign, condition_of, run_campaign, run_job
+from mmrf_cli.experiments.campaign import Campaign, run_campaign
 from mmrf_cli.experiments.episodes_file import EPISODES_FILE, load_records
+from mmrf_cli.experiments.jobs import condition_of, run_job
 from mmrf_cli.experiments.suites import (
     OBSTACLE_CONDITIONS,
     PAPER_CONDITIONS,

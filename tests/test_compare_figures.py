@@ -12,7 +12,7 @@ from conftest import SCENARIOS
 from figure_text import overlapping, patches
 from PIL import Image
 
-from mmrf_cli.experiments.campaign import Campaign, CampaignRun, run_job
+from mmrf_cli.experiments.campaign import Campaign, CampaignRun
 from mmrf_cli.experiments.compare_figures import (
     chosen_runs,
     compare_figure,
@@ -20,6 +20,7 @@ from mmrf_cli.experiments.compare_figures import (
     write_compare_figures,
 )
 from mmrf_cli.experiments.completion_plot import framework_colors
+from mmrf_cli.experiments.jobs import run_job
 from mmrf_cli.experiments.results_folder import PLOT_FILE, write_results
 from mmrf_cli.experiments.results_table import summarize
 from mmrf_cli.loop.trace import LANES, Trace

@@ -9,6 +9,7 @@ import click
 
 from mmrf_cli.cli import stops
 from mmrf_cli.cli.options import FRAMEWORK_NAMES, MAX_PROCESSES, clock_option, seed_option
+from mmrf_cli.experiments.backends import BACKENDS, DEFAULT_BACKEND
 from mmrf_cli.experiments.suites import DEFAULT_SUITE, SUITES
 from mmrf_cli.scenario.loader import MAX_COMPUTE, MIN_COMPUTE
 
@@ -59,6 +60,21 @@ from mmrf_cli.scenario.loader import MAX_COMPUTE, MIN_COMPUTE
     "scenario's].",
 )
 @seed_option()
+@click.option(
+    "--backend",
+    type=click.Choice(list(BACKENDS)),
+    default=DEFAULT_BACKEND,
+    show_default=True,
+    help="Where the episodes run: local worker processes, or tasks on a Ray cluster "
+    "(pip install -e '.[ray]'); either way this process writes OUT/episodes.jsonl.",
+)
+@click.option(
+    "--address",
+    default=None,
+    metavar="ADDR",
+    help="With --backend ray: the cluster's head, host:port (as `ray start --head` prints it) "
+    "or auto [default: start a local Ray with --jobs CPUs].",
+)
 def compare(
     frameworks: tuple[str, ...],
     patterns: tuple[str, ...],
@@ -69,6 +85,8 @@ def compare(
     clock_mode: str | None,
     compute_scale: float | None,
     seed: int | None,
+    backend: str,
+    address: str | None,
 ) -> None:
     """Run frameworks over scenarios and trials and print the paper's Table I as measured here.
 
@@ -77,9 +95,12 @@ def compare(
     (--suite paper; --suite obstacles runs the wall and crossing scenarios, --suite all both).
     Every finished episode is appended to
     OUT/episodes.jsonl; running the same command again runs only the episodes missing there, so
-    an interrupted comparison (Ctrl-C) resumes. Exit status: 0 done, 1 an episode crashed,
-    2 bad input, 130 interrupted (Ctrl-C), 143 terminated (SIGTERM).
+    an interrupted comparison (Ctrl-C) resumes. --backend ray runs the episodes on a Ray
+    cluster (--address), each a task carrying its scenario's files. Exit status: 0 done, 1 an
+    episode crashed, 2 bad input, 130 interrupted (Ctrl-C), 143 terminated (SIGTERM).
     """
+    if address is not None and backend != "ray":
+        raise click.BadParameter("--address is for --backend ray", param_hint="--address")
     from rich.console import Console
     from rich.progress import (
         BarColumn,
@@ -125,7 +146,15 @@ def compare(
             click.echo(episode_line(job, record))
 
     with progress:  # the scenarios are loaded first: a ScenarioError means nothing ran
-        done = run_campaign(campaign, out, jobs=jobs, on_start=started, on_record=finished)
+        done = run_campaign(
+            campaign,
+            out,
+            jobs=jobs,
+            on_start=started,
+            on_record=finished,
+            backend=backend,
+            address=address,
+        )
     if done.unreadable:
         click.echo(
             f"warning: skipped {done.unreadable} unreadable line(s) of the episodes "

@@ -10,7 +10,7 @@ from rich.markup import escape
 from rich.table import Table
 from rich.text import Text
 
-from mmrf_cli.experiments.campaign import Job
+from mmrf_cli.experiments.jobs import Job
 from mmrf_cli.experiments.results_table import (
     DETAIL_TITLE,
     Summary,

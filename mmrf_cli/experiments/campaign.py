@@ -1,7 +1,8 @@
 """Campaigns: frameworks x scenarios x trials, run as independent episodes.
 
-An episode is a pure job, (scenario, framework, seed) -> result record. A campaign runs its jobs
-in a local process pool and appends each finished record as one JSON line to
+An episode is a pure job (:mod:`mmrf_cli.experiments.jobs`), (scenario, framework, seed) ->
+result record. A campaign runs its jobs on a back-end (:mod:`mmrf_cli.experiments.backends`: a
+local process pool or a Ray cluster) and appends each finished record as one JSON line to
 ``DIR/episodes.jsonl``; a campaign started again over the same directory runs only the episodes
 it does not find there, so an interrupted one resumes where it stopped. A record matches a job
 when the scenario file's content, the framework, the seed and the clock are the same: editing a
@@ -21,9 +22,10 @@ from pathlib import Path
 from typing import Any, NamedTuple
 
 from mmrf_cli.errors import MmrfError, UnknownNameError
+from mmrf_cli.experiments.backends import BACKENDS, DEFAULT_BACKEND, WorkerDied
 from mmrf_cli.experiments.episodes_file import EPISODES_FILE, append, load_records
-from mmrf_cli.experiments.suites import LEVELS
-from mmrf_cli.experiments.worker_pool import WorkerDied, run_in_workers
+from mmrf_cli.experiments.folder_lock import folder_lock
+from mmrf_cli.experiments.jobs import Job, record_key
 from mmrf_cli.loop.frameworks import FRAMEWORKS
 from mmrf_cli.scenario import Clock
 from mmrf_cli.scenario.ranges import SEED
@@ -32,55 +34,6 @@ from mmrf_cli.scenario.ranges import SEED
 PAPER_FRAMEWORKS: tuple[str, ...] = ("rc", "rlds", "mmrf")
 #: Trials per cell in the paper.
 PAPER_TRIALS = 5
-
-
-class Job(NamedTuple):
-    """One episode to run.
-
-    Attributes:
-        path: the scenario file.
-        digest: the first 16 hex digits of the file's SHA-256.
-        scenario: the scenario's name.
-        framework: a key of :data:`~mmrf_cli.loop.frameworks.FRAMEWORKS`.
-        trial: 0-based trial number.
-        seed: the scenario's seed plus ``trial``, mod 2^32.
-        clock: measured or model.
-        compute_scale: factor on the price of thinking.
-    """
-
-    path: str
-    digest: str
-    scenario: str
-    framework: str
-    trial: int
-    seed: int
-    clock: str
-    compute_scale: float
-
-    @property
-    def key(self) -> tuple[str, str, int, str, float]:
-        """What a stored record must agree on to stand for this job."""
-        return (self.digest, self.framework, self.seed, self.clock, self.compute_scale)
-
-
-def record_key(record: dict[str, Any]) -> tuple[str, str, int, str, float]:
-    """The :attr:`Job.key` a stored record was made for."""
-    return (
-        record["scenario_digest"],
-        record["framework"],
-        record["seed"],
-        record["clock"],
-        record["compute_scale"],
-    )
-
-
-def condition_of(scenario: str) -> tuple[str, str]:
-    """(domain, interference level) of a scenario named ``<domain>_<level>``.
-
-    A name without one of :data:`LEVELS` as its last part is a domain of its own, level "".
-    """
-    domain, _, level = scenario.rpartition("_")
-    return (domain, level) if domain and level in LEVELS else (scenario, "")
 
 
 @dataclass(frozen=True)
@@ -186,6 +139,8 @@ def run_campaign(
     jobs: int | None = None,
     on_start: Callable[[int, int], None] | None = None,
     on_record: OnRecord | None = None,
+    backend: str = DEFAULT_BACKEND,
+    address: str | None = None,
 ) -> CampaignRun:
     """Runs the episodes of ``campaign`` that ``out/episodes.jsonl`` does not hold yet.
 
@@ -195,6 +150,9 @@ def run_campaign(
         jobs: worker processes (default: the cores available; 1 runs here, in this process).
         on_start: called once with (episodes in all, episodes already done).
         on_record: called with each job and its record as it finishes.
+        backend: where the episodes run, a key of
+            :data:`~mmrf_cli.experiments.backends.BACKENDS`.
+        address: the Ray cluster's address (``ray`` only; None starts a local Ray).
 
     Returns:
         The records and counts. Ctrl-C ends it early with ``interrupted`` set; every record
@@ -202,8 +160,12 @@ def run_campaign(
 
     Raises:
         ScenarioError: a scenario file is invalid; found before anything runs or is written.
+        UnknownNameError: an unknown back-end.
+        MmrfError: the folder is in use by another campaign, or the back-end cannot start.
     """
     t0 = time.perf_counter()
+    if backend not in BACKENDS:
+        raise UnknownNameError("backend", backend, BACKENDS)
     workers = available_cores() if jobs is None else jobs
     if workers < 1:
         raise MmrfError(f"jobs must be >= 1, got {workers}")
@@ -215,6 +177,21 @@ def run_campaign(
             f"cannot make the results folder {out} ({e.strerror}); give --out a folder you "
             "can write"
         ) from None
+    with folder_lock(out):
+        return _run(campaign, out, todo, workers, t0, on_start, on_record, backend, address)
+
+
+def _run(
+    campaign: Campaign,
+    out: Path,
+    todo: list[Job],
+    workers: int,
+    t0: float,
+    on_start: Callable[[int, int], None] | None,
+    on_record: OnRecord | None,
+    backend: str,
+    address: str | None,
+) -> CampaignRun:
     episodes = out / EPISODES_FILE
     stored, unreadable = load_records(episodes)
     done = {record_key(r): r for r in stored if not r.get("crashed")}
@@ -226,17 +203,15 @@ def run_campaign(
     with episodes.open("a") as sink:
 
         def keep(job: Job, record: dict[str, Any]) -> None:
+            if job.key in fresh:  # a task run twice (a retry whose first run did finish)
+                return
             append(sink, record)
             fresh[job.key] = record
             if on_record is not None:
                 on_record(job, record)
 
         try:
-            if workers == 1 or len(missing) <= 1:
-                for job in missing:
-                    keep(job, run_job(job))
-            else:
-                run_in_workers(run_job, missing, min(workers, len(missing)), keep)
+            BACKENDS[backend](missing, keep, workers=workers, address=address)
         except KeyboardInterrupt:  # SIGTERM too, where the command line makes it one
             interrupted = True
         except WorkerDied as e:
@@ -267,40 +242,3 @@ def available_cores() -> int:
         return len(os.sched_getaffinity(0))
     except AttributeError:  # not on Linux
         return os.cpu_count() or 1
-
-
-def run_job(job: Job) -> dict[str, Any]:
-    """Runs one episode and returns its record (the result plus the job's identity).
-
-    An episode that raises is recorded as crashed, with the error, so the campaign goes on and
-    a later one runs it again.
-    """
-    from mmrf_cli.loop.clock import ThinkingClock
-    from mmrf_cli.loop.episode import Episode
-    from mmrf_cli.loop.episode_record import EpisodeResult
-    from mmrf_cli.scenario.loader import load_scenario
-
-    identity = {
-        "scenario_path": job.path,
-        "scenario_digest": job.digest,
-        "trial": job.trial,
-        "compute_scale": job.compute_scale,
-    }
-    t0 = time.perf_counter()
-    try:
-        scenario = load_scenario(job.path)
-        clock = ThinkingClock(Clock(job.clock), job.compute_scale)
-        result = Episode(scenario, seed=job.seed, framework=job.framework, clock=clock).run()
-    except Exception as e:  # a bug, not an outcome: recorded, reported, run again next time
-        result = EpisodeResult(
-            job.scenario,
-            job.framework,
-            job.seed,
-            failure_reason=f"crashed: {type(e).__name__}: {e}",
-            wall_time=time.perf_counter() - t0,
-            clock=job.clock,
-        )
-        identity["crashed"] = True
-    record = result.to_dict()
-    record.update(identity)
-    return record

@@ -17,7 +17,8 @@ from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
-from mmrf_cli.experiments.campaign import PAPER_FRAMEWORKS, condition_of
+from mmrf_cli.experiments.campaign import PAPER_FRAMEWORKS
+from mmrf_cli.experiments.jobs import condition_of
 from mmrf_cli.experiments.suites import LEVELS, PAPER_CONDITIONS
 
 #: The paper's Table I [s]: (domain, framework, level) -> (mean, std); RC's n/a cells left out.

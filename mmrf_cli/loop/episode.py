@@ -140,6 +140,8 @@ class Episode(SubtaskRun):
                     self.trace.scene = with_ends(self.trace.scene, world)
                 activity = self.activity
                 self.result.obstacle_contacts = len(world.obstacle_contacts)
+                if world.camera is not None:
+                    self.result.sensing = world.camera.stats()
                 self.result.planner_cycles = activity.cycles
                 self.result.planner_busy = activity.busy
                 self.result.planner_work = activity.work.counts()

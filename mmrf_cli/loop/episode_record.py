@@ -62,6 +62,8 @@ class EpisodeResult:
         events: the event log.
         trace: the timeline, the grasp point's path and the scene, for figures
             (:class:`mmrf_cli.loop.trace.Trace` as a dict).
+        sensing: how the blocks were seen: ``mode`` (truth or camera), and for the camera its
+            frames, the blocks missed and the estimates' error against the truth.
     """
 
     scenario: str
@@ -86,6 +88,7 @@ class EpisodeResult:
     executed: list[str] = field(default_factory=list)
     events: list[Event] = field(default_factory=list)
     trace: dict[str, Any] = field(default_factory=dict)
+    sensing: dict[str, Any] = field(default_factory=lambda: {"mode": "truth"})
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready, every event included."""
@@ -114,6 +117,7 @@ class EpisodeResult:
             "executed": list(self.executed),
             "events": [e.to_dict() for e in self.events],
             "trace": self.trace,
+            "sensing": self.sensing,
         }
 
     @classmethod

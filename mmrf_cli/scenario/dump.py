@@ -176,7 +176,19 @@ def dump_scenario(scenario: Scenario, *, base: Path | None = None) -> str:
     lines.append(f"layout_jitter: {_flow(s.layout_jitter)}")
     limits = {k: getattr(s.limits, k) for k in ("time", "scheduler_patience", "planner_patience")}
     lines.append(f"limits: {_flow(limits)}")
-    lines.append(f"sensing: {_flow({'position_noise': s.sensing.position_noise})}")
+    sensing: dict[str, object] = {"position_noise": s.sensing.position_noise}
+    if s.sensing.mode.value != "truth":
+        sensing["mode"] = s.sensing.mode.value
+    cam = s.sensing.camera
+    sensing["camera"] = {
+        "eye": list(cam.eye),
+        "target": list(cam.target),
+        "resolution": list(cam.resolution),
+        "fov": cam.fov,
+        "rate": cam.rate,
+        "depth_noise": cam.depth_noise,
+    }
+    lines.append(f"sensing: {_flow(sensing)}")
     lines.append(f"clock: {s.clock.value}")
     lines.append(f"compute_scale: {_flow(s.compute_scale)}")
     return "\n".join(lines) + "\n"

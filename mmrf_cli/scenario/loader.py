@@ -17,7 +17,6 @@ from mmrf_cli.scenario import (
     Limits,
     Robot,
     Scenario,
-    Sensing,
     Table,
 )
 from mmrf_cli.scenario.dump import dump_scenario
@@ -37,6 +36,7 @@ from mmrf_cli.scenario.ranges import (
     SPEED,
 )
 from mmrf_cli.scenario.records import DEFAULT_DOMAIN
+from mmrf_cli.scenario.sensing import read_sensing
 from mmrf_cli.scenario.timeline_reader import TimelineReader
 from mmrf_cli.scenario.yaml_lines import Fields, YamlDocument, read_yaml
 
@@ -66,7 +66,6 @@ ROBOT_KEYS = ("model", "base", "speed")
 MIN_COMPUTE, MAX_COMPUTE = COMPUTE_SCALE["ge"], COMPUTE_SCALE["le"]
 TABLE_KEYS = ("size", "center")
 LIMIT_KEYS = ("time", "scheduler_patience", "planner_patience")
-SENSING_KEYS = ("position_noise",)
 CLOCKS = tuple(c.value for c in Clock)
 
 
@@ -193,7 +192,7 @@ class _ScenarioReader(Fields):
             base=base,
         )
         jitter = self._number(top, "layout_jitter", 0.0, **DEVIATION)
-        sensing = self._section(top, "sensing", SENSING_KEYS, Sensing, **DEVIATION)
+        sensing = read_sensing(self, top.get("sensing"))
         clock = (
             self.choice(top["clock"], "clock", CLOCKS, "clock") if "clock" in top else "measured"
         )

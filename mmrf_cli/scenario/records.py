@@ -13,6 +13,7 @@ from pathlib import Path
 
 from mmrf_cli.core.predicates import Fact
 from mmrf_cli.core.subtask import SubtaskRef
+from mmrf_cli.scenario.sensing import Sensing
 
 #: Named colours a block or region may use, as RGBA in [0, 1].
 COLORS: dict[str, tuple[float, float, float, float]] = {
@@ -282,13 +283,6 @@ class Limits:
     time: float = 300.0
     scheduler_patience: float = 20.0
     planner_patience: float = 10.0
-
-
-@dataclass(frozen=True)
-class Sensing:
-    """Sensor model: ``position_noise`` is the std of Gaussian noise on measured positions [m]."""
-
-    position_noise: float = 0.0
 
 
 @dataclass(frozen=True)

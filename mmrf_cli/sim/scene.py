@@ -12,6 +12,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass, field
+from pathlib import Path
 from types import MappingProxyType
 
 import numpy as np
@@ -211,7 +212,9 @@ def finger_gear(cid: int, robot: int) -> int:
     return gear
 
 
-def add_block(cid: int, block: Block, pose: Pose, *, static: bool) -> int:
+def add_block(
+    cid: int, block: Block, pose: Pose, *, static: bool, marker: Path | None = None
+) -> int:
     """Adds a block: a cube with the block's size, colour, mass and friction.
 
     Args:
@@ -219,6 +222,8 @@ def add_block(cid: int, block: Block, pose: Pose, *, static: bool) -> int:
         block: the block.
         pose: ((x, y, z) centre [m], (x, y, z, w) orientation).
         static: give it zero mass (the planning world), else ``block.mass``.
+        marker: a texture to draw on every face (an ArUco marker, :mod:`mmrf_cli.sim.markers`),
+            on a UV-mapped cube mesh; the collision shape, so the physics, stays the box.
 
     Returns:
         The body id.
@@ -226,9 +231,17 @@ def add_block(cid: int, block: Block, pose: Pose, *, static: bool) -> int:
     p = bullet()
     half = (block.size / 2,) * 3
     col = p.createCollisionShape(p.GEOM_BOX, halfExtents=half, physicsClientId=cid)
-    vis = p.createVisualShape(
-        p.GEOM_BOX, halfExtents=half, rgbaColor=block.color, physicsClientId=cid
-    )
+    if marker is None:
+        vis = p.createVisualShape(
+            p.GEOM_BOX, halfExtents=half, rgbaColor=block.color, physicsClientId=cid
+        )
+    else:
+        import pybullet_data
+
+        mesh = str(Path(pybullet_data.getDataPath()) / "cube.obj")  # a 1 m cube
+        vis = p.createVisualShape(
+            p.GEOM_MESH, fileName=mesh, meshScale=[block.size] * 3, physicsClientId=cid
+        )
     body = p.createMultiBody(
         baseMass=0.0 if static else block.mass,
         baseCollisionShapeIndex=col,
@@ -238,6 +251,9 @@ def add_block(cid: int, block: Block, pose: Pose, *, static: bool) -> int:
         physicsClientId=cid,
     )
     p.changeDynamics(body, -1, lateralFriction=block.friction, physicsClientId=cid)
+    if marker is not None:
+        texture = p.loadTexture(str(marker), physicsClientId=cid)
+        p.changeVisualShape(body, -1, textureUniqueId=texture, physicsClientId=cid)
     return body
 
 
@@ -296,6 +312,7 @@ def build_scene(
     planning: bool,
     obstacle_clearance: float = 0.0,
     visuals: bool = False,
+    markers: Mapping[str, Path] | None = None,
 ) -> SceneBodies:
     """Builds a scenario's whole scene in one client.
 
@@ -307,6 +324,7 @@ def build_scene(
             finger gear and no region markers.
         obstacle_clearance: grow every obstacle by this on every side [m].
         visuals: the robot with its visual meshes (see :func:`add_robot`).
+        markers: block name -> its marker texture, for a camera to read (see :func:`add_block`).
 
     Returns:
         The ids of everything built.
@@ -314,7 +332,11 @@ def build_scene(
     table = add_table(cid, scenario.table)
     robot = add_robot(cid, scenario.robot, self_collision=planning, visuals=visuals)
     gear = None if planning else finger_gear(cid, robot)
-    blocks = {b.name: add_block(cid, b, poses[b.name], static=planning) for b in scenario.blocks}
+    textures = markers or {}
+    blocks = {
+        b.name: add_block(cid, b, poses[b.name], static=planning, marker=textures.get(b.name))
+        for b in scenario.blocks
+    }
     regions = {} if planning else {r.name: add_region_marker(cid, r) for r in scenario.regions}
     obstacles = {
         o.name: add_obstacle(cid, o, inflate=obstacle_clearance) for o in scenario.obstacles

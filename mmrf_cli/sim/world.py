@@ -29,11 +29,14 @@ from mmrf_cli.core.snapshot import Hand, MotorCommand, Vec3
 from mmrf_cli.core.state import NumericState
 from mmrf_cli.errors import MmrfError
 from mmrf_cli.scenario import Action, ActionKind, Scenario
+from mmrf_cli.scenario.sensing import SensingMode
 from mmrf_cli.sim.client import ClientOwner, bullet
 from mmrf_cli.sim.interference import apply_interference
+from mmrf_cli.sim.markers import marker_ids, texture_file
 from mmrf_cli.sim.obstacle_driver import ObstacleDriver
 from mmrf_cli.sim.robot_commands import RobotCommands
 from mmrf_cli.sim.scene import SceneBodies, add_box, build_scene, parking_spot, start_poses
+from mmrf_cli.sim.sensed_poses import SensedPoses
 from mmrf_cli.sim.world_snapshot import Snapshots
 
 TIME_STEP = 1.0 / 240.0  # [s]
@@ -74,7 +77,7 @@ class World(ClientOwner, RobotCommands, Snapshots):
         self.scenario = scenario
         self.seed = seed
         self.time_step = time_step
-        layout_seq, noise_seq = np.random.SeedSequence(seed).spawn(2)
+        layout_seq, noise_seq, camera_seq = np.random.SeedSequence(seed).spawn(3)
         self._noise = np.random.default_rng(noise_seq)
         self.start_poses: dict[str, Pose] = start_poses(scenario, np.random.default_rng(layout_seq))
         p, cid = self._p, self._open_client(gui=gui)
@@ -85,8 +88,14 @@ class World(ClientOwner, RobotCommands, Snapshots):
             deterministicOverlappingPairs=1,
             physicsClientId=cid,
         )
+        camera = scenario.sensing.mode is SensingMode.CAMERA
+        textures = {n: texture_file(i) for n, i in marker_ids(scenario).items()} if camera else None
         self.bodies: SceneBodies = build_scene(
-            cid, scenario, self.start_poses, planning=False, visuals=gui
+            cid, scenario, self.start_poses, planning=False, visuals=gui, markers=textures
+        )
+        #: The camera's view of the blocks (``sensing.mode: camera``), else None.
+        self.camera = (
+            SensedPoses(cid, scenario, np.random.default_rng(camera_seq)) if camera else None
         )
         size = max((b.size for b in scenario.blocks), default=0.05)
         self.hand_half_extents: Vec3 = (size / 2 + 0.03, size / 2 + 0.03, HAND_THICKNESS / 2)
@@ -211,9 +220,11 @@ class World(ClientOwner, RobotCommands, Snapshots):
         """Measures the numeric state.
 
         Args:
-            noise: add the scenario's Gaussian sensor noise (std
-                ``scenario.sensing.position_noise`` [m]) to the measured block and obstacle
-                positions; joint readings are exact.
+            noise: measure as the scenario's sensing says: Gaussian noise (std
+                ``scenario.sensing.position_noise`` [m]) on the block and obstacle positions,
+                or, with ``sensing.mode: camera``, the blocks' poses as the camera last saw
+                them (:mod:`mmrf_cli.sim.sensed_poses`); joint readings are exact. False:
+                the ground truth.
 
         Returns:
             The state at the present simulated time.
@@ -221,8 +232,11 @@ class World(ClientOwner, RobotCommands, Snapshots):
         names = self.block_names()
         poses = [self.block_pose(n) for n in names]
         positions = np.array([pp for pp, _ in poses], dtype=float).reshape(-1, 3)
+        orientations = np.array([o for _, o in poses], dtype=float).reshape(-1, 4)
         std = self.scenario.sensing.position_noise
-        if noise and std > 0:
+        if noise and self.camera is not None:
+            positions, orientations = self.camera.poses(self.time, poses)
+        elif noise and std > 0:
             positions = positions + self._noise.normal(0.0, std, positions.shape)
         o_positions, o_orientations = self.measure_obstacles(noise=noise)
         joints, _ = self.joint_state()
@@ -231,7 +245,7 @@ class World(ClientOwner, RobotCommands, Snapshots):
         return NumericState(
             blocks=names,
             positions=positions,
-            orientations=np.array([o for _, o in poses], dtype=float).reshape(-1, 4),
+            orientations=orientations,
             sizes=np.array([self.scenario.block(n).size for n in names], dtype=float),
             q=joints[:7].copy(),
             gripper_position=gpos,

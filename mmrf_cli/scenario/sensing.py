@@ -1,0 +1,109 @@
+"""How the State Evaluator sees the scene (``sensing:``): the simulator's ground truth with
+Gaussian noise (``mode: truth``, the default), or a simulated RGB-D camera reading ArUco markers
+on the blocks (``mode: camera``)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from enum import Enum
+from typing import TYPE_CHECKING
+
+from mmrf_cli.scenario.ranges import DEVIATION
+
+if TYPE_CHECKING:
+    from mmrf_cli.scenario.yaml_lines import Fields
+
+SENSING_KEYS = ("position_noise", "mode", "camera")
+CAMERA_KEYS = ("eye", "target", "resolution", "fov", "rate", "depth_noise")
+
+
+class SensingMode(str, Enum):
+    """Where block poses come from."""
+
+    TRUTH = "truth"
+    CAMERA = "camera"
+
+
+@dataclass(frozen=True)
+class CameraSpec:
+    """A fixed RGB-D camera beside the robot, as the paper's D435i (Section IV-B).
+
+    Attributes:
+        eye: (x, y, z) of the camera [m].
+        target: (x, y, z) it looks at [m].
+        resolution: (width, height) [px].
+        fov: vertical field of view [deg].
+        rate: frames per simulated second [Hz].
+        depth_noise: std of Gaussian noise on each depth reading [m].
+    """
+
+    eye: tuple[float, float, float] = (0.95, -0.05, 0.45)
+    target: tuple[float, float, float] = (0.45, -0.05, 0.0)
+    resolution: tuple[int, int] = (640, 480)
+    fov: float = 50.0
+    rate: float = 5.0
+    depth_noise: float = 0.001
+
+
+@dataclass(frozen=True)
+class Sensing:
+    """Sensor model.
+
+    Attributes:
+        position_noise: std of Gaussian noise on measured positions in ``truth`` mode [m].
+        mode: ``truth`` (ground truth plus noise) or ``camera``.
+        camera: the camera of ``camera`` mode.
+    """
+
+    position_noise: float = 0.0
+    mode: SensingMode = SensingMode.TRUTH
+    camera: CameraSpec = field(default_factory=CameraSpec)
+
+
+def read_sensing(fields: Fields, value: object) -> Sensing:
+    """The ``sensing:`` section; every key optional, every error reported with its key."""
+    if value is None:
+        return Sensing()
+    spec = fields.mapping(value, "sensing", SENSING_KEYS)
+    if spec is None:
+        return Sensing()
+    noise = (
+        fields.number(spec["position_noise"], "sensing.position_noise", **DEVIATION)
+        if "position_noise" in spec
+        else None
+    )
+    mode = None
+    if "mode" in spec:
+        name = fields.choice(spec["mode"], "sensing.mode", [m.value for m in SensingMode], "mode")
+        mode = SensingMode(name) if name is not None else None
+    camera = _camera(fields, spec.get("camera")) if "camera" in spec else CameraSpec()
+    return Sensing(
+        position_noise=Sensing.position_noise if noise is None else noise,
+        mode=mode or SensingMode.TRUTH,
+        camera=camera,
+    )
+
+
+def _camera(fields: Fields, value: object) -> CameraSpec:
+    spec = fields.mapping(value, "sensing.camera", CAMERA_KEYS) or {}
+    out: dict[str, object] = {}
+    for key in ("eye", "target"):
+        if key in spec:
+            v = fields.vector(spec[key], f"sensing.camera.{key}", "[x, y, z]", (3,), ge=-5, le=5)
+            if v is not None:
+                out[key] = v
+    if "resolution" in spec:
+        v = fields.vector(spec["resolution"], "sensing.camera.resolution", "[width, height]",
+                          (2,), ge=64, le=4096)  # fmt: skip
+        if v is not None:
+            out["resolution"] = (int(v[0]), int(v[1]))
+    bounds = {"fov": {"gt": 1.0, "le": 170.0}, "rate": {"gt": 0.0, "le": 60.0},
+              "depth_noise": {"ge": 0.0, "le": 0.05}}  # fmt: skip
+    for key, b in bounds.items():
+        if key in spec:
+            v = fields.number(spec[key], f"sensing.camera.{key}", **b)
+            if v is not None:
+                out[key] = v
+    if "eye" in out and out.get("eye") == out.get("target", CameraSpec.target):
+        fields.error("sensing.camera.target", "the camera looks at its own eye; move one", "range")
+    return CameraSpec(**out)  # type: ignore[arg-type]

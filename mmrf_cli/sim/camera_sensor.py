@@ -1,0 +1,192 @@
+"""The camera State Evaluator's eye: a fixed RGB-D camera that finds the blocks' ArUco markers
+and estimates each visible block's pose (paper, Section IV-B: ArUco markers seen by a D435i).
+
+Each frame is rendered headless (TinyRenderer) with depth; Gaussian noise is added to the
+depth readings. Markers are found with OpenCV's detector. A marker's pose is taken from the
+depth image, not from its corners alone: PnP on a 24 px marker at 0.6 m puts the block 37 mm
+off along the viewing ray (median, measured here), the depth image 1-2 mm. The face's plane
+comes from four points unprojected just inside the marker's corners; the block's centre lies
+half an edge behind the marker's centre, along the face normal. Of the faces seen, the one
+facing up gives the yaw (a cube looks the same turned by a quarter). A block not seen keeps its
+last estimate, with the time it was seen.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from mmrf_cli.core.geometry import yaw_quaternion
+from mmrf_cli.sim.client import bullet
+from mmrf_cli.sim.markers import dictionary, marker_ids
+
+if TYPE_CHECKING:
+    from mmrf_cli.scenario import Scenario
+    from mmrf_cli.scenario.sensing import CameraSpec
+
+#: Near and far planes of the depth buffer [m].
+NEAR, FAR = 0.05, 5.0
+#: The face points are taken this far from the marker's centre towards its corners (1: the
+#: corners themselves, where depth jumps at the face's edge in a view from the side).
+CORNER_PULL = 0.7
+
+
+@dataclass(frozen=True)
+class Estimate:
+    """Where the camera last saw a block.
+
+    Attributes:
+        position: (3,) centre [m].
+        orientation: (4,) quaternion (x, y, z, w): the yaw seen, upright.
+        seen: simulated time of the frame [s].
+        faces: markers of it found in that frame.
+    """
+
+    position: tuple[float, float, float]
+    orientation: tuple[float, float, float, float]
+    seen: float
+    faces: int
+
+
+class CameraSensor:
+    """A camera on the physics world in ``client``.
+
+    Args:
+        client: the world's pybullet client (its blocks carry markers).
+        scenario: the blocks (their sizes and marker ids).
+        spec: pose, resolution, field of view, rate and depth noise of the camera.
+        rng: draws the depth noise.
+    """
+
+    def __init__(
+        self, client: int, scenario: Scenario, spec: CameraSpec, rng: np.random.Generator
+    ) -> None:
+        import cv2
+
+        self.client, self.spec, self.rng = client, spec, rng
+        self.ids = {i: name for name, i in marker_ids(scenario).items()}
+        self.sizes = {b.name: b.size for b in scenario.blocks}
+        self.estimates: dict[str, Estimate] = {}
+        width, height = spec.resolution
+        p = bullet()
+        eye, target = np.asarray(spec.eye, float), np.asarray(spec.target, float)
+        forward = (target - eye) / np.linalg.norm(target - eye)
+        # Up in the image is the world's z, or its y for a camera looking straight down or up.
+        up = (0.0, 0.0, 1.0) if abs(forward[2]) < 0.99 else (0.0, 1.0, 0.0)
+        self._view = p.computeViewMatrix(spec.eye, spec.target, up)
+        self._proj = p.computeProjectionMatrixFOV(spec.fov, width / height, NEAR, FAR)
+        self.focal = height / (2 * math.tan(math.radians(spec.fov) / 2))  # [px]
+        right = np.cross(forward, up)
+        right /= np.linalg.norm(right)
+        down = np.cross(forward, right)
+        self._rotation = np.stack([right, down, forward], axis=1)  # world <- camera (OpenCV)
+        self._eye = eye
+        self._detector = cv2.aruco.ArucoDetector(dictionary(), cv2.aruco.DetectorParameters())
+        self._last: float | None = None
+
+    def due(self, t: float) -> bool:
+        """Whether a frame is due at simulated time ``t`` [s]."""
+        return self._last is None or t - self._last >= 1.0 / self.spec.rate - 1e-9
+
+    def observe(self, t: float) -> set[str]:
+        """Renders a frame at ``t`` [s] and updates the estimates of the blocks in it.
+
+        Returns:
+            The blocks seen.
+        """
+        self._last = t
+        rgb, depth = self.frame()
+        seen: dict[str, list[tuple[np.ndarray, np.ndarray, np.ndarray]]] = {}
+        for name, corners in self.markers(rgb):
+            face = self._face(name, corners, depth)
+            if face is not None:
+                seen.setdefault(name, []).append(face)
+        for name, faces in seen.items():
+            self.estimates[name] = self._estimate(name, faces, t)
+        return set(seen)
+
+    def frame(self) -> tuple[np.ndarray, np.ndarray]:
+        """(H, W, 3) uint8 RGB and (H, W) depth [m] with the depth noise."""
+        p = bullet()
+        width, height = self.spec.resolution
+        _, _, rgba, buffer, _ = p.getCameraImage(
+            width,
+            height,
+            self._view,
+            self._proj,
+            shadow=0,
+            renderer=p.ER_TINY_RENDERER,
+            flags=p.ER_NO_SEGMENTATION_MASK,
+            physicsClientId=self.client,
+        )
+        rgb = np.asarray(rgba, dtype=np.uint8).reshape(height, width, 4)[:, :, :3]
+        d = np.asarray(buffer, dtype=np.float64).reshape(height, width)
+        depth = FAR * NEAR / (FAR - (FAR - NEAR) * d)
+        if self.spec.depth_noise > 0:
+            depth = depth + self.rng.normal(0.0, self.spec.depth_noise, depth.shape)
+        return rgb, depth
+
+    def markers(self, rgb: np.ndarray) -> list[tuple[str, np.ndarray]]:
+        """(block, (4, 2) corner pixels) of every marker found, in the detector's order."""
+        import cv2
+
+        corners, ids, _ = self._detector.detectMarkers(cv2.cvtColor(rgb, cv2.COLOR_RGB2GRAY))
+        if ids is None:
+            return []
+        return [
+            (self.ids[int(i)], c.reshape(4, 2))
+            for c, i in zip(corners, ids.ravel(), strict=True)
+            if int(i) in self.ids
+        ]
+
+    # -- private ---------------------------------------------------------------------------
+
+    def _unproject(self, u: float, v: float, depth: np.ndarray) -> np.ndarray | None:
+        height, width = depth.shape
+        col, row = round(float(u)), round(float(v))
+        if not (0 <= row < height and 0 <= col < width):
+            return None
+        z = depth[row, col]
+        w, h = self.spec.resolution
+        point = np.array([(u - w / 2) * z / self.focal, (v - h / 2) * z / self.focal, z])
+        return self._rotation @ point + self._eye
+
+    def _face(
+        self, name: str, corners: np.ndarray, depth: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
+        """(block centre, face normal, the marker's x axis) in the world, or None."""
+        centre_px = corners.mean(axis=0)
+        pulled = centre_px + CORNER_PULL * (corners - centre_px)
+        points = [self._unproject(u, v, depth) for u, v in pulled]
+        middle = self._unproject(*centre_px, depth)
+        if middle is None or any(q is None for q in points):
+            return None
+        a, b, _, d = points  # top-left, top-right, bottom-right, bottom-left
+        normal = np.cross(b - a, d - a)
+        if np.linalg.norm(normal) < 1e-9:
+            return None
+        normal /= np.linalg.norm(normal)
+        if np.dot(normal, self._eye - middle) < 0:  # a face faces the camera that sees it
+            normal = -normal
+        x_axis = (b - a) / max(np.linalg.norm(b - a), 1e-9)
+        return middle - normal * self.sizes[name] / 2, normal, x_axis
+
+    def _estimate(
+        self, name: str, faces: list[tuple[np.ndarray, np.ndarray, np.ndarray]], t: float
+    ) -> Estimate:
+        centre = np.mean([c for c, _, _ in faces], axis=0)
+        _, normal, x_axis = max(faces, key=lambda f: f[1][2])  # the face most facing up
+        if normal[2] > 0.7:  # the top: its marker's x axis turns with the block
+            yaw = math.atan2(x_axis[1], x_axis[0])
+        else:  # a side: its normal turns with the block
+            yaw = math.atan2(normal[1], normal[0])
+        yaw = (yaw + math.pi / 4) % (math.pi / 2) - math.pi / 4  # a cube's quarter turns
+        return Estimate(
+            tuple(float(v) for v in centre),  # type: ignore[arg-type]
+            yaw_quaternion(yaw),
+            t,
+            len(faces),
+        )

@@ -1,0 +1,70 @@
+"""ArUco markers on the blocks: one id per block (its place in the scenario), drawn on every
+face of a UV-mapped cube (pybullet_data's ``cube.obj``; a ``GEOM_BOX`` visual maps a texture
+unreadably).
+
+The texture is the marker (OpenCV's 4x4 dictionary of 50) inside a white border of
+:data:`BORDER` of the face on each side, so the black square is :data:`MARKER_FRACTION` of the
+block's edge and stays clear of the edges the neighbouring faces share.
+"""
+
+from __future__ import annotations
+
+import functools
+import tempfile
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+from mmrf_cli.errors import MmrfError
+
+if TYPE_CHECKING:
+    from mmrf_cli.scenario import Scenario
+
+#: OpenCV's predefined dictionary the markers come from.
+DICTIONARY = "DICT_4X4_50"
+#: Markers in it.
+MARKERS = 50
+#: White margin around the marker, as a fraction of the face on each side.
+BORDER = 0.2
+#: The marker's side as a fraction of the block's edge.
+MARKER_FRACTION = 1.0 - 2 * BORDER
+#: Texture size [px].
+TEXTURE_PX = 256
+
+
+def marker_ids(scenario: Scenario) -> dict[str, int]:
+    """Block name -> its marker id, in scenario order.
+
+    Raises:
+        MmrfError: more blocks than the dictionary has markers.
+    """
+    names = [b.name for b in scenario.blocks]
+    if len(names) > MARKERS:
+        raise MmrfError(
+            f"camera sensing marks each block with its own ArUco marker, and {DICTIONARY} has "
+            f"{MARKERS}; this scenario has {len(names)} blocks"
+        )
+    return {name: i for i, name in enumerate(names)}
+
+
+def dictionary():
+    """OpenCV's marker dictionary (cv2.aruco)."""
+    import cv2
+
+    return cv2.aruco.getPredefinedDictionary(getattr(cv2.aruco, DICTIONARY))
+
+
+@functools.cache
+def texture_file(marker: int) -> Path:
+    """A PNG of marker ``marker`` with its white border, made once per process."""
+    import cv2
+    import numpy as np
+
+    inner = round(TEXTURE_PX * MARKER_FRACTION)
+    image = np.full((TEXTURE_PX, TEXTURE_PX, 3), 255, np.uint8)
+    offset = (TEXTURE_PX - inner) // 2
+    square = cv2.aruco.generateImageMarker(dictionary(), marker, inner)
+    image[offset : offset + inner, offset : offset + inner] = square[:, :, None]
+    folder = Path(tempfile.mkdtemp(prefix="mmrf-markers-"))
+    path = folder / f"{DICTIONARY.lower()}_{marker}.png"
+    cv2.imwrite(str(path), image)
+    return path

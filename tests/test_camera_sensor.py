@@ -1,0 +1,107 @@
+"""The camera State Evaluator's eye (mmrf_cli.sim.camera_sensor, mmrf_cli.sim.sensed_poses):
+markers rendered at known poses and estimated from RGB-D, hidden blocks kept with their age, a
+camera that sees nothing refused, and a camera run to the goal."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+
+import numpy as np
+import pytest
+from conftest import SCENARIOS
+
+from mmrf_cli.errors import MmrfError
+from mmrf_cli.loop.clock import ThinkingClock
+from mmrf_cli.loop.episode import Episode
+from mmrf_cli.scenario import Clock
+from mmrf_cli.scenario.loader import load_scenario
+from mmrf_cli.scenario.sensing import CameraSpec, Sensing, SensingMode
+from mmrf_cli.sim.client import bullet
+from mmrf_cli.sim.scene import add_box
+from mmrf_cli.sim.world import World
+
+pytest.importorskip("cv2", reason="camera sensing needs opencv-contrib-python-headless")
+
+
+def _camera_scenario(**camera):
+    base = load_scenario(SCENARIOS / "stack_none.yaml")
+    sensing = Sensing(mode=SensingMode.CAMERA, camera=CameraSpec(**camera))
+    return replace(base, sensing=sensing)
+
+
+def _put(world: World, name: str, x: float, y: float, yaw: float) -> tuple[float, ...]:
+    p = bullet()
+    size = world.scenario.block(name).size
+    q = p.getQuaternionFromEuler([0, 0, yaw])
+    world.set_block_pose(name, (x, y, size / 2), q)
+    return (x, y, size / 2)
+
+
+def test_visible_blocks_are_estimated_within_5_mm_and_3_degrees_over_many_poses() -> None:
+    scenario = _camera_scenario()
+    rng = np.random.default_rng(0)
+    errors, turns, seen, shown = [], [], 0, 0
+    with World(scenario, seed=0) as world:
+        for k in range(20):
+            truth = {}
+            for b in scenario.blocks:
+                yaw = rng.uniform(-math.pi, math.pi)
+                truth[b.name] = (_put(world, b.name, rng.uniform(0.35, 0.6),
+                                      rng.uniform(-0.3, 0.25), yaw), yaw)  # fmt: skip
+            found = world.camera.sensor.observe(k * 0.2)
+            shown += len(truth)
+            seen += len(found)
+            for name in found:
+                estimate = world.camera.sensor.estimates[name]
+                errors.append(math.dist(estimate.position, truth[name][0]))
+                yaw = 2 * math.atan2(estimate.orientation[2], estimate.orientation[3])
+                d = (yaw - truth[name][1] + math.pi / 4) % (math.pi / 2) - math.pi / 4
+                turns.append(abs(math.degrees(d)))
+    assert seen >= 0.9 * shown  # blocks may hide behind each other now and then
+    assert np.median(errors) <= 0.005 and np.median(turns) <= 3.0
+
+
+def test_a_hidden_block_keeps_its_last_estimate_and_grows_stale() -> None:
+    scenario = _camera_scenario()
+    with World(scenario, seed=0) as world:
+        world.numeric_state()  # the first frame sees every block
+        before = world.camera.sensor.estimates["green"]
+        # A screen between the camera and green (a person's hand, the arm).
+        x, y, z = world.block_pose("green")[0]
+        eye = np.asarray(scenario.sensing.camera.eye)
+        middle = (np.asarray((x, y, z)) + eye) / 2
+        screen = add_box(world.client, (0.06, 0.06, 0.06))
+        bullet().resetBasePositionAndOrientation(
+            screen, middle.tolist(), (0, 0, 0, 1), physicsClientId=world.client
+        )
+        world.step(60)  # 0.25 s: the next frame is due
+        state = world.numeric_state()
+        assert "green" not in world.camera.sensor.observe(world.time)
+        after = world.camera.sensor.estimates["green"]
+        assert after == before  # kept as last seen
+        assert world.camera.ages(world.time)["green"] >= 0.25
+        i = state.blocks.index("green")
+        assert np.allclose(state.positions[i], before.position)
+        assert world.camera.missed >= 1
+
+
+def test_a_camera_that_sees_no_block_is_refused_with_the_reason() -> None:
+    scenario = _camera_scenario(eye=(0.4, 0.0, 0.5), target=(-1.0, 0.0, 0.8))  # away, upwards
+    with World(scenario, seed=0) as world, pytest.raises(MmrfError, match="has not seen red"):
+        world.numeric_state()
+    # The truth stays available to whoever asks for it.
+    with World(scenario, seed=0) as world:
+        assert world.numeric_state(noise=False).blocks
+
+
+def test_a_camera_run_reaches_the_goal_and_records_what_the_camera_saw() -> None:
+    scenario = load_scenario(SCENARIOS / "camera" / "stack_heavy.yaml")
+    assert scenario.sensing.mode is SensingMode.CAMERA
+    result = Episode(scenario, seed=0, clock=ThinkingClock(Clock.MODEL, 1.0)).run()
+    assert result.success, result.failure_reason
+    sensing = result.sensing
+    assert sensing["mode"] == "camera" and sensing["frames"] > 5
+    assert sensing["position_error_median_mm"] <= 5.0
+    truth = Episode(load_scenario(SCENARIOS / "stack_heavy.yaml"), seed=0).result
+    assert truth.sensing == {"mode": "truth"}

@@ -21,7 +21,7 @@ import numpy as np
 
 from mmrf_cli.core.geometry import yaw_quaternion
 from mmrf_cli.sim.client import bullet
-from mmrf_cli.sim.markers import dictionary, marker_ids
+from mmrf_cli.sim.markers import dictionary, marker_ids, opencv
 
 if TYPE_CHECKING:
     from mmrf_cli.scenario import Scenario
@@ -64,8 +64,7 @@ class CameraSensor:
     def __init__(
         self, client: int, scenario: Scenario, spec: CameraSpec, rng: np.random.Generator
     ) -> None:
-        import cv2
-
+        cv2 = opencv()
         self.client, self.spec, self.rng = client, spec, rng
         self.ids = {i: name for name, i in marker_ids(scenario).items()}
         self.sizes = {b.name: b.size for b in scenario.blocks}
@@ -131,8 +130,7 @@ class CameraSensor:
 
     def markers(self, rgb: np.ndarray) -> list[tuple[str, np.ndarray]]:
         """(block, (4, 2) corner pixels) of every marker found, in the detector's order."""
-        import cv2
-
+        cv2 = opencv()
         corners, ids, _ = self._detector.detectMarkers(cv2.cvtColor(rgb, cv2.COLOR_RGB2GRAY))
         if ids is None:
             return []

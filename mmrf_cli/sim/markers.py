@@ -46,18 +46,36 @@ def marker_ids(scenario: Scenario) -> dict[str, int]:
     return {name: i for i, name in enumerate(names)}
 
 
+def opencv():
+    """The ``cv2`` module, with its ``aruco`` part.
+
+    Raises:
+        MmrfError: OpenCV is not installed (the message says how to install it).
+    """
+    try:
+        import cv2
+
+        cv2.aruco  # noqa: B018  (the contrib part, not in every OpenCV wheel)
+    except (ImportError, AttributeError):
+        raise MmrfError(
+            "sensing.mode camera needs OpenCV with its aruco module, which is not installed; "
+            "install it with: pip install -e '.[camera]'"
+        ) from None
+    return cv2
+
+
 def dictionary():
     """OpenCV's marker dictionary (cv2.aruco)."""
-    import cv2
-
+    cv2 = opencv()
     return cv2.aruco.getPredefinedDictionary(getattr(cv2.aruco, DICTIONARY))
 
 
 @functools.cache
 def texture_file(marker: int) -> Path:
     """A PNG of marker ``marker`` with its white border, made once per process."""
-    import cv2
     import numpy as np
+
+    cv2 = opencv()
 
     inner = round(TEXTURE_PX * MARKER_FRACTION)
     image = np.full((TEXTURE_PX, TEXTURE_PX, 3), 255, np.uint8)

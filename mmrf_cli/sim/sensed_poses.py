@@ -1,9 +1,15 @@
 """Block poses as the camera sees them (``sensing.mode: camera``), and how far they are from
-the truth: what :meth:`mmrf_cli.sim.world.World.numeric_state` reports in camera mode."""
+the truth: what :meth:`mmrf_cli.sim.world.World.numeric_state` reports in camera mode.
+
+A block in the gripper is often hidden by the hand. The encoders still know where the hand is:
+a block the fingers close on (the gap about its size, its estimate at the grasp point) moves
+with the grasp point from then on, until the fingers open or the camera sees it again.
+"""
 
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -14,6 +20,12 @@ from mmrf_cli.sim.camera_sensor import CameraSensor
 if TYPE_CHECKING:
     from mmrf_cli.core.geometry import Pose
     from mmrf_cli.scenario import Scenario
+
+
+#: The fingers hold a block when their gap is within this of its size [m].
+CLOSED_MARGIN = 0.01
+#: A block held is within this of the grasp point when the fingers close on it [m].
+GRASP_REACH = 0.03
 
 
 class SensedPoses:
@@ -32,9 +44,20 @@ class SensedPoses:
         self.errors: list[float] = []  # [m], each block seen in each frame
         self.turns: list[float] = []  # [rad]
         self.missed = 0  # (frame, block) pairs not seen: hidden, out of view or misread
+        self.sizes = {b.name: b.size for b in scenario.blocks}
+        self._carried: dict[str, np.ndarray] = {}  # block -> its offset from the grasp point
 
-    def poses(self, t: float, truth: list[Pose]) -> tuple[np.ndarray, np.ndarray]:
-        """(N, 3) positions and (N, 4) orientations of the blocks at ``t`` [s] as last seen.
+    def poses(
+        self, t: float, truth: list[Pose], grasp: np.ndarray, width: float
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """(N, 3) positions and (N, 4) orientations of the blocks at ``t`` [s] as last seen, a
+        held block carried along with the grasp point.
+
+        Args:
+            t: simulated time [s].
+            truth: the blocks' true poses (for the error statistics only).
+            grasp: (3,) the grasp point, from the encoders [m].
+            width: the gap between the fingers [m].
 
         Raises:
             MmrfError: a block the camera has never seen (named, with the camera's pose).
@@ -59,7 +82,28 @@ class SensedPoses:
         estimates = [self.sensor.estimates[n] for n in self.names]
         positions = np.array([e.position for e in estimates], dtype=float).reshape(-1, 3)
         orientations = np.array([e.orientation for e in estimates], dtype=float).reshape(-1, 4)
+        self._carry(t, positions, np.asarray(grasp, dtype=float), width)
         return positions, orientations
+
+    def _carry(self, t: float, positions: np.ndarray, grasp: np.ndarray, width: float) -> None:
+        """Moves a held block's estimate with the grasp point (in place)."""
+        for name in list(self._carried):
+            if width > self.sizes[name] + CLOSED_MARGIN:  # the fingers opened: let go
+                del self._carried[name]
+        for i, name in enumerate(self.names):
+            fresh = self.sensor.estimates[name].seen == t
+            if name in self._carried:
+                if fresh:  # seen in the hand: the offset as seen now
+                    self._carried[name] = positions[i] - grasp
+                else:  # hidden in the hand: where the hand has it, kept when it lets go
+                    positions[i] = grasp + self._carried[name]
+                    estimate = self.sensor.estimates[name]
+                    moved = tuple(float(v) for v in positions[i])
+                    self.sensor.estimates[name] = replace(estimate, position=moved)
+            elif abs(width - self.sizes[name]) < CLOSED_MARGIN and (
+                float(np.linalg.norm(positions[i] - grasp)) < GRASP_REACH
+            ):
+                self._carried[name] = positions[i] - grasp
 
     def ages(self, t: float) -> dict[str, float]:
         """How long ago each block was last seen [s]."""

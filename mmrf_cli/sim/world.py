@@ -234,13 +234,14 @@ class World(ClientOwner, RobotCommands, Snapshots):
         positions = np.array([pp for pp, _ in poses], dtype=float).reshape(-1, 3)
         orientations = np.array([o for _, o in poses], dtype=float).reshape(-1, 4)
         std = self.scenario.sensing.position_noise
+        joints, _ = self.joint_state()
+        gpos, gorn = self.grasp_pose()
         if noise and self.camera is not None:
-            positions, orientations = self.camera.poses(self.time, poses)
+            width = float(joints[7:].sum())
+            positions, orientations = self.camera.poses(self.time, poses, gpos, width)
         elif noise and std > 0:
             positions = positions + self._noise.normal(0.0, std, positions.shape)
         o_positions, o_orientations = self.measure_obstacles(noise=noise)
-        joints, _ = self.joint_state()
-        gpos, gorn = self.grasp_pose()
         regions = self.scenario.regions
         return NumericState(
             blocks=names,

@@ -105,3 +105,24 @@ def test_a_camera_run_reaches_the_goal_and_records_what_the_camera_saw() -> None
     assert sensing["position_error_median_mm"] <= 5.0
     truth = Episode(load_scenario(SCENARIOS / "stack_heavy.yaml"), seed=0).result
     assert truth.sensing == {"mode": "truth"}
+
+
+def test_a_block_in_the_closed_fingers_moves_with_the_grasp_point_until_they_open() -> None:
+    scenario = _camera_scenario()
+    with World(scenario, seed=0) as world:
+        world.numeric_state()  # every block seen
+        seen = np.asarray(world.camera.sensor.estimates["green"].position)
+        size = scenario.block("green").size
+        truth = [world.block_pose(b.name) for b in scenario.blocks]
+        i = [b.name for b in scenario.blocks].index("green")
+        # The fingers close on green (gap = its size, at its estimate): it is carried.
+        positions, _ = world.camera.poses(0.0, truth, seen, size)
+        assert np.allclose(positions[i], seen)
+        # Hidden from the camera, the hand lifts it 10 cm: the estimate follows the hand.
+        world.set_block_pose("green", (2.0, 2.0, 0.025), (0, 0, 0, 1))  # out of view
+        lifted = seen + np.array([0.0, 0.0, 0.10])
+        positions, _ = world.camera.poses(1.0, truth, lifted, size)
+        assert np.allclose(positions[i], lifted, atol=1e-9)
+        # The fingers open there: it stays where the hand let it go.
+        positions, _ = world.camera.poses(2.0, truth, lifted + 0.2, 0.08)
+        assert np.allclose(positions[i], lifted, atol=1e-9)

@@ -1,7 +1,7 @@
 """The scenario files a campaign runs: the paper's conditions, the obstacle scenarios, named
-suites of them (:data:`SUITES`: ``paper``, ``obstacles``, ``all``, ``push``, ``scale``) and globs
-(:func:`campaign_scenarios`). Nothing here runs an episode, so ``mmrf compare --help`` reads the
-suites without the loop's imports.
+suites of them (:data:`SUITES`: ``paper``, ``obstacles``, ``all``, ``push``, ``camera``,
+``scale``) and globs (:func:`campaign_scenarios`). Nothing here runs an episode, so
+``mmrf compare --help`` reads the suites without the loop's imports.
 """
 
 from __future__ import annotations
@@ -30,6 +30,8 @@ SCALE_CONDITIONS: tuple[str, ...] = tuple(
 #: The push scenarios (pddl/push_blocks.pddl): a crate pushed into a region at every level, and
 #: push together with pick and place.
 PUSH_CONDITIONS: tuple[str, ...] = (*(f"push_{level}" for level in LEVELS), "push_and_place_none")
+#: The paper's six conditions seen by a camera reading ArUco markers (``sensing.mode: camera``).
+CAMERA_CONDITIONS: tuple[str, ...] = tuple(f"camera/{name}" for name in PAPER_CONDITIONS)
 #: The obstacle scenarios: a wall in each domain at every level, and the crossing ones.
 OBSTACLE_CONDITIONS: tuple[str, ...] = (
     *(f"{domain}_wall_{level}" for domain in ("stack", "rearrange") for level in LEVELS),
@@ -93,6 +95,12 @@ SUITES: dict[str, Suite] = {
             "the push scenarios: push_*.yaml (a crate too large to grasp, pushed)",
             PUSH_CONDITIONS,
             ("push_*.yaml",),
+        ),
+        Suite(
+            "camera",
+            "the paper's six conditions seen by a camera: camera/*.yaml",
+            CAMERA_CONDITIONS,
+            ("camera/*.yaml",),
         ),
         Suite(
             "scale",

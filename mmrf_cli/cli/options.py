@@ -14,7 +14,7 @@ import click
 
 from mmrf_cli.cli import stops
 from mmrf_cli.errors import MmrfError, ScenarioError
-from mmrf_cli.loop.frameworks import FRAMEWORKS
+from mmrf_cli.loop.frameworks import DEFAULT_FRAMEWORK, FRAMEWORKS
 
 F = TypeVar("F", bound=Callable[..., Any])
 
@@ -103,6 +103,17 @@ class JsonPath(click.Path):
             click.BadParameter: always.
         """
         super().fail(f"{message.rstrip('.')}; {JSON_HINT}.", param, ctx)
+
+
+def framework_option(help_text: str) -> Callable[[F], F]:
+    """``--framework NAME``: which framework runs the task (default MMRF)."""
+    return click.option(
+        "--framework",
+        type=click.Choice(FRAMEWORK_NAMES),
+        default=DEFAULT_FRAMEWORK,
+        show_default=True,
+        help=help_text,
+    )
 
 
 def seed_option() -> Callable[[F], F]:

@@ -9,28 +9,21 @@ from typing import Any
 import click
 
 from mmrf_cli.cli.options import (
-    FRAMEWORK_NAMES,
     MAX_PROCESSES,
     clock_option,
+    framework_option,
     json_option,
     seed_option,
     to_stdout,
     write_json,
 )
 from mmrf_cli.cli.run_media import RunMedia, media_options
-from mmrf_cli.loop.frameworks import DEFAULT_FRAMEWORK
 from mmrf_cli.motion.control_modes import CONTROL_MODES, DEFAULT_CONTROL_MODE
 
 
 @click.command()
 @click.argument("scenario", type=click.Path(path_type=Path, dir_okay=False))
-@click.option(
-    "--framework",
-    type=click.Choice(FRAMEWORK_NAMES),
-    default=DEFAULT_FRAMEWORK,
-    show_default=True,
-    help="Which framework runs the task: the paper's mmrf, rlds and rc, or an ablation.",
-)
+@framework_option("Which framework runs the task: the paper's mmrf, rlds and rc, or an ablation.")
 @seed_option()
 @clock_option("the scenario's")
 @click.option(

@@ -52,6 +52,17 @@ def _camera(ctx: click.Context, param: click.Parameter, value: str) -> Any:
         raise click.BadParameter(str(e), ctx, param) from None
 
 
+def pace_option(help_text: str) -> Callable[[F], F]:
+    """``--pace``: simulated seconds per wall second of a window's run."""
+    return click.option(
+        "--pace",
+        type=click.FloatRange(min=0.05, max=100.0),
+        default=1.0,
+        show_default=True,
+        help=help_text,
+    )
+
+
 def media_options(fn: F) -> F:
     """The options of :mod:`mmrf_cli.cli.run_media` on ``mmrf run``."""
     options = [
@@ -97,13 +108,7 @@ def media_options(fn: F) -> F:
             is_flag=True,
             help="Show the run in a pybullet window (needs a display), paced by --pace.",
         ),
-        click.option(
-            "--pace",
-            type=click.FloatRange(min=0.05, max=100.0),
-            default=1.0,
-            show_default=True,
-            help="With --gui: simulated seconds per wall second (1 is real time).",
-        ),
+        pace_option("With --gui: simulated seconds per wall second (1 is real time)."),
     ]
     return functools.reduce(lambda f, opt: opt(f), reversed(options), fn)
 

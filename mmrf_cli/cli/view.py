@@ -6,28 +6,16 @@ from pathlib import Path
 
 import click
 
-from mmrf_cli.cli.options import FRAMEWORK_NAMES, seed_option
+from mmrf_cli.cli.options import framework_option, seed_option
 from mmrf_cli.cli.run import run
-from mmrf_cli.loop.frameworks import DEFAULT_FRAMEWORK
+from mmrf_cli.cli.run_media import pace_option
 
 
 @click.command()
 @click.argument("scenario", type=click.Path(path_type=Path, dir_okay=False))
-@click.option(
-    "--framework",
-    type=click.Choice(FRAMEWORK_NAMES),
-    default=DEFAULT_FRAMEWORK,
-    show_default=True,
-    help="Which framework runs the task.",
-)
+@framework_option("Which framework runs the task.")
 @seed_option()
-@click.option(
-    "--pace",
-    type=click.FloatRange(min=0.05, max=100.0),
-    default=1.0,
-    show_default=True,
-    help="Simulated seconds per wall second (1 is real time, 2 twice as fast).",
-)
+@pace_option("Simulated seconds per wall second (1 is real time, 2 twice as fast).")
 @click.pass_context
 def view(ctx: click.Context, scenario: Path, framework: str, seed: int | None, pace: float) -> None:
     """Watch a scenario run in a pybullet window, paced at real time.

@@ -72,11 +72,8 @@ class Push(Skill):
         return ""
 
     def target(self, tools: Primitives, st: Subtask, start: PlanState) -> Target | SkillResult:
-        block, placement = st.args[0], st.params.placement
-        assert placement is not None
-        line = push_line(
-            tools, block, placement_pose(tools.scenario, placement, start.poses), start
-        )
+        block = st.args[0]
+        line = _line_of(tools, st, start)
         if isinstance(line, SkillResult):
             return line
         in_way = swept_blocks(tools, block, start, line.goal_xy)
@@ -96,11 +93,8 @@ class Push(Skill):
     def motion(
         self, tools: Primitives, st: Subtask, start: PlanState, target: Target, prior: Motion | None
     ) -> SkillResult:
-        block, placement = st.args[0], st.params.placement
-        assert placement is not None
-        line = push_line(
-            tools, block, placement_pose(tools.scenario, placement, start.poses), start
-        )
+        block = st.args[0]
+        line = _line_of(tools, st, start)
         if isinstance(line, SkillResult):
             return line
         q = tuple(map(float, start.q))
@@ -231,6 +225,14 @@ def push_line(
             SkillStatus.NO_TARGET, reason=f"push {block}: it is there already (under 1 cm)"
         )
     return PushLine(here, there, tools.scenario.block(block).size)
+
+
+def _line_of(tools: Primitives, st: Subtask, start: PlanState) -> PushLine | SkillResult:
+    """The push line of ``st`` from ``start``: its block to its bound placement."""
+    placement = st.params.placement
+    assert placement is not None
+    goal = placement_pose(tools.scenario, placement, start.poses)
+    return push_line(tools, st.args[0], goal, start)
 
 
 def swept_blocks(

@@ -49,7 +49,7 @@ def test_visible_blocks_are_estimated_within_5_mm_and_3_degrees_over_many_poses(
                 yaw = rng.uniform(-math.pi, math.pi)
                 truth[b.name] = (_put(world, b.name, rng.uniform(0.35, 0.6),
                                       rng.uniform(-0.3, 0.25), yaw), yaw)  # fmt: skip
-            found = world.camera.sensor.observe(k * 0.2)
+            found = world.camera.sensor.observe(k * 0.2, whole=True)  # blocks jumped
             shown += len(truth)
             seen += len(found)
             for name in found:
@@ -77,7 +77,7 @@ def test_a_hidden_block_keeps_its_last_estimate_and_grows_stale() -> None:
         )
         world.step(60)  # 0.25 s: the next frame is due
         state = world.numeric_state()
-        assert "green" not in world.camera.sensor.observe(world.time)
+        assert "green" not in world.camera.sensor.observe(world.time, whole=True)
         after = world.camera.sensor.estimates["green"]
         assert after == before  # kept as last seen
         assert world.camera.ages(world.time)["green"] >= 0.25
@@ -103,6 +103,9 @@ def test_a_camera_run_reaches_the_goal_and_records_what_the_camera_saw() -> None
     sensing = result.sensing
     assert sensing["mode"] == "camera" and sensing["frames"] > 5
     assert sensing["position_error_median_mm"] <= 5.0
+    # Every decision was checked against the truth; the record says what misreads caused.
+    assert 0 <= sensing["misread_decisions"] <= sensing["decisions"] and sensing["decisions"] > 5
+    assert sensing["replans"] == result.tamp_replans
     truth = Episode(load_scenario(SCENARIOS / "stack_heavy.yaml"), seed=0).result
     assert truth.sensing == {"mode": "truth"}
 
@@ -113,16 +116,69 @@ def test_a_block_in_the_closed_fingers_moves_with_the_grasp_point_until_they_ope
         world.numeric_state()  # every block seen
         seen = np.asarray(world.camera.sensor.estimates["green"].position)
         size = scenario.block("green").size
-        truth = [world.block_pose(b.name) for b in scenario.blocks]
         i = [b.name for b in scenario.blocks].index("green")
         # The fingers close on green (gap = its size, at its estimate): it is carried.
-        positions, _ = world.camera.poses(0.0, truth, seen, size)
+        positions, _ = world.camera.poses(0.0, seen, size)
         assert np.allclose(positions[i], seen)
         # Hidden from the camera, the hand lifts it 10 cm: the estimate follows the hand.
         world.set_block_pose("green", (2.0, 2.0, 0.025), (0, 0, 0, 1))  # out of view
         lifted = seen + np.array([0.0, 0.0, 0.10])
-        positions, _ = world.camera.poses(1.0, truth, lifted, size)
+        positions, _ = world.camera.poses(1.0, lifted, size)
         assert np.allclose(positions[i], lifted, atol=1e-9)
         # The fingers open there: it stays where the hand let it go.
-        positions, _ = world.camera.poses(2.0, truth, lifted + 0.2, 0.08)
+        positions, _ = world.camera.poses(2.0, lifted + 0.2, 0.08)
         assert np.allclose(positions[i], lifted, atol=1e-9)
+
+
+def test_the_camera_takes_a_frame_every_fifth_of_a_second_whether_read_or_not() -> None:
+    scenario = _camera_scenario()
+    with World(scenario, seed=0) as world:
+        world.numeric_state()  # the first frame
+        world.run(2.0)
+        assert world.camera.frames == 1 + 10
+
+
+def test_the_windows_around_the_blocks_see_what_the_whole_image_sees() -> None:
+    scenario = _camera_scenario(depth_noise=0.0)
+    with World(scenario, seed=0) as world:
+        world.numeric_state()  # the first frame searches the whole image
+        world.run(0.2)  # the next looks in the windows only
+        sensor = world.camera.sensor
+        assert sensor.whole_frames == 1 and world.camera.frames == 2
+        windowed = dict(sensor.estimates)
+        assert {e.seen for e in windowed.values()} == {world.time}
+        sensor.observe(world.time, whole=True)
+        for name, estimate in sensor.estimates.items():
+            # The same pixels; the detector's corners may differ in the last digits.
+            assert math.dist(estimate.position, windowed[name].position) < 1e-4, name
+            assert np.allclose(estimate.orientation, windowed[name].orientation, atol=1e-4)
+        whole = np.prod(scenario.sensing.camera.resolution)
+        window_pixels = sensor.pixels - 2 * whole
+        assert window_pixels < 0.25 * whole  # the point of the windows: a fraction of the cost
+
+
+def test_a_block_moved_out_of_its_window_is_found_by_a_whole_image_search_within_a_second() -> None:
+    scenario = _camera_scenario()
+    with World(scenario, seed=0) as world:
+        world.numeric_state()
+        moved = _put(world, "green", 0.40, -0.05, 0.0)  # 20 cm: far out of its window
+        world.run(1.2)
+        estimate = world.camera.sensor.estimates["green"]
+        assert math.dist(estimate.position, moved) < 0.005
+        assert world.camera.sensor.whole_frames == 2
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("framework", ["rlds", "mmrf"])
+@pytest.mark.parametrize("seed", [2, 3])
+def test_a_block_nudged_as_its_pick_starts_is_picked_where_the_next_frame_sees_it(
+    framework: str, seed: int
+) -> None:
+    # The nudge comes after the last frame: aimed at that frame, the fingers would land on
+    # blue's edge and shove it out of sight (RLDS's seed 2 and MMRF's seed 3 did, before a
+    # pick waited for a frame).
+    scenario = load_scenario(SCENARIOS / "camera" / "stack_slight.yaml")
+    clock = ThinkingClock(Clock.MODEL, 1.0)
+    result = Episode(scenario, seed=seed, clock=clock, framework=framework).run()
+    assert result.success, result.failure_reason
+    assert result.executed.count("pick blue") == 1

@@ -165,7 +165,8 @@ class RobotController(Closing):
 
     @property
     def phase(self) -> str:
-        """What the controller is doing: idle, transit, approach, close, open, retreat, recover."""
+        """What the controller is doing: idle, transit, look, approach, close, open, retreat,
+        recover."""
         return self._executor.phase
 
     @property

@@ -33,6 +33,7 @@ from mmrf_cli.loop.frameworks import DEFAULT_FRAMEWORK, FRAMEWORKS
 from mmrf_cli.loop.in_the_way import known_in_way, still_in_way
 from mmrf_cli.loop.pacing import StepWatcher
 from mmrf_cli.loop.planner_activity import PlannerActivity
+from mmrf_cli.loop.sensing_audit import SensingAudit
 from mmrf_cli.loop.subtask_run import SubtaskRun
 from mmrf_cli.loop.timeline import Timeline
 from mmrf_cli.loop.trace import Trace
@@ -97,6 +98,8 @@ class Episode(SubtaskRun):
         )
         self.goal = tuple(scenario.goal)
         self.evaluator = StateEvaluator()
+        #: Decisions checked against the ground truth (``sensing.mode: camera``), else None.
+        self.audit: SensingAudit | None = None
         self.meter = PathMeter()
         self.trace = Trace()
         self.watcher = watcher
@@ -116,6 +119,7 @@ class Episode(SubtaskRun):
             PlanningWorld(sc, seed=self.seed) as pw,
         ):
             self.world, self.pw = world, pw
+            self.audit = SensingAudit(world, self.evaluator) if world.camera is not None else None
             start = settled_start(world)
             self.t0 = world.time
             self.trace.scene = scene_boxes(sc, world)
@@ -140,8 +144,8 @@ class Episode(SubtaskRun):
                     self.trace.scene = with_ends(self.trace.scene, world)
                 activity = self.activity
                 self.result.obstacle_contacts = len(world.obstacle_contacts)
-                if world.camera is not None:
-                    self.result.sensing = world.camera.stats()
+                if world.camera is not None and self.audit is not None:
+                    self.result.sensing = {**world.camera.stats(), **self.audit.stats()}
                 self.result.planner_cycles = activity.cycles
                 self.result.planner_busy = activity.busy
                 self.result.planner_work = activity.work.counts()
@@ -174,7 +178,10 @@ class Episode(SubtaskRun):
         self._next = 0  # RC: the nominal subtask to run next
         self.streak = FailureStreak()
         while self.t < limits.time:
-            current, logic = self._measure()
+            numeric = self.world.numeric_state()
+            current, logic = self._measure(numeric)
+            if self.audit is not None:
+                self.audit.check(numeric, logic)
             lost = lost_block(self.scenario.table, current)
             if lost:
                 self._fail(f"{lost} (after {self.t:.1f} s)")
@@ -185,6 +192,7 @@ class Episode(SubtaskRun):
                 self._log("logic", "goal reached")
                 return
             actual = self._schedule(logic) if self.fw.scheduler else self.nominal[self._next :]
+            self._audit_wait("scheduler", actual is None)
             if actual is None:
                 stuck_since = self.t if stuck_since is None else stuck_since
                 if self.fw.tamp_replanning and self.t - stuck_since >= limits.scheduler_patience:
@@ -205,6 +213,7 @@ class Episode(SubtaskRun):
                     continue  # the robot waited for the planner; look again
             else:
                 cycle = self._plan_first(actual, current)
+            self._audit_wait("planner", not cycle)
             if not cycle:
                 assert cycle.infeasible is not None
                 bad = actual[cycle.infeasible]
@@ -246,6 +255,8 @@ class Episode(SubtaskRun):
                 self.result.guard_stops += 1
                 self._hold(HOLD, label="guard stop")
                 continue
+            if not outcome and self.audit is not None:
+                self.audit.failed()
             step = self.streak.record(first.ref, bool(outcome))
             why = f"{first} failed {self.streak.count} times: {outcome.reason}"
             if step is Escalation.GIVE_UP:
@@ -342,6 +353,8 @@ class Episode(SubtaskRun):
         cost = self.clock.cost(found.time, symbolic=found.searches, bind=len(found.plan))
         self._pause(cost, "replan")
         self.result.tamp_replans += 1
+        if self.audit is not None:
+            self.audit.replanned()
         if not found:
             self._fail(f"TAMP replanning after {self.t:.1f} s: {found.reason}")
             return False
@@ -349,6 +362,10 @@ class Episode(SubtaskRun):
         return True
 
     # -- bookkeeping -----------------------------------------------------------------------
+
+    def _audit_wait(self, kind: str, waiting: bool) -> None:
+        if self.audit is not None:
+            self.audit.wait(kind, waiting)
 
     def _new_nominal(self, found: TampResult, logic: frozenset[Fact], *, replan: bool) -> None:
         cost = self.clock.cost(found.time, symbolic=found.searches, bind=len(found.plan))

@@ -9,6 +9,11 @@ comes from four points unprojected just inside the marker's corners; the block's
 half an edge behind the marker's centre, along the face normal. Of the faces seen, the one
 facing up gives the yaw (a cube looks the same turned by a quarter). A block not seen keeps its
 last estimate, with the time it was seen.
+
+A frame is not searched whole: each block's markers are looked for in a window around where it
+was last seen (:mod:`mmrf_cli.sim.image_windows`), the held one's around the hand. A block that
+is not in its window (moved further, or hidden) and not in the hand makes the frame search the
+whole image too, at most :data:`WHOLE_RATE` times a second; so does a block never seen.
 """
 
 from __future__ import annotations
@@ -21,6 +26,7 @@ import numpy as np
 
 from mmrf_cli.core.geometry import yaw_quaternion
 from mmrf_cli.sim.client import bullet
+from mmrf_cli.sim.image_windows import Window, merged, square
 from mmrf_cli.sim.markers import dictionary, marker_ids, opencv
 
 if TYPE_CHECKING:
@@ -32,6 +38,11 @@ NEAR, FAR = 0.05, 5.0
 #: The face points are taken this far from the marker's centre towards its corners (1: the
 #: corners themselves, where depth jumps at the face's edge in a view from the side).
 CORNER_PULL = 0.7
+#: A block is looked for this far around where it was last seen, beyond its half diagonal [m]:
+#: more than an arm at full speed carries it between two frames at 5 Hz.
+SEARCH_MARGIN = 0.05
+#: While a block is lost, the whole image is searched at most this often [Hz].
+WHOLE_RATE = 1.0
 
 
 @dataclass(frozen=True)
@@ -76,7 +87,6 @@ class CameraSensor:
         # Up in the image is the world's z, or its y for a camera looking straight down or up.
         up = (0.0, 0.0, 1.0) if abs(forward[2]) < 0.99 else (0.0, 1.0, 0.0)
         self._view = p.computeViewMatrix(spec.eye, spec.target, up)
-        self._proj = p.computeProjectionMatrixFOV(spec.fov, width / height, NEAR, FAR)
         self.focal = height / (2 * math.tan(math.radians(spec.fov) / 2))  # [px]
         right = np.cross(forward, up)
         right /= np.linalg.norm(right)
@@ -85,44 +95,72 @@ class CameraSensor:
         self._eye = eye
         self._detector = cv2.aruco.ArucoDetector(dictionary(), cv2.aruco.DetectorParameters())
         self._last: float | None = None
+        self._last_whole: float | None = None
+        self._image = Window(0, 0, width, height)
+        #: Frames searched whole, and pixels rendered in all (windows and whole images).
+        self.whole_frames = 0
+        self.pixels = 0
 
     def due(self, t: float) -> bool:
         """Whether a frame is due at simulated time ``t`` [s]."""
         return self._last is None or t - self._last >= 1.0 / self.spec.rate - 1e-9
 
-    def observe(self, t: float) -> set[str]:
-        """Renders a frame at ``t`` [s] and updates the estimates of the blocks in it.
+    def observe(
+        self, t: float, *, held: frozenset[str] = frozenset(), whole: bool = False
+    ) -> set[str]:
+        """Takes a frame at ``t`` [s] and updates the estimates of the blocks found in it.
+
+        Args:
+            t: simulated time of the frame [s].
+            held: blocks in the hand, looked for around their estimate but never searched
+                for in the whole image (the encoders know where they are).
+            whole: search the whole image, not the windows around the estimates.
 
         Returns:
             The blocks seen.
         """
         self._last = t
-        rgb, depth = self.frame()
-        seen: dict[str, list[tuple[np.ndarray, np.ndarray, np.ndarray]]] = {}
-        for name, corners in self.markers(rgb):
-            face = self._face(name, corners, depth)
-            if face is not None:
-                seen.setdefault(name, []).append(face)
+        windows = None if whole else self._windows()
+        seen = self._look(windows)
+        lost = set(self.sizes) - set(seen) - held
+        due = self._last_whole is None or t - self._last_whole >= 1.0 / WHOLE_RATE - 1e-9
+        if windows is not None and lost and due:
+            windows, seen = None, self._look(None)
+        if windows is None:
+            self._last_whole = t
+            self.whole_frames += 1
         for name, faces in seen.items():
             self.estimates[name] = self._estimate(name, faces, t)
         return set(seen)
 
-    def frame(self) -> tuple[np.ndarray, np.ndarray]:
-        """(H, W, 3) uint8 RGB and (H, W) depth [m] with the depth noise."""
+    def frame(self, window: Window | None = None) -> tuple[np.ndarray, np.ndarray]:
+        """(h, w, 3) uint8 RGB and (h, w) depth [m], with the depth noise, of ``window`` (the
+        whole image if None): the pixels the whole image has there."""
         p = bullet()
+        box = window or self._image
         width, height = self.spec.resolution
+        near = NEAR / self.focal  # [m] on the near plane per pixel
+        proj = p.computeProjectionMatrix(
+            (box.left - width / 2) * near,
+            (box.right - width / 2) * near,
+            (height / 2 - box.bottom) * near,
+            (height / 2 - box.top) * near,
+            NEAR,
+            FAR,
+        )
         _, _, rgba, buffer, _ = p.getCameraImage(
-            width,
-            height,
+            box.width,
+            box.height,
             self._view,
-            self._proj,
+            proj,
             shadow=0,
             renderer=p.ER_TINY_RENDERER,
             flags=p.ER_NO_SEGMENTATION_MASK,
             physicsClientId=self.client,
         )
-        rgb = np.asarray(rgba, dtype=np.uint8).reshape(height, width, 4)[:, :, :3]
-        d = np.asarray(buffer, dtype=np.float64).reshape(height, width)
+        self.pixels += box.pixels
+        rgb = np.asarray(rgba, dtype=np.uint8).reshape(box.height, box.width, 4)[:, :, :3]
+        d = np.asarray(buffer, dtype=np.float64).reshape(box.height, box.width)
         depth = FAR * NEAR / (FAR - (FAR - NEAR) * d)
         if self.spec.depth_noise > 0:
             depth = depth + self.rng.normal(0.0, self.spec.depth_noise, depth.shape)
@@ -142,10 +180,42 @@ class CameraSensor:
 
     # -- private ---------------------------------------------------------------------------
 
-    def _unproject(self, u: float, v: float, depth: np.ndarray) -> np.ndarray | None:
-        height, width = depth.shape
-        col, row = round(float(u)), round(float(v))
-        if not (0 <= row < height and 0 <= col < width):
+    def _windows(self) -> list[Window] | None:
+        """A window around each block's estimate, overlaps merged; None while a block has
+        never been seen (the whole image is searched then)."""
+        if len(self.estimates) < len(self.sizes):
+            return None
+        width, height = self.spec.resolution
+        out = []
+        for name, estimate in self.estimates.items():
+            x, y, z = self._rotation.T @ (np.asarray(estimate.position) - self._eye)
+            if z <= NEAR:
+                continue  # behind the camera: lost, looked for in the whole image
+            reach = self.sizes[name] * math.sqrt(3) / 2 + SEARCH_MARGIN
+            u, v = self.focal * x / z + width / 2, self.focal * y / z + height / 2
+            box = square(u, v, self.focal * reach / z, width, height)
+            if box is not None:
+                out.append(box)
+        return merged(out)
+
+    def _look(
+        self, windows: list[Window] | None
+    ) -> dict[str, list[tuple[np.ndarray, np.ndarray, np.ndarray]]]:
+        """The faces of each block found in ``windows`` (the whole image if None)."""
+        seen: dict[str, list[tuple[np.ndarray, np.ndarray, np.ndarray]]] = {}
+        for box in [self._image] if windows is None else windows:
+            rgb, depth = self.frame(box)
+            for name, corners in self.markers(rgb):
+                offset = np.array([box.left, box.top], dtype=float)
+                face = self._face(name, corners + offset, depth, box)
+                if face is not None:
+                    seen.setdefault(name, []).append(face)
+        return seen
+
+    def _unproject(self, u: float, v: float, depth: np.ndarray, box: Window) -> np.ndarray | None:
+        """The world point at image pixel (u, v), of ``depth`` rendered in ``box``."""
+        col, row = round(float(u)) - box.left, round(float(v)) - box.top
+        if not (0 <= row < box.height and 0 <= col < box.width):
             return None
         z = depth[row, col]
         w, h = self.spec.resolution
@@ -153,13 +223,13 @@ class CameraSensor:
         return self._rotation @ point + self._eye
 
     def _face(
-        self, name: str, corners: np.ndarray, depth: np.ndarray
+        self, name: str, corners: np.ndarray, depth: np.ndarray, box: Window
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
         """(block centre, face normal, the marker's x axis) in the world, or None."""
         centre_px = corners.mean(axis=0)
         pulled = centre_px + CORNER_PULL * (corners - centre_px)
-        points = [self._unproject(u, v, depth) for u, v in pulled]
-        middle = self._unproject(*centre_px, depth)
+        points = [self._unproject(u, v, depth, box) for u, v in pulled]
+        middle = self._unproject(*centre_px, depth, box)
         if middle is None or any(q is None for q in points):
             return None
         a, b, _, d = points  # top-left, top-right, bottom-right, bottom-left

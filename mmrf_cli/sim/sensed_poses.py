@@ -29,7 +29,8 @@ GRASP_REACH = 0.03
 
 
 class SensedPoses:
-    """The camera's estimates of the blocks, a frame every 1 / rate of simulated time.
+    """The camera's estimates of the blocks, a frame every 1 / rate of simulated time (the
+    first when the world is first measured).
 
     Args:
         client: the physics world's client (its blocks carry markers).
@@ -47,30 +48,43 @@ class SensedPoses:
         self.sizes = {b.name: b.size for b in scenario.blocks}
         self._carried: dict[str, np.ndarray] = {}  # block -> its offset from the grasp point
 
-    def poses(
-        self, t: float, truth: list[Pose], grasp: np.ndarray, width: float
-    ) -> tuple[np.ndarray, np.ndarray]:
-        """(N, 3) positions and (N, 4) orientations of the blocks at ``t`` [s] as last seen, a
-        held block carried along with the grasp point.
+    def due(self, t: float) -> bool:
+        """Whether the camera's next frame is due at ``t`` [s] (one every 1 / rate)."""
+        return self.frames > 0 and self.sensor.due(t)
+
+    def capture(self, t: float, truth: list[Pose], grasp: np.ndarray, width: float) -> None:
+        """Takes the frame due at ``t`` [s]: the camera runs at its rate whether or not anyone
+        reads it (:meth:`mmrf_cli.sim.world.World.step` calls this).
 
         Args:
             t: simulated time [s].
             truth: the blocks' true poses (for the error statistics only).
             grasp: (3,) the grasp point, from the encoders [m].
             width: the gap between the fingers [m].
+        """
+        seen = self.sensor.observe(t, held=frozenset(self._carried))
+        self.frames += 1
+        self.missed += len(self.names) - len(seen)
+        for name, (position, orientation) in zip(self.names, truth, strict=True):
+            if name in seen:
+                estimate = self.sensor.estimates[name]
+                self.errors.append(math.dist(estimate.position, position))
+                self.turns.append(_yaw_error(estimate.orientation, orientation))
+        if len(self.sensor.estimates) == len(self.names):
+            self._carry(t, self._positions(), np.asarray(grasp, dtype=float), width)
+
+    def poses(self, t: float, grasp: np.ndarray, width: float) -> tuple[np.ndarray, np.ndarray]:
+        """(N, 3) positions and (N, 4) orientations of the blocks at ``t`` [s] as last seen, a
+        held block carried along with the grasp point.
+
+        Args:
+            t: simulated time [s].
+            grasp: (3,) the grasp point, from the encoders [m].
+            width: the gap between the fingers [m].
 
         Raises:
             MmrfError: a block the camera has never seen (named, with the camera's pose).
         """
-        if self.sensor.due(t):
-            seen = self.sensor.observe(t)
-            self.frames += 1
-            self.missed += len(self.names) - len(seen)
-            for name, (position, orientation) in zip(self.names, truth, strict=True):
-                if name in seen:
-                    estimate = self.sensor.estimates[name]
-                    self.errors.append(math.dist(estimate.position, position))
-                    self.turns.append(_yaw_error(estimate.orientation, orientation))
         unseen = [n for n in self.names if n not in self.sensor.estimates]
         if unseen:
             spec = self.sensor.spec
@@ -79,11 +93,15 @@ class SensedPoses:
                 f"{', '.join(unseen)}; move sensing.camera so that it sees every block, or use "
                 "sensing.mode: truth"
             )
-        estimates = [self.sensor.estimates[n] for n in self.names]
-        positions = np.array([e.position for e in estimates], dtype=float).reshape(-1, 3)
-        orientations = np.array([e.orientation for e in estimates], dtype=float).reshape(-1, 4)
+        positions = self._positions()
         self._carry(t, positions, np.asarray(grasp, dtype=float), width)
+        estimates = [self.sensor.estimates[n] for n in self.names]
+        orientations = np.array([e.orientation for e in estimates], dtype=float).reshape(-1, 4)
         return positions, orientations
+
+    def _positions(self) -> np.ndarray:
+        estimates = [self.sensor.estimates[n] for n in self.names]
+        return np.array([e.position for e in estimates], dtype=float).reshape(-1, 3)
 
     def _carry(self, t: float, positions: np.ndarray, grasp: np.ndarray, width: float) -> None:
         """Moves a held block's estimate with the grasp point (in place)."""
@@ -111,7 +129,16 @@ class SensedPoses:
 
     def stats(self) -> dict[str, Any]:
         """For the episode record: frames, misses and the error of the estimates seen."""
-        out: dict[str, Any] = {"mode": "camera", "frames": self.frames, "missed": self.missed}
+        sensor = self.sensor
+        out: dict[str, Any] = {
+            "mode": "camera",
+            "frames": self.frames,
+            "missed": self.missed,
+            "whole_frames": sensor.whole_frames,
+        }
+        if self.frames:
+            image = sensor.spec.resolution[0] * sensor.spec.resolution[1]
+            out["pixels_per_frame"] = round(sensor.pixels / self.frames / image, 3)
         if self.errors:
             out["position_error_median_mm"] = round(float(np.median(self.errors)) * 1e3, 2)
             out["position_error_p90_mm"] = round(float(np.percentile(self.errors, 90)) * 1e3, 2)

@@ -138,12 +138,21 @@ class World(ClientOwner, RobotCommands, Snapshots):
                 drive.touch(self.time)
             if self.time >= self._next_expiry:
                 self._expire_hands()
+            if self.camera is not None and self.camera.due(self.time):
+                self._capture()
 
     def run(self, duration: float) -> None:
         """Advances physics by ``duration`` [s], rounded to whole steps."""
         self.step(round(duration / self.time_step))
 
     # ----- measuring ------------------------------------------------------------------------
+    def _capture(self) -> None:
+        """The camera's frame now (``sensing.mode: camera``)."""
+        assert self.camera is not None
+        poses = [self.block_pose(n) for n in self.block_names()]
+        joints, _ = self.joint_state()
+        self.camera.capture(self.time, poses, self.grasp_pose()[0], float(joints[7:].sum()))
+
     def block_names(self) -> tuple[str, ...]:
         """Block names, in scenario order."""
         return tuple(self.bodies.blocks)
@@ -237,8 +246,10 @@ class World(ClientOwner, RobotCommands, Snapshots):
         joints, _ = self.joint_state()
         gpos, gorn = self.grasp_pose()
         if noise and self.camera is not None:
+            if self.camera.frames == 0:
+                self._capture()
             width = float(joints[7:].sum())
-            positions, orientations = self.camera.poses(self.time, poses, gpos, width)
+            positions, orientations = self.camera.poses(self.time, gpos, width)
         elif noise and std > 0:
             positions = positions + self._noise.normal(0.0, std, positions.shape)
         o_positions, o_orientations = self.measure_obstacles(noise=noise)

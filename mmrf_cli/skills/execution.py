@@ -58,6 +58,8 @@ REACH_TOLERANCE = 0.01
 OPEN_TOLERANCE = 0.002
 #: Longest wait for the gripper to open [s].
 OPEN_TIME = 1.0
+#: Longest wait for the camera's next frame before a descent, in frame periods.
+LOOK_FRAMES = 1.5
 #: Gripper width within this of the block's size when it holds the block [m].
 GRIP_TOLERANCE = 0.01
 #: The held block's centre within this of the grasp point [m].
@@ -107,7 +109,7 @@ class Executor:
         self.tracker = tracker
         self._kinematics = kinematics
         self.guard = guard
-        #: What the arm is doing: idle, transit, approach, close, open, retreat, recover.
+        #: What the arm is doing: idle, transit, look, approach, close, open, retreat, recover.
         self.phase = "idle"
         self._aimed = np.zeros(3)  # where the last descent aims the gripper [m]
         self._above: np.ndarray | None = None  # where a shifted descent left its line
@@ -154,6 +156,18 @@ class Executor:
                 back,
                 open_gripper,
             )
+
+    def look(self) -> Iterator[None]:
+        """Holds the arm still for the camera's next frame (``sensing.mode: camera``; at once
+        with the ground truth): a descent aims at a frame taken with the arm above its target,
+        not at one from before the arm got there or before a person moved the block."""
+        camera = self.world.camera
+        if camera is None:
+            return
+        self.phase = "look"
+        frames = camera.frames
+        wait = round(LOOK_FRAMES / (camera.sensor.spec.rate * self.world.time_step))
+        yield from self.tracker.hold(wait, until=lambda _: camera.frames > frames)
 
     def close_gripper(self) -> Iterator[None]:
         """Closes the gripper and holds while the grasp forms (:data:`GRIPPER_TIME`)."""

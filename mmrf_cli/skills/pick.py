@@ -74,6 +74,7 @@ class Pick(Skill):
             # Closed on nothing (its block was taken from it): a closed hand would knock the
             # block over on the way down.
             yield from ctl.open_gripper()
+        yield from ctl.look()
         block, grasp = st.args[0], st.params.grasp
         live = measured_poses(ctl.sense())[block]
         held = (np.asarray(grasp.position), np.asarray(grasp.orientation))

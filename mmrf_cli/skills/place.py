@@ -78,6 +78,7 @@ class Place(Skill):
         check_held(ctl, st, "is not in the gripper", open_gripper=True)
         path = np.array(down.path, dtype=float)
         ctl.check_start(path[0])
+        yield from ctl.look()
         block, placement = st.args[0], st.params.placement
         state = ctl.sense()
         i = state.index(block)

@@ -182,3 +182,22 @@ def test_a_block_nudged_as_its_pick_starts_is_picked_where_the_next_frame_sees_i
     result = Episode(scenario, seed=seed, clock=clock, framework=framework).run()
     assert result.success, result.failure_reason
     assert result.executed.count("pick blue") == 1
+
+
+def test_blocks_at_rest_are_reported_on_their_support_not_millimetres_into_it() -> None:
+    scenario = _camera_scenario()
+    with World(scenario, seed=0) as world:
+        size = scenario.block("red").size
+        x, y, _ = world.block_pose("red")[0]
+        world.set_block_pose("green", (x, y, 1.5 * size), (0, 0, 0, 1))  # green on red
+        state = world.numeric_state()
+        raw = world.camera.sensor.estimates
+        z = {n: state.positions[state.blocks.index(n)][2] for n in state.blocks}
+        assert z["red"] == pytest.approx(size / 2, abs=1e-12)
+        assert z["green"] == pytest.approx(z["red"] + size, abs=1e-12)
+        assert any(abs(raw[n].position[2] - z[n]) > 1e-4 for n in ("red", "green"))
+        # A block far from any rest (held up high) keeps the camera's height.
+        world.set_block_pose("blue", (0.5, 0.1, 0.2), (0, 0, 0, 1))
+        world.camera.sensor.observe(world.time, whole=True)
+        state = world.numeric_state()
+        assert state.positions[state.blocks.index("blue")][2] == pytest.approx(0.2, abs=0.01)

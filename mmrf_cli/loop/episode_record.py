@@ -63,7 +63,8 @@ class EpisodeResult:
         trace: the timeline, the grasp point's path and the scene, for figures
             (:class:`mmrf_cli.loop.trace.Trace` as a dict).
         sensing: how the blocks were seen: ``mode`` (truth or camera), and for the camera its
-            frames, the blocks missed and the estimates' error against the truth.
+            frames, the blocks missed, the estimates' error against the truth and what the
+            misreads caused (:mod:`mmrf_cli.loop.sensing_audit`).
     """
 
     scenario: str

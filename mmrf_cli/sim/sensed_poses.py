@@ -4,6 +4,13 @@ the truth: what :meth:`mmrf_cli.sim.world.World.numeric_state` reports in camera
 A block in the gripper is often hidden by the hand. The encoders still know where the hand is:
 a block the fingers close on (the gap about its size, its estimate at the grasp point) moves
 with the grasp point from then on, until the fingers open or the camera sees it again.
+
+A block at rest lies on the table or on another block. The camera's height of a block is the
+least certain part of its estimate (a block under another shows only its sides: 4 mm off, seen
+here), and planning with two stacked blocks a few millimetres into each other finds every grasp
+of the upper one in collision with the lower. So a block not held whose estimate is within
+:data:`REST_SNAP` of resting on the table, or on a block under it, is reported at exactly that
+height.
 """
 
 from __future__ import annotations
@@ -26,6 +33,9 @@ if TYPE_CHECKING:
 CLOSED_MARGIN = 0.01
 #: A block held is within this of the grasp point when the fingers close on it [m].
 GRASP_REACH = 0.03
+#: A block within this of resting on the table or on another block rests there [m] (the
+#: State Evaluator's rest_z).
+REST_SNAP = 0.008
 
 
 class SensedPoses:
@@ -95,6 +105,7 @@ class SensedPoses:
             )
         positions = self._positions()
         self._carry(t, positions, np.asarray(grasp, dtype=float), width)
+        self._rest(positions)
         estimates = [self.sensor.estimates[n] for n in self.names]
         orientations = np.array([e.orientation for e in estimates], dtype=float).reshape(-1, 4)
         return positions, orientations
@@ -122,6 +133,24 @@ class SensedPoses:
                 float(np.linalg.norm(positions[i] - grasp)) < GRASP_REACH
             ):
                 self._carried[name] = positions[i] - grasp
+
+    def _rest(self, positions: np.ndarray) -> None:
+        """Puts each block not held that nearly rests on the table or on a block below it at
+        exactly that height (in place), the lowest first."""
+        sizes = np.array([self.sizes[n] for n in self.names])
+        below: list[int] = []
+        for i in np.argsort(positions[:, 2]):
+            if self.names[i] in self._carried:
+                continue
+            rests = [sizes[i] / 2] + [
+                positions[j, 2] + (sizes[i] + sizes[j]) / 2
+                for j in below
+                if np.linalg.norm(positions[i, :2] - positions[j, :2]) < sizes[j] / 2
+            ]
+            nearest = min(rests, key=lambda z: abs(z - positions[i, 2]))
+            if abs(nearest - positions[i, 2]) < REST_SNAP:
+                positions[i, 2] = nearest
+            below.append(int(i))
 
     def ages(self, t: float) -> dict[str, float]:
         """How long ago each block was last seen [s]."""

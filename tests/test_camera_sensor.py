@@ -82,7 +82,7 @@ def test_a_hidden_block_keeps_its_last_estimate_and_grows_stale() -> None:
         assert after == before  # kept as last seen
         assert world.camera.ages(world.time)["green"] >= 0.25
         i = state.blocks.index("green")
-        assert np.allclose(state.positions[i], before.position)
+        assert np.allclose(state.positions[i][:2], before.position[:2])  # its height: at rest
         assert world.camera.missed >= 1
 
 

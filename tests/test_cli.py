@@ -127,3 +127,12 @@ def test_run_on_a_bad_obstacle_prints_its_finding_and_exits_2(tmp_path):
     )
     line = _bad_input_line(_mmrf("run", scene))
     assert line.startswith(f"{scene}:5: obstacles.wall.position: wall overlaps block red (line 3)")
+
+
+def test_a_camera_run_says_what_the_camera_saw_and_what_its_misreads_caused(tmp_path):
+    pytest.importorskip("cv2", reason="camera sensing needs opencv-contrib-python-headless")
+    scene = SCENARIOS / "camera" / "stack_slight.yaml"
+    ran = CliRunner().invoke(main, ["run", str(scene), "--clock", "model"])
+    assert ran.exit_code == 0, ran.output
+    line = next(x for x in ran.output.splitlines() if x.startswith("camera: "))
+    assert "frames, pose error" in line and "decisions misread" in line

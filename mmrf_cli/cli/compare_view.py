@@ -12,8 +12,10 @@ from rich.text import Text
 
 from mmrf_cli.experiments.jobs import Job
 from mmrf_cli.experiments.results_table import (
+    CAMERA_TITLE,
     DETAIL_TITLE,
     Summary,
+    camera_rows,
     detail_rows,
     paper_ratio,
     paper_rows,
@@ -46,6 +48,9 @@ def tables(summary: Summary, subtitle: str) -> list[Group]:
     header, rows = paper_rows(summary)
     if rows:
         out.append(_table("Here against the paper's Table I", header, rows, 3))
+    header, rows = camera_rows(summary)
+    if rows:
+        out.append(_table(CAMERA_TITLE, header, rows, 3))
     return out
 
 

@@ -5,6 +5,8 @@ Builds rich renderables; nothing here prints (the CLI does).
 
 from __future__ import annotations
 
+from typing import Any
+
 from rich.console import Group
 from rich.table import Table
 from rich.text import Text
@@ -58,4 +60,19 @@ def summary(result: EpisodeResult) -> list[str]:
         f"executed path {result.path_length:.2f} rad in joint space, "
         f"{result.ee_path_length:.2f} m at the grasp point"
     )
+    camera = result.sensing
+    if camera.get("mode") == "camera":
+        lines.append(camera_line(camera))
     return lines
+
+
+def camera_line(sensing: dict[str, Any]) -> str:
+    """What the camera saw and what its misreads caused, in one line."""
+    error = sensing.get("position_error_median_mm")
+    seen = f"pose error {error:.1f} mm median" if error is not None else "no block seen"
+    return (
+        f"camera: {sensing['frames']} frames, {seen}, {sensing['missed']} sightings missed; "
+        f"{sensing.get('misread_decisions', 0)} of {sensing.get('decisions', 0)} decisions "
+        f"misread, {sensing.get('replans_on_misread', 0)} replans and "
+        f"{sensing.get('failures_on_misread', 0)} failures on a misread"
+    )

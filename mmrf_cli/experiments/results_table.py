@@ -19,6 +19,8 @@ from typing import Any
 
 from mmrf_cli.experiments.campaign import PAPER_FRAMEWORKS
 from mmrf_cli.experiments.jobs import condition_of
+from mmrf_cli.experiments.sensing_table import COLUMNS as CAMERA_COLUMNS
+from mmrf_cli.experiments.sensing_table import CameraCounts, camera_counts
 from mmrf_cli.experiments.suites import LEVELS, PAPER_CONDITIONS
 
 #: The paper's Table I [s]: (domain, framework, level) -> (mean, std); RC's n/a cells left out.
@@ -64,6 +66,7 @@ CSV_COLUMNS = (
 
 #: The second table's title: what its numbers are over.
 DETAIL_TITLE = "Per cell: success; means over all trials (path ± std); contacts: total"
+CAMERA_TITLE = "The camera: pose error of the blocks seen (median), and what misreads caused (sums)"
 
 
 @dataclass(frozen=True)
@@ -88,6 +91,7 @@ class Cell:
             all trials [rad] (0 for one).
         obstacle_contacts: times a robot link began touching an obstacle, summed over all
             trials.
+        camera: what the camera saw and its misreads caused, if the trials used one.
     """
 
     domain: str
@@ -105,6 +109,7 @@ class Cell:
     completion_times: tuple[float, ...]
     path_std: float = 0.0
     obstacle_contacts: int = 0
+    camera: CameraCounts | None = None
 
     @property
     def success_rate(self) -> float:
@@ -198,7 +203,12 @@ class Summary:
             "frameworks": list(self.frameworks),
             "levels": list(self.levels),
             "cells": [
-                {**c.row(), "completion": c.completion, "times": list(c.completion_times)}
+                {
+                    **c.row(),
+                    "completion": c.completion,
+                    "times": list(c.completion_times),
+                    **({"camera": c.camera._asdict()} if c.camera is not None else {}),
+                }
                 for c in self.ordered()
             ],
             "mmrf_over_rlds": ratios,
@@ -285,6 +295,7 @@ def _cell(domain: str, framework: str, level: str, records: list[dict[str, Any]]
         times,
         path_std,
         contacts,
+        camera_counts(records),
     )
 
 
@@ -337,6 +348,17 @@ def detail_rows(summary: Summary) -> tuple[list[str], list[list[str]]]:
     return header, rows
 
 
+def camera_rows(summary: Summary) -> tuple[list[str], list[list[str]]]:
+    """The camera table: a row per cell seen by a camera (none without one)."""
+    header = ["domain", "framework", "level", *CAMERA_COLUMNS]
+    rows = [
+        [c.domain, c.framework, c.level or "-", *c.camera.row()]
+        for c in summary.ordered()
+        if c.camera is not None
+    ]
+    return header, rows
+
+
 def paper_rows(summary: Summary) -> tuple[list[str], list[list[str]]]:
     """Ours beside the paper's, per cell of the paper's Table I present here."""
     header = ["domain", "framework", "level", "here [s]", "paper [s]"]
@@ -371,5 +393,9 @@ def markdown(summary: Summary, subtitle: str) -> str:
     header, rows = paper_rows(summary)
     if rows:
         out += ["", "Here against the paper's Table I", ""]
+        out += table(header, rows)
+    header, rows = camera_rows(summary)
+    if rows:
+        out += ["", CAMERA_TITLE, ""]
         out += table(header, rows)
     return "\n".join(out) + "\n"

@@ -46,6 +46,7 @@ def test_a_block_moved_out_of_sight_makes_the_decisions_misread_until_it_is_seen
         audit.replanned()  # ... and a replan ends it: not by itself
         audit.wait("planner", False)
         audit.wait("scheduler", True)
+        audit.started()
         audit.failed()
         world.set_block_pose("green", (0.45, 0.1, size / 2), (0, 0, 0, 1))
         world.run(1.2)  # a whole-image search finds it again
@@ -54,5 +55,6 @@ def test_a_block_moved_out_of_sight_makes_the_decisions_misread_until_it_is_seen
         stats = audit.stats()
         assert stats["misread_decisions"] == 1 and stats["decisions"] == 3
         assert stats["replans_on_misread"] == 1 and stats["failures_on_misread"] == 1
+        assert stats["subtasks_started_on_misread"] == 1
         assert stats["waits_on_misread"] == 2
         assert stats["waits_on_misread_ended_by_themselves"] == 1

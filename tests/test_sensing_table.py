@@ -26,6 +26,7 @@ def _camera(error: float, misread: int, replans: int, on_misread: int) -> dict:
         "position_error_median_mm": error,
         "decisions": 50,
         "misread_decisions": misread,
+        "subtasks_started_on_misread": misread // 2,
         "replans": replans,
         "replans_on_misread": on_misread,
         "failures_on_misread": 1,
@@ -40,7 +41,8 @@ def test_a_cells_camera_figures_are_summed_over_its_trials() -> None:
     assert counts.trials == 2 and counts.error_mm == 2.0
     assert (counts.decisions, counts.misread) == (100, 4)
     assert (counts.replans, counts.replans_misread, counts.failures_misread) == (3, 1, 2)
-    assert counts.row() == ["2.0", "4 of 100 (4 %)", "1 of 3", "2", "4 (2)"]
+    assert counts.started_misread == 1
+    assert counts.row() == ["2.0", "4 of 100 (4 %)", "1", "1 of 3", "2", "4 (2)"]
 
 
 def test_runs_without_a_camera_have_no_camera_table() -> None:
@@ -48,6 +50,6 @@ def test_runs_without_a_camera_have_no_camera_table() -> None:
     assert camera_counts(truth) is None
     assert camera_rows(summarize(truth))[1] == []
     assert "The camera" not in markdown(summarize(truth), "model clock")
-    seen = truth + [_record(0, _camera(1.8, 0, 1, 0))]
+    seen = [*truth, _record(0, _camera(1.8, 0, 1, 0))]
     text = markdown(summarize(seen), "model clock")
     assert "The camera" in text and "| camera_stack | mmrf | heavy | 1.8 | 0 of 50 (0 %)" in text

@@ -12,6 +12,7 @@ from typing import Any, NamedTuple
 COLUMNS = (
     "pose error [mm]",
     "decisions misread",
+    "subtasks started on a misread",
     "replans on a misread",
     "failures on a misread",
     "waits on a misread (ended by themselves)",
@@ -25,6 +26,7 @@ class CameraCounts(NamedTuple):
     error_mm: float | None
     decisions: int
     misread: int
+    started_misread: int
     replans: int
     replans_misread: int
     failures_misread: int
@@ -38,6 +40,7 @@ class CameraCounts(NamedTuple):
         return [
             error,
             f"{self.misread} of {self.decisions} ({share:.0f} %)",
+            str(self.started_misread),
             f"{self.replans_misread} of {self.replans}",
             str(self.failures_misread),
             f"{self.waits_misread} ({self.waits_ended})",
@@ -59,6 +62,7 @@ def camera_counts(records: Sequence[dict[str, Any]]) -> CameraCounts | None:
         statistics.median(errors) if errors else None,
         total("decisions"),
         total("misread_decisions"),
+        total("subtasks_started_on_misread"),
         total("replans"),
         total("replans_on_misread"),
         total("failures_on_misread"),

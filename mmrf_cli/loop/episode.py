@@ -247,6 +247,8 @@ class Episode(SubtaskRun):
                 for ev in due:
                     self._interfere(ev.do)
                 continue
+            if self.audit is not None:
+                self.audit.started()
             outcome = self._execute(first, tuple(actual[1:]) if self.fw.look_ahead else ())
             if outcome.stopped_for:
                 # The arm stopped short of an obstacle in its way: no fault of the plan's, so

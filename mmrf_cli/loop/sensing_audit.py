@@ -3,8 +3,9 @@ is checked against the ground truth, which the loop itself never reads.
 
 A decision is *misread* when the State Evaluator's L_curr from the camera differs from the one
 the true poses give, or a block's estimate is more than :data:`STALE` from the truth (hidden
-after it moved, or mislocated). The audit counts the decisions, the misread ones, the TAMP
-replans and execution failures that came on a misread, and the waits (the Subtask Scheduler
+after it moved, or mislocated). The audit counts the decisions, the misread ones, the
+subtasks started, TAMP replans made and execution failures that came on a misread, and the
+waits (the Subtask Scheduler
 finding no actual plan, the Subtask Planner finding P_a infeasible) that began on a misread:
 how many of those ended by themselves, before the patience (paper, Section IV-B: 20 s and
 10 s) ran out and a replan was made.
@@ -39,6 +40,7 @@ class SensingAudit:
         self.decisions = self.misread = 0
         self.replans = self.replans_misread = 0
         self.failures = self.failures_misread = 0
+        self.started_misread = 0
         self.now = False  # the last decision was misread
         self._waits: dict[str, bool] = {}  # open wait -> it began on a misread
         self.waits_misread = self.waits_misread_ended = 0
@@ -57,6 +59,10 @@ class SensingAudit:
         self.replans += 1
         self.replans_misread += self.now
         self._waits.clear()
+
+    def started(self) -> None:
+        """A subtask starts on the last decision."""
+        self.started_misread += self.now
 
     def failed(self) -> None:
         """An execution failure of a subtask started on the last decision."""
@@ -78,6 +84,7 @@ class SensingAudit:
             "decisions": self.decisions,
             "misread_decisions": self.misread,
             "replans": self.replans,
+            "subtasks_started_on_misread": self.started_misread,
             "replans_on_misread": self.replans_misread,
             "failures_on_misread": self.failures_misread,
             "waits_on_misread": self.waits_misread,

@@ -82,6 +82,20 @@ class PddlError(InputError):
     """A PDDL file cannot be used."""
 
 
+class SensingError(MmrfError):
+    """The scenario's sensing cannot give a State Evaluator what it needs (a camera that sees
+    no block); found when the world is first measured, not when the file is read.
+
+    Args:
+        message: what is wrong and the fix.
+        key: the scenario key to fix (``sensing.camera``).
+    """
+
+    def __init__(self, message: str, key: str) -> None:
+        super().__init__(message)
+        self.key = key
+
+
 class UnknownNameError(MmrfError, KeyError):
     """A name (block, region, planner, predicate, ...) is not one of the known ones."""
 

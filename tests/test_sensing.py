@@ -68,3 +68,24 @@ def test_without_opencv_a_camera_scenario_says_how_to_install_it(tmp_path) -> No
     assert run.returncode == 2, run.stdout + run.stderr
     assert "sensing.mode camera needs OpenCV" in run.stderr
     assert "pip install -e '.[camera]'" in run.stderr and "Traceback" not in run.stderr
+
+
+def test_a_camera_that_sees_no_block_stops_the_run_at_the_sensing_line(tmp_path) -> None:
+    pytest.importorskip("cv2", reason="camera sensing needs opencv-contrib-python-headless")
+    text = (SCENARIOS / "camera" / "stack_heavy.yaml").read_text()
+    blind = "sensing:\n  mode: camera\n  camera: {eye: [0.4, 0.0, 0.5], target: [-1.0, 0.0, 0.8]}\n"
+    scene = tmp_path / "blind.yaml"
+    scene.write_text(text.replace("sensing: {mode: camera}\n", blind))
+    line = (
+        scene.read_text()
+        .splitlines()
+        .index("  camera: {eye: [0.4, 0.0, 0.5], target: [-1.0, 0.0, 0.8]}")
+        + 1
+    )
+    run = subprocess.run(
+        [sys.executable, "-m", "mmrf_cli.cli", "run", str(scene), "--clock", "model"],
+        capture_output=True, text=True, cwd=REPO_ROOT, timeout=120,
+    )  # fmt: skip
+    assert run.returncode == 2, run.stdout + run.stderr
+    assert f"blind.yaml:{line}: sensing.camera: the camera at [0.4, 0.0, 0.5]" in run.stderr
+    assert "has not seen red" in run.stderr and "Traceback" not in run.stderr

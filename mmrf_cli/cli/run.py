@@ -71,12 +71,13 @@ def run(
     from rich.live import Live
 
     from mmrf_cli.cli.run_view import event_line, live, summary
+    from mmrf_cli.errors import Finding, ScenarioError, SensingError
     from mmrf_cli.loop.clock import ThinkingClock
     from mmrf_cli.loop.episode import Episode, View
     from mmrf_cli.scenario import Clock
     from mmrf_cli.scenario.loader import load_scenario
 
-    sc = load_scenario(scenario)
+    sc, lines = load_scenario(scenario, with_lines=True)
     clock = ThinkingClock(Clock(clock_mode) if clock_mode else sc.clock, sc.compute_scale)
     to_stderr = to_stdout(json_file)  # the JSON alone on stdout
     console = Console(stderr=to_stderr)
@@ -121,7 +122,12 @@ def run(
             watcher=media.watcher,
         )
         with screen:
-            result = episode.run()
+            try:
+                result = episode.run()
+            except SensingError as e:  # bad input found only once the world is measured
+                line = lines.get(e.key) or lines.get(e.key.split(".")[0], 0)
+                finding = Finding(scenario, line, e.key, str(e), code="sensing")
+                raise ScenarioError([finding]) from None
         for line in summary(result):
             click.echo(line, err=to_stderr)
         if json_file is not None:

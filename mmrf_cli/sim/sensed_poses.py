@@ -21,7 +21,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from mmrf_cli.errors import MmrfError
+from mmrf_cli.errors import SensingError
 from mmrf_cli.sim.camera_sensor import CameraSensor
 
 if TYPE_CHECKING:
@@ -93,15 +93,16 @@ class SensedPoses:
             width: the gap between the fingers [m].
 
         Raises:
-            MmrfError: a block the camera has never seen (named, with the camera's pose).
+            SensingError: a block the camera has never seen (named, with the camera's pose).
         """
         unseen = [n for n in self.names if n not in self.sensor.estimates]
         if unseen:
             spec = self.sensor.spec
-            raise MmrfError(
+            raise SensingError(
                 f"the camera at {list(spec.eye)} looking at {list(spec.target)} has not seen "
                 f"{', '.join(unseen)}; move sensing.camera so that it sees every block, or use "
-                "sensing.mode: truth"
+                "sensing.mode: truth",
+                "sensing.camera",
             )
         positions = self._positions()
         self._carry(t, positions, np.asarray(grasp, dtype=float), width)

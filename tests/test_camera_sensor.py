@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 from conftest import SCENARIOS
 
+from mmrf_cli.core.panda import HOME_Q
 from mmrf_cli.errors import MmrfError
 from mmrf_cli.loop.clock import ThinkingClock
 from mmrf_cli.loop.episode import Episode
@@ -18,6 +19,7 @@ from mmrf_cli.scenario import Clock
 from mmrf_cli.scenario.loader import load_scenario
 from mmrf_cli.scenario.sensing import CameraSpec, Sensing, SensingMode
 from mmrf_cli.sim.client import bullet
+from mmrf_cli.sim.planning_world import PlanningWorld
 from mmrf_cli.sim.scene import add_box
 from mmrf_cli.sim.world import World
 
@@ -201,3 +203,27 @@ def test_blocks_at_rest_are_reported_on_their_support_not_millimetres_into_it() 
         world.camera.sensor.observe(world.time, whole=True)
         state = world.numeric_state()
         assert state.positions[state.blocks.index("blue")][2] == pytest.approx(0.2, abs=0.01)
+
+
+def test_a_block_the_arm_hides_keeps_its_last_estimate_while_the_others_stay_fresh() -> None:
+    scenario = _camera_scenario()
+    with World(scenario, seed=0) as world, PlanningWorld(scenario, seed=0) as pw:
+        world.numeric_state()
+        # The closed hand a quarter of the way from green to the camera, palm on the sight line.
+        _, down = pw.kinematics.fk(np.asarray(HOME_Q, dtype=float))
+        green = np.asarray(world.block_pose("green")[0])
+        eye = np.asarray(scenario.sensing.camera.eye)
+        hand = green + 0.25 * (eye - green) - np.array([0.0, 0.0, 0.06])
+        ik = pw.kinematics.ik(hand, down, np.asarray(HOME_Q, dtype=float))
+        assert ik
+        world.close_gripper()
+        world.move_to(ik.q, 2.0)  # the real arm, driven there by its motors
+        world.step(120)
+        ages = world.camera.ages(world.time)
+        assert ages["green"] >= 0.5  # hidden since the arm came between
+        assert all(age < 0.25 for name, age in ages.items() if name != "green")
+        state = world.numeric_state()
+        last = world.camera.sensor.estimates["green"]  # seen on the arm's way there
+        i = state.blocks.index("green")
+        assert np.allclose(state.positions[i][:2], last.position[:2])
+        assert math.dist(last.position, world.block_pose("green")[0]) < 0.005

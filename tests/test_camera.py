@@ -8,7 +8,8 @@ from conftest import SCENARIOS
 
 from mmrf_cli.errors import MmrfError, UnknownNameError
 from mmrf_cli.scenario.loader import load_scenario
-from mmrf_cli.sim.camera import CAMERAS, Camera, parse_camera, render
+from mmrf_cli.sim.camera import CAMERAS, SENSOR, Camera, looking, parse_camera, render
+from mmrf_cli.sim.client import bullet
 from mmrf_cli.sim.world import World
 
 
@@ -49,3 +50,31 @@ def test_frames_show_the_scene_and_change_with_the_view_and_the_arm() -> None:
         assert np.abs(a.astype(int) - c).mean() > 1
     with pytest.raises(MmrfError, match="no target"):
         render(0, CAMERAS["iso"], 160, 120)
+
+
+def test_a_view_from_an_eye_to_a_target_is_the_view_matrix_pybullet_builds_from_them() -> None:
+    rng = np.random.default_rng(0)
+    p = bullet()
+    for _ in range(50):
+        eye = rng.uniform([-1.5, -1.5, 0.2], [1.5, 1.5, 1.5])
+        target = rng.uniform([0.2, -0.4, 0.0], [0.7, 0.4, 0.2])
+        view = looking(eye, target)
+        built = p.computeViewMatrixFromYawPitchRoll(
+            view.target, view.distance, view.yaw, view.pitch, 0.0, 2
+        )
+        assert np.allclose(built, p.computeViewMatrix(eye, target, (0, 0, 1)), atol=1e-5)
+
+
+def test_the_sensor_view_is_what_the_state_evaluators_camera_sees() -> None:
+    pytest.importorskip("cv2", reason="camera sensing needs opencv-contrib-python-headless")
+    assert parse_camera(SENSOR).sensor
+    with pytest.raises(UnknownNameError, match="sensor"):
+        parse_camera("sensr")
+    scenario = load_scenario(SCENARIOS / "camera" / "stack_heavy.yaml")
+    spec = scenario.sensing.camera
+    with World(scenario, seed=0) as world:
+        seen, _ = world.camera.sensor.frame()
+        width, height = spec.resolution
+        shown = render(world.client, looking(spec.eye, spec.target, spec.fov), width, height)
+    same = np.all(np.abs(seen.astype(int) - shown.astype(int)) <= 2, axis=2)
+    assert same.mean() > 0.99

@@ -16,7 +16,7 @@ import click
 
 from mmrf_cli.core.closing import Closing
 from mmrf_cli.errors import MmrfError
-from mmrf_cli.sim.camera import CAMERAS, DEFAULT_CAMERA, parse_camera
+from mmrf_cli.sim.camera import CAMERAS, DEFAULT_CAMERA, SENSOR, looking, parse_camera
 
 if TYPE_CHECKING:
     from mmrf_cli.loop.episode_record import EpisodeResult, View
@@ -94,7 +94,8 @@ def media_options(fn: F) -> F:
             show_default=True,
             callback=_camera,
             metavar="VIEW",
-            help=f"Video view: {', '.join(CAMERAS)}, or distance,yaw,pitch[,x,y,z] "
+            help=f"Video view: {', '.join(CAMERAS)}, {SENSOR} (the scenario's sensing "
+            "camera: what the State Evaluator sees), or distance,yaw,pitch[,x,y,z] "
             "([m], [deg], [deg], target [m]).",
         ),
         click.option(
@@ -145,7 +146,12 @@ class RunMedia(Closing):
             if record is not None:
                 from mmrf_cli.loop.recorder import VideoRecorder
 
-                aimed = camera.aimed(scenario.robot.base, scenario.table.center)
+                spec = scenario.sensing.camera
+                aimed = (
+                    looking(spec.eye, spec.target, spec.fov)
+                    if camera.sensor
+                    else camera.aimed(scenario.robot.base, scenario.table.center)
+                )
                 self.recorder = VideoRecorder(
                     record, scenario, seed, aimed, framework, fps=fps, size=size
                 )

@@ -8,7 +8,8 @@ and shadows are off: a 320x240 frame costs about 8 ms instead of 25-60 ms (measu
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+import math
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -31,6 +32,8 @@ class Camera:
         target: (x, y, z) the camera looks at [m]; None: 20 cm above the point halfway
             between the robot's base and the table's centre.
         fov: vertical field of view [deg].
+        sensor: stands for the scenario's sensing camera (``--camera sensor``), placed by
+            :func:`looking` from ``sensing.camera`` once the scenario is known.
     """
 
     distance: float
@@ -38,6 +41,7 @@ class Camera:
     pitch: float
     target: tuple[float, float, float] | None = None
     fov: float = 50.0
+    sensor: bool = False
 
     def aimed(self, base: tuple[float, float], table_center: tuple[float, float]) -> Camera:
         """This camera with its target set, from the robot's ``base`` and the table's centre
@@ -58,11 +62,24 @@ CAMERAS: Mapping[str, Camera] = {
     "back": Camera(1.5, -90.0, -55.0),
 }
 DEFAULT_CAMERA = "iso"
+#: The view of the scenario's own camera, the one the camera State Evaluator sees through.
+SENSOR = "sensor"
+
+
+def looking(eye: Sequence[float], target: Sequence[float], fov: float = 50.0) -> Camera:
+    """The view from ``eye`` towards ``target`` ((x, y, z) [m]) with a vertical field of view
+    ``fov`` [deg], as distance, yaw and pitch."""
+    d = [t - e for e, t in zip(eye, target, strict=True)]
+    flat = math.hypot(d[0], d[1])
+    yaw = math.degrees(math.atan2(-d[0], d[1]))  # 0 looks along +y, 90 along -x
+    pitch = math.degrees(math.atan2(d[2], flat))
+    x, y, z = (float(v) for v in target)
+    return Camera(math.dist(eye, target), yaw, pitch, (x, y, z), fov)
 
 
 def parse_camera(text: str) -> Camera:
-    """A named view (a key of :data:`CAMERAS`) or a custom one,
-    ``distance,yaw,pitch[,x,y,z]`` ([m], [deg], [deg], target [m]).
+    """A named view (a key of :data:`CAMERAS`), :data:`SENSOR` (the scenario's own camera), or
+    a custom one, ``distance,yaw,pitch[,x,y,z]`` ([m], [deg], [deg], target [m]).
 
     Raises:
         UnknownNameError: a name that is no view and no number list.
@@ -70,12 +87,14 @@ def parse_camera(text: str) -> Camera:
     """
     if text in CAMERAS:
         return CAMERAS[text]
+    if text == SENSOR:
+        return Camera(1.0, 0.0, 0.0, sensor=True)
     parts = text.split(",")
     try:
         values = [float(v) for v in parts]
     except ValueError:
         if len(parts) == 1:
-            raise UnknownNameError("camera", text, CAMERAS) from None
+            raise UnknownNameError("camera", text, [*CAMERAS, SENSOR]) from None
         raise MmrfError(
             f"camera {text!r}: a custom view is numbers, distance,yaw,pitch[,x,y,z]"
         ) from None

@@ -3,8 +3,8 @@ figures from its records, and the table only where a camera was used."""
 
 from __future__ import annotations
 
-from mmrf_cli.experiments.results_table import camera_rows, markdown, summarize
-from mmrf_cli.experiments.sensing_table import camera_counts
+from mmrf_cli.experiments.results_table import markdown, summarize
+from mmrf_cli.experiments.sensing_table import camera_counts, camera_rows
 
 
 def _record(seed: int, sensing: dict, scenario: str = "camera_stack_heavy") -> dict:
@@ -48,7 +48,7 @@ def test_a_cells_camera_figures_are_summed_over_its_trials() -> None:
 def test_runs_without_a_camera_have_no_camera_table() -> None:
     truth = [_record(s, {"mode": "truth"}, "stack_heavy") for s in range(2)]
     assert camera_counts(truth) is None
-    assert camera_rows(summarize(truth))[1] == []
+    assert camera_rows(summarize(truth).ordered())[1] == []
     assert "The camera" not in markdown(summarize(truth), "model clock")
     seen = [*truth, _record(0, _camera(1.8, 0, 1, 0))]
     text = markdown(summarize(seen), "model clock")

@@ -12,15 +12,14 @@ from rich.text import Text
 
 from mmrf_cli.experiments.jobs import Job
 from mmrf_cli.experiments.results_table import (
-    CAMERA_TITLE,
     DETAIL_TITLE,
     Summary,
-    camera_rows,
     detail_rows,
     paper_ratio,
     paper_rows,
     table_rows,
 )
+from mmrf_cli.experiments.sensing_table import CAMERA_TITLE, camera_rows
 
 
 def _table(title: str, header: list[str], rows: list[list[str]], text_columns: int) -> Group:
@@ -48,7 +47,7 @@ def tables(summary: Summary, subtitle: str) -> list[Group]:
     header, rows = paper_rows(summary)
     if rows:
         out.append(_table("Here against the paper's Table I", header, rows, 3))
-    header, rows = camera_rows(summary)
+    header, rows = camera_rows(summary.ordered())
     if rows:
         out.append(_table(CAMERA_TITLE, header, rows, 3))
     return out

@@ -19,8 +19,12 @@ from typing import Any
 
 from mmrf_cli.experiments.campaign import PAPER_FRAMEWORKS
 from mmrf_cli.experiments.jobs import condition_of
-from mmrf_cli.experiments.sensing_table import COLUMNS as CAMERA_COLUMNS
-from mmrf_cli.experiments.sensing_table import CameraCounts, camera_counts
+from mmrf_cli.experiments.sensing_table import (
+    CAMERA_TITLE,
+    CameraCounts,
+    camera_counts,
+    camera_rows,
+)
 from mmrf_cli.experiments.suites import LEVELS, PAPER_CONDITIONS
 
 #: The paper's Table I [s]: (domain, framework, level) -> (mean, std); RC's n/a cells left out.
@@ -66,7 +70,6 @@ CSV_COLUMNS = (
 
 #: The second table's title: what its numbers are over.
 DETAIL_TITLE = "Per cell: success; means over all trials (path ± std); contacts: total"
-CAMERA_TITLE = "The camera: pose error of the blocks seen (median), and what misreads caused (sums)"
 
 
 @dataclass(frozen=True)
@@ -348,17 +351,6 @@ def detail_rows(summary: Summary) -> tuple[list[str], list[list[str]]]:
     return header, rows
 
 
-def camera_rows(summary: Summary) -> tuple[list[str], list[list[str]]]:
-    """The camera table: a row per cell seen by a camera (none without one)."""
-    header = ["domain", "framework", "level", *CAMERA_COLUMNS]
-    rows = [
-        [c.domain, c.framework, c.level or "-", *c.camera.row()]
-        for c in summary.ordered()
-        if c.camera is not None
-    ]
-    return header, rows
-
-
 def paper_rows(summary: Summary) -> tuple[list[str], list[list[str]]]:
     """Ours beside the paper's, per cell of the paper's Table I present here."""
     header = ["domain", "framework", "level", "here [s]", "paper [s]"]
@@ -394,7 +386,7 @@ def markdown(summary: Summary, subtitle: str) -> str:
     if rows:
         out += ["", "Here against the paper's Table I", ""]
         out += table(header, rows)
-    header, rows = camera_rows(summary)
+    header, rows = camera_rows(summary.ordered())
     if rows:
         out += ["", CAMERA_TITLE, ""]
         out += table(header, rows)

@@ -5,8 +5,11 @@ failures and waits that came on a misread."""
 from __future__ import annotations
 
 import statistics
-from collections.abc import Sequence
-from typing import Any, NamedTuple
+from collections.abc import Iterable, Sequence
+from typing import Any, NamedTuple, Protocol
+
+#: The camera table's title.
+CAMERA_TITLE = "The camera: pose error of the blocks seen (median), and what misreads caused (sums)"
 
 #: The column titles of the camera table, after domain, framework and level.
 COLUMNS = (
@@ -69,3 +72,22 @@ def camera_counts(records: Sequence[dict[str, Any]]) -> CameraCounts | None:
         total("waits_on_misread"),
         total("waits_on_misread_ended_by_themselves"),
     )
+
+
+class _CameraCell(Protocol):
+    domain: str
+    framework: str
+    level: str
+    camera: CameraCounts | None
+
+
+def camera_rows(cells: Iterable[_CameraCell]) -> tuple[list[str], list[list[str]]]:
+    """The camera table: a row per cell seen by a camera (none without one), in the cells'
+    order (:meth:`mmrf_cli.experiments.results_table.Summary.ordered`)."""
+    header = ["domain", "framework", "level", *COLUMNS]
+    rows = [
+        [c.domain, c.framework, c.level or "-", *c.camera.row()]
+        for c in cells
+        if c.camera is not None
+    ]
+    return header, rows

@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from mmrf_cli.components.robot_controller import RobotController
-from mmrf_cli.components.tamp_solver import plan_scenario
+from mmrf_cli.components.scenario_plan import plan_scenario
 from mmrf_cli.scenario.loader import load_scenario
 from mmrf_cli.sim.kinematics import Kinematics
 from mmrf_cli.sim.planning_world import PlanningWorld

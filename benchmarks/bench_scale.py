@@ -24,7 +24,7 @@ from pathlib import Path
 import numpy as np
 from scale_layouts import rearrange, tower
 
-from mmrf_cli.components.tamp_solver import plan_scenario
+from mmrf_cli.components.scenario_plan import plan_scenario
 from mmrf_cli.scenario.loader import load_scenario, parse_scenario
 
 ROOT = Path(__file__).resolve().parent.parent

@@ -18,9 +18,10 @@ from pathlib import Path
 
 import numpy as np
 
+from mmrf_cli.components.scenario_plan import plan_scenario
 from mmrf_cli.components.state_evaluator import StateEvaluator
 from mmrf_cli.components.subtask_planner import SubtaskPlanner
-from mmrf_cli.components.tamp_solver import plan_scenario, start_state
+from mmrf_cli.components.tamp_solver import start_state
 from mmrf_cli.scenario.loader import load_scenario
 from mmrf_cli.sim.planning_world import PlanningWorld
 from mmrf_cli.sim.start import settled_start

@@ -24,7 +24,7 @@ from pathlib import Path
 
 import numpy as np
 
-from mmrf_cli.components.tamp_solver import plan_scenario
+from mmrf_cli.components.scenario_plan import plan_scenario
 from mmrf_cli.core.path import path_length
 from mmrf_cli.motion.motion_planner import MotionPlanner
 from mmrf_cli.motion.path_sampling import interpolate

@@ -45,7 +45,7 @@ _EXPORTS: dict[str, str] = {
     "check_plan": "mmrf_cli.skills.plan_check",
     # the five components
     "TampSolver": "mmrf_cli.components.tamp_solver",
-    "plan_scenario": "mmrf_cli.components.tamp_solver",
+    "plan_scenario": "mmrf_cli.components.scenario_plan",
     "SubtaskScheduler": "mmrf_cli.components.subtask_scheduler",
     "SCHEDULERS": "mmrf_cli.components.subtask_scheduler",
     "SubtaskPlanner": "mmrf_cli.components.subtask_planner",

@@ -6,8 +6,9 @@ from __future__ import annotations
 import pytest
 from conftest import SCENARIOS
 
+from mmrf_cli.components.scenario_plan import plan_scenario
 from mmrf_cli.components.state_evaluator import StateEvaluator
-from mmrf_cli.components.tamp_solver import plan_scenario, start_state
+from mmrf_cli.components.tamp_solver import start_state
 from mmrf_cli.core.subtask import PlanState
 from mmrf_cli.scenario.loader import load_scenario
 from mmrf_cli.sim.start import settled_start

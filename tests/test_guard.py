@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from mmrf_cli.components.robot_controller import ControllerStatus, RobotController
-from mmrf_cli.components.tamp_solver import plan_scenario
+from mmrf_cli.components.scenario_plan import plan_scenario
 from mmrf_cli.core.panda import QDDOT_MAX
 from mmrf_cli.motion.control_laws import stop_profile
 from mmrf_cli.motion.trajectory import time_parameterize

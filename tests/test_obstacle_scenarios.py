@@ -8,7 +8,7 @@ import pytest
 from conftest import SCENARIOS
 
 from mmrf_cli.components.robot_controller import ControllerStatus, RobotController
-from mmrf_cli.components.tamp_solver import plan_scenario
+from mmrf_cli.components.scenario_plan import plan_scenario
 from mmrf_cli.loop.clock import ThinkingClock
 from mmrf_cli.loop.episode import Episode
 from mmrf_cli.motion.path_sampling import interpolate

@@ -10,9 +10,9 @@ import pytest
 from conftest import PDDL_DIR, SCENARIOS
 
 from mmrf_cli.components.robot_controller import RobotController
+from mmrf_cli.components.scenario_plan import plan_scenario
 from mmrf_cli.components.state_evaluator import StateEvaluator
 from mmrf_cli.components.subtask_planner import SubtaskPlanner
-from mmrf_cli.components.tamp_solver import plan_scenario
 from mmrf_cli.core.predicates import Fact
 from mmrf_cli.core.subtask import SubtaskType
 from mmrf_cli.loop.clock import ThinkingClock

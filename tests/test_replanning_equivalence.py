@@ -15,8 +15,8 @@ import numpy as np
 import pytest
 from conftest import SCENARIOS
 
+from mmrf_cli.components.scenario_plan import plan_scenario
 from mmrf_cli.components.state_evaluator import StateEvaluator
-from mmrf_cli.components.tamp_solver import plan_scenario
 from mmrf_cli.core.geometry import cube_upright, quaternion_yaw
 from mmrf_cli.errors import MmrfError
 from mmrf_cli.loop.clock import ThinkingClock

@@ -9,8 +9,8 @@ import pytest
 from conftest import SCENARIOS
 
 from mmrf_cli.components.robot_controller import ControllerStatus, ExecutionResult, RobotController
+from mmrf_cli.components.scenario_plan import plan_scenario
 from mmrf_cli.components.state_evaluator import StateEvaluator
-from mmrf_cli.components.tamp_solver import plan_scenario
 from mmrf_cli.core.geometry import quaternion_yaw, yaw_quaternion
 from mmrf_cli.core.panda import FINGER_OPEN
 from mmrf_cli.core.predicates import Fact

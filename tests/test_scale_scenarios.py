@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 from conftest import SCENARIOS
 
-from mmrf_cli.components.tamp_solver import plan_scenario
+from mmrf_cli.components.scenario_plan import plan_scenario
 from mmrf_cli.loop.clock import ThinkingClock
 from mmrf_cli.loop.episode import Episode
 from mmrf_cli.scenario import Clock

@@ -8,7 +8,7 @@ import pytest
 from conftest import SCENARIOS
 
 from mmrf_cli.components.robot_controller import RobotController
-from mmrf_cli.components.tamp_solver import plan_scenario
+from mmrf_cli.components.scenario_plan import plan_scenario
 from mmrf_cli.core.subtask import Motion, SubtaskType
 from mmrf_cli.errors import MmrfError
 from mmrf_cli.scenario.loader import load_scenario

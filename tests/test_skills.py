@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from conftest import SCENARIOS
 
-from mmrf_cli.components.tamp_solver import plan_scenario
+from mmrf_cli.components.scenario_plan import plan_scenario
 from mmrf_cli.core.subtask import GripperCommand
 from mmrf_cli.motion.motion_planner import MotionPlanner
 from mmrf_cli.scenario.loader import load_scenario

@@ -6,9 +6,10 @@ import numpy as np
 import pytest
 from conftest import SCENARIOS
 
+from mmrf_cli.components.scenario_plan import plan_scenario
 from mmrf_cli.components.state_evaluator import StateEvaluator
 from mmrf_cli.components.subtask_planner import CycleStatus, SubtaskPlanner
-from mmrf_cli.components.tamp_solver import plan_scenario, read_domain, start_state
+from mmrf_cli.components.tamp_solver import read_domain, start_state
 from mmrf_cli.core.subtask import PlanState, SubtaskType
 from mmrf_cli.scenario.loader import load_scenario
 from mmrf_cli.sim.planning_world import PlanningWorld

@@ -6,8 +6,9 @@ import numpy as np
 import pytest
 from conftest import SCENARIOS, STACK_PLAN
 
+from mmrf_cli.components.scenario_plan import plan_scenario
 from mmrf_cli.components.state_evaluator import StateEvaluator
-from mmrf_cli.components.tamp_solver import TampSolver, TampStatus, plan_scenario, start_state
+from mmrf_cli.components.tamp_solver import TampSolver, TampStatus, start_state
 from mmrf_cli.core.geometry import quat_rotate
 from mmrf_cli.core.predicates import Fact
 from mmrf_cli.core.subtask import SubtaskType

@@ -59,7 +59,7 @@ def plan(
     from rich.console import Console
 
     from mmrf_cli.cli.plan_view import plan_json, plan_summary, plan_table
-    from mmrf_cli.components.tamp_solver import plan_scenario
+    from mmrf_cli.components.scenario_plan import plan_scenario
     from mmrf_cli.scenario.loader import load_scenario
 
     sc = load_scenario(scenario)

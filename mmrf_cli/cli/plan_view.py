@@ -9,7 +9,7 @@ from typing import Any
 
 from rich.table import Table
 
-from mmrf_cli.components.tamp_solver import ScenarioPlan
+from mmrf_cli.components.scenario_plan import ScenarioPlan
 from mmrf_cli.core.subtask import Subtask
 
 

@@ -3,6 +3,7 @@ figures from its records, and the table only where a camera was used."""
 
 from __future__ import annotations
 
+from mmrf_cli.cli.compare_view import tables
 from mmrf_cli.experiments.results_table import markdown, summarize
 from mmrf_cli.experiments.sensing_table import camera_counts, camera_rows
 
@@ -53,3 +54,12 @@ def test_runs_without_a_camera_have_no_camera_table() -> None:
     seen = [*truth, _record(0, _camera(1.8, 0, 1, 0))]
     text = markdown(summarize(seen), "model clock")
     assert "The camera" in text and "| camera_stack | mmrf | heavy | 1.8 | 0 of 50 (0 %)" in text
+
+
+def test_mmrf_compare_prints_the_camera_table_only_for_camera_runs() -> None:
+    truth = [_record(s, {"mode": "truth"}, "stack_heavy") for s in range(2)]
+    seen = [*truth, _record(0, _camera(1.8, 0, 1, 0))]
+    assert (
+        len(tables(summarize(seen), "model clock"))
+        == len(tables(summarize(truth), "model clock")) + 1
+    )

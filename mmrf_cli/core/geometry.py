@@ -107,6 +107,11 @@ def wrap_angle(a: float) -> float:
     return math.pi - (math.pi - a) % (2 * math.pi)
 
 
+def wrap_quarter_turn(a: float) -> float:
+    """``a`` [rad] wrapped into [-pi/4, pi/4): a cube looks the same turned by a quarter."""
+    return (a + math.pi / 4) % (math.pi / 2) - math.pi / 4
+
+
 def yaw_quaternion(yaw: float) -> tuple[float, float, float, float]:
     """Quaternion (x, y, z, w) of a rotation by ``yaw`` [rad] about z."""
     return (0.0, 0.0, math.sin(yaw / 2), math.cos(yaw / 2))

@@ -39,8 +39,7 @@ class SensingAudit:
         self.world, self.evaluator = world, evaluator
         self.decisions = self.misread = 0
         self.replans = self.replans_misread = 0
-        self.failures = self.failures_misread = 0
-        self.started_misread = 0
+        self.failures_misread = self.started_misread = 0
         self.now = False  # the last decision was misread
         self._waits: dict[str, bool] = {}  # open wait -> it began on a misread
         self.waits_misread = self.waits_misread_ended = 0
@@ -66,7 +65,6 @@ class SensingAudit:
 
     def failed(self) -> None:
         """An execution failure of a subtask started on the last decision."""
-        self.failures += 1
         self.failures_misread += self.now
 
     def wait(self, kind: str, waiting: bool) -> None:

@@ -24,7 +24,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from mmrf_cli.core.geometry import yaw_quaternion
+from mmrf_cli.core.geometry import wrap_quarter_turn, yaw_quaternion
 from mmrf_cli.sim.client import bullet
 from mmrf_cli.sim.image_windows import Window, merged, square
 from mmrf_cli.sim.markers import dictionary, marker_ids, opencv
@@ -205,8 +205,8 @@ class CameraSensor:
         seen: dict[str, list[tuple[np.ndarray, np.ndarray, np.ndarray]]] = {}
         for box in [self._image] if windows is None else windows:
             rgb, depth = self.frame(box)
+            offset = np.array([box.left, box.top], dtype=float)
             for name, corners in self.markers(rgb):
-                offset = np.array([box.left, box.top], dtype=float)
                 face = self._face(name, corners + offset, depth, box)
                 if face is not None:
                     seen.setdefault(name, []).append(face)
@@ -251,10 +251,9 @@ class CameraSensor:
             yaw = math.atan2(x_axis[1], x_axis[0])
         else:  # a side: its normal turns with the block
             yaw = math.atan2(normal[1], normal[0])
-        yaw = (yaw + math.pi / 4) % (math.pi / 2) - math.pi / 4  # a cube's quarter turns
         return Estimate(
             tuple(float(v) for v in centre),  # type: ignore[arg-type]
-            yaw_quaternion(yaw),
+            yaw_quaternion(wrap_quarter_turn(yaw)),
             t,
             len(faces),
         )

@@ -21,6 +21,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from mmrf_cli.core.geometry import quaternion_yaw, wrap_quarter_turn
 from mmrf_cli.errors import SensingError
 from mmrf_cli.sim.camera_sensor import CameraSensor
 
@@ -178,7 +179,5 @@ class SensedPoses:
 
 def _yaw_error(estimated: tuple[float, ...], true: tuple[float, ...]) -> float:
     """The yaw between two orientations, modulo a cube's quarter turns [rad]."""
-    from mmrf_cli.core.geometry import quaternion_yaw
-
     d = quaternion_yaw(tuple(estimated)) - quaternion_yaw(tuple(true))
-    return abs((d + math.pi / 4) % (math.pi / 2) - math.pi / 4)
+    return abs(wrap_quarter_turn(d))

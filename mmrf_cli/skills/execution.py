@@ -37,6 +37,7 @@ from mmrf_cli.motion.control_laws import Halt, Tracker
 from mmrf_cli.motion.trajectory import GRIPPER_TIME
 from mmrf_cli.sim.kinematics import Kinematics
 from mmrf_cli.sim.world import World
+from mmrf_cli.skills.samplers import placement_pose
 
 if TYPE_CHECKING:
     from mmrf_cli.skills.guard import ObstacleGuard
@@ -263,6 +264,16 @@ class Executor:
                 back,
                 open_gripper,
             )
+
+
+def off_placement(ctl: Executor, st: Subtask) -> np.ndarray:
+    """(3,) where ``st``'s block is measured now, less the pose its placement gives in the
+    measured scene [m]: how far a place or a push left it from where it was to go."""
+    block, placement = st.args[0], st.params.placement
+    assert placement is not None
+    state = ctl.sense()
+    target, _ = placement_pose(ctl.world.scenario, placement, measured_poses(state))
+    return state.position(block) - np.asarray(target, dtype=float)
 
 
 def measured_poses(state: NumericState) -> dict[str, Pose]:

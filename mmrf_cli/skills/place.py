@@ -13,7 +13,12 @@ import numpy as np
 
 from mmrf_cli.core.geometry import cube_upright, relative_pose
 from mmrf_cli.core.subtask import Grasp, GripperCommand, Motion, PlanState, Subtask, SubtaskType
-from mmrf_cli.skills.execution import ExecutionFailure, check_held, measured_poses
+from mmrf_cli.skills.execution import (
+    ExecutionFailure,
+    check_held,
+    measured_poses,
+    off_placement,
+)
 from mmrf_cli.skills.primitives import Carry, gripper_pose
 from mmrf_cli.skills.samplers import PLACE_GAP, obstructions, placement_pose
 from mmrf_cli.skills.skill import Skill, down_and_up_problem
@@ -105,11 +110,9 @@ class Place(Skill):
     def _check_placed(ctl: Executor, st: Subtask) -> None:
         block, placement = st.args[0], st.params.placement
         assert placement is not None
-        state = ctl.sense()
-        (x, y, z), _ = placement_pose(ctl.world.scenario, placement, measured_poses(state))
-        pos = state.position(block)
-        dxy = math.hypot(pos[0] - x, pos[1] - y)
-        dz = float(pos[2] - (z - PLACE_GAP))
+        dx, dy, dz = off_placement(ctl, st)
+        dxy = math.hypot(dx, dy)
+        dz = float(dz + PLACE_GAP)  # released a hair above its support
         if dxy > PLACE_XY_TOLERANCE or abs(dz) > PLACE_Z_TOLERANCE:
             raise ExecutionFailure(
                 f"{block} came to rest {math.hypot(dxy, dz) * 100:.1f} cm from its placement "

@@ -22,7 +22,7 @@ import numpy as np
 
 from mmrf_cli.core.geometry import top_down_orientation
 from mmrf_cli.core.subtask import Motion, PlanState, Segment, Subtask, SubtaskType
-from mmrf_cli.skills.execution import ExecutionFailure, measured_poses
+from mmrf_cli.skills.execution import ExecutionFailure, off_placement
 from mmrf_cli.skills.samplers import placement_pose
 from mmrf_cli.skills.skill import Skill
 from mmrf_cli.skills.skill_result import SkillResult, SkillStatus, Target, obstructed
@@ -60,16 +60,6 @@ class Push(Skill):
     type = SubtaskType.PUSH
     uses_grasp = False
     uses_placement = True
-
-    def check_start(self, st: Subtask, start: PlanState) -> str:
-        block = st.args[0]
-        if block not in start.poses:
-            return f"{st}: unknown block {block!r}"
-        if st.params.placement is None:
-            return f"{st}: no placement bound"
-        if start.held is not None:
-            return f"{st}: the gripper holds {start.held.block}; a push needs it empty"
-        return ""
 
     def target(self, tools: Primitives, st: Subtask, start: PlanState) -> Target | SkillResult:
         block = st.args[0]
@@ -166,10 +156,8 @@ class Push(Skill):
     def _check_pushed(ctl: Executor, st: Subtask) -> None:
         block, placement = st.args[0], st.params.placement
         assert placement is not None
-        state = ctl.sense()
-        (x, y, _), _ = placement_pose(ctl.world.scenario, placement, measured_poses(state))
-        pos = state.position(block)
-        off = math.hypot(pos[0] - x, pos[1] - y)
+        dx, dy, _ = off_placement(ctl, st)
+        off = math.hypot(dx, dy)
         if off > PUSH_TOLERANCE:
             raise ExecutionFailure(
                 f"{block} came to rest {off * 100:.1f} cm from where the push was to leave it "

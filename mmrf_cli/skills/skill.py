@@ -81,11 +81,11 @@ class Skill:
         block = st.args[0]
         if block not in start.poses:
             return f"{st}: unknown block {block!r}"
-        if st.params.grasp is None:
+        if self.uses_grasp and st.params.grasp is None:
             return f"{st}: no grasp bound"
+        if (self.holding or self.uses_placement) and st.params.placement is None:
+            return f"{st}: no placement bound"
         if self.holding:
-            if st.params.placement is None:
-                return f"{st}: no placement bound"
             if start.held is None or start.held.block != block:
                 held = start.held.block if start.held else "nothing"
                 return f"{st}: the gripper holds {held}, not {block}"

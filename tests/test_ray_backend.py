@@ -1,17 +1,22 @@
 """``mmrf compare --backend ray`` (mmrf_cli.experiments.ray_backend) on a real local Ray head at
-127.0.0.1 with 2 CPUs: the same records as the local back-end, a killed worker's episode run
-again and kept once, Ctrl-C and resume."""
+127.0.0.1 with 2 CPUs and token authentication, started as the README says in a Ray home of its
+own: the same records as the local back-end, a killed worker's episode run again and kept once,
+Ctrl-C and resume; a driver with the wrong token or none is told what to do."""
 
 from __future__ import annotations
 
 import collections
+import contextlib
 import json
 import os
+import shutil
 import signal
 import socket
 import subprocess
 import sys
+import tempfile
 import time
+from importlib.metadata import version
 from pathlib import Path
 
 import pytest
@@ -20,6 +25,7 @@ from conftest import REPO_ROOT, SCENARIOS
 pytest.importorskip("ray", reason="the ray extra is not installed (pip install -e '.[ray]')")
 
 RAY = Path(sys.executable).with_name("ray")
+RAY_VERSION = tuple(int(part) for part in version("ray").split(".")[:2])
 CAMPAIGN = [
     "compare", "mmrf", "rlds",
     "--scenarios", str(SCENARIOS / "stack_none.yaml"),
@@ -34,34 +40,93 @@ def _free_port() -> int:
         return s.getsockname()[1]
 
 
+def _ray_processes(home: Path) -> list[int]:
+    """The processes of the cluster whose files live under ``home``: its daemons name the folder
+    on their command line, and its workers hold their log files open there."""
+    pids = []
+    for proc in Path("/proc").iterdir():
+        if not proc.name.isdigit() or int(proc.name) == os.getpid():
+            continue
+        try:
+            if str(home) in (proc / "cmdline").read_bytes().decode(errors="replace"):
+                pids.append(int(proc.name))
+                continue
+            for fd in (proc / "fd").iterdir():
+                if os.readlink(fd).startswith(str(home)):
+                    pids.append(int(proc.name))
+                    break
+        except OSError:  # gone meanwhile, or not ours to read
+            continue
+    return pids
+
+
+def _stop(home: Path, grace: float = 10.0) -> list[int]:
+    """Stops the cluster under ``home`` alone (``ray stop`` would stop every Ray on the machine);
+    the pids still alive after SIGTERM, the grace period and SIGKILL."""
+    for sig in (signal.SIGTERM, signal.SIGKILL):
+        for pid in _ray_processes(home):
+            with contextlib.suppress(ProcessLookupError):
+                os.kill(pid, sig)
+        t0 = time.monotonic()
+        while _ray_processes(home) and time.monotonic() - t0 < grace:
+            time.sleep(0.2)
+    return _ray_processes(home)
+
+
 @pytest.fixture(scope="module")
-def head():
-    """A Ray head on 127.0.0.1 with 2 CPUs, for this module; its address."""
+def ray_home():
+    """A home of its own for Ray, as a new user's machine has: no token until the README's
+    recipe makes one. Short, since Ray's socket paths under it must fit in 107 bytes."""
+    home = Path(tempfile.mkdtemp(prefix="mmrf-ray-"))
+    yield home
+    shutil.rmtree(home, ignore_errors=True)
+
+
+@pytest.fixture(scope="module")
+def head(ray_home):
+    """A Ray head on 127.0.0.1 with 2 CPUs and token authentication, started as the README's
+    recipe says, for this module: its address and the environment its driver runs in. Stopped
+    afterwards, with nothing of it left running or on disk."""
+    env = {**os.environ, "HOME": str(ray_home), "RAY_AUTH_MODE": "token"}
+    env.pop("RAY_AUTH_TOKEN", None)
+    env.pop("RAY_AUTH_TOKEN_PATH", None)
+    made = subprocess.run([str(RAY), "get-auth-token", "--generate"], env=env,
+                          capture_output=True, text=True, timeout=120)  # fmt: skip
+    assert made.returncode == 0, made.stderr
+    token = ray_home / ".ray" / "auth_token"
+    assert token.read_text() == made.stdout and len(made.stdout) == 64
     port = _free_port()
     start = [str(RAY), "start", "--head", f"--port={port}", "--node-ip-address=127.0.0.1"]
     start += ["--num-cpus=2", "--include-dashboard=false", "--disable-usage-stats"]
-    subprocess.run(start, check=True, capture_output=True, timeout=120)
-    yield f"127.0.0.1:{port}"
-    subprocess.run([str(RAY), "stop", "--force"], capture_output=True, timeout=120)
+    start += [f"--temp-dir={ray_home / 't'}"]
+    started = subprocess.run(start, env=env, capture_output=True, text=True, timeout=120)
+    assert started.returncode == 0, started.stdout + started.stderr
+    yield f"127.0.0.1:{port}", env
+    left = _stop(ray_home)
+    assert not left, f"Ray processes left running: {left}"
 
 
-def _mmrf(*args: str, out: Path, timeout: float = 600) -> subprocess.CompletedProcess:
+def _mmrf(
+    *args: str, out: Path, env: dict[str, str] | None = None, timeout: float = 600
+) -> subprocess.CompletedProcess:
     return subprocess.run(
         [sys.executable, "-m", "mmrf_cli.cli", *args, "--out", str(out)],
         capture_output=True,
         text=True,
         cwd=REPO_ROOT,
+        env=env,
         timeout=timeout,
     )
 
 
-def _start(*args: str, out: Path) -> subprocess.Popen:
+def _start(*args: str, out: Path, env: dict[str, str]) -> subprocess.Popen:
     return subprocess.Popen(
         [sys.executable, "-m", "mmrf_cli.cli", *args, "--out", str(out)],
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
         cwd=REPO_ROOT,
+        env=env,
     )
 
 
@@ -84,8 +149,9 @@ def _wait_for_records(out: Path, n: int, proc: subprocess.Popen, limit: float = 
 
 
 def test_a_ray_campaign_writes_the_records_a_local_one_writes(head, tmp_path) -> None:
-    on_ray = _mmrf(*CAMPAIGN, "--trials", "2", "--backend", "ray", "--address", head,
-                   out=tmp_path / "ray")  # fmt: skip
+    address, env = head
+    on_ray = _mmrf(*CAMPAIGN, "--trials", "2", "--backend", "ray", "--address", address,
+                   out=tmp_path / "ray", env=env)  # fmt: skip
     assert on_ray.returncode == 0, on_ray.stderr
     local = _mmrf(*CAMPAIGN, "--trials", "2", "--jobs", "2", out=tmp_path / "local")
     assert local.returncode == 0, local.stderr
@@ -105,8 +171,10 @@ def test_a_ray_campaign_writes_the_records_a_local_one_writes(head, tmp_path) ->
 
 
 def test_a_killed_worker_takes_no_record_with_it_and_leaves_no_duplicate(head, tmp_path) -> None:
+    address, env = head
     out = tmp_path / "kill"
-    proc = _start(*CAMPAIGN, "--trials", "3", "--backend", "ray", "--address", head, out=out)
+    proc = _start(*CAMPAIGN, "--trials", "3", "--backend", "ray", "--address", address, out=out,
+                  env=env)  # fmt: skip
     _wait_for_records(out, 1, proc)
     found = subprocess.run(["pgrep", "-f", "ray::run_portable"], capture_output=True, text=True)
     pids = [int(p) for p in found.stdout.split()]
@@ -120,9 +188,10 @@ def test_a_killed_worker_takes_no_record_with_it_and_leaves_no_duplicate(head, t
 
 
 def test_ctrl_c_stops_the_driver_and_the_next_run_resumes(head, tmp_path) -> None:
+    address, env = head
     out = tmp_path / "stop"
-    args = (*CAMPAIGN, "--trials", "3", "--backend", "ray", "--address", head)
-    proc = _start(*args, out=out)
+    args = (*CAMPAIGN, "--trials", "3", "--backend", "ray", "--address", address)
+    proc = _start(*args, out=out, env=env)
     _wait_for_records(out, 2, proc)
     proc.send_signal(signal.SIGINT)
     _, stderr = proc.communicate(timeout=120)
@@ -130,7 +199,7 @@ def test_ctrl_c_stops_the_driver_and_the_next_run_resumes(head, tmp_path) -> Non
     assert "run the same command again to resume" in stderr
     kept = _records(out)
     assert 2 <= len(kept) < 12 and set(_keys(kept).values()) == {1}
-    resumed = _mmrf(*args, out=out)
+    resumed = _mmrf(*args, out=out, env=env)
     assert resumed.returncode == 0, resumed.stderr
     assert f"({12 - len(kept)} run now, {len(kept)} resumed)" in resumed.stdout
     records = _records(out)
@@ -144,3 +213,39 @@ def test_an_unreachable_cluster_is_bad_input(tmp_path) -> None:
     assert run.returncode == 2, run.stdout + run.stderr
     assert "Traceback" not in run.stderr
     assert f"cannot start or reach the Ray cluster at 127.0.0.1:{port}" in run.stderr
+
+
+def _driver_env(head_env: dict[str, str], home: Path, token: str | None) -> dict[str, str]:
+    """A driver on another machine: its own home, holding ``token`` (None: no token at all)."""
+    home.mkdir(parents=True)
+    if token is not None:
+        (home / ".ray").mkdir()
+        (home / ".ray" / "auth_token").write_text(token)
+    return {**head_env, "HOME": str(home)}
+
+
+def test_a_driver_whose_token_the_cluster_refuses_is_told_what_to_do(head, tmp_path) -> None:
+    address, env = head
+    wrong = _driver_env(env, tmp_path / "home", "0" * 64)
+    run = _mmrf(*CAMPAIGN, "--trials", "1", "--backend", "ray", "--address", address,
+                out=tmp_path / "wrong", env=wrong, timeout=180)  # fmt: skip
+    assert run.returncode == 2, run.stdout + run.stderr
+    assert "Traceback" not in run.stderr
+    if RAY_VERSION >= (2, 61):  # before, Ray reports a refused token as a failed connection
+        assert f"the Ray cluster at {address} refused this driver's token" in run.stderr
+    assert str(tmp_path / "home" / ".ray" / "auth_token") in run.stderr
+    assert "run `ray get-auth-token` on the head node" in run.stderr
+    episodes = tmp_path / "wrong" / "episodes.jsonl"
+    assert not episodes.exists() or not episodes.read_text().strip()  # no episode ran
+
+
+def test_a_driver_without_a_token_is_told_where_it_looked(head, tmp_path) -> None:
+    address, env = head
+    bare = _driver_env(env, tmp_path / "home", None)
+    run = _mmrf(*CAMPAIGN, "--trials", "1", "--backend", "ray", "--address", address,
+                out=tmp_path / "none", env=bare, timeout=180)  # fmt: skip
+    assert run.returncode == 2, run.stdout + run.stderr
+    assert "Traceback" not in run.stderr
+    assert "this machine has no token" in run.stderr
+    assert str(tmp_path / "home" / ".ray" / "auth_token") in run.stderr
+    assert not (tmp_path / "home" / ".ray").exists()  # the driver made no token of its own

@@ -19,6 +19,7 @@ from collections.abc import Callable, Sequence
 from typing import Any
 
 from mmrf_cli.errors import MmrfError
+from mmrf_cli.experiments import ray_auth
 from mmrf_cli.experiments.jobs import Job
 from mmrf_cli.experiments.worker_pool import WorkerDied
 
@@ -56,11 +57,13 @@ def run_on_ray(
         jobs: the episodes to run.
         keep: called in this process with each job and its record.
         address: the cluster (``host:port`` of its head, or ``auto``); None starts a local
-            Ray with ``workers`` CPUs for this campaign alone.
+            Ray with ``workers`` CPUs for this campaign alone (Ray 2.61 then makes a token in
+            ``~/.ray/auth_token`` if there is none).
         workers: CPUs of the local Ray (ignored with an address: the cluster has its own).
 
     Raises:
-        MmrfError: Ray is missing, or the cluster cannot be reached.
+        MmrfError: Ray is missing, the cluster cannot be reached, or it refuses this driver's
+            token (:mod:`mmrf_cli.experiments.ray_auth`).
         WorkerDied: a task failed on every retry (its worker died each time).
     """
     ray = ray_module()
@@ -76,14 +79,18 @@ def run_on_ray(
     }
     if address is not None:
         _check_reachable(address)
+        ray_auth.check_driver_token(ray, address)
     try:
         if address is None:
             ray.init(num_cpus=workers, **options)
         else:
             ray.init(address=address, **options)
-    except (ConnectionError, RuntimeError, ValueError) as e:
+    except (ConnectionError, RuntimeError, ValueError, ray.exceptions.RayError) as e:
+        if address is not None and ray_auth.is_refusal(ray, e):
+            raise ray_auth.refused(address, ray) from None
         where = f"the Ray cluster at {address}" if address else "a local Ray"
-        raise MmrfError(f"cannot start or reach {where}: {e}") from None
+        hint = ray_auth.hint_for(address, ray) if address is not None else ""
+        raise MmrfError(f"cannot start or reach {where}: {e}{hint}") from None
     pending: dict[Any, Job] = {}
     try:
         task = ray.remote(num_cpus=1, max_retries=TASK_RETRIES)(run_portable)

@@ -86,7 +86,8 @@ def run(
         screen = Live(console=console, refresh_per_second=8, transient=False)
 
         def observer(view: View) -> None:
-            screen.update(live(view, title))
+            # The size as of now, so that the view follows a resized terminal.
+            screen.update(live(view, title, console.size))
 
     else:
         screen = nullcontext()

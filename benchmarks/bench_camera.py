@@ -1,6 +1,6 @@
 """The camera State Evaluator: pose error at the default camera, and what a frame costs.
 
-Run: python benchmarks/bench_camera.py [--poses N] [--frames N]
+Run: python benchmarks/bench_camera.py [--poses N] [--frames N] [--seed S] [--json FILE]
 
 Pose error: the paper's stack blocks put at N random poses on the table (seeded), each frame
 searched whole; the median distance and yaw error of the blocks seen (targets: 5 mm, 3 deg).
@@ -18,6 +18,7 @@ from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
+from bench_json import add_json_option, write_json
 
 from mmrf_cli.scenario.loader import load_scenario
 from mmrf_cli.scenario.sensing import Sensing, SensingMode
@@ -25,6 +26,7 @@ from mmrf_cli.sim.client import bullet
 from mmrf_cli.sim.world import World
 
 ROOT = Path(__file__).resolve().parent.parent
+POSITION_MM, YAW_DEG = 5.0, 3.0  # targets: median pose error
 
 
 def main() -> None:
@@ -32,7 +34,9 @@ def main() -> None:
     parser.add_argument("--poses", type=int, default=50)
     parser.add_argument("--frames", type=int, default=20)
     parser.add_argument("--seed", type=int, default=0)
+    add_json_option(parser)
     args = parser.parse_args()
+    started = time.perf_counter()
     base = load_scenario(ROOT / "scenarios" / "stack_none.yaml")
     scenario = replace(base, sensing=Sensing(mode=SensingMode.CAMERA))
     spec = scenario.sensing.camera
@@ -61,10 +65,12 @@ def main() -> None:
         f"camera at {list(spec.eye)} looking at {list(spec.target)}, "
         f"{spec.resolution[0]}x{spec.resolution[1]}, fov {spec.fov:g} deg, seed {args.seed}"
     )
+    error_mm, p90_mm = float(np.median(errors)) * 1e3, float(np.percentile(errors, 90)) * 1e3
+    yaw_deg = float(np.median(turns))
     print(
         f"pose error over {args.poses} layouts ({seen} of {shown} blocks seen): median "
-        f"{np.median(errors) * 1e3:.2f} mm (p90 {np.percentile(errors, 90) * 1e3:.2f} mm), "
-        f"yaw {np.median(turns):.2f} deg (targets: 5 mm, 3 deg)"
+        f"{error_mm:.2f} mm (p90 {p90_mm:.2f} mm), "
+        f"yaw {yaw_deg:.2f} deg (targets: {POSITION_MM:g} mm, {YAW_DEG:g} deg)"
     )
     with World(base, seed=args.seed) as truth_world, World(scenario, seed=args.seed) as world:
         world.numeric_state()  # the first frame: every block seen
@@ -82,17 +88,46 @@ def main() -> None:
         t0 = time.perf_counter()
         truth_world.run(1.0)
         physics = time.perf_counter() - t0
+    whole_ms, windows_ms = float(np.median(whole)) * 1e3, float(np.median(windowed)) * 1e3
+    pixel_share = float(np.median(pixels))
     print(
-        f"frame: whole image {np.median(whole) * 1e3:.1f} ms, windows "
-        f"{np.median(windowed) * 1e3:.1f} ms ({np.median(pixels) * 100:.0f} % of the pixels), "
+        f"frame: whole image {whole_ms:.1f} ms, windows "
+        f"{windows_ms:.1f} ms ({pixel_share * 100:.0f} % of the pixels), "
         f"medians of {args.frames}"
     )
     rate = spec.rate
-    cost = rate * np.median(windowed)
+    cost = rate * windows_ms / 1e3
     print(
         f"at {rate:g} Hz: {cost:.3f} s of wall time per simulated second for the camera, "
         f"{physics:.3f} s for the physics alone (one second, no camera)"
     )
+    results = {
+        "seed": args.seed,
+        "poses": args.poses,
+        "frames": args.frames,
+        "camera": {
+            "eye": list(spec.eye),
+            "target": list(spec.target),
+            "resolution": list(spec.resolution),
+            "fov_deg": spec.fov,
+            "rate_hz": rate,
+        },
+        "blocks_shown": shown,
+        "blocks_seen": seen,
+        "position_error_median_mm": error_mm,
+        "position_error_p90_mm": p90_mm,
+        "yaw_error_median_deg": yaw_deg,
+        "position_target_mm": POSITION_MM,
+        "yaw_target_deg": YAW_DEG,
+        "position_met": error_mm <= POSITION_MM,
+        "yaw_met": yaw_deg <= YAW_DEG,
+        "frame_whole_median_ms": whole_ms,
+        "frame_windows_median_ms": windows_ms,
+        "frame_windows_pixel_share": pixel_share,
+        "camera_wall_s_per_sim_s": cost,
+        "physics_wall_s_per_sim_s": physics,
+    }
+    write_json(args.json, results, started)
 
 
 if __name__ == "__main__":

@@ -1,6 +1,6 @@
 """The paper's motion planner on this machine: pybullet-planning against our OMPL planner.
 
-Run: pip install -e '.[bench]'; python benchmarks/bench_paper_planner.py [--seeds N]
+Run: pip install -e '.[bench]'; python benchmarks/bench_paper_planner.py [--seeds N] [--json FILE]
 
 The paper plans motions with PDDLStream's pure-Python planners: pybullet-planning's
 ``plan_joint_motion`` (the direct path, then bidirectional RRT with random restarts, then
@@ -22,9 +22,11 @@ import random
 import statistics
 import time
 from collections import defaultdict
+from typing import Any
 
 import numpy as np
 import pybullet_planning as pp
+from bench_json import add_json_option, write_json
 from bench_motion import SCENARIO, TOWER_AT, moves
 
 from mmrf_cli.core.panda import ARM_JOINTS, FINGER_JOINTS, GRASP_LINK, HAND_LINK, WRIST_LINK
@@ -80,9 +82,12 @@ def with_tower(scenario: Scenario) -> Scenario:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seeds", type=int, default=3, help="planner seeds per query")
+    add_json_option(parser)
     args = parser.parse_args()
+    started = time.perf_counter()
     base = load_scenario(SCENARIO)
     ours_all, paper_all = [], []
+    groups: list[dict[str, Any]] = []
     for label, scenario in (("stack scene", base), ("with a tower", with_tower(base))):
         times: dict[str, dict[str, list[float]]] = defaultdict(lambda: defaultdict(list))
         with PlanningWorld(scenario) as pw:
@@ -111,15 +116,36 @@ def main() -> None:
                 f"{label}, {kind} ({len(t['ours'])} queries): ours {o * 1e3:.1f} ms, "
                 f"plan_joint_motion {p * 1e3:.1f} ms, ratio {p / o:.1f}"
             )
+            groups.append(
+                {
+                    "scene": label,
+                    "group": kind,
+                    "queries": len(t["ours"]),
+                    "ours_median_ms": o * 1e3,
+                    "paper_median_ms": p * 1e3,
+                    "ratio": p / o,
+                }
+            )
             if kind in ("free", "held"):
                 ours_all += t["ours"]
                 paper_all += t["paper"]
-    r = statistics.median(paper_all) / statistics.median(ours_all)
+    ours_med, paper_med = statistics.median(ours_all), statistics.median(paper_all)
+    r = paper_med / ours_med
     print(
-        f"R = {r:.0f} (median {statistics.median(paper_all) * 1e3:.1f} ms against "
-        f"{statistics.median(ours_all) * 1e3:.1f} ms over {len(ours_all)} queries): "
+        f"R = {r:.0f} (median {paper_med * 1e3:.1f} ms against "
+        f"{ours_med * 1e3:.1f} ms over {len(ours_all)} queries): "
         f"mmrf compare --compute-scale {r:.0f} prices thinking like the paper's planner here"
     )
+    results = {
+        "seeds": args.seeds,
+        "groups": groups,
+        "queries": len(ours_all),
+        "ours_median_ms": ours_med * 1e3,
+        "paper_median_ms": paper_med * 1e3,
+        "r": r,
+        "compute_scale": round(r),
+    }
+    write_json(args.json, results, started)
 
 
 if __name__ == "__main__":

@@ -1,6 +1,7 @@
 """Initial plans at scale: towers of 3-12 and rearranging 4-16 blocks, and the paper's stack.
 
 Run: python benchmarks/bench_scale.py [--seeds N] [--towers 3,4,...] [--rearranges 4,...]
+         [--json FILE]
 
 Per size: the median over the seeds of the initial plan's time (the TAMP Solver's solve, as
 ``mmrf plan`` reports it: symbolic search, binding, motions, plan check; not the world's
@@ -19,22 +20,29 @@ from __future__ import annotations
 
 import argparse
 import statistics
+import time
 from pathlib import Path
+from typing import Any
 
 import numpy as np
+from bench_json import add_json_option, write_json
 from scale_layouts import rearrange, tower
 
 from mmrf_cli.components.scenario_plan import plan_scenario
+from mmrf_cli.scenario import Scenario
 from mmrf_cli.scenario.loader import load_scenario, parse_scenario
 
 ROOT = Path(__file__).resolve().parent.parent
+#: Targets: plan time [s] of the paper's stack and of the largest tower and rearrangement.
+STACK_S, TOWER_12_S, REARRANGE_16_S = 0.15, 3.0, 3.0
+EXPONENT = 2.0  # target: growth exponent of the towers' plan time
 
 
 def sizes(text: str) -> list[int]:
     return [int(n) for n in text.split(",") if n]
 
 
-def measure(scenario, seeds) -> tuple[float, float, int, int]:
+def measure(scenario: Scenario, seeds: list[int]) -> tuple[float, float, int, int]:
     """(median plan time, median search time, plan length of seed 0, solved seeds)."""
     times, searches, length, solved = [], [], -1, 0
     for seed in seeds:
@@ -52,13 +60,27 @@ def main() -> None:
     ap.add_argument("--seeds", type=int, default=3)
     ap.add_argument("--towers", type=sizes, default=list(range(3, 13)))
     ap.add_argument("--rearranges", type=sizes, default=[4, 6, 8, 10, 12, 14, 16])
+    add_json_option(ap)
     args = ap.parse_args()
+    started = time.perf_counter()
     seeds = list(range(args.seeds))
     print(f"initial plans, medians over seeds 0-{args.seeds - 1} (search 'optimal')")
     print(f"{'problem':<16}{'plan s':>8}{'search s':>10}{'length':>8}{'shortest':>10}  solved")
     stack = load_scenario(ROOT / "scenarios" / "stack_none.yaml")
     t, s, n_plan, ok = measure(stack, seeds)
     print(f"{'paper stack':<16}{t:>8.3f}{s:>10.3f}{n_plan:>8}{8:>10}  {ok}/{len(seeds)}")
+    rows: list[dict[str, Any]] = [
+        {
+            "problem": "paper stack",
+            "kind": "paper",
+            "blocks": len(stack.blocks),
+            "plan_s": t,
+            "search_s": s,
+            "length": n_plan,
+            "shortest": 8,
+            "solved": ok,
+        }
+    ]
     tower_times = []
     for kind, ns, text, shortest in (
         ("tower", args.towers, tower, lambda n: 4 * (n - 1)),
@@ -72,10 +94,56 @@ def main() -> None:
             flag = "" if n_plan == shortest(n) else "  (not the shortest)"
             label, best = f"{kind} {n}", shortest(n)
             print(f"{label:<16}{t:>8.3f}{s:>10.3f}{n_plan:>8}{best:>10}  {ok}/{len(seeds)}{flag}")
+            rows.append(
+                {
+                    "problem": label,
+                    "kind": kind,
+                    "blocks": n,
+                    "plan_s": t,
+                    "search_s": s,
+                    "length": n_plan,
+                    "shortest": best,
+                    "solved": ok,
+                }
+            )
+    exponent = None
     if len(tower_times) >= 2:
         ns, ts = np.array(tower_times, dtype=float).T
         exponent = float(np.polyfit(np.log(ns), np.log(ts), 1)[0])
-        print(f"towers {int(ns[0])}-{int(ns[-1])}: plan time ~ N^{exponent:.2f} (target <= 2)")
+        print(
+            f"towers {int(ns[0])}-{int(ns[-1])}: plan time ~ N^{exponent:.2f} "
+            f"(target <= {EXPONENT:g})"
+        )
+    results = {
+        "seeds": seeds,
+        "towers": args.towers,
+        "rearranges": args.rearranges,
+        "problems": rows,
+        "tower_exponent": exponent,
+        "targets": targets(rows, exponent),
+    }
+    write_json(args.json, results, started)
+
+
+def targets(rows: list[dict[str, Any]], exponent: float | None) -> list[dict[str, Any]]:
+    """The docstring's targets, each with its value and whether it is met (None when what it
+    is about was not measured)."""
+    plan = {row["problem"]: row["plan_s"] for row in rows}
+    longer = sum(row["length"] != row["shortest"] for row in rows)
+    out: list[dict[str, Any]] = [
+        {"name": "paper stack plan [s]", "target": STACK_S, "value": plan.get("paper stack")},
+        {"name": "tower 12 plan [s]", "target": TOWER_12_S, "value": plan.get("tower 12")},
+        {
+            "name": "rearrange 16 plan [s]",
+            "target": REARRANGE_16_S,
+            "value": plan.get("rearrange 16"),
+        },
+        {"name": "tower growth exponent", "target": EXPONENT, "value": exponent},
+        {"name": "plans longer than the shortest", "target": 0, "value": longer},
+    ]
+    for t in out:
+        t["met"] = None if t["value"] is None else t["value"] <= t["target"]
+    return out
 
 
 if __name__ == "__main__":

@@ -1,6 +1,6 @@
 """Subtask Scheduler refine time against the length of the nominal plan.
 
-Run: python benchmarks/bench_scheduler.py [--repeats N] [--seed S] [--max-nodes M]
+Run: python benchmarks/bench_scheduler.py [--repeats N] [--seed S] [--max-nodes M] [--json FILE]
 Target: ``paper`` under 1 ms at 100 nominal subtasks.
 
 Nominal plans chain real move_free / pick / move_hold / place subtasks (L_P and L_E from
@@ -17,8 +17,10 @@ import argparse
 import statistics
 import time
 from pathlib import Path
+from typing import Any
 
 import numpy as np
+from bench_json import add_json_option, write_json
 
 from mmrf_cli.components.subtask_scheduler import DEFAULT_MAX_NODES, SubtaskScheduler, refine_paper
 from mmrf_cli.core.predicates import PREDICATE_SIGNATURES, Fact
@@ -30,6 +32,7 @@ DOMAIN = parse((Path(__file__).resolve().parent.parent / "pddl" / "blocks.pddl")
 PAPER_SIZES = (10, 100, 1000)
 OPTIMAL_SIZES = (10, 20, 40, 100)
 REGIONS = ("r0", "r1")
+PAPER_MS = 1.0  # target: ``paper`` under this at 100 nominal subtasks [ms]
 
 
 def nominal_plan(n: int) -> tuple[list[GroundAction], list[Fact], list[Fact], list[str]]:
@@ -149,19 +152,22 @@ def main() -> None:
     parser.add_argument("--repeats", type=int, default=51, help="refines per case")
     parser.add_argument("--seed", type=int, default=0, help="seed of the order of the cases")
     parser.add_argument("--max-nodes", type=int, default=DEFAULT_MAX_NODES)
+    add_json_option(parser)
     args = parser.parse_args()
+    started = time.perf_counter()
     rng = np.random.default_rng(args.seed)
     print(f"Subtask Scheduler, median over {args.repeats} refines, seed {args.seed}")
     cases = [("paper", n, s) for n in PAPER_SIZES for s in ("start", "restore")]
     cases += [("literal", n, s) for n in PAPER_SIZES for s in ("start", "restore")]
     cases += [("optimal", n, s) for n in OPTIMAL_SIZES for s in ("start", "restore")]
-    rows = {}
+    rows: dict[tuple[str, int, str], dict[str, Any]] = {}
     for i in rng.permutation(len(cases)):  # shuffled, so no case always runs on a cold cache
         name, n, which = cases[i]
         actions, _, goal, _ = nominal_plan(n)
         nominal = subtasks_of(DOMAIN, actions)
         current = states(n)[which]
         reps = args.repeats if name == "paper" else max(3, args.repeats // 10)
+        fallback = False
         if name == "paper":
             ms = median_ms(reps, refine_paper, current, goal, nominal)
             plan, nodes, note = refine_paper(current, goal, nominal), 0, ""
@@ -173,17 +179,42 @@ def main() -> None:
             result = refine_fresh(args.max_nodes, current, goal, nominal)
             plan, nodes = result.plan, result.nodes
             note = f"node limit {args.max_nodes}"
-            if result.fallback:
+            fallback = bool(result.fallback)
+            if fallback:
                 note += ", hit: " + result.reason.split("; the plan is ")[1].split(",")[0]
-        length = "-" if plan is None else str(len(plan))
-        valid = (
-            "-" if plan is None else "yes" if valid_with_deletes(n, current, goal, plan) else "no"
-        )
-        rows[cases[i]] = f"{ms:>9.3f}  {length:>4}  {valid:>5}  {nodes:>5}  {note}"
+        rows[cases[i]] = {
+            "scheduler": name,
+            "subtasks": n,
+            "state": which,
+            "repeats": reps,
+            "median_ms": ms,
+            "plan_length": None if plan is None else len(plan),
+            "valid": None if plan is None else valid_with_deletes(n, current, goal, plan),
+            "nodes": nodes,
+            "fallback": fallback,
+            "note": note,
+        }
     print("scheduler  subtasks  state    median_ms  plan  valid  nodes  note")
-    for name, n, which in cases:
-        print(f"{name:<9}  {n:>8}  {which:<7}  {rows[name, n, which]}")
+    for case in cases:
+        row = rows[case]
+        length = "-" if row["plan_length"] is None else str(row["plan_length"])
+        valid = "-" if row["valid"] is None else "yes" if row["valid"] else "no"
+        print(
+            f"{row['scheduler']:<9}  {row['subtasks']:>8}  {row['state']:<7}  "
+            f"{row['median_ms']:>9.3f}  {length:>4}  {valid:>5}  {row['nodes']:>5}  {row['note']}"
+        )
     print("valid: the plan runs with delete effects (every L_P holds in turn) and reaches the goal")
+    paper_100 = max(rows["paper", 100, which]["median_ms"] for which in ("start", "restore"))
+    results = {
+        "repeats": args.repeats,
+        "seed": args.seed,
+        "max_nodes": args.max_nodes,
+        "cases": [rows[case] for case in cases],
+        "paper_100_ms": paper_100,
+        "paper_100_target_ms": PAPER_MS,
+        "paper_100_met": paper_100 < PAPER_MS,
+    }
+    write_json(args.json, results, started)
 
 
 if __name__ == "__main__":

@@ -1,6 +1,6 @@
 """State Evaluator time against the number of blocks, and the fitted growth exponent.
 
-Run: python benchmarks/bench_state_evaluator.py [--repeats N] [--seed S]
+Run: python benchmarks/bench_state_evaluator.py [--repeats N] [--seed S] [--json FILE]
 Target: under 1 ms at 20 blocks; growth exponent (slope of log time over log blocks) at most 2.
 """
 
@@ -8,13 +8,17 @@ from __future__ import annotations
 
 import argparse
 import time
+from typing import Any
 
 import numpy as np
+from bench_json import add_json_option, write_json
 
 from mmrf_cli.components.state_evaluator import StateEvaluator
 from mmrf_cli.core.state import NumericState
 
 SIZES = (5, 10, 20, 50, 100)
+AT_20_MS = 1.0  # target: median evaluation at 20 blocks under this [ms]
+EXPONENT = 2.0  # target: growth exponent at most this
 
 
 def make_state(n: int, rng: np.random.Generator, regions: int = 4) -> NumericState:
@@ -45,12 +49,15 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=200, help="evaluations per size")
     parser.add_argument("--seed", type=int, default=0)
+    add_json_option(parser)
     args = parser.parse_args()
+    started = time.perf_counter()
     rng = np.random.default_rng(args.seed)
     evaluator = StateEvaluator()
     print(f"State Evaluator, median over {args.repeats} evaluations, seed {args.seed}")
     print(f"{'blocks':>6}  {'median ms':>9}  {'facts':>5}")
     medians = []
+    rows: list[dict[str, Any]] = []
     for n in SIZES:
         state = make_state(n, rng)
         evaluator.evaluate(state)  # warm-up
@@ -61,10 +68,29 @@ def main() -> None:
             times.append(time.perf_counter() - t0)
         medians.append(float(np.median(times)))
         print(f"{n:>6}  {medians[-1] * 1e3:>9.3f}  {len(logic):>5}")
-    slope = np.polyfit(np.log(SIZES), np.log(medians), 1)[0]
+        rows.append({"blocks": n, "median_ms": medians[-1] * 1e3, "facts": len(logic)})
+    slope = float(np.polyfit(np.log(SIZES), np.log(medians), 1)[0])
     at20 = medians[SIZES.index(20)] * 1e3
-    print(f"growth exponent (fit of log t over log n, 5-100 blocks): {slope:.2f} (target <= 2)")
-    print(f"at 20 blocks: {at20:.3f} ms (target < 1 ms): {'ok' if at20 < 1 else 'MISSED'}")
+    print(
+        f"growth exponent (fit of log t over log n, 5-100 blocks): {slope:.2f} "
+        f"(target <= {EXPONENT:g})"
+    )
+    print(
+        f"at 20 blocks: {at20:.3f} ms (target < {AT_20_MS:g} ms): "
+        f"{'ok' if at20 < AT_20_MS else 'MISSED'}"
+    )
+    results = {
+        "repeats": args.repeats,
+        "seed": args.seed,
+        "sizes": rows,
+        "growth_exponent": slope,
+        "growth_exponent_target": EXPONENT,
+        "growth_exponent_met": slope <= EXPONENT,
+        "at_20_ms": at20,
+        "at_20_target_ms": AT_20_MS,
+        "at_20_met": at20 < AT_20_MS,
+    }
+    write_json(args.json, results, started)
 
 
 if __name__ == "__main__":

@@ -1,7 +1,7 @@
 """Subtask Planner: re-verification of a stack plan's remaining subtasks, cycles per second,
 without workers and with two.
 
-Run: python benchmarks/bench_subtask_planner.py [--cycles N]
+Run: python benchmarks/bench_subtask_planner.py [--cycles N] [--seed S] [--json FILE]
 Modes: a static scene (every verdict kept); yellow, which no subtask touches, moved 5 mm every
 cycle (every kept path checked again); every motion planned afresh (no prior motions, a new
 scene every cycle).
@@ -15,8 +15,10 @@ import argparse
 import time
 from dataclasses import replace
 from pathlib import Path
+from typing import Any
 
 import numpy as np
+from bench_json import add_json_option, write_json
 
 from mmrf_cli.components.scenario_plan import plan_scenario
 from mmrf_cli.components.state_evaluator import StateEvaluator
@@ -28,13 +30,17 @@ from mmrf_cli.sim.start import settled_start
 from mmrf_cli.sim.world import World
 
 ROOT = Path(__file__).resolve().parent.parent
+MOVING_HZ = 10.0  # target: cycles per second with 2 workers when kept paths are checked again
+FRESH_GAIN = 1.6  # target: 2 workers / none when every motion is planned afresh
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--cycles", type=int, default=20)
     parser.add_argument("--seed", type=int, default=0)
+    add_json_option(parser)
     args = parser.parse_args()
+    started = time.perf_counter()
     scenario = load_scenario(ROOT / "scenarios" / "stack_none.yaml")
     made = plan_scenario(scenario, seed=args.seed)
     plan = made.result.plan
@@ -48,6 +54,7 @@ def main() -> None:
         "fresh": "every motion planned afresh",
     }
     rates: dict[tuple[str, int], float] = {}
+    rows: list[dict[str, Any]] = []
     for mode, label in modes.items():
         print(label + ":")
         for workers in (0, 2):
@@ -78,10 +85,47 @@ def main() -> None:
                 f"{bool(result)}; work here: {w.search} searches, {w.recheck} re-checks, "
                 f"{w.kept} kept"
             )
+            rows.append(
+                {
+                    "mode": mode,
+                    "workers": workers,
+                    "median_ms": med * 1e3,
+                    "rate_hz": 1 / med,
+                    "feasible": bool(result),
+                    "searches": w.search,
+                    "rechecks": w.recheck,
+                    "kept": w.kept,
+                }
+            )
+    gains: dict[str, float] = {}
     for mode in ("moving", "fresh"):
-        gain = rates[(mode, 2)] / rates[(mode, 0)]
-        target = " (target >= 1.6x)" if mode == "fresh" else ""
-        print(f"{mode}: 2 workers / none = {gain:.2f}x{target}")
+        gains[mode] = rates[(mode, 2)] / rates[(mode, 0)]
+        target = f" (target >= {FRESH_GAIN:g}x)" if mode == "fresh" else ""
+        print(f"{mode}: 2 workers / none = {gains[mode]:.2f}x{target}")
+    results = {
+        "scenario": scenario.name,
+        "subtasks": len(plan),
+        "seed": args.seed,
+        "cycles": args.cycles,
+        "modes": rows,
+        "gain_moving": gains["moving"],
+        "gain_fresh": gains["fresh"],
+        "targets": [
+            {
+                "name": "moving, 2 workers [Hz]",
+                "target": MOVING_HZ,
+                "value": rates[("moving", 2)],
+                "met": rates[("moving", 2)] >= MOVING_HZ,
+            },
+            {
+                "name": "fresh, 2 workers / none",
+                "target": FRESH_GAIN,
+                "value": gains["fresh"],
+                "met": gains["fresh"] >= FRESH_GAIN,
+            },
+        ],
+    }
+    write_json(args.json, results, started)
 
 
 if __name__ == "__main__":

@@ -62,7 +62,14 @@ def main() -> None:
                 PlanningWorld(scenario, seed=args.seed) as pw,
                 SubtaskPlanner(scenario, pw, seed=args.seed, workers=workers) as planner,
             ):
-                chain = planner.cycle(plan, current).plan  # warm-up (and worker start-up)
+                chain = planner.cycle(plan, current).plan  # warm-up
+                # A cycle that keeps every verdict sends nothing to the workers: one that plans
+                # every motion afresh makes them start and load their worlds before the timing.
+                (x, y, z), orn = current.poses["yellow"]
+                planner.cycle(
+                    tuple(replace(st, motion=None, start=None) for st in chain),
+                    current.moved("yellow", ((x - 0.005, y, z), orn)),
+                )
                 times = []
                 for k in range(args.cycles):
                     state = current

@@ -9,6 +9,7 @@ differs between them once per Python, with a ``python_version`` marker.
 
     python .ci/refresh_lock.py                        # the Python running this script
     python .ci/refresh_lock.py --python python3.10 --python python3.11 --python python3.12
+    python .ci/refresh_lock.py --python python3.12 --keep   # add one, keep the others' pins
     python .ci/refresh_lock.py --dry-run              # what would change: no tests, no writing
 
 Then run ``.ci/run`` (which installs with the new lock) and commit constraints.txt.
@@ -79,6 +80,11 @@ def resolve(python: str, *, tests: bool) -> tuple[str, dict[str, str]]:
     return version, pins
 
 
+def _by_version(pythons: dict[str, object]) -> list[str]:
+    """The ``major.minor`` keys in version order (3.9 before 3.10)."""
+    return sorted(pythons, key=lambda py: tuple(map(int, py.split("."))))
+
+
 def merge(found: dict[str, dict[str, str]]) -> list[str]:
     """The lock's lines: one per package pinned alike everywhere, else one per Python."""
     names = sorted({n for pins in found.values() for n in pins}, key=str.lower)
@@ -88,10 +94,29 @@ def merge(found: dict[str, dict[str, str]]) -> list[str]:
         if len(set(versions.values())) == 1:
             lines.append(f"{name}=={next(iter(versions.values()))}")
             continue
-        for py, ver in sorted(versions.items(), key=lambda kv: tuple(map(int, kv[0].split(".")))):
+        for py in _by_version(versions):
+            ver = versions[py]
             if ver is not None:
                 lines.append(f'{name}=={ver} ; python_version == "{py}"')
     return lines
+
+
+def read_lock(lines: list[str]) -> dict[str, dict[str, str]]:
+    """The pins of an existing lock, per Python (the inverse of :func:`merge`)."""
+    pythons: list[str] = []
+    for line in lines:
+        if line.startswith("#") and "for Python " in line:
+            pythons = line.split("for Python ", 1)[1].rstrip(".").replace(" ", "").split(",")
+    found: dict[str, dict[str, str]] = {py: {} for py in pythons}
+    for line in lines:
+        if not line.strip() or line.startswith("#"):
+            continue
+        spec, _, marker = line.partition(";")
+        name, _, ver = spec.strip().partition("==")
+        where = [marker.split('"')[1]] if marker else pythons
+        for py in where:
+            found.setdefault(py, {})[name] = ver
+    return found
 
 
 def main() -> int:
@@ -102,11 +127,17 @@ def main() -> int:
         help="an interpreter to lock for (repeatable) [default: the one running this script]",
     )
     parser.add_argument(
+        "--keep",
+        action="store_true",
+        help="keep the lock's pins for the Pythons not given (default: lock only those given)",
+    )
+    parser.add_argument(
         "--dry-run", action="store_true", help="print what would change; no tests, no writing"
     )
     args = parser.parse_args()
     pythons = args.python or [sys.executable]
-    found = {}
+    old = LOCK.read_text().splitlines() if LOCK.exists() else []
+    found = read_lock(old) if args.keep else {}
     for python in pythons:
         version, pins = resolve(python, tests=not args.dry_run)
         found[version] = pins
@@ -115,10 +146,9 @@ def main() -> int:
         "# and .ci/run (pip install -e '.[test,ray,camera]' -c constraints.txt). pyproject.toml",
         "# keeps its ranges loose; this file is what makes a fresh clone install what was tested.",
         f"# Written by .ci/refresh_lock.py on {datetime.date.today().isoformat()}, on "
-        f"{platform.system()} {platform.machine()}, for Python {', '.join(sorted(found))}.",
+        f"{platform.system()} {platform.machine()}, for Python {', '.join(_by_version(found))}.",
         "# Another Python installs the newest versions pyproject.toml allows.",
     ]
-    old = LOCK.read_text().splitlines() if LOCK.exists() else []
     new = [*header, *merge(found)]
     changed = sorted(set(new[len(header) :]) ^ {ln for ln in old if not ln.startswith("#")})
     if not args.dry_run:

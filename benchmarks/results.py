@@ -1,6 +1,7 @@
-"""Generates the numbers of ``docs/results.md`` from the stored measurements in ``docs/data``.
+"""Generates the numbers of ``docs/results.md`` (and the README's example outputs) from the
+stored measurements in ``docs/data``.
 
-Every table and every measured figure of that page sits between markers::
+Every table and every measured figure of those pages sits between markers::
 
     <!-- generated: NAME -->
     ...
@@ -8,10 +9,10 @@ Every table and every measured figure of that page sits between markers::
 
 and is rewritten from its stored source(s) by this command (the prose around the blocks carries
 no measured number). ``tests/test_results_doc.py`` fails when a block differs from what the
-stored results give, so the page cannot go stale silently.
+stored results give, so the pages cannot go stale silently.
 
 Run:
-    python benchmarks/results.py                    # rewrite the blocks from docs/data
+    python benchmarks/results.py                    # rewrite both pages' blocks from docs/data
     python benchmarks/results.py --check            # exit 1 if a block is out of date
     python benchmarks/results.py --run paper-model  # run sources again, store them, rewrite
     python benchmarks/results.py --run all          # every source (about an hour on 2 cores)
@@ -27,15 +28,17 @@ import argparse
 import re
 import sys
 from collections.abc import Callable
-from pathlib import Path
 
 import results_bench
 import results_more
 import results_paper
+import results_readme
 import results_scale
 from results_sources import ROOT, SOURCES, load, run
 
 DOC = ROOT / "docs" / "results.md"
+#: The pages with generated blocks.
+PAGES = (DOC, ROOT / "README.md")
 BLOCK = re.compile(
     r"(<!-- generated: (?P<name>[\w-]+) -->\n)(?P<body>.*?)\n?(<!-- end: (?P=name) -->)", re.S
 )
@@ -65,6 +68,7 @@ BLOCKS: dict[str, Callable[[], str]] = {
     "camera": results_more.camera,
     "camera-misreads": results_more.camera_misreads,
     "camera-measured": results_more.camera_measured,
+    **results_readme.BLOCKS,
 }
 
 
@@ -103,7 +107,6 @@ def main() -> int:
     )
     parser.add_argument("--check", action="store_true", help="exit 1 if a block is stale")
     parser.add_argument("--list", action="store_true", help="list the sources and stop")
-    parser.add_argument("--doc", type=Path, default=DOC, help="the page [docs/results.md]")
     args = parser.parse_args()
     if args.list:
         for s in SOURCES.values():
@@ -120,17 +123,19 @@ def main() -> int:
         if SOURCES[name].kind != "static":
             print(f"running {name}: {SOURCES[name].command}", flush=True)
             run(SOURCES[name])
-    text = args.doc.read_text()
-    if args.check:
-        out = stale(text)
-        for name in out:
-            print(f"{args.doc}: block {name!r} is out of date; run python benchmarks/results.py")
-        return 1 if out else 0
-    new = render(text)
-    args.doc.write_text(new)
-    changed = [n for n, b in blocks_in(text).items() if blocks_in(new)[n] != b]
-    print(f"rewrote {len(blocks_in(new))} blocks of {args.doc} ({len(changed)} changed)")
-    return 0
+    out_of_date = 0
+    for page in PAGES:
+        text = page.read_text()
+        if args.check:
+            for name in stale(text):
+                out_of_date += 1
+                print(f"{page}: block {name!r} is out of date; run python benchmarks/results.py")
+            continue
+        new = render(text)
+        page.write_text(new)
+        changed = [n for n, b in blocks_in(text).items() if blocks_in(new)[n] != b]
+        print(f"rewrote {len(blocks_in(new))} blocks of {page} ({len(changed)} changed)")
+    return 1 if out_of_date else 0
 
 
 if __name__ == "__main__":

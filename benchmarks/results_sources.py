@@ -3,8 +3,10 @@ is stored (``docs/data/<name>.json``).
 
 A ``compare`` source is an ``mmrf compare`` campaign: its episodes are run into a fresh folder
 and stored without their traces and event logs (the tables need neither). A ``bench`` source
-is a benchmark script run with ``--json``. A ``static`` source was measured once with software
-that is not on the package registry; its file is kept as it is and never rerun. A ``quiet``
+is a benchmark script run with ``--json``. An ``output`` source is a command whose printed
+output the README shows (at 120 columns, as a terminal would print it). A ``static`` source was
+measured once with software that is not on the package registry; its file is kept as it is and
+never rerun. A ``quiet``
 source times the machine itself (the measured clock, or a benchmark of wall time): run it
 with nothing else running.
 """
@@ -13,6 +15,7 @@ from __future__ import annotations
 
 import datetime
 import json
+import os
 import shlex
 import shutil
 import subprocess
@@ -61,7 +64,7 @@ class Source:
 
     Attributes:
         name: its key, and the stem of its file in ``docs/data``.
-        kind: compare, bench or static.
+        kind: compare, bench, output or static.
         argv: the command, run from the repository's root (``mmrf compare ...`` or a script's
             arguments after ``python``); empty for a static source.
         quiet: it measures wall time, so nothing else may run beside it.
@@ -154,6 +157,10 @@ SOURCES: dict[str, Source] = {
                  "--trials", "5", "--clock", "model"),
         _compare("camera-measured", "rlds", "mmrf", "--suite", "camera", "--trials", "5",
                  "--clock", "measured", "--jobs", "2", quiet=True),
+        Source("readme-plan", "output",
+               ("mmrf", "plan", "scenarios/stack_heavy.yaml", "--start-events"), quiet=True),
+        Source("readme-run", "output",
+               ("mmrf", "run", "scenarios/stack_middle.yaml", "--clock", "model")),
     )
 }  # fmt: skip
 
@@ -178,6 +185,23 @@ def run(source: Source) -> Path:
         raise ValueError(f"{source.name} is stored as measured once; it cannot be run here")
     DATA.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
+    if source.kind == "output":
+        env = {**os.environ, "COLUMNS": "120"}
+        argv = [sys.executable, "-m", "mmrf_cli.cli", *source.argv[1:]]
+        done = subprocess.run(argv, cwd=ROOT, env=env, capture_output=True, text=True)
+        from mmrf_cli.experiments.results_folder import machine
+
+        stored = {
+            "source": source.name,
+            "command": source.command,
+            "date": datetime.date.today().isoformat(),
+            "machine": machine(),
+            "wall_time": round(time.perf_counter() - t0, 1),
+            "exit_status": done.returncode,
+            "output": done.stdout + done.stderr,
+        }
+        source.path.write_text(json.dumps(stored, indent=1) + "\n")
+        return source.path
     if source.kind == "bench":
         argv = [sys.executable, *source.argv[1:], "--json", str(source.path)]
         subprocess.run(argv, cwd=ROOT, check=True)

@@ -68,6 +68,15 @@ def test_the_model_clock_repeats_a_run_exactly():
     assert [e.to_dict() for e in a.events] == [e.to_dict() for e in b.events]
     assert a.completion_time == b.completion_time
     assert a.clock == "model"
+    assert a.scheduler_time == b.scheduler_time
+
+
+def test_the_scheduler_s_refines_are_charged_and_recorded():
+    """The robot holds while the Subtask Scheduler refines P_a, as for any planning call."""
+    result = run("stack_slight", clock=Clock.MODEL)
+    assert result.success, result.failure_reason
+    assert 0 < result.scheduler_time < result.planning_pause
+    assert result.to_dict()["scheduler_time"] == round(result.scheduler_time, 4)
 
 
 def test_mmrf_run_cli_prints_events_and_writes_the_result(tmp_path):

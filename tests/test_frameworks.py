@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from dataclasses import fields
+
 import pytest
 from conftest import SCENARIOS
 
@@ -19,13 +21,21 @@ LEVELS = ("slight", "middle", "heavy")
 DOMAINS = ("stack", "rearrange")
 
 
-def run(name: str, framework: str, seed: int = 0):
+def run(name: str, framework: str, seed: int = 0, compute_scale: float = 1.0):
     scenario = load_scenario(SCENARIOS / f"{name}.yaml")
-    return Episode(scenario, seed=seed, framework=framework, clock=ThinkingClock(Clock.MODEL)).run()
+    clock = ThinkingClock(Clock.MODEL, compute_scale)
+    return Episode(scenario, seed=seed, framework=framework, clock=clock).run()
 
 
 def test_the_registry_holds_the_papers_frameworks_and_the_ablations():
-    ablations = {"mmrf-noopt", "mmrf-nolookahead", "mmrf-eager", "rlds-shorten", "rlds-eager"}
+    ablations = {
+        "mmrf-noopt",
+        "mmrf-nolookahead",
+        "mmrf-eager",
+        "rlds-shorten",
+        "rlds-eager",
+        "rlds-keep",
+    }
     assert {"mmrf", "rlds", "rc"} | ablations <= set(FRAMEWORKS)
     rc, rlds = FRAMEWORKS["rc"], FRAMEWORKS["rlds"]
     assert not rc.scheduler and not rc.tamp_replanning and not rc.look_ahead
@@ -37,8 +47,6 @@ def test_the_registry_holds_the_papers_frameworks_and_the_ablations():
 
 
 def test_rlds_raw_is_rlds_with_paths_as_found():
-    from dataclasses import fields
-
     from mmrf_cli.cli.options import FRAMEWORK_NAMES
 
     rlds, raw = FRAMEWORKS["rlds"], FRAMEWORKS["rlds-raw"]
@@ -61,19 +69,57 @@ def test_the_switch_reaches_the_subtask_planners_skills():
             assert planner.skills.shorten is True
 
 
-def test_rlds_raw_appears_in_the_compare_help():
+def test_rlds_keep_is_rlds_keeping_its_motions():
+    rlds, keep = FRAMEWORKS["rlds"], FRAMEWORKS["rlds-keep"]
+    differ = {f.name for f in fields(rlds) if getattr(rlds, f.name) != getattr(keep, f.name)}
+    assert differ == {"name", "summary", "keep_motions"}
+    assert [f.name for f in FRAMEWORKS.values() if f.keep_motions] == ["rlds-keep"]
+
+
+@pytest.mark.parametrize("name", ["rlds-raw", "rlds-keep"])
+def test_the_ablations_appear_in_the_compare_help(name):
     from click.testing import CliRunner
 
     from mmrf_cli.cli.main import main
 
     out = CliRunner().invoke(main, ["compare", "--help"], terminal_width=200).output
-    assert "rlds-raw" in out
+    assert name in out
+
+
+def test_rlds_keep_searches_only_where_the_tamp_motion_no_longer_holds():
+    """stack slight at compute scale 30: RLDS searches a path for every transit it starts;
+    RLDS keeping its motions searches one, to blue where it was pushed, and so pauses less and
+    finishes no later, as MMRF does."""
+    rlds = run("stack_slight", "rlds", compute_scale=30.0)
+    keep = run("stack_slight", "rlds-keep", compute_scale=30.0)
+    assert rlds.success and keep.success
+    assert keep.executed == rlds.executed
+    transits = sum(st.startswith("move_") for st in rlds.executed)
+    assert rlds.planner_work["search"] == transits == 5
+    assert keep.planner_work["search"] == 1
+    assert keep.planner_work["kept"] >= 6  # the subtasks before blue is pushed
+    assert keep.planning_pause < rlds.planning_pause - 0.5
+    assert keep.completion_time <= rlds.completion_time
+
+
+@pytest.mark.slow
+def test_rlds_keep_replans_under_heavy_interference_and_still_finishes():
+    """yellow put on red: place green red is infeasible with kept motions too, and the TAMP
+    Solver replans; every motion run is then the TAMP Solver's, re-verified, none searched."""
+    rlds = run("stack_heavy", "rlds", compute_scale=30.0)
+    keep = run("stack_heavy", "rlds-keep", compute_scale=30.0)
+    assert keep.success, keep.failure_reason
+    assert keep.tamp_replans == rlds.tamp_replans == 1
+    assert keep.executed == rlds.executed
+    assert keep.planner_work["search"] == 0 < rlds.planner_work["search"]
+    assert keep.completion_time <= rlds.completion_time
 
 
 def test_rc_copes_with_slight_interference():
     result = run("stack_slight", "rc")
     assert result.success, result.failure_reason
     assert result.framework == "rc" and result.tamp_replans == 0
+    assert result.scheduler_time == 0  # no scheduler, nothing charged for one
 
 
 @pytest.mark.slow

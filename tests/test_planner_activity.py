@@ -58,6 +58,7 @@ def test_the_initial_plan_is_verified_for_free_from_the_state_it_was_made_from(
     work = activity.work
     assert work.kept == len(plan)
     assert work.target == work.search == work.recheck == work.straight == 0
+    assert activity.planner.skills.meter.seconds["kept"] > 0  # deciding so is timed
     assert work.sweep > 0  # the idle planner boxed what the kept motions sweep
 
 

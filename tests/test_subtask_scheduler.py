@@ -167,6 +167,8 @@ def test_the_scheduler_remembers_its_last_answer(stack: Task) -> None:
     first = scheduler.refine(stack.start, stack.goal, stack.nominal)
     again = scheduler.refine(set(stack.start), list(stack.goal), list(stack.nominal))
     assert again.plan is first.plan
+    # Nothing is computed again: the model clock charges a lookup, no refine and no node.
+    assert again.remembered and not first.remembered and again.nodes == 0
     moved = scheduler.refine(stack.after(1), stack.goal, stack.nominal)
     assert names(moved.plan) == names(stack.nominal[1:])
 

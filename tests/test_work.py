@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import pytest
 
 from mmrf_cli.components.subtask_planner import CycleResult, CycleStatus
@@ -31,7 +33,27 @@ def test_the_meter_counts_and_times_each_unit():
 
 def test_every_kind_has_a_model_price():
     assert set(WORK_KINDS) <= set(MODEL_COSTS)
-    assert MODEL_COSTS["kept"] < MODEL_COSTS["target"] / 50  # a lookup, nearly free
+    # A kept verdict computes no geometry: it costs less than any unit that does.
+    assert all(MODEL_COSTS["kept"] < MODEL_COSTS[k] for k in WORK_KINDS if k != "kept")
+
+
+def test_the_meter_times_a_kept_verdict():
+    meter = WorkMeter()
+    meter.add("kept", 0.0001)
+    assert meter.total.kept == 1 and meter.seconds["kept"] == meter.total.wall == 0.0001
+
+
+def test_a_refine_is_charged_per_refine_and_per_node():
+    from mmrf_cli.components.subtask_scheduler import ScheduleResult, ScheduleStatus
+
+    refine = ScheduleResult(ScheduleStatus.FOUND, (), time=0.004, scheduler="optimal", nodes=20)
+    expected = 30.0 * (MODEL_COSTS["refine"] + 20 * MODEL_COSTS["node"])
+    assert ThinkingClock(Clock.MODEL, 30.0).schedule(refine) == pytest.approx(expected)
+    assert ThinkingClock(Clock.MEASURED, 30.0).schedule(refine) == pytest.approx(0.12)
+    # The last answer given again computes nothing: a lookup's price, far below a refine's.
+    again = replace(refine, nodes=0, remembered=True)
+    assert ThinkingClock(Clock.MODEL).schedule(again) == MODEL_COSTS["recall"]
+    assert MODEL_COSTS["recall"] < MODEL_COSTS["refine"] / 10
 
 
 def test_a_parallel_cycle_is_charged_its_critical_path():

@@ -75,11 +75,14 @@ class ScheduleResult:
         scheduler: the name of the scheduler used.
         missing: for STUCK, the goal facts no plan from P_n reaches, sorted.
         reason: for STUCK or a fallback, why, for the log.
-        nodes: search nodes expanded (``optimal``; 0 for ``paper``).
+        nodes: search nodes this refine expanded (``optimal``, ``paper-repaired``; 0 for
+            ``paper``, and for an answer remembered from the last refine or search).
         fallback: the optimal search stopped at its node limit; the plan is the best it knew
             (``reason`` says which), maybe not the shortest.
         repaired: (``paper-repaired``) Algorithm 1's plan broke with delete effects; the plan
             is the shortest valid one from P_n, in another order.
+        remembered: the input was the last refine's: its answer is given again, nothing
+            computed (the model clock prices it apart, as a lookup).
     """
 
     status: ScheduleStatus
@@ -91,6 +94,7 @@ class ScheduleResult:
     nodes: int = 0
     fallback: bool = False
     repaired: bool = False
+    remembered: bool = False
 
     def __bool__(self) -> bool:
         """Whether there is an actual plan (empty when the goal holds already)."""
@@ -366,8 +370,9 @@ class SubtaskScheduler:
         t0 = time.perf_counter()
         checked = (*_check(current, goal, nominal), _obstructions(obstructs))
         # Called every control cycle, mostly with an unchanged logic state: keep the last answer.
+        remembered = False
         if self._last is not None and self._last[0] == checked:
-            s = self._last[1]
+            s, remembered = self._last[1]._replace(nodes=0), True  # nothing searched
         else:
             options = {**self._options, "obstructs": checked[3], "memo": self._memo}
             s = self._spec.run(Task(*checked[:3], self.domain, options))
@@ -386,4 +391,5 @@ class SubtaskScheduler:
             s.nodes,
             s.fallback,
             s.repaired,
+            remembered,
         )

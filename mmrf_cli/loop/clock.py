@@ -1,9 +1,10 @@
 """The simulated clock's price of thinking (docs/architecture.md, "Time").
 
-Physics and thinking share one simulated clock. Every planning call is charged in simulated
-seconds: with the ``measured`` clock, its wall time on this machine; with the ``model`` clock, a
-fixed price per unit of the work it really did, so that a seeded run repeats exactly. Either is
-multiplied by ``compute_scale``, which emulates a slower computer (> 1) or a faster one.
+Physics and thinking share one simulated clock. Every planning call (the TAMP Solver's, the
+Subtask Scheduler's refines, the Subtask Planner's cycles) is charged in simulated seconds: with
+the ``measured`` clock, its wall time on this machine; with the ``model`` clock, a fixed price
+per unit of the work it really did, so that a seeded run repeats exactly. Either is multiplied
+by ``compute_scale``, which emulates a slower computer (> 1) or a faster one.
 """
 
 from __future__ import annotations
@@ -17,12 +18,17 @@ from mmrf_cli.skills.work import Work
 
 if TYPE_CHECKING:
     from mmrf_cli.components.subtask_planner import CycleResult
+    from mmrf_cli.components.subtask_scheduler import ScheduleResult
 
 #: The model clock's prices [s], per unit of work: of a symbolic search and of binding one
-#: subtask of a TAMP plan (the TAMP Solver), and of each kind of Subtask Planner work
-#: (:mod:`mmrf_cli.skills.work`). The Subtask Planner's are the mean wall times per unit that
-#: ``benchmarks/bench_clock.py`` measures on the paper's scenarios on this machine (it prints
-#: each price beside its measured mean); a kept verdict costs a lookup.
+#: subtask of a TAMP plan (the TAMP Solver); of each kind of Subtask Planner work
+#: (:mod:`mmrf_cli.skills.work`); and of a Subtask Scheduler refine and of each search node it
+#: expands, or of a refine that gives its last answer again (its input unchanged).
+#: ``benchmarks/bench_clock.py`` measures them on this machine and prints each price beside
+#: what it stands for: a Subtask Planner kind's, its mean wall time per unit on the paper's
+#: scenarios; ``recall``, the mean of such refines, and ``refine`` and ``node``, a fit of each
+#: episode's other refines, both over the paper's scenarios and ``scenarios/scale`` (a
+#: refine's own cost also grows with P_n, which the two prices leave out).
 MODEL_COSTS: dict[str, float] = {
     "symbolic": 0.15,
     "bind": 0.01,
@@ -32,7 +38,12 @@ MODEL_COSTS: dict[str, float] = {
     "straight": 0.002,
     "shorten": 0.006,  # the anytime step's budget, SHORTEN_BUDGET, and its checks
     "sweep": 0.0026,
-    "kept": 0.00001,
+    # The memo key or the tolerance test, and the pinning: measured 0.06 ms on an idle
+    # machine, 0.09-0.11 ms on a busy one (as the search price stands for a busy one).
+    "kept": 0.0001,
+    "refine": 0.0012,  # fitted 0.8-1.4 ms
+    "node": 0.00035,  # fitted 0.32-0.43 ms
+    "recall": 0.00005,  # measured 0.03-0.07 ms
 }
 
 
@@ -70,6 +81,13 @@ class ThinkingClock:
     def work(self, work: Work) -> float:
         """Simulated seconds of Subtask Planner work done in one process, in order."""
         return self.cost(work.wall, **work.counts())
+
+    def schedule(self, result: ScheduleResult) -> float:
+        """Simulated seconds of a Subtask Scheduler refine: a price per refine and one per
+        search node it expanded; a remembered answer (the same input again), a lookup's."""
+        if result.remembered:
+            return self.cost(result.time, recall=1)
+        return self.cost(result.time, refine=1, node=result.nodes)
 
     def cycle(self, result: CycleResult) -> float:
         """Simulated seconds of a Subtask Planner cycle: its critical path, the work done in

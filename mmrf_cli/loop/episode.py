@@ -5,7 +5,8 @@ robot waits for it, the world, interference included, goes on. The Subtask Plann
 activity of its own (:mod:`mmrf_cli.loop.planner_activity`); the robot waits only when no
 verdict lets it go (``mmrf``: a cycle over all of P_a from a state that still holds;
 ``mmrf-prefix``: the first subtask's own motion verified). RC and RLDS plan each subtask's
-motion when it starts, the robot waiting. The TAMP Solver replans when the Subtask Scheduler
+motion when it starts, the robot waiting (``rlds-keep`` re-verifies the one it has). It also
+holds while the Subtask Scheduler refines P_a. The TAMP Solver replans when the scheduler
 finds no actual plan for ``scheduler_patience`` seconds, or the Subtask Planner finds a
 subtask infeasible for ``planner_patience`` seconds. Completion time counts from the start of
 execution; the initial TAMP planning is not counted, as in the paper.
@@ -286,9 +287,12 @@ class Episode(SubtaskRun):
         return None
 
     def _plan_first(self, actual: tuple[Subtask, ...], current: PlanState) -> CycleResult:
-        """RC and RLDS: the first subtask's motion planned afresh, the robot waiting."""
+        """RC and RLDS: the first subtask's motion planned afresh, the robot waiting (with
+        ``keep_motions``, the motion it has re-verified from ``current`` instead)."""
         first = self._memory.get(actual[0].ref, actual[0])
-        cycle = self.activity.blocking((replace(first, motion=None, start=None),), current)
+        if not self.fw.keep_motions:
+            first = replace(first, motion=None, start=None)
+        cycle = self.activity.blocking((first,), current)
         self._pause(self.clock.cycle(cycle))
         if cycle and (self.fw.optimize or self.fw.shorten_once):
             cycle = self.activity.blocking_improve(cycle)
@@ -328,6 +332,9 @@ class Episode(SubtaskRun):
     def _schedule(self, logic: frozenset[Fact]) -> tuple[Subtask, ...] | None:
         self._obstructs = still_in_way(self._obstructs, logic)
         schedule = self.scheduler.refine(logic, self.goal, self.nominal, self._obstructs)
+        cost = self.clock.schedule(schedule)
+        self.result.scheduler_time += cost
+        self._owe(cost)  # the robot holds while the scheduler thinks
         actual = schedule.plan
         if schedule.repaired and not self._repair_logged:
             self._repair_logged = True  # once per nominal plan: it repeats on every cycle

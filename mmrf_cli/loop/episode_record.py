@@ -48,6 +48,8 @@ class EpisodeResult:
         subtasks_executed: subtasks the Robot Controller ran, failed ones included.
         tamp_replans: TAMP replanning calls after the initial plan.
         planning_pause: simulated seconds the robot held still for thinking [s].
+        scheduler_time: simulated seconds the Subtask Scheduler's refines were charged; the
+            robot holds for them, in whole physics steps, within ``planning_pause`` [s].
         path_length: joint-space length of the arm's executed motion [rad].
         ee_path_length: length of the grasp point's executed path [m].
         obstacle_contacts: times a robot link began touching an obstacle (0 is the target).
@@ -76,6 +78,7 @@ class EpisodeResult:
     subtasks_executed: int = 0
     tamp_replans: int = 0
     planning_pause: float = 0.0
+    scheduler_time: float = 0.0
     path_length: float = 0.0
     ee_path_length: float = 0.0
     obstacle_contacts: int = 0
@@ -105,6 +108,7 @@ class EpisodeResult:
             "subtasks_executed": self.subtasks_executed,
             "tamp_replans": self.tamp_replans,
             "planning_pause": round(self.planning_pause, 3),
+            "scheduler_time": round(self.scheduler_time, 4),
             "path_length": round(self.path_length, 4),
             "ee_path_length": round(self.ee_path_length, 4),
             "obstacle_contacts": self.obstacle_contacts,

@@ -12,6 +12,11 @@ same components, by name.
   (the straight line when it is free, else the searched path as found): the raw RRT paths the
   paper's Fig. 7 sets against MMRF's optimized ones. Every other framework's motion planner
   rope-shortens a searched path before returning it.
+- ``rlds-keep`` (ablation): RLDS keeping the motion a subtask already has (the TAMP Solver's,
+  or its last attempt's) when it starts, re-verified from the current state as MMRF's Subtask
+  Planner does (kept when nothing changed, its path checked again when the scene did, searched
+  again only when that check fails) instead of planned afresh: what keeping motions alone is
+  worth, without look-ahead.
 
 The TAMP Solver's trigger is the same for every framework that has one, as in the paper's
 experiment setting (Section IV-B): it replans when the scheduler finds no actual plan for 20 s or
@@ -44,6 +49,9 @@ class Framework:
             P_a is still being verified (False: once a cycle over all of P_a has passed).
         raw_paths: transit paths are executed as the OMPL planner found them, with no rope
             shortcut or other shortening (False: every searched path is rope-shortened).
+        keep_motions: without look-ahead, a starting subtask's motion (the TAMP Solver's or
+            its last attempt's) is re-verified from the current state and kept while it holds
+            (False: planned afresh, what RC and RLDS do). Look-ahead always keeps them.
     """
 
     name: str
@@ -56,6 +64,7 @@ class Framework:
     replan_at_once: bool = False
     prefix: bool = False
     raw_paths: bool = False
+    keep_motions: bool = False
 
 
 FRAMEWORKS: dict[str, Framework] = {
@@ -100,6 +109,13 @@ FRAMEWORKS: dict[str, Framework] = {
             look_ahead=False,
             optimize=False,
             raw_paths=True,
+        ),
+        Framework(
+            "rlds-keep",
+            "RLDS keeping each subtask's planned motion while it still holds, re-verified",
+            look_ahead=False,
+            optimize=False,
+            keep_motions=True,
         ),
         Framework(
             "mmrf-eager",

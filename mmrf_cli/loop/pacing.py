@@ -29,6 +29,8 @@ class Pacing(EpisodeLog):
     meter: PathMeter
     watcher: StepWatcher | None
     timeline: Timeline
+    #: Thinking charged but not held for yet, under half a physics step [s] (:meth:`_owe`).
+    _owed: float = 0.0
 
     def _step(self) -> None:
         """One physics step, then the watcher."""
@@ -54,6 +56,16 @@ class Pacing(EpisodeLog):
             return
         self.result.planning_pause += duration
         self._hold(duration, lane)
+
+    def _owe(self, duration: float, lane: str = "planning") -> None:
+        """Thinking for ``duration`` [s] that may be far shorter than a physics step: held
+        for in whole steps, the rest owed to the next call, so that many short calls hold
+        the robot for what they add up to, not for a step each (as :meth:`_pause` would)."""
+        owed = self._owed + duration
+        steps = round(owed / self.world.time_step)
+        self._owed = owed - steps * self.world.time_step
+        if steps:
+            self._pause(steps * self.world.time_step, lane)
 
     def _meter_sample(self) -> None:
         x = self.world.grasp_pose()[0]

@@ -180,11 +180,13 @@ class Binder:
                 placement=values[pkey] if pkey else None,  # type: ignore[arg-type]
             )
             st = replace(st, params=params)
+            deciding = time.perf_counter()
             moved = standing(self.scenario, self.same_pose, prior, params, state)
             if moved is not None:
                 assert prior is not None and prior.end is not None
-                self.skills.meter.add("kept")
                 motion, end = moved_start(prior, state)
+                # Deciding that the verdict stands is the work a kept verdict costs.
+                self.skills.meter.add("kept", time.perf_counter() - deciding)
                 if moved:  # the subtask leaves them where they are now
                     end = replace(end, poses={**end.poses, **{n: state.poses[n] for n in moved}})
                 out[i:] = [replace(st, motion=motion, end=end, start=prior.start)]

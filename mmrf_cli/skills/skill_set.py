@@ -90,11 +90,13 @@ class Skills(Primitives):
     ) -> SkillResult:
         # The same subtask from the same scene to the same target was verified before: the
         # verdict cannot have changed (the Subtask Planner asks this every cycle).
+        looked_up = time.perf_counter()
         key = _memo_key(st, start, target)
         known = self._verified.get(key)
         if known is not None:
-            self.meter.add("kept")
             pinned = _pin(known.motion, np.asarray(start.q, dtype=float), target.q)
+            # The lookup and the pinning are what a kept verdict costs: timed, as any work.
+            self.meter.add("kept", time.perf_counter() - looked_up)
             return replace(
                 known, motion=pinned, end=target.end, reused=True, time=time.perf_counter() - t0
             )

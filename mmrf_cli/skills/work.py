@@ -11,7 +11,8 @@ The kinds:
 - ``shorten``: one kept transit path shortened a little more (the anytime step);
 - ``sweep``: the boxes around all one motion sweeps computed (the anytime step), so that a
   block that moves clear of them later leaves its verdict standing;
-- ``kept``: one verdict kept because nothing it depends on changed (no geometry computed).
+- ``kept``: one verdict kept because nothing it depends on changed (no geometry computed; the
+  lookup or the tolerance test that decides so is timed like any other unit).
 """
 
 from __future__ import annotations

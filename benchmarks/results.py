@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import argparse
 import re
+import subprocess
 import sys
 from collections.abc import Callable
 
@@ -118,11 +119,17 @@ def main() -> int:
     unknown = [n for n in names if n not in SOURCES]
     if unknown:
         parser.error(f"unknown source {unknown[0]!r}; choose from: all, {', '.join(SOURCES)}")
-    # The quiet ones last: what runs before them has finished by then.
+    # The quiet ones last: what runs before them has finished by then. A source that fails
+    # keeps its stored result; the others still run.
+    failed = []
     for name in sorted(names, key=lambda n: SOURCES[n].quiet):
         if SOURCES[name].kind != "static":
             print(f"running {name}: {SOURCES[name].command}", flush=True)
-            run(SOURCES[name])
+            try:
+                run(SOURCES[name])
+            except subprocess.CalledProcessError as e:
+                print(f"{name} failed (exit status {e.returncode}); its result is kept as it was")
+                failed.append(name)
     out_of_date = 0
     for page in PAGES:
         text = page.read_text()
@@ -135,7 +142,7 @@ def main() -> int:
         page.write_text(new)
         changed = [n for n, b in blocks_in(text).items() if blocks_in(new)[n] != b]
         print(f"rewrote {len(blocks_in(new))} blocks of {page} ({len(changed)} changed)")
-    return 1 if out_of_date else 0
+    return 1 if out_of_date or failed else 0
 
 
 if __name__ == "__main__":

@@ -275,11 +275,21 @@ def clock() -> str:
         [k["kind"], k["units"], _opt(k["measured_ms"], 3), f"{k['model_ms']:.3f}", _opt(k["ratio"])]
         for k in r["kinds"]
     ]
+    sched = r["scheduler"]
+    rows += [
+        [f"{p['price']} (scheduler, {p['how']})", "", _opt(p["measured_ms"], 3),
+         f"{p['model_ms']:.3f}", _opt(p["ratio"])]
+        for p in sched["prices"]
+    ]  # fmt: skip
+    header = ["kind", "units", "measured [ms]", "model [ms]", "model / measured"]
     return "\n".join(
         [
-            table(["kind", "units", "measured [ms]", "model [ms]", "model / measured"], rows),
+            table(header, rows),
             "",
-            f"Largest deviation: {100 * r['worst_deviation']:.0f} % (target <= "
+            f"- Subtask Scheduler: {sched['refines']} refines, {sched['recalled']} of them the "
+            f"last answer again; {sched['searched']} searched ({sched['nodes']} nodes); mean "
+            f"{sched['mean_ms']:.2f} ms, max {sched['max_ms']:.1f} ms per refine.",
+            f"- Largest deviation of a price: {100 * r['worst_deviation']:.0f} % (target <= "
             f"{100 * r['target_deviation']:.0f} %), over {r['episodes']} episodes.",
         ]
     )

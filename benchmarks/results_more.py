@@ -183,9 +183,9 @@ def camera() -> str:
         for lv in LEVELS:
             cells = [
                 truth.cell(d, "rlds", lv),
-                cam.cell(f"camera/{d}", "rlds", lv),
+                cam.cell(f"camera_{d}", "rlds", lv),
                 truth.cell(d, "mmrf", lv),
-                cam.cell(f"camera/{d}", "mmrf", lv),
+                cam.cell(f"camera_{d}", "mmrf", lv),
             ]
             rm, rc = cells[3], cells[1]
             rows.append(
@@ -220,7 +220,7 @@ def camera() -> str:
             eager.append(
                 [condition(d, lv)]
                 + [
-                    mean_std(cam.cell(f"camera/{d}", f, lv))
+                    mean_std(cam.cell(f"camera_{d}", f, lv))
                     for f in ("rlds", "rlds-eager", "mmrf", "mmrf-eager")
                 ]
             )

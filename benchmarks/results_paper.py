@@ -16,7 +16,7 @@ from results_format import (
     summary,
     table,
 )
-from results_sources import SOURCES, load
+from results_sources import ABLATIONS, SOURCES, load
 
 from mmrf_cli.experiments.results_table import PAPER_TABLE_I, detail_rows, paper_ratio
 
@@ -182,7 +182,7 @@ def findings() -> str:
 
 
 def _ablation_table(name: str) -> str:
-    s = summary(name)
+    s = summary(name, ABLATIONS)
     header = ["framework", *(condition(d, lv) for d in DOMAINS for lv in LEVELS)]
     rows = []
     for f in s.frameworks:

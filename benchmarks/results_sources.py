@@ -139,7 +139,8 @@ SOURCES: dict[str, Source] = {
         _bench("scale-plans", "bench_scale", "--seeds", "5"),
         _compare("scale-runs", "mmrf", "--suite", "scale", "--trials", "5", "--clock",
                  "measured", "--jobs", "2", quiet=True),
-        _bench("scale-rtf", "bench_episode", "--suite", "scale", "--seeds", "3", "--fresh"),
+        _bench("scale-rtf", "bench_episode", "--suite", "scale", "--seeds", "3", "--fresh",
+               "--target", "5"),
         _bench("scale-loop", "bench_scale_loop", "scenarios/scale/rearrange_16.yaml",
                "--seeds", "2"),
         _bench("state-evaluator", "bench_state_evaluator"),
@@ -209,7 +210,9 @@ def run(source: Source) -> Path:
     out = RUNS / source.name
     shutil.rmtree(out, ignore_errors=True)
     argv = [sys.executable, "-m", "mmrf_cli.cli", *source.argv[1:], "--out", str(out)]
-    subprocess.run(argv, cwd=ROOT, check=True)
+    done = subprocess.run(argv, cwd=ROOT)
+    if done.returncode not in (0, 1):  # 1: an episode crashed, which its record says
+        raise subprocess.CalledProcessError(done.returncode, argv)
     summary = json.loads((out / "summary.json").read_text())
     records = [json.loads(line) for line in (out / "episodes.jsonl").read_text().splitlines()]
     stored = {

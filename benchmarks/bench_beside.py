@@ -26,7 +26,6 @@ RTF_TARGET = 10.0  # real-time factor of the second framework at scale 1, model 
 def run_one(job: tuple[str, str, str, float, int]) -> dict[str, Any]:
     from mmrf_cli.loop.clock import ThinkingClock
     from mmrf_cli.loop.episode import Episode
-    from mmrf_cli.scenario import Clock
     from mmrf_cli.scenario.loader import load_scenario
 
     path, framework, clock, scale, trial = job
@@ -35,7 +34,7 @@ def run_one(job: tuple[str, str, str, float, int]) -> dict[str, Any]:
         sc,
         seed=sc.seed + trial,
         framework=framework,
-        clock=ThinkingClock(Clock(clock), scale * sc.compute_scale),
+        clock=ThinkingClock.of(sc, clock, scale * sc.compute_scale),
     )
     r = ep.run()
     return {
@@ -50,7 +49,7 @@ def run_one(job: tuple[str, str, str, float, int]) -> dict[str, Any]:
         "subtasks": r.subtasks_executed,
         "searches": r.planner_work.get("search", 0),
         "wall_s": r.wall_time,
-        "sim_s": ep.t,
+        "sim_s": ep.sim_time,
     }
 
 

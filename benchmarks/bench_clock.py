@@ -88,7 +88,8 @@ def main() -> None:
                 EPISODES.append((len(done), sum(c.nodes for c in done), sum(c.time for c in done)))
                 if folder:
                     continue  # the planner's prices stand for the paper's scenarios
-                meter = ep.planner.skills.meter
+                assert ep.rig is not None
+                meter = ep.rig.planner.skills.meter
                 for k in WORK_KINDS:
                     counts[k] += meter.total.counts()[k]
                     seconds[k] += meter.seconds[k]

@@ -36,7 +36,7 @@ def main() -> None:
     started = time.perf_counter()
     noisy = load_scenario(ROOT / "scenarios" / "rearrange_noisy.yaml")
     quiet = replace(noisy, sensing=replace(noisy.sensing, position_noise=0.0))
-    clock = ThinkingClock(Clock(args.clock), args.scale * noisy.compute_scale)
+    clock = ThinkingClock.of(noisy, args.clock, args.scale * noisy.compute_scale)
     print(
         f"rearrange_noisy, {args.framework}, {args.clock} clock, compute scale "
         f"{args.scale:g} x the scenario's {noisy.compute_scale:g}, {args.trials} trials"

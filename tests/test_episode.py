@@ -353,11 +353,12 @@ def test_a_fault_of_the_program_mid_run_fails_the_run_and_its_json_is_written(
     from click.testing import CliRunner
 
     from mmrf_cli.cli import main
+    from mmrf_cli.loop.subtask_run import SubtaskRunner
 
     def broken(self, subtask, rest):
         raise RuntimeError("a bug")
 
-    monkeypatch.setattr(Episode, "_execute", broken)
+    monkeypatch.setattr(SubtaskRunner, "execute", broken)
     out = tmp_path / "run.json"
     scenario = str(SCENARIOS / "stack_none.yaml")
     ran = CliRunner().invoke(main, ["run", scenario, "--clock", "model", "--json", str(out)])

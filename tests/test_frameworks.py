@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-from dataclasses import fields
-
 import pytest
 from conftest import SCENARIOS
 
@@ -37,21 +35,33 @@ def test_the_registry_holds_the_papers_frameworks_and_the_ablations():
         "rlds-keep",
     }
     assert {"mmrf", "rlds", "rc"} | ablations <= set(FRAMEWORKS)
-    rc, rlds = FRAMEWORKS["rc"], FRAMEWORKS["rlds"]
-    assert not rc.scheduler and not rc.tamp_replanning and not rc.look_ahead
-    assert rlds.scheduler and rlds.tamp_replanning and not rlds.look_ahead
+    assert all(name == f.name for name, f in FRAMEWORKS.items())
+    rc, rlds, mmrf = FRAMEWORKS["rc"], FRAMEWORKS["rlds"], FRAMEWORKS["mmrf"]
+    # RC is RLDS's way of planning motions without the scheduler and without replanning.
+    assert issubclass(rc, rlds) and not issubclass(mmrf, rlds)
+    for name, f in FRAMEWORKS.items():  # every ablation varies one of the paper's three
+        assert name in ("rc", "rlds", "mmrf") or issubclass(f, (rlds, mmrf)), name
+        assert f.__doc__ and f.summary
     # The TAMP Solver's trigger (the paper's 20 s and 10 s) is the same for RLDS as for MMRF.
-    assert not rlds.replan_at_once and FRAMEWORKS["rlds-eager"].replan_at_once
+    assert not rlds.eager and FRAMEWORKS["rlds-eager"].eager
     with pytest.raises(UnknownNameError, match="did you mean 'rlds'"):
         Episode(load_scenario(SCENARIOS / "stack_none.yaml"), framework="rdls")
+
+
+def _changes(base: type, variant: type) -> set[str]:
+    """What a variant class sets differently from its base: attributes and methods."""
+    return {
+        k
+        for k in vars(variant)
+        if not k.startswith("__") and getattr(base, k, None) != vars(variant)[k]
+    }
 
 
 def test_rlds_raw_is_rlds_with_paths_as_found():
     from mmrf_cli.cli.options import FRAMEWORK_NAMES
 
     rlds, raw = FRAMEWORKS["rlds"], FRAMEWORKS["rlds-raw"]
-    differ = {f.name for f in fields(rlds) if getattr(rlds, f.name) != getattr(raw, f.name)}
-    assert differ == {"name", "summary", "raw_paths"}
+    assert issubclass(raw, rlds) and _changes(rlds, raw) == {"name", "summary", "raw_paths"}
     assert raw.raw_paths and not rlds.raw_paths
     assert not any(f.raw_paths for f in FRAMEWORKS.values() if f.name != "rlds-raw")
     assert "rlds-raw" in FRAMEWORK_NAMES
@@ -71,9 +81,10 @@ def test_the_switch_reaches_the_subtask_planners_skills():
 
 def test_rlds_keep_is_rlds_keeping_its_motions():
     rlds, keep = FRAMEWORKS["rlds"], FRAMEWORKS["rlds-keep"]
-    differ = {f.name for f in fields(rlds) if getattr(rlds, f.name) != getattr(keep, f.name)}
-    assert differ == {"name", "summary", "keep_motions"}
-    assert [f.name for f in FRAMEWORKS.values() if f.keep_motions] == ["rlds-keep"]
+    assert issubclass(keep, rlds) and _changes(rlds, keep) == {"name", "summary", "keep_motions"}
+    assert [f.name for f in FRAMEWORKS.values() if getattr(f, "keep_motions", False)] == [
+        "rlds-keep"
+    ]
 
 
 @pytest.mark.parametrize("name", ["rlds-raw", "rlds-keep"])

@@ -30,7 +30,7 @@ from mmrf_cli.components.state_evaluator import LogicState, StateEvaluator, Tole
 from mmrf_cli.core.panda import FINGER_JOINTS
 from mmrf_cli.core.predicates import Fact, normalize_predicate
 from mmrf_cli.core.state import NumericState
-from mmrf_cli.loop import episode as episode_module
+from mmrf_cli.loop import rig as rig_module
 from mmrf_cli.loop.clock import ThinkingClock
 from mmrf_cli.loop.episode import Episode, EpisodeResult
 from mmrf_cli.loop.failure_streak import GIVE_UP_AFTER
@@ -151,7 +151,7 @@ def run_scenario(scenario: Scenario, seed: int) -> Outcome:
     episode = Episode(scenario, seed=seed, clock=ThinkingClock(Clock.MODEL, 1.0))
     evaluator = _RecordingEvaluator()
     episode.evaluator = evaluator
-    with mock.patch.object(episode_module, "World", _final_world(scenes)):
+    with mock.patch.object(rig_module, "World", _final_world(scenes)):
         result = episode.run()
     return Outcome(result, evaluator.last, scenes[0] if scenes else None)
 

@@ -89,7 +89,7 @@ PAPER = [f"{d}_{lvl}" for d in ("stack", "rearrange") for lvl in ("slight", "mid
 def episode(scenario, framework: str, scale: float = SCALE):
     from mmrf_cli.loop.episode import Episode
 
-    clock = ThinkingClock(Clock.MODEL, scale * scenario.compute_scale)
+    clock = ThinkingClock.of(scenario, Clock.MODEL, scale * scenario.compute_scale)
     return Episode(scenario, framework=framework, clock=clock).run()
 
 

@@ -5,11 +5,13 @@ from __future__ import annotations
 from dataclasses import replace
 
 import pytest
+from conftest import SCENARIOS
 
 from mmrf_cli.components.subtask_planner import CycleResult, CycleStatus
 from mmrf_cli.errors import UnknownNameError
 from mmrf_cli.loop.clock import MODEL_COSTS, ThinkingClock
 from mmrf_cli.scenario import Clock
+from mmrf_cli.scenario.loader import load_scenario
 from mmrf_cli.skills.work import WORK_KINDS, Work, WorkMeter
 
 
@@ -69,3 +71,14 @@ def test_a_parallel_cycle_is_charged_its_critical_path():
 def test_an_unknown_kind_is_named():
     with pytest.raises(UnknownNameError, match="teleport"):
         ThinkingClock(Clock.MODEL).cost(0.0, teleport=1)
+
+
+def test_the_clock_is_the_scenarios_unless_given():
+    scenario = replace(
+        load_scenario(SCENARIOS / "stack_heavy.yaml"), clock=Clock.MODEL, compute_scale=3.0
+    )
+    assert ThinkingClock.of(scenario) == ThinkingClock(Clock.MODEL, 3.0)
+    assert ThinkingClock.of(scenario, "measured") == ThinkingClock(Clock.MEASURED, 3.0)
+    # A compute scale given stands in place of the scenario's, as a campaign's does.
+    assert ThinkingClock.of(scenario, Clock.MEASURED, 30.0) == ThinkingClock(Clock.MEASURED, 30.0)
+    assert ThinkingClock.of(scenario, None, 0.5) == ThinkingClock(Clock.MODEL, 0.5)

@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 import sys
+from collections.abc import Callable
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 import click
 
@@ -12,6 +14,13 @@ from mmrf_cli.cli.options import FRAMEWORK_NAMES, MAX_PROCESSES, clock_option, s
 from mmrf_cli.experiments.backends import BACKENDS, DEFAULT_BACKEND
 from mmrf_cli.experiments.suites import DEFAULT_SUITE, SUITES
 from mmrf_cli.scenario.loader import MAX_COMPUTE, MIN_COMPUTE
+
+if TYPE_CHECKING:
+    from rich.console import Console
+    from rich.progress import Progress
+
+    from mmrf_cli.experiments.campaign import Campaign, CampaignRun, OnRecord
+    from mmrf_cli.experiments.jobs import Job
 
 
 @click.command()
@@ -102,6 +111,35 @@ def compare(
     if address is not None and backend != "ray":
         raise click.BadParameter("--address is for --backend ray", param_hint="--address")
     from rich.console import Console
+
+    from mmrf_cli.experiments.campaign import PAPER_FRAMEWORKS, Campaign, run_campaign
+    from mmrf_cli.experiments.suites import campaign_scenarios
+
+    console = Console()
+    paths = campaign_scenarios((suite,) if suite else (), patterns)
+    campaign = Campaign(
+        frameworks or PAPER_FRAMEWORKS, paths, trials, clock_mode, compute_scale, seed
+    )
+    progress, started, finished = _progress(console, out)
+    with progress:  # the scenarios are loaded first: a ScenarioError means nothing ran
+        done = run_campaign(
+            campaign,
+            out,
+            jobs=jobs,
+            on_start=started,
+            on_record=finished,
+            backend=backend,
+            address=address,
+        )
+    _stop_unless_complete(done, out)
+    written = _write_tables(console, campaign, done, out)
+    sys.exit(_report(done, written))
+
+
+def _progress(console: Console, out: Path) -> tuple[Progress, Callable[[int, int], None], OnRecord]:
+    """The progress bar of the episodes (shown on a terminal only; elsewhere each finished
+    episode's line is printed), and the campaign's ``on_start`` and ``on_record`` that move
+    it; ``out`` is the results folder, named when a comparison resumes."""
     from rich.progress import (
         BarColumn,
         MofNCompleteColumn,
@@ -110,18 +148,7 @@ def compare(
         TimeRemainingColumn,
     )
 
-    from mmrf_cli.cli.compare_view import episode_line, ratio_lines, tables
-    from mmrf_cli.experiments.campaign import PAPER_FRAMEWORKS, Campaign, run_campaign
-    from mmrf_cli.experiments.episodes_file import EPISODES_FILE
-    from mmrf_cli.experiments.results_folder import settings, write_results
-    from mmrf_cli.experiments.results_table import summarize
-    from mmrf_cli.experiments.suites import campaign_scenarios
-
-    console = Console()
-    paths = campaign_scenarios((suite,) if suite else (), patterns)
-    campaign = Campaign(
-        frameworks or PAPER_FRAMEWORKS, paths, trials, clock_mode, compute_scale, seed
-    )
+    from mmrf_cli.cli.compare_view import episode_line
 
     progress = Progress(
         "{task.description}",
@@ -139,22 +166,20 @@ def compare(
         if done:
             click.echo(f"resuming: {done} of {total} episodes found in {out}", err=True)
 
-    def finished(job, record) -> None:
+    def finished(job: Job, record: dict[str, Any]) -> None:
         progress.advance(task)
         progress.update(task, description=f"{job.scenario} {job.framework} seed {job.seed}")
         if not console.is_terminal:
             click.echo(episode_line(job, record))
 
-    with progress:  # the scenarios are loaded first: a ScenarioError means nothing ran
-        done = run_campaign(
-            campaign,
-            out,
-            jobs=jobs,
-            on_start=started,
-            on_record=finished,
-            backend=backend,
-            address=address,
-        )
+    return progress, started, finished
+
+
+def _stop_unless_complete(done: CampaignRun, out: Path) -> None:
+    """Warns of unreadable lines of the episodes file; exits when the campaign failed (1) or
+    was stopped (130, 143), saying how to resume."""
+    from mmrf_cli.experiments.episodes_file import EPISODES_FILE
+
     if done.unreadable:
         click.echo(
             f"warning: skipped {done.unreadable} unreadable line(s) of the episodes "
@@ -164,14 +189,25 @@ def compare(
     if done.error:
         click.echo(f"error: {done.error}; run the same command again to resume", err=True)
         sys.exit(1)
-    episodes = out / EPISODES_FILE
     if done.interrupted:
         sys.exit(
             stops.tell(
                 f"{stops.word()}: {len(done.records)} of {done.total} episodes are in "
-                f"{episodes}; run the same command again to resume"
+                f"{out / EPISODES_FILE}; run the same command again to resume"
             )
         )
+
+
+def _write_tables(console: Console, campaign: Campaign, done: CampaignRun, out: Path) -> list[Path]:
+    """Prints Table I and the ratios and writes the results folder ``out``; the files written.
+    Ctrl-C here exits (130) saying how to write them."""
+    from rich.console import Console
+
+    from mmrf_cli.cli.compare_view import ratio_lines, tables
+    from mmrf_cli.experiments.episodes_file import EPISODES_FILE
+    from mmrf_cli.experiments.results_folder import settings, write_results
+    from mmrf_cli.experiments.results_table import summarize
+
     try:
         summary = summarize(done.records, campaign.frameworks)
         # Into a file or a pipe: wide enough that no column is cut.
@@ -180,14 +216,19 @@ def compare(
             wide.print(table)
         for line in ratio_lines(summary):
             click.echo(line)
-        written = write_results(out, campaign, done, summary)
+        return write_results(out, campaign, done, summary)
     except KeyboardInterrupt:
         sys.exit(
             stops.tell(
-                f"{stops.word()}: all {done.total} episodes are in {episodes}; run the same "
-                "command again to write the tables"
+                f"{stops.word()}: all {done.total} episodes are in {out / EPISODES_FILE}; run "
+                "the same command again to write the tables"
             )
         )
+
+
+def _report(done: CampaignRun, written: list[Path]) -> int:
+    """Says what ran and what was written, and which episodes crashed; the exit status: 1
+    when one did, else 0."""
     click.echo(
         f"{len(done.records)} episodes ({done.ran} run now, {done.reused} resumed) in "
         f"{done.wall_time:.0f} s; wrote {', '.join(str(p) for p in written)}"
@@ -198,7 +239,7 @@ def compare(
             f"error: {r['scenario']} {r['framework']} seed {r['seed']}: {r['failure_reason']}",
             err=True,
         )
-    sys.exit(1 if crashed else 0)
+    return 1 if crashed else 0
 
 
 def _results_folder(value: Path) -> Path:

@@ -3,8 +3,10 @@
 from __future__ import annotations
 
 import sys
+from collections.abc import Callable, Mapping
+from contextlib import AbstractContextManager
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import click
 
@@ -19,6 +21,10 @@ from mmrf_cli.cli.options import (
 )
 from mmrf_cli.cli.run_media import RunMedia, media_options
 from mmrf_cli.motion.control_modes import CONTROL_MODES, DEFAULT_CONTROL_MODE
+
+if TYPE_CHECKING:
+    from mmrf_cli.loop.episode import Episode, View
+    from mmrf_cli.loop.episode_record import EpisodeResult
 
 
 @click.command()
@@ -65,40 +71,15 @@ def run(
     a window paced at real time. Exit status: 0 goal reached, 1 the run failed (the reason
     says why; the JSON is still written), 2 bad input.
     """
-    from contextlib import nullcontext
-
-    from rich.console import Console
-    from rich.live import Live
-
-    from mmrf_cli.cli.run_view import event_line, live, summary
-    from mmrf_cli.errors import Finding, ScenarioError, SensingError
+    from mmrf_cli.cli.run_view import summary
     from mmrf_cli.loop.clock import ThinkingClock
-    from mmrf_cli.loop.episode import Episode, View
-    from mmrf_cli.scenario import Clock
+    from mmrf_cli.loop.episode import Episode
     from mmrf_cli.scenario.loader import load_scenario
 
     sc, lines = load_scenario(scenario, with_lines=True)
-    clock = ThinkingClock(Clock(clock_mode) if clock_mode else sc.clock, sc.compute_scale)
+    clock = ThinkingClock.of(sc, clock_mode)
     to_stderr = to_stdout(json_file)  # the JSON alone on stdout
-    console = Console(stderr=to_stderr)
-    title = f"{sc.name}: {framework}"
-    if console.is_terminal:
-        screen = Live(console=console, refresh_per_second=8, transient=False)
-
-        def observer(view: View) -> None:
-            # The size as of now, so that the view follows a resized terminal.
-            screen.update(live(view, title, console.size))
-
-    else:
-        screen = nullcontext()
-        printed = 0
-
-        def observer(view: View) -> None:
-            nonlocal printed
-            for event in view.events[printed:]:
-                click.echo(event_line(event), err=to_stderr)
-            printed = len(view.events)
-
+    screen, observer = _screen(f"{sc.name}: {framework}", to_stderr)
     run_seed = sc.seed if seed is None else seed
     media = RunMedia(
         sc,
@@ -123,15 +104,63 @@ def run(
             watcher=media.watcher,
         )
         with screen:
-            try:
-                result = episode.run()
-            except SensingError as e:  # bad input found only once the world is measured
-                line = lines.get(e.key) or lines.get(e.key.split(".")[0], 0)
-                finding = Finding(scenario, line, e.key, str(e), code="sensing")
-                raise ScenarioError([finding]) from None
+            result = _run_episode(episode, scenario, lines)
         for line in summary(result):
             click.echo(line, err=to_stderr)
         if json_file is not None:
             write_json(json_file, result.to_dict())
         media.finish(result, plot, err=to_stderr)
     sys.exit(0 if result.success else 1)
+
+
+def _screen(
+    title: str, to_stderr: bool
+) -> tuple[AbstractContextManager[object], Callable[[View], None]]:
+    """Where the run is shown, and the observer that shows it: a live view of the plans on a
+    terminal, else each event's line as it comes (on standard error with ``to_stderr``).
+
+    Args:
+        title: the live view's title.
+        to_stderr: the output goes to standard error (the JSON goes to standard output).
+
+    Returns:
+        The context to run the episode in, and the episode's observer.
+    """
+    from contextlib import nullcontext
+
+    from rich.console import Console
+    from rich.live import Live
+
+    from mmrf_cli.cli.run_view import event_line, live
+
+    console = Console(stderr=to_stderr)
+    if console.is_terminal:
+        screen = Live(console=console, refresh_per_second=8, transient=False)
+
+        def update(view: View) -> None:
+            # The size as of now, so that the view follows a resized terminal.
+            screen.update(live(view, title, console.size))
+
+        return screen, update
+    printed = 0
+
+    def print_new(view: View) -> None:
+        nonlocal printed
+        for event in view.events[printed:]:
+            click.echo(event_line(event), err=to_stderr)
+        printed = len(view.events)
+
+    return nullcontext(), print_new
+
+
+def _run_episode(episode: Episode, scenario: Path, lines: Mapping[str, int]) -> EpisodeResult:
+    """Runs ``episode``; bad input found only once the world is measured (the sensing's)
+    becomes a finding at its line of the ``scenario`` file (``lines``: key path -> line)."""
+    from mmrf_cli.errors import Finding, ScenarioError, SensingError
+
+    try:
+        return episode.run()
+    except SensingError as e:
+        line = lines.get(e.key) or lines.get(e.key.split(".")[0], 0)
+        finding = Finding(scenario, line, e.key, str(e), code="sensing")
+        raise ScenarioError([finding]) from None

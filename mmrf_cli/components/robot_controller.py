@@ -108,9 +108,9 @@ class _KinematicsModel(ClientOwner):
     """A Panda alone in a private client, for the controller's IK of re-aimed descents."""
 
     def __init__(self, world: World) -> None:
-        cid = self._open_client()
-        robot = add_robot(cid, world.scenario.robot, self_collision=False)
-        self.kinematics = Kinematics(cid, robot, seed=world.seed)
+        super().__init__()
+        robot = add_robot(self.client, world.scenario.robot, self_collision=False)
+        self.kinematics = Kinematics(self.client, robot, seed=world.seed)
 
 
 class RobotController(Closing):

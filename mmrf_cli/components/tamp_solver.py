@@ -21,7 +21,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Sequence
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 from enum import Enum
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -38,7 +38,7 @@ from mmrf_cli.logic.problem import make_problem
 from mmrf_cli.logic.subtask_logic import SymbolicReplay, regress_preconditions, subtasks_of
 from mmrf_cli.motion.motion_planner import MotionPlanner
 from mmrf_cli.sim.planning_world import PlanningWorld
-from mmrf_cli.skills.binding import Binder, BindFailure
+from mmrf_cli.skills.binding import Binder, BindFailure, Binding
 from mmrf_cli.skills.plan_check import PlanCheck, check_plan
 from mmrf_cli.skills.skill_set import Skills
 
@@ -92,6 +92,47 @@ class TampResult:
     def __bool__(self) -> bool:
         """Whether a plan was found."""
         return self.status is TampStatus.SOLVED
+
+
+@dataclass(eq=False)
+class _SolveStats:
+    """What one solve has done so far, for its result.
+
+    Attributes:
+        t0: ``time.perf_counter()`` when it began [s].
+        search_time: time in symbolic search so far [s].
+        searches: symbolic searches run so far.
+        solver_facts: the facts the geometry added so far (``obstructs x s``).
+    """
+
+    t0: float
+    search_time: float = 0.0
+    searches: int = 0
+    solver_facts: set[Fact] = field(default_factory=set)
+
+    def result(
+        self,
+        status: TampStatus,
+        reason: str = "",
+        *,
+        plan: tuple[Subtask, ...] = (),
+        reused_params: int = 0,
+        reused_motions: int = 0,
+        check: PlanCheck | None = None,
+    ) -> TampResult:
+        """The solve's result now: ``status`` with these counts and the time taken so far."""
+        return TampResult(
+            status,
+            plan,
+            reason,
+            time.perf_counter() - self.t0,
+            self.search_time,
+            self.searches,
+            frozenset(self.solver_facts),
+            reused_params,
+            reused_motions,
+            check,
+        )
 
 
 class TampSolver:
@@ -167,117 +208,96 @@ class TampSolver:
         previous: tuple[Subtask, ...],
         budget: float,
     ) -> TampResult:
-        t0 = time.perf_counter()
-        solver_facts: set[Fact] = set()
-        search_time, searches = 0.0, 0
+        stats = _SolveStats(time.perf_counter())
         skeleton = self._reusable_skeleton(logic, goal, previous)
         problem_init = _with_solver_facts(logic, self.scenario)
         last = "no plan"
         while True:
-            left = budget - (time.perf_counter() - t0)
+            left = budget - (time.perf_counter() - stats.t0)
             if left <= 0:
-                return TampResult(
-                    TampStatus.TIMEOUT,
-                    reason=f"no plan within {budget:g} s: {last}",
-                    time=time.perf_counter() - t0,
-                    search_time=search_time,
-                    searches=searches,
-                    solver_facts=frozenset(solver_facts),
-                )
+                return stats.result(TampStatus.TIMEOUT, f"no plan within {budget:g} s: {last}")
             if skeleton is None:
-                if searches >= MAX_SEARCHES:
-                    return self._fail(
-                        TampStatus.INFEASIBLE, last, t0, search_time, searches, solver_facts
-                    )
-                problem = make_problem(
-                    self.domain,
-                    [b.name for b in self.scenario.blocks],
-                    [r.name for r in self.scenario.regions],
-                    logic,
-                    goal,
-                    frozenset(solver_facts),
-                    graspable=[b.name for b in self.scenario.blocks if b.size <= GRASPABLE_SIZE],
-                )
-                problem_init = problem.init
-                found = transfers.search(
-                    self.domain,
-                    self.domain_text,
-                    problem,
-                    search=self.search,
-                    timeout=max(left, 0.5),
-                )
-                search_time += found.time
-                searches += 1
-                if not found:
-                    status = {
-                        symbolic.SearchStatus.UNSOLVABLE: TampStatus.UNREACHABLE,
-                        symbolic.SearchStatus.TIMEOUT: TampStatus.TIMEOUT,
-                    }.get(found.status, TampStatus.ERROR)
-                    why = found.reason
-                    if solver_facts:
-                        why += " (given " + ", ".join(sorted(map(str, solver_facts))) + ")"
-                    return self._fail(
-                        status, f"symbolic level: {why}", t0, search_time, searches, solver_facts
-                    )
-                skeleton = subtasks_of(self.domain, found.plan)
+                if stats.searches >= MAX_SEARCHES:
+                    return stats.result(TampStatus.INFEASIBLE, last)
+                found = self._search(logic, goal, left, stats)
+                if isinstance(found, TampResult):
+                    return found
+                skeleton, problem_init = found
             old = {(st.type, st.args): st for st in previous}
             priors = [old.get((st.type, st.args)) for st in skeleton]
-            bound = self.binder.bind(skeleton, start, priors, t0 + budget)
+            bound = self.binder.bind(skeleton, start, priors, stats.t0 + budget)
             if isinstance(bound, BindFailure):
                 st = skeleton[bound.index] if bound.index < len(skeleton) else None
                 last = (
                     f"subtask {bound.index + 1} ({st}) infeasible at motion level: {bound.reason}"
                 )
                 new = {Fact("obstructs", (x, bound.surface)) for x in bound.obstructing}
-                if not new or new <= solver_facts:
-                    return self._fail(
-                        TampStatus.INFEASIBLE, last, t0, search_time, searches, solver_facts
-                    )
-                solver_facts |= new
+                if not new or new <= stats.solver_facts:
+                    return stats.result(TampStatus.INFEASIBLE, last)
+                stats.solver_facts |= new
                 skeleton = None
                 continue
-            plan = regress_preconditions(self.domain, bound.plan, goal, problem_init)
-            reused_params, reused_motions = bound.reused_params, bound.reused_motions
-            check = check_plan(self.domain, plan, logic, goal, world=self.world, start=start)
-            if not check:
-                return self._fail(
-                    TampStatus.ERROR,
-                    "the plan failed its independent check: " + "; ".join(check.problems),
-                    t0,
-                    search_time,
-                    searches,
-                    solver_facts,
-                )
-            return TampResult(
-                TampStatus.SOLVED,
-                plan,
-                "",
-                time.perf_counter() - t0,
-                search_time,
-                searches,
-                frozenset(solver_facts),
-                reused_params,
-                reused_motions,
-                check,
-            )
+            return self._checked(bound, start, logic, goal, problem_init, stats)
 
-    def _fail(
+    def _search(
+        self, logic: frozenset[Fact], goal: tuple[Fact, ...], left: float, stats: _SolveStats
+    ) -> tuple[tuple[Subtask, ...], frozenset[Fact]] | TampResult:
+        """A skeleton from a symbolic search with the facts the geometry added so far, and
+        the problem's initial state; the failed result when the search finds none.
+
+        Args:
+            logic: the logic state L_curr.
+            goal: the goal facts.
+            left: what is left of the budget [s].
+            stats: the solve's, which count the search.
+        """
+        problem = make_problem(
+            self.domain,
+            [b.name for b in self.scenario.blocks],
+            [r.name for r in self.scenario.regions],
+            logic,
+            goal,
+            frozenset(stats.solver_facts),
+            graspable=[b.name for b in self.scenario.blocks if b.size <= GRASPABLE_SIZE],
+        )
+        found = transfers.search(
+            self.domain, self.domain_text, problem, search=self.search, timeout=max(left, 0.5)
+        )
+        stats.search_time += found.time
+        stats.searches += 1
+        if not found:
+            status = {
+                symbolic.SearchStatus.UNSOLVABLE: TampStatus.UNREACHABLE,
+                symbolic.SearchStatus.TIMEOUT: TampStatus.TIMEOUT,
+            }.get(found.status, TampStatus.ERROR)
+            why = found.reason
+            if stats.solver_facts:
+                why += " (given " + ", ".join(sorted(map(str, stats.solver_facts))) + ")"
+            return stats.result(status, f"symbolic level: {why}")
+        return subtasks_of(self.domain, found.plan), problem.init
+
+    def _checked(
         self,
-        status: TampStatus,
-        reason: str,
-        t0: float,
-        search_time: float,
-        searches: int,
-        solver_facts: set[Fact],
+        bound: Binding,
+        start: PlanState,
+        logic: frozenset[Fact],
+        goal: tuple[Fact, ...],
+        problem_init: frozenset[Fact],
+        stats: _SolveStats,
     ) -> TampResult:
-        return TampResult(
-            status,
-            (),
-            reason,
-            time.perf_counter() - t0,
-            search_time,
-            searches,
-            frozenset(solver_facts),
+        """The bound skeleton as the nominal plan, its preconditions regressed from the goal
+        over ``problem_init``, once it passes its independent check."""
+        plan = regress_preconditions(self.domain, bound.plan, goal, problem_init)
+        check = check_plan(self.domain, plan, logic, goal, world=self.world, start=start)
+        if not check:
+            reason = "the plan failed its independent check: " + "; ".join(check.problems)
+            return stats.result(TampStatus.ERROR, reason)
+        return stats.result(
+            TampStatus.SOLVED,
+            plan=plan,
+            reused_params=bound.reused_params,
+            reused_motions=bound.reused_motions,
+            check=check,
         )
 
     def _reusable_skeleton(

@@ -8,7 +8,6 @@ import time
 from typing import Any, NamedTuple
 
 from mmrf_cli.experiments.suites import LEVELS
-from mmrf_cli.scenario import Clock
 
 
 class Job(NamedTuple):
@@ -80,7 +79,7 @@ def run_job(job: Job) -> dict[str, Any]:
     t0 = time.perf_counter()
     try:
         scenario = load_scenario(job.path)
-        clock = ThinkingClock(Clock(job.clock), job.compute_scale)
+        clock = ThinkingClock.of(scenario, job.clock, job.compute_scale)
         result = Episode(scenario, seed=job.seed, framework=job.framework, clock=clock).run()
     except Exception as e:  # a bug, not an outcome: recorded, reported, run again next time
         result = EpisodeResult(

@@ -19,6 +19,7 @@ from mmrf_cli.skills.work import Work
 if TYPE_CHECKING:
     from mmrf_cli.components.subtask_planner import CycleResult
     from mmrf_cli.components.subtask_scheduler import ScheduleResult
+    from mmrf_cli.scenario import Scenario
 
 #: The model clock's prices [s], per unit of work: of a symbolic search and of binding one
 #: subtask of a TAMP plan (the TAMP Solver); of each kind of Subtask Planner work
@@ -62,6 +63,29 @@ class ThinkingClock:
     def __post_init__(self) -> None:
         if not self.compute_scale > 0:
             raise MmrfError(f"compute_scale must be > 0, got {self.compute_scale!r}")
+
+    @classmethod
+    def of(
+        cls,
+        scenario: Scenario,
+        mode: Clock | str | None = None,
+        compute_scale: float | None = None,
+    ) -> ThinkingClock:
+        """The scenario's clock and compute scale, unless given.
+
+        Args:
+            scenario: whose ``clock`` and ``compute_scale`` stand where none is given.
+            mode: measured or model (a :class:`Clock` or its value); None: the scenario's.
+            compute_scale: factor on every cost, in place of the scenario's (not on top of
+                it); None: the scenario's.
+
+        Returns:
+            The clock.
+        """
+        return cls(
+            Clock(mode) if mode else scenario.clock,
+            scenario.compute_scale if compute_scale is None else compute_scale,
+        )
 
     def cost(self, wall: float, **units: float) -> float:
         """Simulated seconds a call costs.

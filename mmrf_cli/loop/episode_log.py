@@ -3,56 +3,63 @@
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 from typing import TYPE_CHECKING
 
 from mmrf_cli.loop.episode_record import EpisodeResult, Event, View
 
 if TYPE_CHECKING:
-    from collections.abc import Callable
-
     from mmrf_cli.core.subtask import Subtask
-    from mmrf_cli.loop.trace import Trace
-    from mmrf_cli.scenario import Action
-    from mmrf_cli.sim.world import World
+
+#: Called with the live view whenever something changes.
+Observer = Callable[[View], None]
 
 
 class EpisodeLog:
-    """The record and live view of an episode; :class:`~mmrf_cli.loop.episode.Episode` sets
-    ``result``, ``view``, ``trace``, ``observer`` and ``world``, and ``t`` once execution
-    starts."""
+    """The event log, the record's failure reason and the live view of one episode.
 
-    result: EpisodeResult
-    trace: Trace
-    view: View
-    observer: Callable[[View], None] | None
-    world: World
+    Args:
+        result: the record the events go into.
+        view: what a live display shows.
+        observer: called with ``view`` whenever something changes (None: nobody watches).
+        now: simulated seconds since execution started, as of now [s].
+        wall0: ``time.perf_counter()`` when the run began [s].
+    """
 
-    @property
-    def _now(self) -> float:
-        return self.t if hasattr(self, "t0") else 0.0  # type: ignore[attr-defined]
+    def __init__(
+        self,
+        result: EpisodeResult,
+        view: View,
+        observer: Observer | None,
+        now: Callable[[], float],
+        wall0: float,
+    ) -> None:
+        self.result = result
+        self.view = view
+        self.observer = observer
+        self.now = now
+        self.wall0 = wall0
 
-    def _mark(self, subtask: Subtask, state: str) -> None:
+    def mark(self, subtask: Subtask, state: str) -> None:
+        """Shows ``subtask``'s row of the plan as pending, current or done."""
         self.view.mark(subtask, state)
-        self._notify()
+        self.notify()
 
-    def _log(self, level: str, detail: str) -> None:
-        event = Event(self._now, level, detail)
+    def log(self, level: str, detail: str) -> None:
+        """One event, now."""
+        event = Event(self.now(), level, detail)
         self.result.events.append(event)
         self.view.events.append(event)
-        self._notify()
+        self.notify()
 
-    def _interfere(self, action: Action) -> None:
-        """A person acts on the world, now; the log says what was done."""
-        detail = self.world.apply(action, settle=0.0)
-        self._log("interference", detail)
-        self.trace.moment("interference", self._now, detail)
-
-    def _fail(self, reason: str) -> None:
+    def fail(self, reason: str) -> None:
+        """The run fails: ``reason`` says which subtask, which level, after how long."""
         self.result.failure_reason = reason
-        self._log("tamp", f"failed: {reason}")
+        self.log("tamp", f"failed: {reason}")
 
-    def _notify(self) -> None:
+    def notify(self) -> None:
+        """Hands the view, brought up to now, to the observer."""
         if self.observer is not None:
-            self.view.t = self._now
-            self.view.wall = time.perf_counter() - getattr(self, "wall0", time.perf_counter())
+            self.view.t = self.now()
+            self.view.wall = time.perf_counter() - self.wall0
             self.observer(self.view)

@@ -13,8 +13,10 @@ few seconds at most.
 from __future__ import annotations
 
 from enum import Enum
+from typing import TYPE_CHECKING
 
-from mmrf_cli.core.subtask import SubtaskRef
+if TYPE_CHECKING:
+    from mmrf_cli.core.subtask import SubtaskRef
 
 #: Failures of one subtask before the TAMP Solver replans.
 REPLAN_AFTER = 3

@@ -6,11 +6,12 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING, Protocol
 
-from mmrf_cli.loop.episode_log import EpisodeLog
-
 if TYPE_CHECKING:
-    from mmrf_cli.loop.episode_record import PathMeter, View
+    from mmrf_cli.loop.episode_log import EpisodeLog
+    from mmrf_cli.loop.episode_record import EpisodeResult, PathMeter, View
     from mmrf_cli.loop.timeline import Timeline
+    from mmrf_cli.loop.trace import Trace
+    from mmrf_cli.scenario import Action
     from mmrf_cli.sim.world import World
 
 
@@ -22,52 +23,83 @@ class StepWatcher(Protocol):
         """``t``: simulated seconds since execution started [s]."""
 
 
-class Pacing(EpisodeLog):
-    """Steps, holds and pauses; :class:`~mmrf_cli.loop.episode.Episode` sets ``meter``,
-    ``watcher`` and ``timeline``."""
+class Pacer:
+    """Steps, holds and pauses of one episode, with the person's timed interference.
 
-    meter: PathMeter
-    watcher: StepWatcher | None
-    timeline: Timeline
-    #: Thinking charged but not held for yet, under half a physics step [s] (:meth:`_owe`).
-    _owed: float = 0.0
+    Args:
+        world: the physics world.
+        timeline: the scenario's interference events still to come.
+        log: the episode's log (interference is logged, the view is shown to the watcher).
+        trace: the run's trace.
+        meter: sums the executed path.
+        result: the record (planning pauses are added to it).
+        watcher: sees the world after every step, or None.
+    """
 
-    def _step(self) -> None:
+    def __init__(
+        self,
+        world: World,
+        timeline: Timeline,
+        log: EpisodeLog,
+        trace: Trace,
+        meter: PathMeter,
+        result: EpisodeResult,
+        watcher: StepWatcher | None,
+    ) -> None:
+        self.world = world
+        self.timeline = timeline
+        self.log = log
+        self.trace = trace
+        self.meter = meter
+        self.result = result
+        self.watcher = watcher
+        #: Thinking charged but not held for yet, under half a physics step [s] (:meth:`owe`).
+        self.owed = 0.0
+
+    def step(self) -> None:
         """One physics step, then the watcher."""
         self.world.step()
         if self.watcher is not None:
-            self.view.t = self._now
-            self.watcher(self.world, self.view, self._now)
+            now = self.log.now()
+            self.log.view.t = now
+            self.watcher(self.world, self.log.view, now)
 
-    def _hold(self, duration: float, lane: str = "hold", label: str = "") -> None:
+    def hold(self, duration: float, lane: str = "hold", label: str = "") -> None:
         """The robot holds still for ``duration`` [s] while the world goes on; the trace
         files the time under ``lane``."""
         steps = max(1, round(duration / self.world.time_step))
-        start = self._now
+        start = self.log.now()
         for _ in range(steps):
-            for ev in self.timeline.due(self._now):
-                self._interfere(ev.do)
-            self._step()
-        self.trace.span(lane, start, self._now, label)
+            for ev in self.timeline.due(self.log.now()):
+                self.interfere(ev.do)
+            self.step()
+        self.trace.span(lane, start, self.log.now(), label)
 
-    def _pause(self, duration: float, lane: str = "planning") -> None:
+    def pause(self, duration: float, lane: str = "planning") -> None:
         """Thinking for ``duration`` [s]: charged to the clock, the robot holding still."""
         if duration <= 0:
             return
         self.result.planning_pause += duration
-        self._hold(duration, lane)
+        self.hold(duration, lane)
 
-    def _owe(self, duration: float, lane: str = "planning") -> None:
+    def owe(self, duration: float, lane: str = "planning") -> None:
         """Thinking for ``duration`` [s] that may be far shorter than a physics step: held
         for in whole steps, the rest owed to the next call, so that many short calls hold
-        the robot for what they add up to, not for a step each (as :meth:`_pause` would)."""
-        owed = self._owed + duration
+        the robot for what they add up to, not for a step each (as :meth:`pause` would)."""
+        owed = self.owed + duration
         steps = round(owed / self.world.time_step)
-        self._owed = owed - steps * self.world.time_step
+        self.owed = owed - steps * self.world.time_step
         if steps:
-            self._pause(steps * self.world.time_step, lane)
+            self.pause(steps * self.world.time_step, lane)
 
-    def _meter_sample(self) -> None:
+    def sample(self) -> None:
+        """The executed path's sample of now, for the meter and the trace."""
         x = self.world.grasp_pose()[0]
         self.meter.add(self.world.q, x)
-        self.trace.sample(self._now, x)
+        self.trace.sample(self.log.now(), x)
+
+    def interfere(self, action: Action) -> None:
+        """A person acts on the world, now; the log says what was done."""
+        detail = self.world.apply(action, settle=0.0)
+        self.log.log("interference", detail)
+        self.trace.moment("interference", self.log.now(), detail)

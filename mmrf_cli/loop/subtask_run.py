@@ -8,67 +8,79 @@ from dataclasses import replace
 from typing import TYPE_CHECKING
 
 from mmrf_cli.components.robot_controller import ControllerStatus
-from mmrf_cli.loop.pacing import Pacing
 
 if TYPE_CHECKING:
-    from mmrf_cli.components.robot_controller import ExecutionResult, RobotController
+    from mmrf_cli.components.robot_controller import ExecutionResult
     from mmrf_cli.core.subtask import PlanState, Subtask
-    from mmrf_cli.loop.planner_activity import PlannerActivity
+    from mmrf_cli.loop.episode_log import EpisodeLog
+    from mmrf_cli.loop.pacing import Pacer
+    from mmrf_cli.loop.rig import Rig
 
 
-class SubtaskRun(Pacing):
-    """:class:`~mmrf_cli.loop.episode.Episode` sets ``controller`` and ``activity`` and
-    provides ``t`` and ``_measure`` (chi_curr and L_curr measured now)."""
+class SubtaskRunner:
+    """Executes subtasks on a rig, one at a time.
 
-    controller: RobotController
-    activity: PlannerActivity
-    t: float
+    Args:
+        rig: the worlds and components.
+        pacer: steps the world.
+        log: the episode's log.
+    """
 
-    def _execute(self, subtask: Subtask, rest: tuple[Subtask, ...]) -> ExecutionResult:
-        """Runs one subtask to its end; meanwhile the planner verifies the rest of P_a from
-        its expected end state."""
-        self._mark(subtask, "current")
-        began = self.t
-        self.controller.start(subtask)
+    def __init__(self, rig: Rig, pacer: Pacer, log: EpisodeLog) -> None:
+        self.rig = rig
+        self.pacer = pacer
+        self.log = log
+
+    def execute(self, subtask: Subtask, rest: tuple[Subtask, ...]) -> ExecutionResult:
+        """Runs one subtask to its end; meanwhile the planner verifies ``rest`` (the rest of
+        P_a, or nothing) from its expected end state."""
+        rig, pacer, log = self.rig, self.pacer, self.log
+        log.mark(subtask, "current")
+        began = rig.t
+        rig.controller.start(subtask)
         beside = rest and subtask.end is not None
         if beside:
-            self.activity.want(rest, self._expected_end(subtask), self.t)
-        self._meter_sample()
+            rig.activity.want(rest, self._expected_end(subtask), rig.t)
+        pacer.sample()
         while True:
-            due = self.timeline.due(self.t)
+            due = pacer.timeline.due(rig.t)
             for ev in due:
-                self._interfere(ev.do)
+                pacer.interfere(ev.do)
             if beside:
                 if due:  # the planner takes the scene as measured now
-                    self.activity.want(rest, self._expected_end(subtask), self.t)
+                    rig.activity.want(rest, self._expected_end(subtask), rig.t)
                 else:
-                    self.activity.poll(self.t)
-            status = self.controller.step()
+                    rig.activity.poll(rig.t)
+            status = rig.controller.step()
             if status is not ControllerStatus.RUNNING:
                 break
-            self._step()
-            self._meter_sample()
-        outcome = self.controller.result
+            pacer.step()
+            pacer.sample()
+        outcome = rig.controller.result
         assert outcome is not None
-        self.result.subtasks_executed += 1
-        self.result.executed.append(str(subtask))
-        self.trace.span("subtask", began, self.t, str(subtask))
-        if outcome:
-            self._mark(subtask, "done")
-            self._log("execution", f"{subtask} done ({outcome.duration:.1f} s)")
-        else:
-            self._mark(subtask, "pending")
-            self.trace.moment("failure", self.t, f"{subtask}: {outcome.reason}")
-            self._log("execution", f"{subtask} failed: {outcome.reason}; it will be tried again")
-        for ev in self.timeline.after(subtask.ref):
-            self._interfere(ev.do)
+        self._record(subtask, outcome, began)
+        for ev in pacer.timeline.after(subtask.ref):
+            pacer.interfere(ev.do)
         return outcome
+
+    def _record(self, subtask: Subtask, outcome: ExecutionResult, began: float) -> None:
+        result, log = self.log.result, self.log
+        result.subtasks_executed += 1
+        result.executed.append(str(subtask))
+        self.pacer.trace.span("subtask", began, self.rig.t, str(subtask))
+        if outcome:
+            log.mark(subtask, "done")
+            log.log("execution", f"{subtask} done ({outcome.duration:.1f} s)")
+        else:
+            log.mark(subtask, "pending")
+            self.pacer.trace.moment("failure", self.rig.t, f"{subtask}: {outcome.reason}")
+            log.log("execution", f"{subtask} failed: {outcome.reason}; it will be tried again")
 
     def _expected_end(self, subtask: Subtask) -> PlanState:
         """chi_end of the running subtask as planned, with every other block and every
         obstacle as measured."""
         assert subtask.end is not None
-        measured, _ = self._measure()
+        measured, _ = self.rig.measure()
         own = subtask.args[0]
         poses = {**measured.poses, own: subtask.end.poses[own]}
         return replace(subtask.end, poses=poses, obstacles=measured.obstacles)

@@ -79,18 +79,21 @@ def connect(*, gui: bool = False) -> int:
 
 
 class ClientOwner(Closing):
-    """Owns one headless pybullet client: opened by :meth:`_open_client`, closed by :meth:`close`,
-    by leaving a ``with`` block, or when the owner is garbage-collected."""
+    """Owns one pybullet client: opened when it is built, closed by :meth:`close`, by leaving
+    a ``with`` block, or when the owner is garbage-collected.
 
-    client: int
-    _closed: bool = True
+    Args:
+        gui: a window (see :func:`connect`) rather than a headless client.
 
-    def _open_client(self, *, gui: bool = False) -> int:
+    Attributes:
+        client: the client id.
+    """
+
+    def __init__(self, *, gui: bool = False) -> None:
         p = bullet()
         self.client = connect(gui=gui)
         self._closed = False
         self._finalizer = weakref.finalize(self, p.disconnect, self.client)
-        return self.client
 
     def close(self) -> None:
         """Disconnects the client; the owner cannot be used afterwards."""

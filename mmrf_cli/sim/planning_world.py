@@ -102,7 +102,8 @@ class PlanningWorld(ClientOwner):
         self._p = p = bullet()
         self.scenario = scenario
         self.held_tolerance = held_tolerance
-        cid = self._open_client()
+        super().__init__()
+        cid = self.client
         poses = start_poses(scenario)
         self._poses = dict(poses)
         self.bodies: SceneBodies = build_scene(

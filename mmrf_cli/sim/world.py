@@ -80,7 +80,8 @@ class World(ClientOwner, RobotCommands, Snapshots):
         layout_seq, noise_seq, camera_seq = np.random.SeedSequence(seed).spawn(3)
         self._noise = np.random.default_rng(noise_seq)
         self.start_poses: dict[str, Pose] = start_poses(scenario, np.random.default_rng(layout_seq))
-        p, cid = self._p, self._open_client(gui=gui)
+        super().__init__(gui=gui)
+        p, cid = self._p, self.client
         p.setGravity(0, 0, GRAVITY, physicsClientId=cid)
         p.setPhysicsEngineParameter(
             fixedTimeStep=time_step,

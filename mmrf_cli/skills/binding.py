@@ -13,8 +13,8 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable, Iterator, Sequence
-from dataclasses import dataclass, replace
-from typing import TYPE_CHECKING
+from dataclasses import dataclass, field, replace
+from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
 
@@ -24,8 +24,9 @@ from mmrf_cli.errors import MmrfError
 from mmrf_cli.skills.param_groups import ParamKey, param_groups
 from mmrf_cli.skills.registry import skill_of
 from mmrf_cli.skills.samplers import grasps, placements
-from mmrf_cli.skills.skill_result import SkillStatus, Target
+from mmrf_cli.skills.skill_result import SkillResult, SkillStatus, Target
 from mmrf_cli.skills.skill_set import Skills
+from mmrf_cli.skills.standing_on import on_surface, on_top
 from mmrf_cli.skills.verdict_reuse import moved_start, pose_tolerance, standing
 from mmrf_cli.skills.work import Work
 
@@ -35,11 +36,35 @@ if TYPE_CHECKING:
 #: Subtask plannings of one chain at most before it is given up, beyond one per subtask (a
 #: chain of 64 subtasks gets 124).
 MAX_BINDINGS = 60
-#: A block reaches this far over another's edge at least to stand on it [m].
-STANDS_OVER = 0.002
 
 #: Called with (index, subtask with its params, start state, target) once a target is known.
 TargetHook = Callable[[int, Subtask, PlanState, Target], None]
+
+
+class BoundStep(NamedTuple):
+    """One subtask of a chain as bound; a chain being bound is a list of them, cut back to
+    where a resampled param restarts it.
+
+    Attributes:
+        subtask: with its params, start, end state and (when planned) motion.
+        target: its target, as f_target gave it; None when its prior's verdict was kept.
+        reused: its motion was kept from its prior.
+        kept: its prior's verdict was kept whole (same params, start within tolerance: no
+            geometry computed).
+        progress: the planning world's total work (its meter's) once it was bound.
+    """
+
+    subtask: Subtask
+    target: Target | None
+    reused: bool
+    kept: bool
+    progress: Work
+
+    @property
+    def end(self) -> PlanState:
+        """chi_end, where the next subtask starts."""
+        assert self.subtask.end is not None
+        return self.subtask.end
 
 
 @dataclass(frozen=True, eq=False)
@@ -63,6 +88,19 @@ class Binding:
     kept: tuple[bool, ...] = ()
     progress: tuple[Work, ...] = ()
 
+    @classmethod
+    def of(cls, steps: Sequence[BoundStep], reused_params: int) -> Binding:
+        """The binding of a whole chain, bound as ``steps``, ``reused_params`` of its params
+        kept from the priors."""
+        return cls(
+            tuple(s.subtask for s in steps),
+            tuple(s.target for s in steps),
+            reused_params,
+            sum(s.reused for s in steps),
+            tuple(s.kept for s in steps),
+            tuple(s.progress for s in steps),
+        )
+
 
 @dataclass(frozen=True, eq=False)
 class BindFailure:
@@ -83,6 +121,23 @@ class BindFailure:
     surface: str = ""
     status: SkillStatus = SkillStatus.NO_TARGET
     prefix: tuple[Subtask, ...] = ()
+
+
+@dataclass(eq=False)
+class _Draws:
+    """The params drawn so far while one chain is bound.
+
+    Attributes:
+        values: each shared param's sample in use (a key of :func:`param_groups`).
+        samplers: where each param's next sample comes from.
+        in_way: the blocks found in the way of each param's samples so far.
+        reused: samples drawn that were their prior's value.
+    """
+
+    values: dict[ParamKey, object] = field(default_factory=dict)
+    samplers: dict[ParamKey, Iterator[object]] = field(default_factory=dict)
+    in_way: dict[ParamKey, set[str]] = field(default_factory=dict)
+    reused: int = 0
 
 
 class Binder:
@@ -129,10 +184,10 @@ class Binder:
         """
         if len(priors) != len(chain):
             raise MmrfError(f"{len(priors)} priors for {len(chain)} subtasks")
-        out: list[Subtask] = []
-        bound = self._bind(chain, start, priors, deadline, motions, out, on_target)
+        steps: list[BoundStep] = []
+        bound = self._bind(chain, start, priors, deadline, motions, steps, on_target)
         if isinstance(bound, BindFailure):
-            return replace(bound, prefix=tuple(out[: bound.index]))
+            return replace(bound, prefix=tuple(s.subtask for s in steps[: bound.index]))
         return bound
 
     def _bind(
@@ -142,117 +197,146 @@ class Binder:
         priors: Sequence[Subtask | None],
         deadline: float,
         motions: bool,
-        out: list[Subtask],
+        steps: list[BoundStep],
         on_target: TargetHook | None,
     ) -> Binding | BindFailure:
+        """Binds ``chain`` into ``steps``, which hold the bound prefix when it fails."""
         groups = param_groups(chain)
-        values: dict[ParamKey, object] = {}
-        samplers: dict[ParamKey, Iterator[object]] = {}
-        in_way: dict[ParamKey, set[str]] = {}
-        reused_params = 0
-        states = [start]
-        targets: list[Target | None] = []
-        reused: list[bool] = []
-        kept: list[bool] = []
-        progress: list[Work] = []
+        draws = _Draws()
         i, bindings = 0, 0
-        while i < len(chain):
+        while i < len(chain):  # steps holds subtasks 0 to i - 1, bound
             if time.perf_counter() > deadline:
                 return BindFailure(i, "out of time while binding")
             bindings += 1
             if bindings > MAX_BINDINGS + len(chain):
                 return BindFailure(i, "no params found that make it feasible")
-            st, state, prior = chain[i], states[i], priors[i]
-            gkey, pkey = groups[i]
-            for key, kind in ((gkey, "grasp"), (pkey, "placement")):
-                if key is None or key in values:
-                    continue
-                prior_value = getattr(prior.params, kind) if prior is not None else None
-                grasp = values.get(gkey) if gkey is not None else None
-                samplers[key] = self._sampler(kind, st, state, prior_value, grasp)
-                values[key] = next(samplers[key], None)
-                if prior_value is not None and values[key] is prior_value:
-                    reused_params += 1
-                if values[key] is None:
-                    return BindFailure(i, f"no {kind} for {st}", *self._in_way(st, state, kind))
-            params = SubtaskParams(
-                grasp=values[gkey] if gkey else None,  # type: ignore[arg-type]
-                placement=values[pkey] if pkey else None,  # type: ignore[arg-type]
-            )
-            st = replace(st, params=params)
-            deciding = time.perf_counter()
-            moved = standing(self.scenario, self.same_pose, prior, params, state)
-            if moved is not None:
-                assert prior is not None and prior.end is not None
-                motion, end = moved_start(prior, state)
-                # Deciding that the verdict stands is the work a kept verdict costs.
-                self.skills.meter.add("kept", time.perf_counter() - deciding)
-                if moved:  # the subtask leaves them where they are now
-                    end = replace(end, poses={**end.poses, **{n: state.poses[n] for n in moved}})
-                out[i:] = [replace(st, motion=motion, end=end, start=prior.start)]
-                targets[i:] = [None]
-                reused[i:] = [prior.motion is not None]
-                kept[i:] = [True]
-                progress[i:] = [self.skills.meter.total]
-                states[i + 1 :] = [end]
+            state = steps[-1].end if steps else start
+            params = self._params(i, chain[i], state, priors[i], groups[i], draws)
+            if isinstance(params, BindFailure):
+                return params
+            st = replace(chain[i], params=params)
+            step = self._step(i, st, state, priors[i], motions, on_target)
+            if isinstance(step, BoundStep):
+                steps.append(step)
                 i += 1
                 continue
-            target = self.skills.target(st, state)
-            if not isinstance(target, Target):
-                result = target
-            elif motions:
-                result = self.skills.motion(st, state, target, prior.motion if prior else None)
-            else:
-                result = None
-                if on_target is not None:
-                    on_target(i, st, state, target)
-            if result is None or result:
-                assert isinstance(target, Target)
-                motion = result.motion if result is not None else None
-                out[i:] = [replace(st, motion=motion, end=target.end, start=state)]
-                targets[i:] = [target]
-                reused[i:] = [bool(result is not None and result.reused)]
-                kept[i:] = [False]
-                progress[i:] = [self.skills.meter.total]
-                states[i + 1 :] = [target.end]
-                i += 1
+            again = self._again(chain, groups, i, st, state, step, draws)
+            if isinstance(again, BindFailure):
+                return again
+            i = again
+            del steps[i:]
+        return Binding.of(steps, draws.reused)
+
+    def _params(
+        self,
+        i: int,
+        st: Subtask,
+        state: PlanState,
+        prior: Subtask | None,
+        keys: tuple[ParamKey | None, ParamKey | None],
+        draws: _Draws,
+    ) -> SubtaskParams | BindFailure:
+        """The params of ``st`` (subtask ``i``, its grasp and placement keys ``keys``): those
+        drawn for its groups, a missing one drawn now (its prior's value first); the failure
+        when a sampler has none."""
+        gkey, pkey = keys
+        for key, kind in ((gkey, "grasp"), (pkey, "placement")):
+            if key is None or key in draws.values:
                 continue
-            key = pkey if pkey is not None else gkey
-            if result.status is SkillStatus.OBSTRUCTED and key is not None:
-                in_way.setdefault(key, set()).update(result.obstructing)
-                covered = self._covered(st, state, result.obstructing)
-                if covered:
-                    # Every grasp is top-down and a block surface one block wide: no other
-                    # sample gets past a block standing on top.
-                    top, below = covered
-                    reason = f"{st}: {top} stands on {below}, in the way of every sample"
-                    return BindFailure(i, reason, (top,), below, result.status)
-            if key is not None:
-                values[key] = next(samplers[key], None)
-            if key is None or values[key] is None:
-                surface = st.args[-1] if skill_of(st).holding else st.args[0]
-                found = in_way.get(key, set()) if key is not None else set()
-                moved = _placed_before(chain, groups, i, found, values, samplers)
-                if moved is not None and key is not None:
-                    # A block this chain put down is in the way of every sample: put it
-                    # elsewhere, and sample this subtask afresh after it.
-                    del values[key]
-                    i = min(j for j, g in enumerate(groups) if moved in g)
-                    continue
-                blocks = tuple(sorted(found - {surface, st.args[0]}))
-                reason = result.reason
-                if blocks:  # what stood in the way says more than the last sample's failure
-                    reason = f"{st}: {', '.join(blocks)} in the way of every sample tried"
-                return BindFailure(i, reason, blocks, surface if blocks else "", result.status)
-            i = min(j for j, g in enumerate(groups) if key in g)
-        return Binding(
-            tuple(out),
-            tuple(targets),
-            reused_params,
-            sum(reused[: len(out)]),
-            tuple(kept),
-            tuple(progress),
+            prior_value = getattr(prior.params, kind) if prior is not None else None
+            grasp = draws.values.get(gkey) if gkey is not None else None
+            draws.samplers[key] = self._sampler(kind, st, state, prior_value, grasp)
+            draws.values[key] = next(draws.samplers[key], None)
+            if prior_value is not None and draws.values[key] is prior_value:
+                draws.reused += 1
+            if draws.values[key] is None:
+                return BindFailure(
+                    i, f"no {kind} for {st}", *on_surface(self.scenario, st, state, kind)
+                )
+        return SubtaskParams(
+            grasp=draws.values[gkey] if gkey else None,  # type: ignore[arg-type]
+            placement=draws.values[pkey] if pkey else None,  # type: ignore[arg-type]
         )
+
+    def _step(
+        self,
+        i: int,
+        st: Subtask,
+        state: PlanState,
+        prior: Subtask | None,
+        motions: bool,
+        on_target: TargetHook | None,
+    ) -> BoundStep | SkillResult:
+        """Binds ``st`` (subtask ``i``, params bound) from ``state``: its prior's verdict when
+        it stands, else its target and, with ``motions``, its motion; the failed skill result
+        when it does not bind."""
+        deciding = time.perf_counter()
+        moved = standing(self.scenario, self.same_pose, prior, st.params, state)
+        if moved is not None:
+            assert prior is not None and prior.end is not None
+            motion, end = moved_start(prior, state)
+            # Deciding that the verdict stands is the work a kept verdict costs.
+            self.skills.meter.add("kept", time.perf_counter() - deciding)
+            if moved:  # the subtask leaves them where they are now
+                end = replace(end, poses={**end.poses, **{n: state.poses[n] for n in moved}})
+            st = replace(st, motion=motion, end=end, start=prior.start)
+            return BoundStep(st, None, prior.motion is not None, True, self.skills.meter.total)
+        target = self.skills.target(st, state)
+        if not isinstance(target, Target):
+            return target
+        result = None
+        if motions:
+            result = self.skills.motion(st, state, target, prior.motion if prior else None)
+            if not result:
+                return result
+        elif on_target is not None:
+            on_target(i, st, state, target)
+        motion = result.motion if result is not None else None
+        reused = bool(result is not None and result.reused)
+        st = replace(st, motion=motion, end=target.end, start=state)
+        return BoundStep(st, target, reused, False, self.skills.meter.total)
+
+    def _again(
+        self,
+        chain: Sequence[Subtask],
+        groups: list[tuple[ParamKey | None, ParamKey | None]],
+        i: int,
+        st: Subtask,
+        state: PlanState,
+        result: SkillResult,
+        draws: _Draws,
+    ) -> int | BindFailure:
+        """Where binding goes on after ``st`` (subtask ``i``) failed with ``result``: the
+        first user of its param, resampled, or of the placement of a block put down earlier
+        and in the way, resampled; the failure when neither has a sample left."""
+        gkey, pkey = groups[i]
+        key = pkey if pkey is not None else gkey
+        if result.status is SkillStatus.OBSTRUCTED and key is not None:
+            draws.in_way.setdefault(key, set()).update(result.obstructing)
+            covered = on_top(self.scenario, st, state, result.obstructing)
+            if covered:
+                # Every grasp is top-down and a block surface one block wide: no other
+                # sample gets past a block standing on top.
+                top, below = covered
+                reason = f"{st}: {top} stands on {below}, in the way of every sample"
+                return BindFailure(i, reason, (top,), below, result.status)
+        if key is not None:
+            draws.values[key] = next(draws.samplers[key], None)
+        if key is None or draws.values[key] is None:
+            surface = st.args[-1] if skill_of(st).holding else st.args[0]
+            found = draws.in_way.get(key, set()) if key is not None else set()
+            moved = _placed_before(chain, groups, i, found, draws)
+            if moved is not None and key is not None:
+                # A block this chain put down is in the way of every sample: put it
+                # elsewhere, and sample this subtask afresh after it.
+                del draws.values[key]
+                return _first_user(groups, moved)
+            blocks = tuple(sorted(found - {surface, st.args[0]}))
+            reason = result.reason
+            if blocks:  # what stood in the way says more than the last sample's failure
+                reason = f"{st}: {', '.join(blocks)} in the way of every sample tried"
+            return BindFailure(i, reason, blocks, surface if blocks else "", result.status)
+        return _first_user(groups, key)
 
     def _sampler(
         self, kind: str, st: Subtask, state: PlanState, prior: object, grasp: object = None
@@ -283,62 +367,13 @@ class Binder:
             return fresh
         return _chain_first(prior, fresh)
 
-    def _covered(
-        self, st: Subtask, state: PlanState, obstructing: tuple[str, ...]
-    ) -> tuple[str, str] | None:
-        """(top, below) when something is in the way and a block stands on the block ``st``
-        grasps (a pick) or on the block it places on (a place), else None; ``top`` is the
-        lowest such block."""
-        skill = skill_of(st)
-        if skill.grasps:
-            below = st.args[0]
-        elif skill.releases and st.args[-1] in state.poses:
-            below = st.args[-1]
-        else:
-            return None
-        under = state.poses[below][0]
-        above = [
-            top
-            for top in (state.poses if obstructing else ())
-            if top not in st.args
-            and _stands_on(self.scenario, state.poses[top][0], under, top, below)
-        ]
-        # The lowest is the one standing on it; those above it go with it or after it.
-        return (min(above, key=lambda b: state.poses[b][0][2]), below) if above else None
-
-    def _in_way(self, st: Subtask, state: PlanState, kind: str) -> tuple[tuple[str, ...], str]:
-        """Blocks standing on a placement's surface when no placement fits there."""
-        if kind != "placement":
-            return (), ""
-        surface = st.args[1]
-        if surface in state.poses:
-            below = state.poses[surface][0]
-            on_it = tuple(
-                n
-                for n, (p, _) in state.poses.items()
-                if n not in (surface, st.args[0])
-                and _stands_on(self.scenario, p, below, n, surface)
-            )
-            return on_it, surface
-        try:
-            region = self.scenario.region(surface)
-        except MmrfError:
-            return (), surface
-        inside = tuple(
-            n
-            for n, (p, _) in state.poses.items()
-            if n != st.args[0] and region.contains(p[0], p[1])
-        )
-        return inside, surface
-
 
 def _placed_before(
     chain: Sequence[Subtask],
     groups: list[tuple[ParamKey | None, ParamKey | None]],
     i: int,
     in_way: set[str],
-    values: dict[ParamKey, object],
-    samplers: dict[ParamKey, Iterator[object]],
+    draws: _Draws,
 ) -> ParamKey | None:
     """The placement key of a subtask before ``i`` that put down one of the blocks ``in_way``,
     moved on to its next sample; None when there is none or its samples are used up."""
@@ -346,24 +381,20 @@ def _placed_before(
         st, pkey = chain[j], groups[j][1]
         if pkey is None or st.args[0] not in in_way or not skill_of(st).releases:
             continue
-        sampler = samplers.get(pkey)
+        sampler = draws.samplers.get(pkey)
         nxt = next(sampler, None) if sampler is not None else None
         if nxt is not None:
-            values[pkey] = nxt
+            draws.values[pkey] = nxt
             return pkey
     return None
+
+
+def _first_user(groups: list[tuple[ParamKey | None, ParamKey | None]], key: ParamKey) -> int:
+    """The first subtask that uses the param ``key``, where binding restarts once it is
+    resampled."""
+    return min(j for j, g in enumerate(groups) if key in g)
 
 
 def _chain_first(first: object, rest: Iterator[object]) -> Iterator[object]:
     yield first
     yield from rest
-
-
-def _stands_on(
-    scenario: Scenario, p: tuple[float, ...], q: tuple[float, ...], top: str, bottom: str
-) -> bool:
-    reach = (scenario.block(top).size + scenario.block(bottom).size) / 2
-    # Over it by more than a touch, and above by more than half a block: a block touching it
-    # from the side, or standing on its neighbour, is not on it.
-    over = reach - STANDS_OVER
-    return abs(p[0] - q[0]) < over and abs(p[1] - q[1]) < over and p[2] - q[2] > reach / 2

@@ -34,6 +34,8 @@ from mmrf_cli.core.path import path_length
 from mmrf_cli.errors import MmrfError, UnknownNameError
 from mmrf_cli.motion.path_sampling import interpolate, refinement_order, swept_boxes
 from mmrf_cli.motion.planners import DEFAULT_PLANNER, PLANNERS, PlannerSpec
+from mmrf_cli.motion.sphere_filter import SceneFilter, sphere_filter
+from mmrf_cli.motion.sphere_search import UNCLEARED, SphereSearch
 
 if TYPE_CHECKING:
     from mmrf_cli.core.subtask import Grasp
@@ -101,25 +103,50 @@ def _ompl() -> tuple[ModuleType, ModuleType, ModuleType]:
 
 class _Checker:
     """Counting collision checks of one query (held and allowed blocks fixed); locked, as
-    OMPL may call from a helper thread (PRM has one) and a check is several pybullet calls."""
+    OMPL may call from a helper thread (PRM has one) and a check is several pybullet calls.
 
-    def __init__(self, world: PlanningWorld, held: Grasp | None, allowed: Collection[str]):
+    With ``spheres``, the sphere model clears what it can first, a whole stretch in one call
+    (:mod:`~mmrf_cli.motion.sphere_filter`); only what it cannot clear is asked of the
+    world's exact check, so the answers are the exact check's."""
+
+    def __init__(
+        self,
+        world: PlanningWorld,
+        held: Grasp | None,
+        allowed: Collection[str],
+        spheres: bool = True,
+    ):
         self.world, self.held, self.allowed = world, held, frozenset(allowed)
-        self.count = 0
+        self.count = 0  # exact checks
+        self.cleared = 0  # configurations the sphere model cleared
+        self.scene: SceneFilter | None = (
+            sphere_filter(world, held, self.allowed) if spheres else None
+        )
+        self.fast = None if self.scene is None else self.scene.free
         self._lock = threading.Lock()
 
-    def __call__(self, q: Sequence[float]) -> bool:
+    def exact(self, q: Sequence[float]) -> bool:
         with self._lock:
             self.count += 1
             return self.world.check(q, self.held, self.allowed)
 
+    def __call__(self, q: Sequence[float]) -> bool:
+        if self.fast is not None and self.fast(np.asarray(q, dtype=float)[None])[0]:
+            self.cleared += 1
+            return True
+        return self.exact(q)
+
     def dense(self, path: np.ndarray, resolution: float, *, first: bool = True) -> bool:
         """Whether all of ``interpolate(path, resolution)`` is free: the far end first, then
         coarse to fine (``first=False``: the first configuration is known to be free)."""
-        rows = interpolate(path, resolution).tolist()
+        rows = interpolate(path, resolution)
         rest = refinement_order(len(rows))[0 if first else 1 :]
-        order = [len(rows) - 1, *rest[rest != len(rows) - 1].tolist()]
-        return all(self(rows[i]) for i in order)
+        order = np.array([len(rows) - 1, *rest[rest != len(rows) - 1].tolist()])
+        if self.fast is not None:
+            free = self.fast(rows)
+            self.cleared += int(free[order].sum())
+            order = order[~free[order]]
+        return all(self.exact(rows[i]) for i in order.tolist())
 
 
 class MotionPlanner:
@@ -131,6 +158,9 @@ class MotionPlanner:
             and in :meth:`still_valid` [rad].
         search_resolution: the same in a first, cheaper search [rad]; at least ``resolution``.
         seed: seed of the random numbers (see the module docstring for what repeats).
+        spheres: clear configurations with the sphere model first, where the world can
+            describe itself as primitives (the answers stay the exact check's).
+        step: the compiled search's extension step [rad] (None: the planner's own).
     """
 
     def __init__(
@@ -140,6 +170,8 @@ class MotionPlanner:
         resolution: float = RESOLUTION,
         search_resolution: float = SEARCH_RESOLUTION,
         seed: int = 0,
+        spheres: bool = True,
+        step: float | None = None,
     ) -> None:
         for name, value in (("resolution", resolution), ("search_resolution", search_resolution)):
             if not value > 0:
@@ -148,6 +180,8 @@ class MotionPlanner:
         self.resolution = float(resolution)
         self.search_resolution = max(float(search_resolution), self.resolution)
         self.seed = int(seed)
+        self.spheres = bool(spheres)
+        self.step = step
         self._queries = 0
 
     def plan(
@@ -187,7 +221,7 @@ class MotionPlanner:
             raise MmrfError(f"budget must be > 0 s, got {budget}")
         self._queries += 1
         t0 = time.perf_counter()
-        checker = _Checker(self.world, held, allowed)
+        checker = _Checker(self.world, held, allowed, self.spheres)
         spec = PLANNERS[planner]
         status, path, raw, detail = self._plan(a, b, checker, spec, t0 + budget, shorten)
         lengths = [path_length(p) if p is not None else math.nan for p in (raw, path)]
@@ -200,7 +234,7 @@ class MotionPlanner:
     ) -> bool:
         """Whether a (K, 7) path [rad] is free in the world as it is now (``interpolate`` at
         ``resolution``, coarse to fine, so an obstacle across it shows after a few checks)."""
-        return _Checker(self.world, held, allowed).dense(self._path(path), self.resolution)
+        return _Checker(self.world, held, allowed, self.spheres).dense(self._path(path), self.resolution)
 
     def sweep(self, path: PathLike, *, held: Grasp | None = None) -> np.ndarray:
         """Boxes that hold everything the arm (and ``held``) sweeps along a (K, 7) path [rad]:
@@ -227,7 +261,7 @@ class MotionPlanner:
             raise MmrfError(f"budget must be > 0 s, got {budget}")
         self._queries += 1
         deadline = time.perf_counter() + budget
-        checker = _Checker(self.world, held, allowed)
+        checker = _Checker(self.world, held, allowed, self.spheres)
         rope = self._rope(p, checker)
         if rope is None:
             return p
@@ -258,6 +292,13 @@ class MotionPlanner:
         if not spec.anytime and self.search_resolution > self.resolution:
             resolutions.insert(0, self.search_resolution)
         detail = ""
+        if spec.compiled and checker.fast is not None:
+            path, raw, detail = self._compiled(a, b, checker, spec, resolutions, deadline, shorten)
+            if path is not None:
+                return MotionStatus.SOLVED, path, raw, detail
+            if detail != UNCLEARED:
+                return MotionStatus.NO_PATH, None, None, detail
+            # An end the model cannot clear: OMPL's search, the exact check deciding.
         for attempt, res in enumerate(resolutions):
             remaining = deadline - time.perf_counter()
             remaining = max(remaining, MIN_RETRY_TIME) if attempt else remaining
@@ -273,6 +314,25 @@ class MotionPlanner:
                 return MotionStatus.SOLVED, raw, raw, detail
             detail = "the path found touches an obstacle between the search's checks"
         return MotionStatus.NO_PATH, None, None, detail
+
+    def _compiled(
+        self,
+        a: np.ndarray,
+        b: np.ndarray,
+        checker: _Checker,
+        spec: PlannerSpec,
+        resolutions: list[float],
+        deadline: float,
+        shorten: bool,
+    ) -> tuple[np.ndarray | None, np.ndarray | None, str]:
+        """The compiled search on the sphere model (:class:`SphereSearch`)."""
+        scene = checker.scene
+        seed = int(np.random.SeedSequence([self.seed, self._queries]).generate_state(1)[0])
+        search = SphereSearch(
+            scene.packed, scene.finger, scene.held, checker.exact, checker.dense,
+            self.step or spec.range or 1.0, seed % (2**31 - 1),
+        )
+        return search.plan(a, b, resolutions, deadline, shorten)
 
     def _search(
         self, ends: np.ndarray, checker: _Checker, spec: PlannerSpec, res: float, budget: float

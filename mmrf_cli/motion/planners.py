@@ -6,22 +6,31 @@ from __future__ import annotations
 from typing import NamedTuple
 
 DEFAULT_PLANNER = "rrtconnect"
+#: The compiled RRT-Connect's extension step [rad] (``benchmarks/bench_mbm.py --step``).
+COMPILED_STEP = 1.0
 
 
 class PlannerSpec(NamedTuple):
     """An OMPL geometric planner: class name in ``ompl.geometric``, whether it improves its
     path until the budget is spent (so takes all of it), a line for help texts, and its
-    extension range [rad] (None: OMPL's, a fifth of the joint box's diagonal, 2.6 rad)."""
+    extension range [rad] (None: OMPL's, a fifth of the joint box's diagonal, 2.6 rad), and
+    whether it runs compiled on the sphere model where the world offers one
+    (:mod:`~mmrf_cli.motion.sphere_search`; OMPL's class otherwise)."""
 
     ompl_class: str
     anytime: bool
     summary: str
     range: float | None = None
+    compiled: bool = False
 
 
 #: Planner name -> OMPL planner.
 PLANNERS: dict[str, PlannerSpec] = {
-    "rrtconnect": PlannerSpec("RRTConnect", False, "bidirectional RRT, fastest to a first path"),
+    "rrtconnect": PlannerSpec(
+        "RRTConnect", False, "bidirectional RRT, compiled on the sphere model", COMPILED_STEP,
+        compiled=True,
+    ),
+    "ompl-rrtconnect": PlannerSpec("RRTConnect", False, "OMPL's bidirectional RRT"),
     # Single-tree RRTs fail most 2.6 rad steps in the arm's cluttered space: shorter ones.
     "rrt": PlannerSpec("RRT", False, "single-tree RRT with goal bias", 1.0),
     "kpiece": PlannerSpec("KPIECE1", False, "exploration on a projection grid"),

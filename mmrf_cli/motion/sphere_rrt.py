@@ -1,0 +1,221 @@
+"""RRT-Connect and path shortening compiled whole, on the sphere model.
+
+The search never leaves compiled code: sampling, nearest neighbours (a linear scan, which
+beats a tree at the few thousand nodes these problems grow), extension by ``step``, and every
+motion checked on the sphere model coarse to fine at ``resolution``. It runs in slices of
+``iterations`` so that Python can keep the wall-clock budget (numba has no clock); the trees
+live in arrays between slices. Random numbers come from numba's own generator, seeded per
+query: the same query gives the same path.
+
+Shortening: every state joined to the farthest later one it reaches straight, then random
+shortcuts, each new segment checked at ``resolution``.
+
+Configurations the sphere model calls colliding count as colliding here: the model is
+conservative, so a path found is free in pybullet too, and a problem whose start or goal
+the model cannot clear is left to the exact planner (see ``MotionPlanner``).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+from mmrf_cli.motion.sphere_kernels import N_LINKS, config_collides, frames_into, wrist_near
+
+
+@njit(cache=True)
+def _free(q, scene, scr) -> bool:  # noqa: ANN001 (numba types)
+    chain, finger, spheres, starts, coarse, obstacles, pairs, table, grid = scene
+    world, cw, hit = scr
+    if wrist_near(q, table, grid):
+        return False
+    fr = world[spheres.shape[0]:].reshape(N_LINKS, 4, 4)  # scratch after the spheres
+    frames_into(q, chain, finger[0], fr)
+    return not config_collides(fr, spheres, starts, coarse, obstacles, pairs, world, cw, hit)
+
+
+@njit(cache=True)
+def _scratch(scene):  # noqa: ANN001
+    """Scratch space of the checks: the world spheres, then the 12 frames ((N + 48, 4)); the
+    links' bounding spheres (12, 4); the obstacles a link meets (K,)."""
+    return (np.empty((scene[2].shape[0] + 4 * N_LINKS, 4)), np.empty((N_LINKS, 4)),
+            np.empty(scene[5].shape[0], dtype=np.int64))
+
+
+@njit(cache=True)
+def edge_free(a, b, resolution, scene, scr) -> bool:  # noqa: ANN001
+    """Whether the straight motion a -> b is free at every ``resolution`` step, b included
+    (a is known to be free), coarse to fine."""
+    d = np.max(np.abs(b - a))
+    n = max(1, int(np.ceil(d / resolution)))
+    if not _free(b, scene, scr):
+        return False
+    stride = 1
+    while stride * 2 < n:
+        stride *= 2
+    top = stride
+    q = np.empty(7)
+    while stride >= 1:
+        for i in range(stride, n, stride):
+            if stride != top and (i // stride) % 2 == 0:
+                continue  # checked at a coarser stride
+            for k in range(7):
+                q[k] = a[k] + (b[k] - a[k]) * (i / n)
+            if not _free(q, scene, scr):
+                return False
+        stride //= 2
+    return True
+
+
+@njit(cache=True)
+def _nearest(nodes, count, q) -> int:  # noqa: ANN001
+    best, bi = 1e300, 0
+    for i in range(count):
+        d = 0.0
+        for k in range(7):
+            e = nodes[i, k] - q[k]
+            d += e * e
+            if d >= best:
+                break
+        if d < best:
+            best, bi = d, i
+    return bi
+
+
+@njit(cache=True)
+def _toward(a, b, step):  # noqa: ANN001
+    d = np.sqrt(np.sum((b - a) ** 2))
+    if d <= step:
+        return b.copy(), True
+    return a + (b - a) * (step / d), False
+
+
+@njit(cache=True)
+def rrt_connect(trees, parents, counts, lo, hi, step, resolution, iterations, seed, scene):  # noqa: ANN001
+    """Grows the two trees (``trees`` (2, N, 7), ``parents`` (2, N), ``counts`` (3,): the
+    two sizes and the slice number) for up to ``iterations`` samples.
+
+    Returns:
+        (K, 7) path start to goal, or (0, 7) if not connected yet (or a tree is full).
+    """
+    np.random.seed(seed + 7919 * counts[2])
+    counts[2] += 1
+    scr = _scratch(scene)
+    cap = trees.shape[1]
+    for it in range(iterations):
+        a = (counts[2] + it) % 2
+        b = 1 - a
+        if counts[0] >= cap - 1 or counts[1] >= cap - 1:
+            break
+        q = lo + np.random.random(7) * (hi - lo)
+        near = _nearest(trees[a], counts[a], q)
+        new, _ = _toward(trees[a, near], q, step)
+        if not edge_free(trees[a, near], new, resolution, scene, scr):
+            continue
+        ia = counts[a]
+        trees[a, ia] = new
+        parents[a, ia] = near
+        counts[a] += 1
+        # Connect the other tree to the new state, one step at a time.
+        cur = _nearest(trees[b], counts[b], new)
+        while counts[b] < cap - 1:
+            nxt, reached = _toward(trees[b, cur], new, step)
+            if not edge_free(trees[b, cur], nxt, resolution, scene, scr):
+                break
+            ib = counts[b]
+            trees[b, ib] = nxt
+            parents[b, ib] = cur
+            counts[b] += 1
+            cur = ib
+            if reached:
+                return _join(trees, parents, a, ia, b, cur)
+    return np.zeros((0, 7))
+
+
+@njit(cache=True)
+def _branch(tree, parents, i):  # noqa: ANN001
+    out = []
+    while i >= 0:
+        out.append(tree[i].copy())
+        i = parents[i]
+    return out
+
+
+@njit(cache=True)
+def _join(trees, parents, a, ia, b, ib):  # noqa: ANN001
+    """The path root 0 (start) ... root 1 (goal) through the meeting states."""
+    pa = _branch(trees[a], parents[a], ia)
+    pb = _branch(trees[b], parents[b], ib)
+    start_side, goal_side = (pa, pb) if a == 0 else (pb, pa)
+    n = len(start_side) + len(goal_side) - 1
+    out = np.empty((n, 7))
+    for i in range(len(start_side)):
+        out[i] = start_side[len(start_side) - 1 - i]
+    for j in range(1, len(goal_side)):
+        out[len(start_side) - 1 + j] = goal_side[j]
+    return out
+
+
+@njit(cache=True)
+def shorten(path, resolution, rounds, seed, scene):  # noqa: ANN001
+    """A shorter free path with the same ends: the farthest reachable state from each one,
+    then ``rounds`` random shortcuts (both at ``resolution``); (0, 7) when a stretch of the
+    path itself is not free at ``resolution``."""
+    scr = _scratch(scene)
+    keep = [0]
+    n = path.shape[0]
+    while keep[-1] < n - 1:
+        i = keep[-1]
+        j = n - 1
+        while j > i and not edge_free(path[i], path[j], resolution, scene, scr):
+            j -= 1
+        if j == i:
+            return np.zeros((0, 7))
+        keep.append(j)
+    p = np.empty((len(keep), 7))
+    for k in range(len(keep)):
+        p[k] = path[keep[k]]
+    np.random.seed(seed)
+    for _ in range(rounds):
+        m = p.shape[0]
+        if m < 3:
+            break
+        seg = np.sqrt(np.sum((p[1:] - p[:-1]) ** 2, axis=1))
+        cum = np.zeros(m)
+        for k in range(1, m):
+            cum[k] = cum[k - 1] + seg[k - 1]
+        t0, t1 = np.random.random() * cum[-1], np.random.random() * cum[-1]
+        if t0 > t1:
+            t0, t1 = t1, t0
+        i = min(np.searchsorted(cum, t0, side="right") - 1, m - 2)
+        j = min(np.searchsorted(cum, t1, side="right") - 1, m - 2)
+        if i == j:
+            continue
+        qa = p[i] + (p[i + 1] - p[i]) * ((t0 - cum[i]) / max(seg[i], 1e-12))
+        qb = p[j] + (p[j + 1] - p[j]) * ((t1 - cum[j]) / max(seg[j], 1e-12))
+        old = (t1 - t0)
+        if np.sqrt(np.sum((qb - qa) ** 2)) >= old - 1e-9:
+            continue
+        # What is left of the two cut segments is checked too: its checks move.
+        if not (edge_free(qa, qb, resolution, scene, scr)
+                and edge_free(p[i], qa, resolution, scene, scr)
+                and edge_free(qb, p[j + 1], resolution, scene, scr)):
+            continue
+        out = np.empty((i + 1 + 2 + (m - j - 1), 7))
+        out[: i + 1] = p[: i + 1]
+        out[i + 1] = qa
+        out[i + 2] = qb
+        out[i + 3:] = p[j + 1:]
+        p = out
+    return p
+
+
+@njit(cache=True)
+def path_free(path, resolution, scene) -> bool:  # noqa: ANN001
+    """Whether every stretch of a (K, 7) path is free at ``resolution`` (its first state is
+    taken as free)."""
+    scr = _scratch(scene)
+    for i in range(path.shape[0] - 1):
+        if not edge_free(path[i], path[i + 1], resolution, scene, scr):
+            return False
+    return True

@@ -69,10 +69,12 @@ class MotionResult(NamedTuple):
         length: joint-space length of ``path``, after shortening if any [rad] (nan unless
             SOLVED).
         time: wall time of the query [s].
-        checks: collision checks made (PlanningWorld.check calls).
+        checks: configurations checked (by the sphere model or the world's exact check).
         planner: the planner's name (also when the straight line did it).
         straight_line: whether ``path`` is the straight line from start to goal.
         detail: what OMPL said ("Exact solution", "Timeout", ...), "" when not asked.
+        exact_checks: of ``checks``, those the world's exact check made (the sphere model
+            could not clear them).
     """
 
     status: MotionStatus
@@ -84,6 +86,7 @@ class MotionResult(NamedTuple):
     planner: str
     straight_line: bool
     detail: str = ""
+    exact_checks: int = 0
 
     def __bool__(self) -> bool:
         """Whether a path was found."""
@@ -117,22 +120,24 @@ class _Checker:
         spheres: bool = True,
     ):
         self.world, self.held, self.allowed = world, held, frozenset(allowed)
-        self.count = 0  # exact checks
-        self.cleared = 0  # configurations the sphere model cleared
+        self.count = 0  # configurations checked, either way
+        self.exact_count = 0  # of those, by the world's exact check
         self.scene: SceneFilter | None = (
             sphere_filter(world, held, self.allowed) if spheres else None
         )
         self.fast = None if self.scene is None else self.scene.free
+        self.compiled = 0  # configurations checked in compiled searches
         self._lock = threading.Lock()
 
     def exact(self, q: Sequence[float]) -> bool:
         with self._lock:
             self.count += 1
+            self.exact_count += 1
             return self.world.check(q, self.held, self.allowed)
 
     def __call__(self, q: Sequence[float]) -> bool:
         if self.fast is not None and self.fast(np.asarray(q, dtype=float)[None])[0]:
-            self.cleared += 1
+            self.count += 1
             return True
         return self.exact(q)
 
@@ -144,7 +149,7 @@ class _Checker:
         order = np.array([len(rows) - 1, *rest[rest != len(rows) - 1].tolist()])
         if self.fast is not None:
             free = self.fast(rows)
-            self.cleared += int(free[order].sum())
+            self.count += int(free[order].sum())
             order = order[~free[order]]
         return all(self.exact(rows[i]) for i in order.tolist())
 
@@ -227,7 +232,10 @@ class MotionPlanner:
         lengths = [path_length(p) if p is not None else math.nan for p in (raw, path)]
         straight = status is MotionStatus.SOLVED and not detail
         dt = time.perf_counter() - t0
-        return MotionResult(status, path, *lengths, dt, checker.count, planner, straight, detail)
+        checks = checker.count + checker.compiled
+        return MotionResult(
+            status, path, *lengths, dt, checks, planner, straight, detail, checker.exact_count
+        )
 
     def still_valid(
         self, path: PathLike, *, held: Grasp | None = None, allowed: Collection[str] = ()
@@ -332,7 +340,10 @@ class MotionPlanner:
             scene.packed, scene.finger, scene.held, checker.exact, checker.dense,
             self.step or spec.range or 1.0, seed % (2**31 - 1),
         )
-        return search.plan(a, b, resolutions, deadline, shorten)
+        try:
+            return search.plan(a, b, resolutions, deadline, shorten)
+        finally:
+            checker.compiled += int(search.tally[0])
 
     def _search(
         self, ends: np.ndarray, checker: _Checker, spec: PlannerSpec, res: float, budget: float

@@ -30,7 +30,7 @@ PLANNERS: dict[str, PlannerSpec] = {
         "RRTConnect", False, "bidirectional RRT, compiled on the sphere model", COMPILED_STEP,
         compiled=True,
     ),
-    "ompl-rrtconnect": PlannerSpec("RRTConnect", False, "OMPL's bidirectional RRT"),
+    "omplrrtconnect": PlannerSpec("RRTConnect", False, "OMPL's bidirectional RRT"),
     # Single-tree RRTs fail most 2.6 rad steps in the arm's cluttered space: shorter ones.
     "rrt": PlannerSpec("RRT", False, "single-tree RRT with goal bias", 1.0),
     "kpiece": PlannerSpec("KPIECE1", False, "exploration on a projection grid"),

@@ -36,8 +36,10 @@ HELD = 11
 SELF_PAIRS = ((0, 5), (0, 6), (0, 7), (0, 8), (0, 9), (0, 10), (1, 5), (1, 6), (1, 7),
               (1, 8), (1, 9), (1, 10), (2, 5), (2, 6), (2, 7), (2, 8), (2, 9), (2, 10),
               (3, 8), (3, 9), (3, 10), (4, 8), (4, 9), (4, 10))
-#: A held block is covered by the 26 outer cells of a 3 x 3 x 3 split of it.
+#: A held block is covered by the spheres around the 27 cells of a 3 x 3 x 3 split of it.
 HELD_SPLIT = 3
+#: Added to each cell's sphere [m]: its corners lie on the sphere, not just inside.
+HELD_PAD = 5e-4
 
 
 def _transform(xyz: Sequence[float], rpy: Sequence[float]) -> np.ndarray:
@@ -123,7 +125,7 @@ def panda_model() -> SphereModel:
 
 
 def block_spheres(half: float, position: Sequence[float], orientation: Sequence[float]) -> np.ndarray:
-    """(26, 4) spheres covering a cube of half size ``half`` [m] at a pose in the grasp frame."""
+    """(27, 4) spheres covering a cube of half size ``half`` [m] at a pose in the grasp frame."""
     n = HELD_SPLIT
     cell = 2 * half / n
     t = pose_matrix(position, orientation)
@@ -131,10 +133,8 @@ def block_spheres(half: float, position: Sequence[float], orientation: Sequence[
     for i in range(n):
         for j in range(n):
             for k in range(n):
-                if 0 < i < n - 1 and 0 < j < n - 1 and 0 < k < n - 1:
-                    continue
                 c = np.array([i, j, k]) * cell - half + cell / 2
-                out.append([*(t[:3, :3] @ c + t[:3, 3]), cell * math.sqrt(3) / 2])
+                out.append([*(t[:3, :3] @ c + t[:3, 3]), cell * math.sqrt(3) / 2 + HELD_PAD])
     return np.array(out)
 
 

@@ -26,7 +26,8 @@ from mmrf_cli.motion.sphere_kernels import N_LINKS, config_collides, frames_into
 @njit(cache=True)
 def _free(q, scene, scr) -> bool:  # noqa: ANN001 (numba types)
     chain, finger, spheres, starts, coarse, obstacles, pairs, table, grid = scene
-    world, cw, hit = scr
+    world, cw, hit, tally = scr
+    tally[0] += 1
     if wrist_near(q, table, grid):
         return False
     fr = world[spheres.shape[0]:].reshape(N_LINKS, 4, 4)  # scratch after the spheres
@@ -35,11 +36,12 @@ def _free(q, scene, scr) -> bool:  # noqa: ANN001 (numba types)
 
 
 @njit(cache=True)
-def _scratch(scene):  # noqa: ANN001
+def _scratch(scene, tally):  # noqa: ANN001
     """Scratch space of the checks: the world spheres, then the 12 frames ((N + 48, 4)); the
-    links' bounding spheres (12, 4); the obstacles a link meets (K,)."""
+    links' bounding spheres (12, 4); the obstacles a link meets (K,); and ``tally`` (1,),
+    the configurations checked, counted."""
     return (np.empty((scene[2].shape[0] + 4 * N_LINKS, 4)), np.empty((N_LINKS, 4)),
-            np.empty(scene[5].shape[0], dtype=np.int64))
+            np.empty(scene[5].shape[0], dtype=np.int64), tally)
 
 
 @njit(cache=True)
@@ -91,7 +93,8 @@ def _toward(a, b, step):  # noqa: ANN001
 
 
 @njit(cache=True)
-def rrt_connect(trees, parents, counts, lo, hi, step, resolution, iterations, seed, scene):  # noqa: ANN001
+def rrt_connect(trees, parents, counts, lo, hi, step, resolution, iterations, seed, scene,
+                tally):  # noqa: ANN001
     """Grows the two trees (``trees`` (2, N, 7), ``parents`` (2, N), ``counts`` (3,): the
     two sizes and the slice number) for up to ``iterations`` samples.
 
@@ -100,7 +103,7 @@ def rrt_connect(trees, parents, counts, lo, hi, step, resolution, iterations, se
     """
     np.random.seed(seed + 7919 * counts[2])
     counts[2] += 1
-    scr = _scratch(scene)
+    scr = _scratch(scene, tally)
     cap = trees.shape[1]
     for it in range(iterations):
         a = (counts[2] + it) % 2
@@ -157,11 +160,11 @@ def _join(trees, parents, a, ia, b, ib):  # noqa: ANN001
 
 
 @njit(cache=True)
-def shorten(path, resolution, rounds, seed, scene):  # noqa: ANN001
+def shorten(path, resolution, rounds, seed, scene, tally):  # noqa: ANN001
     """A shorter free path with the same ends: the farthest reachable state from each one,
     then ``rounds`` random shortcuts (both at ``resolution``); (0, 7) when a stretch of the
     path itself is not free at ``resolution``."""
-    scr = _scratch(scene)
+    scr = _scratch(scene, tally)
     keep = [0]
     n = path.shape[0]
     while keep[-1] < n - 1:
@@ -211,10 +214,10 @@ def shorten(path, resolution, rounds, seed, scene):  # noqa: ANN001
 
 
 @njit(cache=True)
-def path_free(path, resolution, scene) -> bool:  # noqa: ANN001
+def path_free(path, resolution, scene, tally) -> bool:  # noqa: ANN001
     """Whether every stretch of a (K, 7) path is free at ``resolution`` (its first state is
     taken as free)."""
-    scr = _scratch(scene)
+    scr = _scratch(scene, tally)
     for i in range(path.shape[0] - 1):
         if not edge_free(path[i], path[i + 1], resolution, scene, scr):
             return False

@@ -66,6 +66,7 @@ class SphereSearch:
         self.scene, self.finger, self.held = scene, finger, held
         self.args = scene.kernel_scene(finger, held)
         self.exact, self.dense, self.step, self.seed = exact, dense, step, seed
+        self.tally = np.zeros(1, dtype=np.int64)  # configurations checked in compiled code
 
     def plan(
         self, a: np.ndarray, b: np.ndarray, resolutions: list[float], deadline: float,
@@ -87,7 +88,7 @@ class SphereSearch:
             if raw is None:
                 break
             inner = self._shorten(raw, search_res, res, attempt) if do_shorten else (
-                raw if path_free(raw, res, self.args) else raw[:0])
+                raw if path_free(raw, res, self.args, self.tally) else raw[:0])
             if len(inner) == 0:
                 detail = "the path found touches an obstacle between the search's checks"
                 continue
@@ -103,10 +104,10 @@ class SphereSearch:
         the result's when that check fails. (0, 7) when the path itself fails there."""
         seed = self.seed + attempt
         if coarse > fine:
-            short = shorten(raw, coarse, SHORTCUTS, seed, self.args)
-            if len(short) and path_free(short, fine, self.args):
+            short = shorten(raw, coarse, SHORTCUTS, seed, self.args, self.tally)
+            if len(short) and path_free(short, fine, self.args, self.tally):
                 return short
-        return shorten(raw, fine, SHORTCUTS, seed, self.args)
+        return shorten(raw, fine, SHORTCUTS, seed, self.args, self.tally)
 
     def _free(self, q: np.ndarray) -> bool:
         return bool(self.scene.free(q, finger=self.finger, held=self.held)[0])
@@ -135,7 +136,7 @@ class SphereSearch:
         seed = (self.seed * 1_000_003 + attempt) % (2**31 - 1)
         while time.perf_counter() < deadline:
             path = rrt_connect(trees, parents, counts, Q_LOWER, Q_UPPER, self.step, res,
-                               SLICE, seed, self.args)
+                               SLICE, seed, self.args, self.tally)
             if len(path):
                 return path
             if counts[0] >= TREE_CAPACITY - 1 or counts[1] >= TREE_CAPACITY - 1:

@@ -37,6 +37,7 @@ from typing import NamedTuple
 import numpy as np
 
 from mmrf_cli.core.geometry import Pose
+from mmrf_cli.core.primitives import CollisionScene
 from mmrf_cli.core.panda import (
     FINGER_JOINTS,
     FINGER_OPEN,
@@ -52,6 +53,7 @@ from mmrf_cli.errors import MmrfError
 from mmrf_cli.scenario import Scenario
 from mmrf_cli.sim.client import ClientOwner, bullet
 from mmrf_cli.sim.kinematics import Kinematics
+from mmrf_cli.sim.planning_scene import collision_scene
 from mmrf_cli.sim.scene import SceneBodies, add_box, build_scene, parking_spot, start_poses
 
 HELD_TOLERANCE = 3.5e-3  # [m] penetration of a held block that still counts as touching
@@ -102,6 +104,7 @@ class PlanningWorld(ClientOwner):
         self._p = p = bullet()
         self.scenario = scenario
         self.held_tolerance = held_tolerance
+        self.obstacle_clearance = obstacle_clearance
         super().__init__()
         cid = self.client
         poses = start_poses(scenario)
@@ -214,6 +217,14 @@ class PlanningWorld(ClientOwner):
         if name not in self._poses:
             self.scenario.block(name)
         return self._poses[name]
+
+    def collision_scene(self, held: Grasp | None = None) -> CollisionScene:
+        """The world as primitives, for the sphere model (see :mod:`planning_scene`)."""
+        if held is not None and held.block not in self._sizes:
+            self.scenario.block(held.block)  # raises UnknownNameError with the choices
+        return collision_scene(
+            self.scenario, self._poses, self._obstacle_poses, self.obstacle_clearance, held
+        )
 
     @property
     def held_body(self) -> int | None:

@@ -4,7 +4,9 @@ The exact check of a motion problem that is not a scenario (a MotionBenchMaker s
 pybullet client of its own, the robot with self-collision (parent and child links excluded,
 the wrist against the hand ignored, as in :class:`~mmrf_cli.sim.planning_world.PlanningWorld`),
 and every obstacle a static body at its pose, not grown. A configuration collides when a
-robot link penetrates (distance < 0) an obstacle or another link.
+robot link penetrates (distance < 0) an obstacle or another link. As primitives
+(:meth:`PrimitiveWorld.collision_scene`) the solids the robot base does not penetrate are
+marked as sparing it: the base is still, so pybullet's answer for it holds everywhere.
 """
 
 from __future__ import annotations
@@ -40,6 +42,14 @@ class PrimitiveWorld(ClientOwner):
         for prim in self.obstacles:
             self._names[self._add(prim)] = prim.name
         self._fingers = [[FINGER_OPEN], [FINGER_OPEN]]
+        # The base never moves: whether it meets a solid is decided once, exactly, so that a
+        # floor flush with it is not a collision of the (rounder) sphere model in every
+        # configuration.
+        self._spares_base = frozenset(
+            name for body, name in self._names.items()
+            if not any(c[8] < 0 for c in p.getClosestPoints(
+                self.robot, body, 0.0, linkIndexA=-1, physicsClientId=cid))
+        )
 
     def _add(self, prim: Primitive) -> int:
         p, cid = self._p, self.client
@@ -96,5 +106,5 @@ class PrimitiveWorld(ClientOwner):
         """The world as primitives, for the sphere model (nothing is held here)."""
         if held is not None:
             raise MmrfError("a primitive world holds no block; pass held=None")
-        solids = tuple(Solid(p, p.name) for p in self.obstacles)
+        solids = tuple(Solid(p, p.name, p.name in self._spares_base) for p in self.obstacles)
         return CollisionScene(solids, (0.0, 0.0, 0.0), FINGER_OPEN)

@@ -148,8 +148,19 @@ def fit_link(link: int, k: int, seed: int = 0, samples: int = 6000) -> np.ndarra
         if len(mine) == 0:
             continue
         c = mine.mean(0)
-        out.append([*c, float(np.max(np.linalg.norm(mine - c, axis=1))) + PAD])
-    return np.array(out)
+        out.append([*c, float(np.max(np.linalg.norm(mine - c, axis=1)))])
+    spheres = np.array(out)
+    # Denser samples of the same hull: each one outside every sphere grows the sphere that
+    # needs the least growth to hold it (the gaps between the fitting samples close).
+    check = sample_hull(link, 10 * samples, np.random.default_rng([seed, link + 1, 1]))
+    need = np.linalg.norm(check[:, None] - spheres[None, :, :3], axis=2) - spheres[None, :, 3]
+    best = np.argmin(need, axis=1)
+    for j in range(len(spheres)):
+        grow = need[best == j, j]
+        if len(grow):
+            spheres[j, 3] += max(0.0, float(grow.max()))
+    spheres[:, 3] += PAD
+    return spheres
 
 
 #: The wrist table's step in joints 6 and 7 [rad], and the distance [m] under which a grid

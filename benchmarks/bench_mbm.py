@@ -115,7 +115,7 @@ def main() -> int:
         _print_row(name, scenes[name])
         if args.failures:
             for r in rows:
-                if r["valid"] and not r["solved"] or not r["valid"]:
+                if (r["valid"] and not r["solved"]) or not r["valid"]:
                     print(f"    {r['problem']}: {r.get('why', '')}")
     total = summary(every)
     _print_row("all", total)

@@ -126,18 +126,31 @@ def _scenario_strategy(draw: st.DrawFn) -> Scenario:
         height = draw(st.floats(0.02, 0.5))
         if shape is Shape.BOX:
             size = (draw(st.floats(0.02, 0.08)), draw(st.floats(0.02, 0.08)), height)
+        elif shape is Shape.SPHERE:
+            size = (2 * draw(st.floats(0.01, 0.04)),) * 3
         else:
             radius = draw(st.floats(0.01, 0.04))
             size = (2 * radius, 2 * radius, height)
-        z = height / 2 + draw(st.one_of(st.just(0.0), st.floats(0, 0.5)))
+        turned = shape is not Shape.SPHERE and draw(st.booleans())
+        orientation = None
+        if turned:
+            q = draw(st.tuples(*[st.floats(-1, 1)] * 4).filter(lambda v: sum(x * x for x in v) > 0.1))
+            n = math.sqrt(sum(x * x for x in q))
+            orientation = tuple(x / n for x in q)
+            # the footprint of a turned obstacle is its bounding box's: keep it small
+            size = (size[0], size[1], min(size[2], 0.08))
+        o = Obstacle(name, shape, size, (0.0, 0.0, 0.0), orientation=orientation)
+        z = o.extents[2] + draw(st.one_of(st.just(0.0), st.floats(0, 0.5)))
         obstacles.append(
             Obstacle(
                 name,
                 shape,
                 size,
                 (x0 + 0.1 + 0.2 * k, y0 + 0.9, z),
-                yaw=draw(st.one_of(st.just(0.0), st.floats(-math.pi, math.pi))),
+                yaw=0.0 if turned or shape is Shape.SPHERE
+                else draw(st.one_of(st.just(0.0), st.floats(-math.pi, math.pi))),
                 color=draw(st.one_of(st.just(Obstacle.color), color)),
+                orientation=orientation,
             )
         )
     # A consistent goal: a tower of some blocks, the others on the table or in a region.
@@ -216,7 +229,7 @@ def _scenario_strategy(draw: st.DrawFn) -> Scenario:
             )
         )
     for o in obstacles:
-        lift = st.floats(o.size[2] / 2, o.size[2] / 2 + 0.5)
+        lift = st.floats(o.extents[2], o.extents[2] + 0.5)
         path = st.lists(st.tuples(band, st.just(y0 + 0.9), lift), min_size=1, max_size=4)
         speed = st.floats(0.01, 2.0)
         common = {"target": st.just(o.name), "path": path.map(tuple), "speed": speed}

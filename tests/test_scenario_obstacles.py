@@ -94,7 +94,7 @@ def test_keys_of_the_other_shape_name_the_right_ones() -> None:
         base=BASE,
     )
     check(
-        "shape: box", "shape: sphere", "obstacles.wall.shape", "unknown shape 'sphere'", base=BASE
+        "shape: box", "shape: cone", "obstacles.wall.shape", "unknown shape 'cone'", base=BASE
     )
 
 
@@ -216,3 +216,62 @@ def test_swept_and_point_distances() -> None:
     disc = Outline(0.0, 0.0, 0.1, 0.1, 0.0, 0.0, 0.1, round=True)
     assert swept_distance(disc, (-1.0, 0.5), (1.0, 0.5), (0.0, 0.0)) == pytest.approx(0.4)
     assert (ROBOT_CLEARANCE, ROBOT_HEIGHT) == (0.15, 1.0)
+
+
+def test_obstacles_at_any_pose_read_their_orientation_and_stand_on_their_lowest_point() -> None:
+    import math
+
+    text = BASE.replace(WALL, "position: [0.80, 0.0], rpy: [0.0, 1.5707963267948966, 0.0]")
+    text = text.replace(
+        "radius: 0.03, height: 0.40, position: [0.20, 0.40]",
+        "radius: 0.03, height: 0.40, position: [0.20, 0.40], orientation: [1, 0, 0, 1]",
+    ).replace(ARM, "position: [0.45, 0.75, 0.20], shape: sphere, radius: 0.05").replace(
+        "arm:  {size: [0.50, 0.08, 0.08], ", "arm:  {"
+    )
+    s = parse_scenario(text, PATH)
+    wall, post, arm = s.obstacle("wall"), s.obstacle("post"), s.obstacle("arm")
+    # The wall turned by 90 degrees about y: lying, 0.30 m long in x and 0.04 m high.
+    assert wall.orientation == pytest.approx((0.0, math.sqrt(0.5), 0.0, math.sqrt(0.5)))
+    assert wall.extents == pytest.approx((0.15, 0.25, 0.02))
+    assert wall.position[2] == pytest.approx(0.02)  # standing on its lowest point
+    # The post lying along y (its axis turned from z onto -y), its quaternion normalised.
+    assert post.orientation == pytest.approx((math.sqrt(0.5), 0.0, 0.0, math.sqrt(0.5)))
+    assert post.extents == pytest.approx((0.03, 0.2, 0.03))
+    assert arm.shape is Shape.SPHERE and arm.radius == pytest.approx(0.05)
+    assert arm.position == (0.45, 0.75, 0.2)
+
+
+def test_one_way_of_turning_an_obstacle_and_a_real_quaternion() -> None:
+    f = check(WALL, WALL + ", yaw: 0.3, rpy: [0, 0, 0.3]", "obstacles.wall.rpy",
+              "give one of 'yaw', 'rpy' and 'orientation', not yaw and rpy", base=BASE)
+    assert f.code == "conflict"
+    check(WALL, WALL + ", orientation: [0, 0, 0, 0]", "obstacles.wall.orientation",
+          "length 0", "[0, 0, 0, 1] is upright", base=BASE)
+    check(WALL, WALL + ", orientation: [0, 0, 1]", "obstacles.wall.orientation",
+          "a quaternion [x, y, z, w]", base=BASE)
+    check(WALL, WALL + ", rpy: [0, 9, 0]", "obstacles.wall.rpy[1]", "got 9", base=BASE)
+    findings = findings_of(BASE.replace("color: pink}", "color: pink, shape: sphere}"))
+    assert [f.key for f in findings] == ["obstacles.arm.size", "obstacles.arm"]
+    assert "'size' is a box's key; a sphere takes 'radius'" in findings[0].message
+    assert "missing key 'radius'" in findings[1].message
+
+
+def test_a_turned_obstacle_is_checked_by_its_bounding_box() -> None:
+    # Upright, the wall's 4 cm stand clear of the table's edge; lying along x (turned about y)
+    # it is 30 cm long and its end leaves the table.
+    text = BASE.replace(WALL, "position: [0.94, 0.0]")
+    parse_scenario(text, PATH)
+    (f,) = findings_of(text.replace("position: [0.94, 0.0]",
+                                    "position: [0.94, 0.0], rpy: [0, 1.5708, 0]"))
+    assert f.code == "off-table" and f.key == "obstacles.wall.position"
+
+
+def test_the_yaml_of_a_turned_obstacle_reads_back_the_same() -> None:
+    from mmrf_cli.scenario.dump import dump_scenario
+
+    text = BASE.replace(WALL, "position: [0.80, 0.0], rpy: [0.3, 0.2, 0.1]").replace(
+        ARM, "position: [0.45, 0.75, 0.20], shape: sphere, radius: 0.05"
+    ).replace("arm:  {size: [0.50, 0.08, 0.08], ", "arm:  {")
+    s = parse_scenario(text, PATH)
+    again = parse_scenario(dump_scenario(s), PATH)
+    assert again.obstacles == s.obstacles

@@ -242,7 +242,8 @@ class MotionPlanner:
     ) -> bool:
         """Whether a (K, 7) path [rad] is free in the world as it is now (``interpolate`` at
         ``resolution``, coarse to fine, so an obstacle across it shows after a few checks)."""
-        return _Checker(self.world, held, allowed, self.spheres).dense(self._path(path), self.resolution)
+        checker = _Checker(self.world, held, allowed, self.spheres)
+        return checker.dense(self._path(path), self.resolution)
 
     def sweep(self, path: PathLike, *, held: Grasp | None = None) -> np.ndarray:
         """Boxes that hold everything the arm (and ``held``) sweeps along a (K, 7) path [rad]:

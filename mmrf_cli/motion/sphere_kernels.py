@@ -187,7 +187,9 @@ def config_collides(
             if ex * ex + ey * ey + ez * ez >= rr * rr:
                 continue
             for j in range(starts[b], starts[b + 1]):
-                ex, ey, ez = world[i, 0] - world[j, 0], world[i, 1] - world[j, 1], world[i, 2] - world[j, 2]
+                ex = world[i, 0] - world[j, 0]
+                ey = world[i, 1] - world[j, 1]
+                ez = world[i, 2] - world[j, 2]
                 rr = world[i, 3] + world[j, 3]
                 if ex * ex + ey * ey + ez * ez < rr * rr:
                     return True

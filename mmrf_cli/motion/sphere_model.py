@@ -20,6 +20,7 @@ import json
 import math
 from collections.abc import Iterable, Sequence
 from pathlib import Path
+
 import numpy as np
 
 from mmrf_cli.core.primitives import Kind, Primitive, quat_matrix
@@ -124,7 +125,9 @@ def panda_model() -> SphereModel:
     return SphereModel()
 
 
-def block_spheres(half: float, position: Sequence[float], orientation: Sequence[float]) -> np.ndarray:
+def block_spheres(
+    half: float, position: Sequence[float], orientation: Sequence[float]
+) -> np.ndarray:
     """(27, 4) spheres covering a cube of half size ``half`` [m] at a pose in the grasp frame."""
     n = HELD_SPLIT
     cell = 2 * half / n

@@ -24,7 +24,7 @@ from mmrf_cli.motion.sphere_kernels import N_LINKS, config_collides, frames_into
 
 
 @njit(cache=True)
-def _free(q, scene, scr) -> bool:  # noqa: ANN001 (numba types)
+def _free(q, scene, scr) -> bool:
     chain, finger, spheres, starts, coarse, obstacles, pairs, table, grid = scene
     world, cw, hit, tally = scr
     tally[0] += 1
@@ -36,7 +36,7 @@ def _free(q, scene, scr) -> bool:  # noqa: ANN001 (numba types)
 
 
 @njit(cache=True)
-def _scratch(scene, tally):  # noqa: ANN001
+def _scratch(scene, tally):
     """Scratch space of the checks: the world spheres, then the 12 frames ((N + 48, 4)); the
     links' bounding spheres (12, 4); the obstacles a link meets (K,); and ``tally`` (1,),
     the configurations checked, counted."""
@@ -45,7 +45,7 @@ def _scratch(scene, tally):  # noqa: ANN001
 
 
 @njit(cache=True)
-def edge_free(a, b, resolution, scene, scr) -> bool:  # noqa: ANN001
+def edge_free(a, b, resolution, scene, scr) -> bool:
     """Whether the straight motion a -> b is free at every ``resolution`` step, b included
     (a is known to be free), coarse to fine."""
     d = np.max(np.abs(b - a))
@@ -70,7 +70,7 @@ def edge_free(a, b, resolution, scene, scr) -> bool:  # noqa: ANN001
 
 
 @njit(cache=True)
-def _nearest(nodes, count, q) -> int:  # noqa: ANN001
+def _nearest(nodes, count, q) -> int:
     best, bi = 1e300, 0
     for i in range(count):
         d = 0.0
@@ -85,7 +85,7 @@ def _nearest(nodes, count, q) -> int:  # noqa: ANN001
 
 
 @njit(cache=True)
-def _toward(a, b, step):  # noqa: ANN001
+def _toward(a, b, step):
     d = np.sqrt(np.sum((b - a) ** 2))
     if d <= step:
         return b.copy(), True
@@ -94,7 +94,7 @@ def _toward(a, b, step):  # noqa: ANN001
 
 @njit(cache=True)
 def rrt_connect(trees, parents, counts, lo, hi, step, resolution, iterations, seed, scene,
-                tally):  # noqa: ANN001
+                tally):
     """Grows the two trees (``trees`` (2, N, 7), ``parents`` (2, N), ``counts`` (3,): the
     two sizes and the slice number) for up to ``iterations`` samples.
 
@@ -136,7 +136,7 @@ def rrt_connect(trees, parents, counts, lo, hi, step, resolution, iterations, se
 
 
 @njit(cache=True)
-def _branch(tree, parents, i):  # noqa: ANN001
+def _branch(tree, parents, i):
     out = []
     while i >= 0:
         out.append(tree[i].copy())
@@ -145,7 +145,7 @@ def _branch(tree, parents, i):  # noqa: ANN001
 
 
 @njit(cache=True)
-def _join(trees, parents, a, ia, b, ib):  # noqa: ANN001
+def _join(trees, parents, a, ia, b, ib):
     """The path root 0 (start) ... root 1 (goal) through the meeting states."""
     pa = _branch(trees[a], parents[a], ia)
     pb = _branch(trees[b], parents[b], ib)
@@ -160,7 +160,7 @@ def _join(trees, parents, a, ia, b, ib):  # noqa: ANN001
 
 
 @njit(cache=True)
-def shorten(path, resolution, rounds, seed, scene, tally):  # noqa: ANN001
+def shorten(path, resolution, rounds, seed, scene, tally):
     """A shorter free path with the same ends: the farthest reachable state from each one,
     then ``rounds`` random shortcuts (both at ``resolution``); (0, 7) when a stretch of the
     path itself is not free at ``resolution``."""
@@ -214,7 +214,7 @@ def shorten(path, resolution, rounds, seed, scene, tally):  # noqa: ANN001
 
 
 @njit(cache=True)
-def path_free(path, resolution, scene, tally) -> bool:  # noqa: ANN001
+def path_free(path, resolution, scene, tally) -> bool:
     """Whether every stretch of a (K, 7) path is free at ``resolution`` (its first state is
     taken as free)."""
     scr = _scratch(scene, tally)

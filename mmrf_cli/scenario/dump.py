@@ -85,12 +85,16 @@ def _region(r: Region) -> dict[str, object]:
 
 def _obstacle(o: Obstacle) -> dict[str, object]:
     spec: dict[str, object] = {"shape": o.shape.value}
-    if o.shape is Shape.CYLINDER:
+    if o.shape is Shape.SPHERE:
+        spec["radius"] = o.radius
+    elif o.shape is Shape.CYLINDER:
         spec.update(radius=o.radius, height=o.size[2])
     else:
         spec["size"] = o.size
     spec["position"] = o.position
-    if o.yaw:
+    if o.orientation is not None:
+        spec["orientation"] = o.orientation
+    elif o.yaw:
         spec["yaw"] = o.yaw
     if o.color != Obstacle.color:
         spec["color"] = _color(o.color)

@@ -76,8 +76,11 @@ def _solid(path: Path, obj: dict, k: int) -> Primitive:
         kind, dims = prim["type"], [float(v) for v in prim["dimensions"]]
         position, orientation = pose["position"], pose["orientation"]
     except (KeyError, TypeError, ValueError):
-        raise _fail(path, f"collision object {name!r}: expected one of 'primitives' (type, "
-                          "dimensions) and one of 'primitive_poses' (position, orientation)") from None
+        raise _fail(
+            path,
+            f"collision object {name!r}: expected one of 'primitives' (type, dimensions) "
+            "and one of 'primitive_poses' (position, orientation)",
+        ) from None
     if kind == "box":
         half = [d / 2 for d in dims]
     elif kind == "cylinder" and len(dims) == 2:
@@ -108,7 +111,7 @@ def read_request(path: Path) -> tuple[np.ndarray, np.ndarray]:
     doc = _load(path)
     try:
         js = doc["start_state"]["joint_state"]
-        start_of = dict(zip(js["name"], js["position"]))
+        start_of = dict(zip(js["name"], js["position"], strict=True))
         goal_of = {c["joint_name"]: c["position"]
                    for c in doc["goal_constraints"][0]["joint_constraints"]}
         start = np.array([float(start_of[j]) for j in ARM_JOINTS])

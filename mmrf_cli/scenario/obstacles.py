@@ -1,24 +1,32 @@
 """The obstacles of a scenario: where they stand at the start, and where ``move`` and ``reach``
 may carry them.
 
-An obstacle is a box (``size: [x, y, z]``) or an upright cylinder (``radius``, ``height``) that
-stands on the table (``position: [x, y]``: its centre at half its height) or floats with its
-centre at ``position: [x, y, z]`` (a shelf board, a person's arm). Obstacles are not objects of
-the task: no goal or subtask names one. The checks, each against what was read without a
-problem: its footprint (its rectangle turned by its yaw, a cylinder's circle) lies on the table,
-its bottom is not below the table top, it overlaps no block (at its start, stacks resolved) and
-no other obstacle (footprints and heights both overlapping: touching is fine), and it keeps out
-of the robot's column: the vertical cylinder of radius :data:`ROBOT_CLEARANCE` around the robot
-base, up to :data:`ROBOT_HEIGHT`. Every waypoint of a ``move`` or ``reach`` is checked alike
-(on the table, not below its top), and so is every straight stretch between them (from the
-obstacle's start on) against the robot's column, with the area its footprint sweeps. Regions may
+An obstacle is a box (``size: [x, y, z]``), a cylinder (``radius``, ``height``; its axis along
+its own z) or a sphere (``radius``) that stands on the table (``position: [x, y]``: its lowest
+point on the table top) or floats with its centre at ``position: [x, y, z]`` (a shelf board, a
+person's arm). It is upright, turned by ``yaw`` about z, or oriented at will by ``rpy: [roll,
+pitch, yaw]`` (fixed axes, as URDF) or ``orientation: [x, y, z, w]`` (a quaternion), one of
+the three at most. A turned obstacle is checked against the table, the blocks and the
+robot's column by its bounding box in the world (conservative: never a false "free").
+Obstacles are not objects of the task: no goal or subtask names one. The checks, each
+against what was read without a problem: its footprint (its rectangle turned by its yaw, a
+cylinder's or sphere's circle) lies on the table, its bottom is not below the table top, it
+overlaps no block (at its start, stacks resolved) and no other obstacle (footprints and
+heights both overlapping: touching is fine), and it keeps out of the robot's column: the
+vertical cylinder of radius :data:`ROBOT_CLEARANCE` around the robot base, up to
+:data:`ROBOT_HEIGHT`. Every waypoint of a ``move`` or ``reach`` is checked alike (on the table,
+not below its top), and so is every straight stretch between them (from the obstacle's start
+on) against the robot's column, with the area its footprint sweeps. Regions may
 lie under obstacles.
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping, Sequence
+from dataclasses import replace
 
+from mmrf_cli.core.primitives import rpy_quat
 from mmrf_cli.scenario import Obstacle, Shape, Table
 from mmrf_cli.scenario.geometry import (
     TOUCH,
@@ -48,28 +56,46 @@ ROBOT_CLEARANCE = 0.15
 #: The robot's column reaches from the table top up to this height [m]: above it (a shelf over
 #: the arm) an obstacle may be anywhere.
 ROBOT_HEIGHT = 1.0
-OBSTACLE_KEYS = ("shape", "size", "radius", "height", "position", "yaw", "color")
+OBSTACLE_KEYS = (
+    "shape", "size", "radius", "height", "position", "yaw", "rpy", "orientation", "color",
+)
 SHAPES = tuple(s.value for s in Shape)
-#: The keys only one shape takes, and how to write them.
-_SHAPE_KEYS = {"box": ("size",), "cylinder": ("radius", "height")}
-_SHAPE_FORM = {"box": "'size: [x, y, z]'", "cylinder": "'radius' and 'height'"}
+#: The keys each shape takes, and how to write them.
+_SHAPE_KEYS = {"box": ("size",), "cylinder": ("radius", "height"), "sphere": ("radius",)}
+_SHAPE_FORM = {
+    "box": "'size: [x, y, z]'", "cylinder": "'radius' and 'height'", "sphere": "'radius'",
+}
 _OTHER_SHAPE = {
     "box": "or give 'shape: cylinder' with 'radius' and 'height'",
     "cylinder": "or leave out 'shape' for a box with 'size: [x, y, z]'",
+    "sphere": "or leave out 'shape' for a box with 'size: [x, y, z]'",
 }
+_TURNS = ("yaw", "rpy", "orientation")
 _POSITION_FORM = "[x, y] (standing on the table) or [x, y, z] (its centre)"
 
 Point = tuple[float, float, float]
 
 
 def outline(o: Obstacle, position: Point | None = None) -> Outline:
-    """The obstacle as an outline, with its centre at ``position`` (default: its start)."""
+    """The obstacle as an outline, with its centre at ``position`` (default: its start): its
+    footprint and height span; for a turned one, those of its bounding box in the world."""
     x, y, z = position if position is not None else o.position
+    if o.shape is Shape.SPHERE:
+        r = o.radius
+        return Outline(x, y, r, r, 0.0, z - r, z + r, True)
+    if o.orientation is not None:
+        ex, ey, ez = o.extents
+        return Outline(x, y, ex, ey, 0.0, z - ez, z + ez, False)
     hx, hy, hz = o.half_extents
     return Outline(x, y, hx, hy, o.yaw, z - hz, z + hz, o.shape is Shape.CYLINDER)
 
 
 def _what(o: Obstacle) -> str:
+    if o.shape is Shape.SPHERE:
+        return f"a sphere of radius {o.radius:g} m"
+    if o.orientation is not None:
+        return f"a turned {o.shape.value} (its bounding box {2 * o.extents[0]:.3g} x " \
+            f"{2 * o.extents[1]:.3g} m)"
     if o.shape is Shape.CYLINDER:
         return f"a cylinder of radius {o.radius:g} m"
     turned = f" turned by {o.yaw:g} rad" if o.yaw else ""
@@ -157,15 +183,16 @@ class ObstacleReader:
             else "box"
         )
         if shape is not None:
-            other = next(s for s in SHAPES if s != shape)
-            for field in _SHAPE_KEYS[other]:
-                if field in spec:
-                    self.f.error(
-                        f"{key}.{field}",
-                        f"'{field}' is a {other}'s key; a {shape} takes {_SHAPE_FORM[shape]} "
-                        f"({_OTHER_SHAPE[shape]})",
-                        "unknown-key",
-                    )
+            for other in (s for s in SHAPES if s != shape):
+                for field in _SHAPE_KEYS[other]:
+                    if field in spec and field not in _SHAPE_KEYS[shape]:
+                        self.f.error(
+                            f"{key}.{field}",
+                            f"'{field}' is a {other}'s key; a {shape} takes "
+                            f"{_SHAPE_FORM[shape]} ({_OTHER_SHAPE[shape]})",
+                            "unknown-key",
+                        )
+                        spec = {k: v for k, v in spec.items() if k != field}
             for field in _SHAPE_KEYS[shape]:
                 if field not in spec:
                     self.f.error(
@@ -187,25 +214,65 @@ class ObstacleReader:
             if "position" in spec
             else None
         )
-        yaw = self.f.number(spec["yaw"], f"{key}.yaw", **ANGLE) if "yaw" in spec else 0.0
+        yaw, orientation = self._turn(spec, key)
         color = self.layout.color(spec["color"], f"{key}.color") if "color" in spec else None
         if shape == "box" and size is not None:
             extent: Point | None = size  # type: ignore[assignment]
         elif shape == "cylinder" and radius is not None and height is not None:
             extent = (2 * radius, 2 * radius, height)
+        elif shape == "sphere" and radius is not None:
+            extent = (2 * radius,) * 3
         else:
             extent = None
-        if extent is None or position is None:
+        if extent is None or position is None or yaw is None:
             return None
-        centre = (*position, extent[2] / 2)[:3]
-        return Obstacle(
+        o = Obstacle(
             name,
             Shape(shape),
             extent,
-            centre,  # type: ignore[arg-type]
-            yaw=yaw if yaw is not None else 0.0,
+            (0.0, 0.0, 0.0),
+            yaw=yaw,
+            orientation=orientation,
             **({"color": color} if color is not None else {}),
         )
+        # Standing: its lowest point (of its bounding box, when turned) on the table top.
+        centre = (*position, o.extents[2])[:3]
+        return replace(o, position=centre)  # type: ignore[arg-type]
+
+    def _turn(
+        self, spec: Mapping[str, object], key: str
+    ) -> tuple[float | None, tuple[float, float, float, float] | None]:
+        """(yaw, full orientation or None) from ``yaw``, ``rpy`` or ``orientation``; yaw None
+        after a problem."""
+        given = [k for k in _TURNS if k in spec]
+        if len(given) > 1:
+            self.f.error(
+                f"{key}.{given[1]}",
+                f"give one of 'yaw', 'rpy' and 'orientation', not {' and '.join(given)}",
+                "conflict",
+            )
+            return None, None
+        if not given:
+            return 0.0, None
+        if given[0] == "yaw":
+            yaw = self.f.number(spec["yaw"], f"{key}.yaw", **ANGLE)
+            return yaw, None
+        if given[0] == "rpy":
+            rpy = self.f.vector(spec["rpy"], f"{key}.rpy", "[roll, pitch, yaw] in rad", (3,),
+                                **ANGLE)
+            return (None, None) if rpy is None else (0.0, rpy_quat(*rpy))
+        q = self.f.vector(spec["orientation"], f"{key}.orientation",
+                          "a quaternion [x, y, z, w]", (4,), ge=-1.0, le=1.0)
+        if q is None:
+            return None, None
+        n = math.sqrt(sum(v * v for v in q))
+        if n < 1e-6:
+            self.f.error(f"{key}.orientation", "a quaternion of length 0 is no orientation; "
+                         "[0, 0, 0, 1] is upright", "range")
+            return None, None
+        if abs(n - 1.0) < 1e-12:  # already unit: kept exactly, so a dumped file reads back
+            return 0.0, q  # type: ignore[return-value]
+        return 0.0, tuple(v / n for v in q)  # type: ignore[return-value]
 
     def _place(
         self,
@@ -257,7 +324,7 @@ class ObstacleReader:
 def _below_table(o: Obstacle, at: Outline) -> str:
     return (
         f"at z = {at.z0:.3g} m, below the table top (z = 0); valid: its centre at "
-        f"z >= {o.half_extents[2]:g} (half its height)"
+        f"z >= {o.extents[2]:g} (half its height in the world)"
     )
 
 
@@ -288,7 +355,7 @@ def check_path(
         base: the robot base; None when it could not be read.
     """
     before = len(out.findings)
-    previous, hz = o.position, o.half_extents[2]
+    previous, hz = o.position, o.extents[2]
     for k, (point, key) in enumerate(zip(path, keys, strict=True)):
         here = outline(o, point)
         x, y, z = point

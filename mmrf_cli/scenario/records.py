@@ -7,6 +7,7 @@ Lengths are metres, angles radians, times simulated seconds.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from enum import Enum
 from pathlib import Path
@@ -126,7 +127,8 @@ class Shape(str, Enum):
     """The shape of an obstacle."""
 
     BOX = "box"
-    CYLINDER = "cylinder"  # upright: its axis is vertical
+    CYLINDER = "cylinder"  # its axis along its own z: upright unless turned
+    SPHERE = "sphere"
 
 
 @dataclass(frozen=True)
@@ -138,11 +140,14 @@ class Obstacle:
 
     Attributes:
         name: unique name (no block or region has it).
-        shape: box or upright cylinder.
-        size: (x, y, z) extent [m] before the yaw; a cylinder's x and y are its diameter.
+        shape: box, cylinder (its axis along its own z) or sphere.
+        size: (x, y, z) extent [m] in its own frame; a cylinder's x and y are its diameter,
+            a sphere's three its diameter.
         position: (x, y, z) centre at the start [m].
-        yaw: rotation about z [rad].
+        yaw: rotation about z [rad] (an upright obstacle).
         color: RGBA in [0, 1].
+        orientation: its full orientation, a unit quaternion (x, y, z, w), when it is not
+            upright (then ``yaw`` is 0 and unused); None for an upright one.
     """
 
     name: str
@@ -151,6 +156,33 @@ class Obstacle:
     position: tuple[float, float, float]
     yaw: float = 0.0
     color: tuple[float, float, float, float] = (0.55, 0.55, 0.6, 1.0)
+    orientation: tuple[float, float, float, float] | None = None
+
+    @property
+    def quaternion(self) -> tuple[float, float, float, float]:
+        """Its orientation (x, y, z, w) at the start: the full one, else its yaw's."""
+        if self.orientation is not None:
+            return self.orientation
+        h = self.yaw / 2
+        return (0.0, 0.0, math.sin(h), math.cos(h))
+
+    @property
+    def extents(self) -> tuple[float, float, float]:
+        """Half sizes [m] of its axis-aligned bounding box in the world, as it is oriented."""
+        if self.shape is Shape.SPHERE:
+            return (self.radius,) * 3
+        x, y, z, w = self.quaternion
+        rot = (
+            (1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)),
+            (2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)),
+            (2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)),
+        )
+        hx, hy, hz = self.half_extents
+        if self.shape is Shape.CYLINDER:
+            return tuple(  # type: ignore[return-value]
+                abs(r[2]) * hz + hx * math.sqrt(max(0.0, 1 - r[2] * r[2])) for r in rot
+            )
+        return tuple(abs(r[0]) * hx + abs(r[1]) * hy + abs(r[2]) * hz for r in rot)  # type: ignore[return-value]
 
     @property
     def half_extents(self) -> tuple[float, float, float]:
@@ -159,7 +191,7 @@ class Obstacle:
 
     @property
     def radius(self) -> float:
-        """A cylinder's radius [m] (for a box: half its x extent)."""
+        """A cylinder's or sphere's radius [m] (for a box: half its x extent)."""
         return self.size[0] / 2
 
 

@@ -16,7 +16,6 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 
-from mmrf_cli.core.geometry import yaw_quaternion
 from mmrf_cli.core.snapshot import BodyState, ObstacleMotion, Vec3
 from mmrf_cli.errors import MmrfError
 from mmrf_cli.scenario import Action, ActionKind, Scenario
@@ -78,7 +77,7 @@ class ObstacleDriver:
         self._p, self._cid = bullet(), cid
         self.bodies = dict(bodies)
         self.robot = robot
-        self._orn = {o.name: yaw_quaternion(o.yaw) for o in scenario.obstacles}
+        self._orn = {o.name: o.quaternion for o in scenario.obstacles}
         self._motions: dict[str, ObstacleMotion] = {}
         self._velocity: dict[str, Vec3] = dict.fromkeys(self.bodies, _ZERO)
         self._last_touch: dict[str, float] = {}

@@ -45,7 +45,9 @@ def collision_scene(
     for o in scenario.obstacles:
         pos, orn = obstacles.get(o.name) or obstacle_pose(o)
         pos, orn = _f(pos), _f(orn)
-        if o.shape is Shape.CYLINDER:
+        if o.shape is Shape.SPHERE:
+            prim = Primitive(o.name, Kind.SPHERE, (o.radius + clearance,), pos, orn)
+        elif o.shape is Shape.CYLINDER:
             prim = Primitive(o.name, Kind.CYLINDER,
                              (o.radius + clearance, o.size[2] / 2 + clearance), pos, orn)
         else:

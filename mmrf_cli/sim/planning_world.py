@@ -37,7 +37,6 @@ from typing import NamedTuple
 import numpy as np
 
 from mmrf_cli.core.geometry import Pose
-from mmrf_cli.core.primitives import CollisionScene
 from mmrf_cli.core.panda import (
     FINGER_JOINTS,
     FINGER_OPEN,
@@ -46,6 +45,7 @@ from mmrf_cli.core.panda import (
     MOVABLE_JOINTS,
     WRIST_LINK,
 )
+from mmrf_cli.core.primitives import CollisionScene
 from mmrf_cli.core.snapshot import WorldSnapshot
 from mmrf_cli.core.state import NumericState
 from mmrf_cli.core.subtask import Grasp

@@ -83,7 +83,9 @@ class PrimitiveWorld(ClientOwner):
             raise MmrfError("a primitive world holds no block; pass held=None")
         return not self.collisions(q, allowed)
 
-    def collisions(self, q: Sequence[float], allowed: Collection[str] = ()) -> list[tuple[str, int, float]]:
+    def collisions(
+        self, q: Sequence[float], allowed: Collection[str] = ()
+    ) -> list[tuple[str, int, float]]:
         """(what, robot link, distance [m]) of every penetrating contact at ``q``."""
         p, cid, robot = self._p, self.client, self.robot
         p.resetJointStatesMultiDof(

@@ -87,12 +87,12 @@ class SceneBodies:
 
 
 def obstacle_pose(obstacle: Obstacle) -> Pose:
-    """An obstacle's start pose: ((x, y, z) centre [m], its yaw as a quaternion)."""
-    return obstacle.position, yaw_quaternion(obstacle.yaw)
+    """An obstacle's start pose: ((x, y, z) centre [m], its orientation as a quaternion)."""
+    return obstacle.position, obstacle.quaternion
 
 
 def add_obstacle(cid: int, obstacle: Obstacle, *, inflate: float = 0.0) -> int:
-    """Adds an obstacle at its start pose: a static box or upright cylinder.
+    """Adds an obstacle at its start pose: a static box, cylinder or sphere.
 
     Static bodies take no forces: a moving obstacle is moved kinematically (its pose and
     velocity set every step), and the blocks it meets are pushed by the contact.
@@ -106,7 +106,13 @@ def add_obstacle(cid: int, obstacle: Obstacle, *, inflate: float = 0.0) -> int:
         The body id.
     """
     p = bullet()
-    if obstacle.shape is Shape.CYLINDER:
+    if obstacle.shape is Shape.SPHERE:
+        r = obstacle.radius + inflate
+        col = p.createCollisionShape(p.GEOM_SPHERE, radius=r, physicsClientId=cid)
+        vis = p.createVisualShape(
+            p.GEOM_SPHERE, radius=r, rgbaColor=obstacle.color, physicsClientId=cid
+        )
+    elif obstacle.shape is Shape.CYLINDER:
         r, h = obstacle.radius + inflate, obstacle.size[2] + 2 * inflate
         col = p.createCollisionShape(p.GEOM_CYLINDER, radius=r, height=h, physicsClientId=cid)
         vis = p.createVisualShape(

@@ -47,6 +47,26 @@ def approach_above(
     q, why = tools.ik_above(block_pose, grasp, rise, seed)
     if q is None or _clear(tools, q, block_pose, grasp, held):
         return q, why
+    # The binder asks again for the same pose while it redraws other params: answer once.
+    world = tools.world
+    key = (block_pose, grasp, rise, held, tuple(round(float(v), 4) for v in seed),
+           tuple((n, world.obstacle_pose(n)) for n in sorted(world.bodies.obstacles)))
+    memo = tools.__dict__.setdefault("_approach_memo", {})
+    if key not in memo:
+        memo[key] = _other_elbow(tools, block_pose, grasp, rise, seed, held)
+    found = memo[key]
+    return (q, why) if found is None else (found.copy(), "")
+
+
+def _other_elbow(
+    tools: Primitives,
+    block_pose: Pose,
+    grasp: Grasp,
+    rise: float,
+    seed: tuple[float, ...],
+    held: Grasp | None,
+) -> np.ndarray | None:
+    """The first configuration from the turned and random seeds whose descent is clear."""
     base = np.asarray(seed, dtype=float)
     turned = [np.clip(base + np.array([d1, 0, d3, 0, 0, 0, 0]), Q_LOWER, Q_UPPER)
               for d1, d3 in ELBOW_SEEDS]
@@ -54,8 +74,8 @@ def approach_above(
     for s in [*turned, *rng.uniform(Q_LOWER, Q_UPPER, (RANDOM_SEEDS, 7))]:
         c, _ = tools.ik_above(block_pose, grasp, rise, tuple(map(float, s)))
         if c is not None and _clear(tools, c, block_pose, grasp, held):
-            return c, ""
-    return q, why
+            return c
+    return None
 
 
 def _clear(tools: Primitives, q: np.ndarray, block_pose: Pose, grasp: Grasp,

@@ -352,8 +352,12 @@ def obstacle_footprint(scenario: Scenario, name: str, pose: Pose) -> np.ndarray:
 
     shape = scenario.obstacle(name)
     (x, y, _), orn = pose
-    if shape.shape is Shape.CYLINDER:
+    if shape.shape is Shape.SPHERE or (shape.shape is Shape.CYLINDER
+                                       and shape.orientation is None):
         return _disc(x, y, shape.radius)
+    if shape.orientation is not None:  # turned at will: its bounding box's footprint
+        ex, ey, _ = shape.extents
+        return footprint(x, y, 0.0, 2 * ex, 2 * ey)
     return footprint(x, y, quaternion_yaw(tuple(orn)), shape.size[0], shape.size[1])
 
 

@@ -134,7 +134,8 @@ def _scenario_strategy(draw: st.DrawFn) -> Scenario:
         turned = shape is not Shape.SPHERE and draw(st.booleans())
         orientation = None
         if turned:
-            q = draw(st.tuples(*[st.floats(-1, 1)] * 4).filter(lambda v: sum(x * x for x in v) > 0.1))
+            unit = st.tuples(*[st.floats(-1, 1)] * 4)
+            q = draw(unit.filter(lambda v: sum(x * x for x in v) > 0.1))
             n = math.sqrt(sum(x * x for x in q))
             orientation = tuple(x / n for x in q)
             # the footprint of a turned obstacle is its bounding box's: keep it small

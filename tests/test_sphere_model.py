@@ -145,3 +145,16 @@ def test_the_planning_world_holding_a_block_is_cleared_only_where_pybullet_agree
             exact = np.array([world.check(q, grasp) for q in qs])
             assert not np.any(free & ~exact)
             assert free.any()
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_the_compiled_kernels_decide_as_the_plain_numpy_check(seed: int) -> None:
+    from mmrf_cli.motion.sphere_reference import reference_free
+
+    rng = np.random.default_rng(10 + seed)
+    scene = SphereScene([(s, 0) for s in _random_solids(rng, 6)])
+    qs = rng.uniform(Q_LOWER, Q_UPPER, (400, 7))
+    assert scene.free(qs).tolist() == reference_free(scene, qs).tolist()
+    held = (0.025, (0.0, 0.0, 0.01), (0.0, 0.0, 0.3826834, 0.9238795))
+    assert (scene.free(qs, finger=0.025, held=held).tolist()
+            == reference_free(scene, qs, 0.025, held).tolist())

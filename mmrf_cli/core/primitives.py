@@ -2,18 +2,20 @@
 
 A box has its half extents along its own axes, a cylinder its radius and half length along
 its own z axis, a sphere its radius. The pose is the solid's centre and orientation, a (4,)
-quaternion (x, y, z, w) as pybullet has it.
+quaternion (x, y, z, w) as pybullet has it. numpy is imported where it is used: the scenario
+reader takes :func:`rpy_quat` from here, and ``mmrf --help`` imports no numpy.
 """
 
 from __future__ import annotations
 
 import math
 from enum import Enum
-from typing import NamedTuple
-
-import numpy as np
+from typing import TYPE_CHECKING, NamedTuple
 
 from mmrf_cli.errors import MmrfError
+
+if TYPE_CHECKING:
+    import numpy as np
 
 
 class Kind(str, Enum):
@@ -82,6 +84,8 @@ def primitive(
         raise MmrfError(
             f"unknown primitive kind {kind!r}; choose from {', '.join(x.value for x in Kind)}"
         ) from None
+    import numpy as np
+
     d = tuple(float(v) for v in dims)
     if len(d) != _DIMS[k] or not all(v > 0 and math.isfinite(v) for v in d):
         raise MmrfError(f"{name}: a {k.value} takes {_DIMS[k]} dims > 0, got {list(d)}")
@@ -95,6 +99,8 @@ def primitive(
 
 def quat_matrix(q: tuple[float, ...] | np.ndarray) -> np.ndarray:
     """(3, 3) rotation matrix of a unit quaternion (x, y, z, w)."""
+    import numpy as np
+
     x, y, z, w = (float(v) for v in q)
     return np.array([
         [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],

@@ -121,7 +121,9 @@ def main() -> int:
     _print_row("all", total)
     write_json(args.json, {"scenes": scenes, "total": total,
                            "budget": args.budget, "planner": args.planner,
-                           "spheres": not args.no_spheres, "seed": args.seed}, started)
+                           "spheres": not args.no_spheres, "seed": args.seed,
+                           "step": args.step or PLANNERS[args.planner].range,
+                           "search_resolution": args.search_resolution}, started)
     return 0
 
 

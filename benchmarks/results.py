@@ -31,6 +31,7 @@ import sys
 from collections.abc import Callable
 
 import results_bench
+import results_motion
 import results_more
 import results_paper
 import results_readme
@@ -39,7 +40,7 @@ from results_sources import ROOT, SOURCES, load, run
 
 DOC = ROOT / "docs" / "results.md"
 #: The pages with generated blocks.
-PAGES = (DOC, ROOT / "README.md")
+PAGES = (DOC, ROOT / "docs" / "motion.md", ROOT / "README.md")
 BLOCK = re.compile(
     r"(<!-- generated: (?P<name>[\w-]+) -->\n)(?P<body>.*?)\n?(<!-- end: (?P=name) -->)", re.S
 )
@@ -59,6 +60,7 @@ BLOCKS: dict[str, Callable[[], str]] = {
     "attribution": results_paper.attribution,
     "scale-2": results_paper.scale_2,
     **results_bench.BLOCKS,
+    **results_motion.BLOCKS,
     **results_scale.BLOCKS,
     "obstacles": results_more.obstacles,
     "obstacles-ratios": results_more.obstacles_ratios,

@@ -66,3 +66,30 @@ def test_an_arm_crossing_the_path_stops_the_robot_short_and_the_run_reaches_its_
     obstacle = scenario.obstacles[0].name
     stops = [e for e in result.events if f"stopped short of the obstacle {obstacle}" in e.detail]
     assert len(stops) == result.guard_stops
+
+
+@pytest.mark.parametrize("height", [0.26, 0.30, 0.35])
+def test_cyan_is_carried_over_a_tall_box_and_put_down_beside_it(height: float) -> None:
+    from dataclasses import replace
+
+    scenario = load_scenario(SCENARIOS / "tall_box.yaml")
+    box = scenario.obstacles[0]
+    taller = replace(box, size=(*box.size[:2], height), position=(*box.position[:2], height / 2))
+    planned = plan_scenario(replace(scenario, obstacles=(taller,)))
+    assert planned.result, planned.result.reason
+    # Every planned configuration keeps clear of the box at its true size.
+    with PlanningWorld(replace(scenario, obstacles=(taller,)), obstacle_clearance=0.0) as pw:
+        for st in planned.result.plan:
+            for seg in st.motion.segments:
+                for q in interpolate(np.asarray(seg.path), 0.005):
+                    assert not touches(pw, q, seg.held, box.name), f"{st} touches the box"
+
+
+def test_obstacles_at_any_pose_are_planned_around_and_never_touched() -> None:
+    scenario = load_scenario(SCENARIOS / "turned_obstacles.yaml")
+    kinds = {o.shape.value for o in scenario.obstacles}
+    assert kinds == {"box", "cylinder", "sphere"}
+    assert sum(o.orientation is not None for o in scenario.obstacles) == 3
+    result = Episode(scenario, framework="mmrf", clock=ThinkingClock(Clock.MODEL)).run()
+    assert result.success, result.failure_reason
+    assert result.obstacle_contacts == 0

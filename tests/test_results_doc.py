@@ -67,10 +67,12 @@ def _prose(page: str) -> str:
     return re.sub(r"`[^`]*`", "", text)
 
 
-def test_the_prose_quotes_no_measured_number(page) -> None:
+@pytest.mark.parametrize("name", ["results.md", "motion.md"])
+def test_the_prose_quotes_no_measured_number(name) -> None:
     # A decimal number or a percentage in the prose would be typed by hand and go stale.
-    found = re.findall(r"(?<![\w.])\d+\.\d+(?![\w.])|\d+ ?%", _prose(page))
-    assert not found, f"numbers outside the generated blocks: {found[:10]}"
+    text = (REPO_ROOT / "docs" / name).read_text()
+    found = re.findall(r"(?<![\w.])\d+\.\d+(?![\w.])|\d+ ?%", _prose(text))
+    assert not found, f"{name}: numbers outside the generated blocks: {found[:10]}"
 
 
 def test_a_changed_result_makes_its_block_stale(page, monkeypatch) -> None:

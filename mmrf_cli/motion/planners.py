@@ -7,7 +7,7 @@ from typing import NamedTuple
 
 DEFAULT_PLANNER = "rrtconnect"
 #: The compiled RRT-Connect's extension step [rad] (``benchmarks/bench_mbm.py --step``).
-COMPILED_STEP = 1.0
+COMPILED_STEP = 0.5
 
 
 class PlannerSpec(NamedTuple):

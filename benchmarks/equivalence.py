@@ -4,6 +4,7 @@ clock, each record stored; then two such files compared field by field.
 
 Run (before and after a change, e.g. the old commit in a clone and the new one here):
     python benchmarks/equivalence.py record OUT.jsonl [--frameworks rc rlds mmrf] [--jobs N]
+        [--only SCENARIO:FRAMEWORK ...]
     python benchmarks/equivalence.py compare OLD.jsonl NEW.jsonl
 
 Only what depends on the wall clock is left out of the comparison (:data:`WALL_FIELDS`); the
@@ -48,8 +49,10 @@ def run_one(job: tuple[str, str]) -> dict[str, Any]:
     return {"scenario": name, "framework": framework, **result.to_dict()}
 
 
-def record(out: Path, frameworks: list[str], jobs: int) -> None:
+def record(out: Path, frameworks: list[str], jobs: int, only: list[str] | None = None) -> None:
     todo = [(name, fw) for name in SCENARIOS for fw in frameworks]
+    if only:  # scenario:framework pairs, in their order
+        todo = [tuple(pair.split(":", 1)) for pair in only]  # type: ignore[misc]
     with ProcessPoolExecutor(max_workers=jobs) as pool, out.open("w") as f:
         for rec in pool.map(run_one, todo):
             f.write(json.dumps(rec) + "\n")
@@ -96,6 +99,8 @@ def main() -> int:
     rec.add_argument("out", type=Path)
     rec.add_argument("--frameworks", nargs="+", default=None, help="[default: all]")
     rec.add_argument("--jobs", type=int, default=2)
+    rec.add_argument("--only", nargs="+", metavar="SCENARIO:FRAMEWORK", default=None,
+                     help="these episodes only, in this order")
     cmp = sub.add_parser("compare", help="compare two stored files field by field")
     cmp.add_argument("old", type=Path)
     cmp.add_argument("new", type=Path)
@@ -104,7 +109,7 @@ def main() -> int:
         return compare(args.old, args.new)
     from mmrf_cli.loop.frameworks import FRAMEWORKS
 
-    record(args.out, args.frameworks or list(FRAMEWORKS), args.jobs)
+    record(args.out, args.frameworks or list(FRAMEWORKS), args.jobs, args.only)
     return 0
 
 

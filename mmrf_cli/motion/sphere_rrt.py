@@ -7,8 +7,9 @@ motion checked on the sphere model coarse to fine at ``resolution``. It runs in 
 live in arrays between slices. Random numbers come from numba's own generator, seeded per
 query: the same query gives the same path.
 
-Shortening: every state joined to the farthest later one it reaches straight, then random
-shortcuts, each new segment checked at ``resolution``.
+Shortening: the rope shortcut, as ``MotionPlanner`` has it for OMPL's paths (states every
+0.25 rad, each joined to the farthest later one it reaches, forwards then backwards), every
+new segment checked at ``resolution``.
 
 Configurations the sphere model calls colliding count as colliding here: the model is
 conservative, so a path found is free in pybullet too, and a problem whose start or goal
@@ -160,57 +161,73 @@ def _join(trees, parents, a, ia, b, ib):
 
 
 @njit(cache=True)
-def shorten(path, resolution, rounds, seed, scene, tally):
-    """A shorter free path with the same ends: the farthest reachable state from each one,
-    then ``rounds`` random shortcuts (both at ``resolution``); (0, 7) when a stretch of the
-    path itself is not free at ``resolution``."""
-    scr = _scratch(scene, tally)
-    keep = [0]
+def densify(path, delta):  # noqa: ANN001
+    """The path's states and, on each segment (a, b), ceil(max|b - a| / delta) - 1 more
+    between them, evenly (``interpolate``'s cut)."""
     n = path.shape[0]
+    steps = np.empty(n - 1, dtype=np.int64)
+    for i in range(n - 1):
+        steps[i] = max(1, int(np.ceil(np.max(np.abs(path[i + 1] - path[i])) / delta)))
+    out = np.empty((int(steps.sum()) + 1, 7))
+    k = 0
+    for i in range(n - 1):
+        for j in range(steps[i]):
+            out[k] = path[i] + (path[i + 1] - path[i]) * (j / steps[i])
+            k += 1
+    out[k] = path[n - 1]
+    return out
+
+
+@njit(cache=True)
+def _farthest(nodes, resolution, scene, scr):  # noqa: ANN001
+    """Each state joined to the farthest later one it reaches straight: the kept states, or
+    (0, 7) when a stretch of the path itself is not free at ``resolution``."""
+    keep = [0]
+    n = nodes.shape[0]
     while keep[-1] < n - 1:
         i = keep[-1]
         j = n - 1
-        while j > i and not edge_free(path[i], path[j], resolution, scene, scr):
+        while j > i and not edge_free(nodes[i], nodes[j], resolution, scene, scr):
             j -= 1
         if j == i:
             return np.zeros((0, 7))
         keep.append(j)
-    p = np.empty((len(keep), 7))
+    out = np.empty((len(keep), 7))
     for k in range(len(keep)):
-        p[k] = path[keep[k]]
-    np.random.seed(seed)
-    for _ in range(rounds):
-        m = p.shape[0]
-        if m < 3:
-            break
-        seg = np.sqrt(np.sum((p[1:] - p[:-1]) ** 2, axis=1))
-        cum = np.zeros(m)
-        for k in range(1, m):
-            cum[k] = cum[k - 1] + seg[k - 1]
-        t0, t1 = np.random.random() * cum[-1], np.random.random() * cum[-1]
-        if t0 > t1:
-            t0, t1 = t1, t0
-        i = min(np.searchsorted(cum, t0, side="right") - 1, m - 2)
-        j = min(np.searchsorted(cum, t1, side="right") - 1, m - 2)
-        if i == j:
-            continue
-        qa = p[i] + (p[i + 1] - p[i]) * ((t0 - cum[i]) / max(seg[i], 1e-12))
-        qb = p[j] + (p[j + 1] - p[j]) * ((t1 - cum[j]) / max(seg[j], 1e-12))
-        old = (t1 - t0)
-        if np.sqrt(np.sum((qb - qa) ** 2)) >= old - 1e-9:
-            continue
-        # What is left of the two cut segments is checked too: its checks move.
-        if not (edge_free(qa, qb, resolution, scene, scr)
-                and edge_free(p[i], qa, resolution, scene, scr)
-                and edge_free(qb, p[j + 1], resolution, scene, scr)):
-            continue
-        out = np.empty((i + 1 + 2 + (m - j - 1), 7))
-        out[: i + 1] = p[: i + 1]
-        out[i + 1] = qa
-        out[i + 2] = qb
-        out[i + 3:] = p[j + 1:]
-        p = out
-    return p
+        out[k] = nodes[keep[k]]
+    return out
+
+
+@njit(cache=True)
+def shorten(path, delta, resolution, scene, tally):  # noqa: ANN001
+    """The rope shortcut: the path cut into states every ``delta``, each joined to the
+    farthest later one it reaches, then the same backwards; every joining checked at
+    ``resolution``. Few waypoints, taut: the arm stops at every waypoint, so fewer is faster.
+    (0, 7) when a stretch of the path itself is not free at ``resolution``."""
+    scr = _scratch(scene, tally)
+    best = np.zeros((0, 7))
+    for first in range(2):  # forwards first, then backwards first: the quicker of the two
+        p = path if first == 0 else path[::-1].copy()
+        one = _farthest(densify(p, delta), resolution, scene, scr)
+        if one.shape[0] == 0:
+            return one
+        two = _farthest(densify(one[::-1].copy(), delta), resolution, scene, scr)
+        if two.shape[0] == 0:
+            two = one[::-1].copy()
+        cand = two[::-1].copy() if first == 0 else two
+        if best.shape[0] == 0 or _slowness(cand) < _slowness(best):
+            best = cand
+    return best
+
+
+@njit(cache=True)
+def _slowness(path):  # noqa: ANN001
+    """The sum over segments of the largest joint step [rad]: what a rest-to-rest trajectory's
+    duration grows with (every joint moves at once, the farthest sets the time)."""
+    total = 0.0
+    for i in range(path.shape[0] - 1):
+        total += np.max(np.abs(path[i + 1] - path[i]))
+    return total
 
 
 @njit(cache=True)

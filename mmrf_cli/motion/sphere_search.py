@@ -9,7 +9,8 @@
    valid problem unsolvable.
 2. **The search**: :func:`~mmrf_cli.motion.sphere_rrt.rrt_connect` in slices until the
    budget is spent, motions checked at ``search_resolution``.
-3. **The path**: shortened (or only checked, ``shorten=False``) at ``resolution`` in the model,
+3. **The path**: rope-shortened (or only checked, ``shorten=False``) at the search's
+   resolution and then checked at ``resolution`` in the model,
    so every stretch is free in the model at the resolution of a result; should a stretch fail
    there, the search runs again at ``resolution``. The exact check then confirms every
    waypoint (the model is conservative by test; this guards the model's inputs).
@@ -30,8 +31,8 @@ from mmrf_cli.motion.sphere_rrt import path_free, rrt_connect, shorten
 TREE_CAPACITY = 20_000
 #: Samples per compiled slice, between two looks at the clock (~1-5 ms).
 SLICE = 256
-#: Random shortcuts after the greedy pass.
-SHORTCUTS = 40
+#: Spacing of the states the rope shortcut tries to join [rad] (as ``MotionPlanner``'s).
+ROPE_DELTA = 0.25
 #: Escape steps: lengths tried [rad] and directions per length.
 ESCAPE_LENGTHS = (0.05, 0.1, 0.2, 0.35, 0.5, 0.75, 1.0)
 ESCAPE_TRIES = 32
@@ -93,6 +94,8 @@ class SphereSearch:
                 detail = "the path found touches an obstacle between the search's checks"
                 continue
             path, found = self._ends(a, b, inner, ends), self._ends(a, b, raw, ends)
+            if do_shorten:
+                path = self._tighten(path, res, escaped=(ends[0] is not a, ends[1] is not b))
             if not all(self.exact(q) for q in path):
                 detail = "the exact check refused a waypoint the sphere model passed"
                 continue
@@ -102,12 +105,11 @@ class SphereSearch:
     def _shorten(self, raw: np.ndarray, coarse: float, fine: float, attempt: int) -> np.ndarray:
         """Shortened at the search's resolution, then checked at the result's; shortened at
         the result's when that check fails. (0, 7) when the path itself fails there."""
-        seed = self.seed + attempt
         if coarse > fine:
-            short = shorten(raw, coarse, SHORTCUTS, seed, self.args, self.tally)
+            short = shorten(raw, ROPE_DELTA, coarse, self.args, self.tally)
             if len(short) and path_free(short, fine, self.args, self.tally):
                 return short
-        return shorten(raw, fine, SHORTCUTS, seed, self.args, self.tally)
+        return shorten(raw, ROPE_DELTA, fine, self.args, self.tally)
 
     def _free(self, q: np.ndarray) -> bool:
         return bool(self.scene.free(q, finger=self.finger, held=self.held)[0])
@@ -142,6 +144,15 @@ class SphereSearch:
             if counts[0] >= TREE_CAPACITY - 1 or counts[1] >= TREE_CAPACITY - 1:
                 return None
         return None
+
+    def _tighten(self, path: np.ndarray, res: float, escaped: tuple[bool, bool]) -> np.ndarray:
+        """The escape points dropped where the straight line past them is free (the exact
+        check deciding what the model does not clear): the arm stops at every waypoint."""
+        if escaped[0] and len(path) > 2 and self.dense(path[[0, 2]], res, first=False):
+            path = np.delete(path, 1, axis=0)
+        if escaped[1] and len(path) > 2 and self.dense(path[[-3, -1]], res, first=False):
+            path = np.delete(path, -2, axis=0)
+        return path
 
     @staticmethod
     def _ends(a: np.ndarray, b: np.ndarray, inner: np.ndarray, ends: list) -> np.ndarray:

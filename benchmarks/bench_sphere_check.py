@@ -33,7 +33,7 @@ ROOT = Path(__file__).resolve().parent.parent
 SCENE = ROOT / "tests" / "data" / "mbm" / "box_panda" / "scene0001.yaml"
 
 
-def per_config(fn, qs: np.ndarray, repeats: int) -> float:  # noqa: ANN001
+def per_config(fn, qs: np.ndarray, repeats: int) -> float:
     """Median time per configuration [us] of ``fn(qs)`` over ``repeats`` calls."""
     times = []
     for _ in range(repeats):

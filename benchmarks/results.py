@@ -31,8 +31,8 @@ import sys
 from collections.abc import Callable
 
 import results_bench
-import results_motion
 import results_more
+import results_motion
 import results_paper
 import results_readme
 import results_scale

@@ -161,7 +161,7 @@ def _join(trees, parents, a, ia, b, ib):
 
 
 @njit(cache=True)
-def densify(path, delta):  # noqa: ANN001
+def densify(path, delta):
     """The path's states and, on each segment (a, b), ceil(max|b - a| / delta) - 1 more
     between them, evenly (``interpolate``'s cut)."""
     n = path.shape[0]
@@ -179,7 +179,7 @@ def densify(path, delta):  # noqa: ANN001
 
 
 @njit(cache=True)
-def _farthest(nodes, resolution, scene, scr):  # noqa: ANN001
+def _farthest(nodes, resolution, scene, scr):
     """Each state joined to the farthest later one it reaches straight: the kept states, or
     (0, 7) when a stretch of the path itself is not free at ``resolution``."""
     keep = [0]
@@ -199,7 +199,7 @@ def _farthest(nodes, resolution, scene, scr):  # noqa: ANN001
 
 
 @njit(cache=True)
-def shorten(path, delta, resolution, scene, tally):  # noqa: ANN001
+def shorten(path, delta, resolution, scene, tally):
     """The rope shortcut: the path cut into states every ``delta``, each joined to the
     farthest later one it reaches, then the same backwards; every joining checked at
     ``resolution``. Few waypoints, taut: the arm stops at every waypoint, so fewer is faster.
@@ -221,7 +221,7 @@ def shorten(path, delta, resolution, scene, tally):  # noqa: ANN001
 
 
 @njit(cache=True)
-def _slowness(path):  # noqa: ANN001
+def _slowness(path):
     """The sum over segments of the largest joint step [rad]: what a rest-to-rest trajectory's
     duration grows with (every joint moves at once, the farthest sets the time)."""
     total = 0.0

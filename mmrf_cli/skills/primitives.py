@@ -12,6 +12,7 @@ import numpy as np
 from mmrf_cli.core.geometry import Pose, compose_pose, quat_conjugate, quat_rotate
 from mmrf_cli.core.panda import HOME_Q
 from mmrf_cli.core.subtask import Grasp, GripperCommand, Motion, PlanState, Segment, Subtask
+from mmrf_cli.motion.sphere_filter import sphere_filter
 from mmrf_cli.skills.skill_result import SkillResult, SkillStatus, Target, obstructed
 from mmrf_cli.skills.work import WorkMeter
 
@@ -139,10 +140,14 @@ class Primitives:
         allowed: tuple[str, ...],
         kind: str = "approach",
     ) -> Segment | SkillResult:
-        """The straight joint-space line of a descent or an ascent, or why it collides."""
+        """The straight joint-space line of a descent or an ascent, or why it collides (the
+        sphere model clears what it can first; the exact check judges the rest, in order)."""
         n = max(1, int(np.ceil(np.max(np.abs(q_b - q_a)) / STRAIGHT_RESOLUTION)))
-        for i in range(n + 1):
-            q = q_a + (q_b - q_a) * (i / n)
+        line = q_a + (q_b - q_a) * (np.arange(n + 1) / n)[:, None]
+        fast = sphere_filter(self.world, held, allowed)
+        cleared = fast.free(line) if fast is not None else np.zeros(n + 1, dtype=bool)
+        for i in np.flatnonzero(~cleared).tolist():
+            q = line[i]
             blocked = self.blocking(q, held, allowed)
             if blocked is not None:
                 where = "descent" if kind == "approach" else "ascent"

@@ -122,6 +122,7 @@ def main() -> int:
     write_json(args.json, {"scenes": scenes, "total": total,
                            "budget": args.budget, "planner": args.planner,
                            "spheres": not args.no_spheres, "seed": args.seed,
+                           # the compiled search's step; OMPL's planners keep their own range
                            "step": args.step or PLANNERS[args.planner].range,
                            "search_resolution": args.search_resolution}, started)
     return 0

@@ -9,6 +9,8 @@ from typing import Any
 from results_format import table
 from results_sources import load
 
+from mmrf_cli.motion.planners import PLANNERS
+
 
 def _r(name: str) -> dict[str, Any]:
     return load(name)["results"]
@@ -55,9 +57,12 @@ def mbm_planners() -> str:
         except FileNotFoundError:
             continue
         t = r["total"]
+        compiled = r["spheres"] and PLANNERS[r["planner"]].compiled
         rows.append([
-            f"`{r['planner']}`", "sphere model first" if r["spheres"] else "exact only",
-            f"{r.get('step') or '-'}",
+            f"`{r['planner']}`" + ("" if compiled or not PLANNERS[r["planner"]].compiled
+                                   else " (OMPL's, on the exact check)"),
+            "sphere model first" if r["spheres"] else "exact only",
+            f"{r['step']}" if compiled else "-",
             f"{t['solved']} of {t['valid']}", _ms(t["median_ms"], 2), _ms(t["p95_ms"]),
             _ms(t["median_length"], 2),
         ])

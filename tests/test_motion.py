@@ -118,10 +118,15 @@ def test_a_query_to_where_the_arm_is_gives_a_standing_path(stack: PlanningWorld)
 
 
 # ----- searches ----------------------------------------------------------------------------
-def test_rrtconnect_goes_around_a_tower(tower: PlanningWorld) -> None:
+# The compiled search's raw paths are tauter (0.5 rad steps, against OMPL's 2.6 rad range), so
+# shortening gains less on them.
+@pytest.mark.parametrize(("planner", "gain"), [("rrtconnect", 0.7), ("omplrrtconnect", 0.6)])
+def test_rrtconnect_goes_around_a_tower(tower: PlanningWorld, planner: str, gain: float) -> None:
     start, goal = _above(tower, "red"), _above(tower, "green")
     assert not tower.check_motion(start, goal)  # the tower stands in the way
-    results = [MotionPlanner(tower, seed=s).plan(start, goal) for s in range(20)]
+    results = [
+        MotionPlanner(tower, seed=s).plan(start, goal, planner=planner) for s in range(20)
+    ]
     assert sum(bool(r) for r in results) >= 19
     for res in (r for r in results if r):
         assert not res.straight_line and res.detail == "Exact solution"
@@ -130,7 +135,8 @@ def test_rrtconnect_goes_around_a_tower(tower: PlanningWorld) -> None:
         assert res.length == pytest.approx(path_length(res.path))
         assert res.length <= res.length_raw + 1e-9
     # Shortening matters: the raw searches wander far more than the shortened paths.
-    assert np.median([r.length for r in results]) < 0.6 * np.median([r.length_raw for r in results])
+    raw = np.median([r.length_raw for r in results])
+    assert np.median([r.length for r in results]) < gain * raw
 
 
 def test_a_raw_query_returns_the_searched_path_as_found(tower: PlanningWorld) -> None:

@@ -20,21 +20,20 @@ from __future__ import annotations
 
 import functools
 import math
-import threading
 import time
 from collections.abc import Collection, Sequence
 from enum import Enum
 from types import ModuleType
-from typing import TYPE_CHECKING, Any, NamedTuple
+from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
 
 from mmrf_cli.core.panda import Q_LOWER, Q_UPPER
 from mmrf_cli.core.path import path_length
 from mmrf_cli.errors import MmrfError, UnknownNameError
-from mmrf_cli.motion.path_sampling import interpolate, refinement_order, swept_boxes
+from mmrf_cli.motion.path_sampling import interpolate, swept_boxes
 from mmrf_cli.motion.planners import DEFAULT_PLANNER, PLANNERS, PlannerSpec
-from mmrf_cli.motion.sphere_filter import SceneFilter, sphere_filter
+from mmrf_cli.motion.query_checker import QueryChecker, motion_validator
 from mmrf_cli.motion.sphere_search import UNCLEARED, SphereSearch
 
 if TYPE_CHECKING:
@@ -102,56 +101,6 @@ def _ompl() -> tuple[ModuleType, ModuleType, ModuleType]:
 
     ou.setLogLevel(ou.LogLevel.LOG_WARN)
     return ob, og, ou
-
-
-class _Checker:
-    """Counting collision checks of one query (held and allowed blocks fixed); locked, as
-    OMPL may call from a helper thread (PRM has one) and a check is several pybullet calls.
-
-    With ``spheres``, the sphere model clears what it can first, a whole stretch in one call
-    (:mod:`~mmrf_cli.motion.sphere_filter`); only what it cannot clear is asked of the
-    world's exact check, so the answers are the exact check's."""
-
-    def __init__(
-        self,
-        world: PlanningWorld,
-        held: Grasp | None,
-        allowed: Collection[str],
-        spheres: bool = True,
-    ):
-        self.world, self.held, self.allowed = world, held, frozenset(allowed)
-        self.count = 0  # configurations checked, either way
-        self.exact_count = 0  # of those, by the world's exact check
-        self.scene: SceneFilter | None = (
-            sphere_filter(world, held, self.allowed) if spheres else None
-        )
-        self.fast = None if self.scene is None else self.scene.free
-        self.compiled = 0  # configurations checked in compiled searches
-        self._lock = threading.Lock()
-
-    def exact(self, q: Sequence[float]) -> bool:
-        with self._lock:
-            self.count += 1
-            self.exact_count += 1
-            return self.world.check(q, self.held, self.allowed)
-
-    def __call__(self, q: Sequence[float]) -> bool:
-        if self.fast is not None and self.fast(np.asarray(q, dtype=float)[None])[0]:
-            self.count += 1
-            return True
-        return self.exact(q)
-
-    def dense(self, path: np.ndarray, resolution: float, *, first: bool = True) -> bool:
-        """Whether all of ``interpolate(path, resolution)`` is free: the far end first, then
-        coarse to fine (``first=False``: the first configuration is known to be free)."""
-        rows = interpolate(path, resolution)
-        rest = refinement_order(len(rows))[0 if first else 1 :]
-        order = np.array([len(rows) - 1, *rest[rest != len(rows) - 1].tolist()])
-        if self.fast is not None:
-            free = self.fast(rows)
-            self.count += int(free[order].sum())
-            order = order[~free[order]]
-        return all(self.exact(rows[i]) for i in order.tolist())
 
 
 class MotionPlanner:
@@ -226,7 +175,7 @@ class MotionPlanner:
             raise MmrfError(f"budget must be > 0 s, got {budget}")
         self._queries += 1
         t0 = time.perf_counter()
-        checker = _Checker(self.world, held, allowed, self.spheres)
+        checker = QueryChecker(self.world, held, allowed, self.spheres)
         spec = PLANNERS[planner]
         status, path, raw, detail = self._plan(a, b, checker, spec, t0 + budget, shorten)
         lengths = [path_length(p) if p is not None else math.nan for p in (raw, path)]
@@ -242,7 +191,7 @@ class MotionPlanner:
     ) -> bool:
         """Whether a (K, 7) path [rad] is free in the world as it is now (``interpolate`` at
         ``resolution``, coarse to fine, so an obstacle across it shows after a few checks)."""
-        checker = _Checker(self.world, held, allowed, self.spheres)
+        checker = QueryChecker(self.world, held, allowed, self.spheres)
         return checker.dense(self._path(path), self.resolution)
 
     def sweep(self, path: PathLike, *, held: Grasp | None = None) -> np.ndarray:
@@ -270,7 +219,7 @@ class MotionPlanner:
             raise MmrfError(f"budget must be > 0 s, got {budget}")
         self._queries += 1
         deadline = time.perf_counter() + budget
-        checker = _Checker(self.world, held, allowed, self.spheres)
+        checker = QueryChecker(self.world, held, allowed, self.spheres)
         rope = self._rope(p, checker)
         if rope is None:
             return p
@@ -284,7 +233,7 @@ class MotionPlanner:
         self,
         a: np.ndarray,
         b: np.ndarray,
-        checker: _Checker,
+        checker: QueryChecker,
         spec: PlannerSpec,
         deadline: float,
         shorten: bool = True,
@@ -328,7 +277,7 @@ class MotionPlanner:
         self,
         a: np.ndarray,
         b: np.ndarray,
-        checker: _Checker,
+        checker: QueryChecker,
         spec: PlannerSpec,
         resolutions: list[float],
         deadline: float,
@@ -347,7 +296,7 @@ class MotionPlanner:
             checker.compiled += int(search.tally[0])
 
     def _search(
-        self, ends: np.ndarray, checker: _Checker, spec: PlannerSpec, res: float, budget: float
+        self, ends: np.ndarray, checker: QueryChecker, spec: PlannerSpec, res: float, budget: float
     ) -> tuple[np.ndarray | None, str]:
         """Runs the OMPL planner from ends[0] to ends[1] for at most ``budget`` [s], motions
         checked as :func:`interpolate` cuts them at ``res``: (exact path or None, status)."""
@@ -360,7 +309,7 @@ class MotionPlanner:
         si.setStateValidityChecker(lambda s: checker([s[i] for i in range(7)]))
         # Some planners size their steps by OMPL's own resolution: a fraction of the extent.
         si.setStateValidityCheckingResolution(res / space.getMaximumExtent())
-        si.setMotionValidator(_motion_validator(ob, si, checker, res))
+        si.setMotionValidator(motion_validator(ob, si, checker, res))
         si.setup()
         ss = og.SimpleSetup(si)
         start, goal = space.allocState(), space.allocState()
@@ -376,7 +325,7 @@ class MotionPlanner:
         states = ss.getSolutionPath().getStates()
         return np.array([[s[i] for i in range(7)] for s in states]), status.asString()
 
-    def _rope(self, path: np.ndarray, checker: _Checker) -> np.ndarray | None:
+    def _rope(self, path: np.ndarray, checker: QueryChecker) -> np.ndarray | None:
         """Rope shortcut: states every ROPE_DELTA along the path, each connected to the
         farthest later one it reaches, forwards and then backwards; every connection is
         checked at ``resolution``. None when a stretch of the path itself collides there."""
@@ -395,7 +344,7 @@ class MotionPlanner:
         return best
 
     def _shortcut(
-        self, path: np.ndarray, checker: _Checker, rng: np.random.Generator
+        self, path: np.ndarray, checker: QueryChecker, rng: np.random.Generator
     ) -> np.ndarray:
         """One random shortcut: two points of the path joined straight, if that is free."""
         cum = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(path, axis=0), axis=1))])
@@ -444,17 +393,3 @@ class MotionPlanner:
         if p.ndim != 2 or p.shape[1] != 7 or len(p) < 2 or not np.all(np.isfinite(p)):
             raise MmrfError(f"a path must be a finite (K, 7) array, K >= 2; got shape {p.shape}")
         return p
-
-
-def _motion_validator(ob: ModuleType, si: Any, checker: _Checker, resolution: float) -> Any:
-    """An OMPL motion validator checking what :func:`interpolate` gives, the first state
-    assumed free. The 2.0.1 bindings route checkMotion(s1, s2, lastValid) here without
-    filling in lastValid: the registered planners then drop the motion, but OMPL's
-    PathSimplifier inserts the unchecked state (so it is not used)."""
-
-    class DenseMotionValidator(ob.MotionValidator):
-        def checkMotion(self, s1: Any, s2: Any) -> bool:
-            ab = np.array([[s1[i] for i in range(7)], [s2[i] for i in range(7)]])
-            return checker.dense(ab, resolution, first=False)
-
-    return DenseMotionValidator(si)

@@ -49,7 +49,7 @@ class SphereSearch:
         finger, held: the fingers' opening [m] and the held cube, as :meth:`SphereScene.free`.
         exact: (7,) -> bool, the world's exact check.
         dense: (path (K, 7), resolution, first) -> bool, every configuration along a path
-            free (the model first, then the exact check: ``_Checker.dense``).
+            free (the model first, then the exact check: ``QueryChecker.dense``).
         step: the search's extension step [rad].
         seed: the query's seed.
     """

@@ -22,11 +22,9 @@ lie under obstacles.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Mapping, Sequence
 from dataclasses import replace
 
-from mmrf_cli.core.primitives import rpy_quat
 from mmrf_cli.scenario import Obstacle, Shape, Table
 from mmrf_cli.scenario.geometry import (
     TOUCH,
@@ -42,12 +40,12 @@ from mmrf_cli.scenario.geometry import (
 from mmrf_cli.scenario.layout import LayoutReader
 from mmrf_cli.scenario.names import Names
 from mmrf_cli.scenario.ranges import (
-    ANGLE,
     COORDINATE,
     MAX_OBSTACLES,
     OBSTACLE_RADIUS,
     OBSTACLE_SIZE,
 )
+from mmrf_cli.scenario.turns import read_turn
 from mmrf_cli.scenario.yaml_lines import Fields
 
 #: The robot's column is a vertical cylinder of this radius [m] around the robot base: the arm's
@@ -70,7 +68,6 @@ _OTHER_SHAPE = {
     "cylinder": "or leave out 'shape' for a box with 'size: [x, y, z]'",
     "sphere": "or leave out 'shape' for a box with 'size: [x, y, z]'",
 }
-_TURNS = ("yaw", "rpy", "orientation")
 _POSITION_FORM = "[x, y] (standing on the table) or [x, y, z] (its centre)"
 
 Point = tuple[float, float, float]
@@ -214,7 +211,7 @@ class ObstacleReader:
             if "position" in spec
             else None
         )
-        yaw, orientation = self._turn(spec, key)
+        yaw, orientation = read_turn(self.f, spec, key)
         color = self.layout.color(spec["color"], f"{key}.color") if "color" in spec else None
         if shape == "box" and size is not None:
             extent: Point | None = size  # type: ignore[assignment]
@@ -238,41 +235,6 @@ class ObstacleReader:
         # Standing: its lowest point (of its bounding box, when turned) on the table top.
         centre = (*position, o.extents[2])[:3]
         return replace(o, position=centre)  # type: ignore[arg-type]
-
-    def _turn(
-        self, spec: Mapping[str, object], key: str
-    ) -> tuple[float | None, tuple[float, float, float, float] | None]:
-        """(yaw, full orientation or None) from ``yaw``, ``rpy`` or ``orientation``; yaw None
-        after a problem."""
-        given = [k for k in _TURNS if k in spec]
-        if len(given) > 1:
-            self.f.error(
-                f"{key}.{given[1]}",
-                f"give one of 'yaw', 'rpy' and 'orientation', not {' and '.join(given)}",
-                "conflict",
-            )
-            return None, None
-        if not given:
-            return 0.0, None
-        if given[0] == "yaw":
-            yaw = self.f.number(spec["yaw"], f"{key}.yaw", **ANGLE)
-            return yaw, None
-        if given[0] == "rpy":
-            rpy = self.f.vector(spec["rpy"], f"{key}.rpy", "[roll, pitch, yaw] in rad", (3,),
-                                **ANGLE)
-            return (None, None) if rpy is None else (0.0, rpy_quat(*rpy))
-        q = self.f.vector(spec["orientation"], f"{key}.orientation",
-                          "a quaternion [x, y, z, w]", (4,), ge=-1.0, le=1.0)
-        if q is None:
-            return None, None
-        n = math.sqrt(sum(v * v for v in q))
-        if n < 1e-6:
-            self.f.error(f"{key}.orientation", "a quaternion of length 0 is no orientation; "
-                         "[0, 0, 0, 1] is upright", "range")
-            return None, None
-        if abs(n - 1.0) < 1e-12:  # already unit: kept exactly, so a dumped file reads back
-            return 0.0, q  # type: ignore[return-value]
-        return 0.0, tuple(v / n for v in q)  # type: ignore[return-value]
 
     def _place(
         self,

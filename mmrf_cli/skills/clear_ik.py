@@ -30,6 +30,8 @@ if TYPE_CHECKING:
 ELBOW_SEEDS = ((0.0, 0.6), (0.0, -0.6), (-0.3, 1.2), (0.3, -1.2), (-0.5, 1.8), (0.5, -1.8))
 #: Random seeds tried after them.
 RANDOM_SEEDS = 40
+#: Queries remembered at most.
+MEMO_SIZE = 256
 
 
 def approach_above(
@@ -51,8 +53,10 @@ def approach_above(
     world = tools.world
     key = (block_pose, grasp, rise, held, tuple(round(float(v), 4) for v in seed),
            tuple((n, world.obstacle_pose(n)) for n in sorted(world.bodies.obstacles)))
-    memo = tools.__dict__.setdefault("_approach_memo", {})
+    memo = tools.approach_memo
     if key not in memo:
+        if len(memo) >= MEMO_SIZE:  # obstacles that move make new keys: keep it bounded
+            memo.clear()
         memo[key] = _other_elbow(tools, block_pose, grasp, rise, seed, held)
     found = memo[key]
     return (q, why) if found is None else (found.copy(), "")

@@ -69,6 +69,8 @@ class Primitives:
         self.budget = budget
         self.shorten = shorten
         self.meter = WorkMeter()
+        #: Approach configurations found with another elbow (skills.clear_ik), by query.
+        self.approach_memo: dict[tuple, np.ndarray | None] = {}
 
     def set_scene(self, start: PlanState) -> None:
         """Puts the planning world's blocks and obstacles where ``start`` has them (the held

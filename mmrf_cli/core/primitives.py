@@ -97,16 +97,24 @@ def primitive(
     return Primitive(name, k, d, pos, tuple(float(v) for v in q))  # type: ignore[arg-type]
 
 
+Rows = tuple[tuple[float, float, float], tuple[float, float, float], tuple[float, float, float]]
+
+
+def quat_rows(q: tuple[float, ...] | np.ndarray) -> Rows:
+    """The rows of the rotation matrix of a unit quaternion (x, y, z, w), without numpy."""
+    x, y, z, w = (float(v) for v in q)
+    return (
+        (1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)),
+        (2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)),
+        (2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)),
+    )
+
+
 def quat_matrix(q: tuple[float, ...] | np.ndarray) -> np.ndarray:
     """(3, 3) rotation matrix of a unit quaternion (x, y, z, w)."""
     import numpy as np
 
-    x, y, z, w = (float(v) for v in q)
-    return np.array([
-        [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-        [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-        [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
-    ])
+    return np.array(quat_rows(q))
 
 
 def rpy_quat(roll: float, pitch: float, yaw: float) -> tuple[float, float, float, float]:

@@ -23,7 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
-from mmrf_cli.core.primitives import Kind, Primitive, quat_matrix
+from mmrf_cli.core.primitives import Kind, Primitive, quat_matrix, rpy_quat
 from mmrf_cli.errors import MmrfError
 
 MODEL_FILE = Path(__file__).with_name("panda_spheres.json")
@@ -44,15 +44,8 @@ HELD_PAD = 5e-4
 
 
 def _transform(xyz: Sequence[float], rpy: Sequence[float]) -> np.ndarray:
-    r, p, y = rpy
-    cr, sr, cp, sp, cy, sy = (math.cos(r), math.sin(r), math.cos(p), math.sin(p),
-                              math.cos(y), math.sin(y))
-    t = np.eye(4)
-    t[:3, :3] = [[cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
-                 [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
-                 [-sp, cp * sr, cp * cr]]
-    t[:3, 3] = xyz
-    return t
+    """(4, 4) transform of a URDF origin: ``xyz`` [m], fixed-axis ``rpy`` [rad]."""
+    return pose_matrix(xyz, rpy_quat(*rpy))
 
 
 def pose_matrix(position: Sequence[float], orientation: Sequence[float]) -> np.ndarray:
@@ -80,7 +73,6 @@ class SphereModel:
             MODEL_LINK[int(k)]: np.array(v, dtype=float) for k, v in data["spheres"].items()
         }
         self.link_spheres = per_link
-        self.pad = float(data["pad"])
         w = data["wrist"]
         table = np.array([[c == "1" for c in row] for row in w["rows"]], dtype=np.bool_)
         self.wrist = (table, np.array([*w["lo"], w["step"]], dtype=float))

@@ -13,6 +13,7 @@ from enum import Enum
 from pathlib import Path
 
 from mmrf_cli.core.predicates import Fact
+from mmrf_cli.core.primitives import quat_rows, rpy_quat
 from mmrf_cli.core.subtask import SubtaskRef
 from mmrf_cli.scenario.sensing import Sensing
 
@@ -163,20 +164,14 @@ class Obstacle:
         """Its orientation (x, y, z, w) at the start: the full one, else its yaw's."""
         if self.orientation is not None:
             return self.orientation
-        h = self.yaw / 2
-        return (0.0, 0.0, math.sin(h), math.cos(h))
+        return rpy_quat(0.0, 0.0, self.yaw)
 
     @property
     def extents(self) -> tuple[float, float, float]:
         """Half sizes [m] of its axis-aligned bounding box in the world, as it is oriented."""
         if self.shape is Shape.SPHERE:
             return (self.radius,) * 3
-        x, y, z, w = self.quaternion
-        rot = (
-            (1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)),
-            (2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)),
-            (2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)),
-        )
+        rot = quat_rows(self.quaternion)
         hx, hy, hz = self.half_extents
         if self.shape is Shape.CYLINDER:
             return tuple(  # type: ignore[return-value]

@@ -23,6 +23,8 @@ from pathlib import Path
 
 import numpy as np
 
+from mmrf_cli.core.primitives import quat_matrix, rpy_quat
+
 #: Every sphere's radius exceeds its farthest sampled point by this [m]: room for the points
 #: between the samples and for pybullet's collision margin.
 PAD = 0.002
@@ -75,17 +77,6 @@ def chain(urdf: Path | None = None) -> dict[str, object]:
     }
 
 
-def _rpy_matrix(rpy: list[float]) -> np.ndarray:
-    r, p, y = rpy
-    cr, sr, cp, sp, cy, sy = (math.cos(r), math.sin(r), math.cos(p), math.sin(p),
-                              math.cos(y), math.sin(y))
-    return np.array([
-        [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
-        [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
-        [-sp, cp * sr, cp * cr],
-    ])
-
-
 def link_mesh(link: int, urdf: Path | None = None) -> tuple[np.ndarray, np.ndarray]:
     """(V, 3) vertices [m] and (F, 3) triangles of link ``link``'s collision mesh, in the
     link's frame (the collision origin applied)."""
@@ -95,7 +86,7 @@ def link_mesh(link: int, urdf: Path | None = None) -> tuple[np.ndarray, np.ndarr
     col = node.find("collision")
     mesh = col.find("geometry/mesh").get("filename").replace("package://", "")
     o = col.find("origin")
-    rot = _rpy_matrix(_floats(o.get("rpy") if o is not None else None))
+    rot = quat_matrix(rpy_quat(*_floats(o.get("rpy") if o is not None else None)))
     off = np.array(_floats(o.get("xyz") if o is not None else None))
     verts, faces = [], []
     for line in (path.parent / mesh).read_text().splitlines():

@@ -26,7 +26,7 @@ from typing import Any
 import numpy as np
 from bench_json import add_json_option, write_json
 
-from mmrf_cli.core.panda import Q_LOWER, Q_UPPER
+from mmrf_cli.core.panda import within_limits
 from mmrf_cli.motion.motion_planner import LIMIT_TOLERANCE, SEARCH_RESOLUTION, MotionPlanner
 from mmrf_cli.motion.path_sampling import interpolate
 from mmrf_cli.motion.planners import DEFAULT_PLANNER, PLANNERS
@@ -36,14 +36,10 @@ from mmrf_cli.sim.primitive_world import PrimitiveWorld
 RECHECK = 0.005  # [rad]
 
 
-def within_limits(q: np.ndarray) -> bool:
-    return bool(np.all(q >= Q_LOWER - LIMIT_TOLERANCE) and np.all(q <= Q_UPPER + LIMIT_TOLERANCE))
-
-
 def run_problem(problem: MotionProblem, args: argparse.Namespace) -> dict[str, Any]:
     """One problem's outcome: valid, solved, time [ms], length [rad], and why not."""
     out: dict[str, Any] = {"problem": problem.name, "valid": False, "solved": False}
-    if not (within_limits(problem.start) and within_limits(problem.goal)):
+    if not all(within_limits(q, -LIMIT_TOLERANCE) for q in (problem.start, problem.goal)):
         out["why"] = "outside the joint limits"
         return out
     with PrimitiveWorld(problem.obstacles) as world:

@@ -116,24 +116,27 @@ def rrt_connect(trees, parents, counts, lo, hi, step, resolution, iterations, se
         new, _ = _toward(trees[a, near], q, step)
         if not edge_free(trees[a, near], new, resolution, scene, scr):
             continue
-        ia = counts[a]
-        trees[a, ia] = new
-        parents[a, ia] = near
-        counts[a] += 1
+        ia = _grow(trees, parents, counts, a, new, near)
         # Connect the other tree to the new state, one step at a time.
         cur = _nearest(trees[b], counts[b], new)
         while counts[b] < cap - 1:
             nxt, reached = _toward(trees[b, cur], new, step)
             if not edge_free(trees[b, cur], nxt, resolution, scene, scr):
                 break
-            ib = counts[b]
-            trees[b, ib] = nxt
-            parents[b, ib] = cur
-            counts[b] += 1
-            cur = ib
+            cur = _grow(trees, parents, counts, b, nxt, cur)
             if reached:
                 return _join(trees, parents, a, ia, b, cur)
     return np.zeros((0, 7))
+
+
+@njit(cache=True)
+def _grow(trees, parents, counts, t, state, parent) -> int:
+    """Adds ``state`` to tree ``t`` under node ``parent``; its index."""
+    i = counts[t]
+    trees[t, i] = state
+    parents[t, i] = parent
+    counts[t] += 1
+    return i
 
 
 @njit(cache=True)

@@ -58,6 +58,43 @@ PRINTABLE_CHARS = st.characters(
 PRINTABLE = st.text(alphabet=PRINTABLE_CHARS, min_size=1)
 
 
+def _obstacle(
+    draw: st.DrawFn, name: str, xy: tuple[float, float], color: st.SearchStrategy
+) -> Obstacle:
+    """A small obstacle of any shape at ``xy``: upright (and maybe turned by a yaw) or at a
+    random orientation, standing or floating."""
+    shape = draw(st.sampled_from(Shape))
+    height = draw(st.floats(0.02, 0.5))
+    if shape is Shape.BOX:
+        size = (draw(st.floats(0.02, 0.08)), draw(st.floats(0.02, 0.08)), height)
+    elif shape is Shape.SPHERE:
+        size = (2 * draw(st.floats(0.01, 0.04)),) * 3
+    else:
+        radius = draw(st.floats(0.01, 0.04))
+        size = (2 * radius, 2 * radius, height)
+    turned = shape is not Shape.SPHERE and draw(st.booleans())
+    orientation = None
+    if turned:
+        unit = st.tuples(*[st.floats(-1, 1)] * 4)
+        q = draw(unit.filter(lambda v: sum(x * x for x in v) > 0.1))
+        n = math.sqrt(sum(x * x for x in q))
+        orientation = tuple(x / n for x in q)
+        # the footprint of a turned obstacle is its bounding box's: keep it small
+        size = (size[0], size[1], min(size[2], 0.08))
+    o = Obstacle(name, shape, size, (0.0, 0.0, 0.0), orientation=orientation)
+    z = o.extents[2] + draw(st.one_of(st.just(0.0), st.floats(0, 0.5)))
+    return Obstacle(
+        name,
+        shape,
+        size,
+        (*xy, z),
+        yaw=0.0 if turned or shape is Shape.SPHERE
+        else draw(st.one_of(st.just(0.0), st.floats(-math.pi, math.pi))),
+        color=draw(st.one_of(st.just(Obstacle.color), color)),
+        orientation=orientation,
+    )
+
+
 @st.composite
 def _scenario_strategy(draw: st.DrawFn) -> Scenario:
     finite = {"allow_nan": False, "allow_infinity": False}
@@ -122,38 +159,7 @@ def _scenario_strategy(draw: st.DrawFn) -> Scenario:
     obstacles: list[Obstacle] = []
     band = st.floats(x0 + 0.1, x0 + 0.5)
     for k, name in enumerate(obstacle_names):
-        shape = draw(st.sampled_from(Shape))
-        height = draw(st.floats(0.02, 0.5))
-        if shape is Shape.BOX:
-            size = (draw(st.floats(0.02, 0.08)), draw(st.floats(0.02, 0.08)), height)
-        elif shape is Shape.SPHERE:
-            size = (2 * draw(st.floats(0.01, 0.04)),) * 3
-        else:
-            radius = draw(st.floats(0.01, 0.04))
-            size = (2 * radius, 2 * radius, height)
-        turned = shape is not Shape.SPHERE and draw(st.booleans())
-        orientation = None
-        if turned:
-            unit = st.tuples(*[st.floats(-1, 1)] * 4)
-            q = draw(unit.filter(lambda v: sum(x * x for x in v) > 0.1))
-            n = math.sqrt(sum(x * x for x in q))
-            orientation = tuple(x / n for x in q)
-            # the footprint of a turned obstacle is its bounding box's: keep it small
-            size = (size[0], size[1], min(size[2], 0.08))
-        o = Obstacle(name, shape, size, (0.0, 0.0, 0.0), orientation=orientation)
-        z = o.extents[2] + draw(st.one_of(st.just(0.0), st.floats(0, 0.5)))
-        obstacles.append(
-            Obstacle(
-                name,
-                shape,
-                size,
-                (x0 + 0.1 + 0.2 * k, y0 + 0.9, z),
-                yaw=0.0 if turned or shape is Shape.SPHERE
-                else draw(st.one_of(st.just(0.0), st.floats(-math.pi, math.pi))),
-                color=draw(st.one_of(st.just(Obstacle.color), color)),
-                orientation=orientation,
-            )
-        )
+        obstacles.append(_obstacle(draw, name, (x0 + 0.1 + 0.2 * k, y0 + 0.9), color))
     # A consistent goal: a tower of some blocks, the others on the table or in a region.
     order = draw(st.permutations(block_names))
     height = draw(st.integers(1, len(order)))

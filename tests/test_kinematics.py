@@ -112,6 +112,33 @@ def test_ik_reaches_top_down_grasps_over_the_table_grid(kin: Kinematics) -> None
                 q = res.q
 
 
+def test_a_remembered_ik_answer_is_the_one_solving_again_gives() -> None:
+    """The memo returns what solving again would, and leaves the random restarts where
+    solving again would have them: a solver with it and one without, asked the same queries
+    (each twice), agree on every answer."""
+    cid = connect()
+    try:
+        robot = add_robot(cid, Robot(), self_collision=True)
+        memo, plain = Kinematics(cid, robot, seed=5), Kinematics(cid, robot, seed=5, memo=0)
+        rng = np.random.default_rng(11)
+        restarts = 0
+        for _ in range(25):
+            # Reachable and unreachable ones, so that some need random restarts.
+            target = np.array([rng.uniform(0.2, 0.9), rng.uniform(-0.6, 0.6),
+                               rng.uniform(0.0, 0.5)])
+            orn = top_down_orientation(rng.uniform(-math.pi, math.pi))
+            seed = rng.uniform(Q_LOWER, Q_UPPER)
+            for _ in range(2):
+                a, b = memo.ik(target, orn, seed), plain.ik(target, orn, seed)
+                assert a.status is b.status and a.rounds == b.rounds
+                np.testing.assert_array_equal(a.q, b.q)
+                a.q[:] = 0.0  # a caller's edit must not reach the memo
+                restarts += b.rounds > 2
+        assert restarts > 0
+    finally:
+        bullet().disconnect(cid)
+
+
 @pytest.mark.parametrize(
     "target",
     [(2.0, 0.0, 0.3), (0.0, 0.0, 1.5), (0.05, 0.0, 0.1)],

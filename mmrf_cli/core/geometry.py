@@ -32,9 +32,15 @@ def quat_conjugate(a: np.ndarray) -> np.ndarray:
 
 def quat_rotate(a: np.ndarray, v: np.ndarray) -> np.ndarray:
     """(3,) vector ``v`` rotated by the unit quaternion ``a``."""
-    u, w = np.asarray(a[:3]), a[3]
-    v = np.asarray(v, dtype=float)
-    return v + 2.0 * np.cross(u, np.cross(u, v) + w * v)
+    # v + 2 u x (u x v + w v), written out: np.cross costs ~20 us a call, this ~2 us, and
+    # the operations are numpy's own, in its order, so the results are the same bits.
+    ux, uy, uz, w = float(a[0]), float(a[1]), float(a[2]), float(a[3])
+    vx, vy, vz = (float(c) for c in v)
+    cx = (uy * vz - uz * vy) + w * vx
+    cy = (uz * vx - ux * vz) + w * vy
+    cz = (ux * vy - uy * vx) + w * vz
+    return np.array([vx + 2.0 * (uy * cz - uz * cy), vy + 2.0 * (uz * cx - ux * cz),
+                     vz + 2.0 * (ux * cy - uy * cx)])
 
 
 def quat_angle(a: np.ndarray, b: np.ndarray) -> float:

@@ -11,7 +11,8 @@ This module imports neither numpy nor pybullet at run time, so loading scenarios
 
 from __future__ import annotations
 
-from collections.abc import Collection, Mapping, Sequence
+import math
+from collections.abc import Collection, Mapping
 from dataclasses import dataclass, field, replace
 from enum import Enum
 from typing import TYPE_CHECKING, NamedTuple
@@ -132,33 +133,39 @@ class PlanState:
         """Whether ``other`` is this state up to small differences: the same held block and
         grasp, the arm within ``q`` [rad] in every joint, every block and obstacle within
         ``pose`` [m] and turned by less than ``turn`` [rad]."""
-        import numpy as np
-
         a, b = self.held, other.held
         if (a is None) != (b is None) or self.poses.keys() != other.poses.keys():
             return False
         if self.obstacles.keys() != other.obstacles.keys():
             return False
-        if np.max(np.abs(np.subtract(self.q, other.q))) > q:
+        if max(abs(x - y) for x, y in zip(self.q, other.q, strict=True)) > q:
             return False
-        cos_half = np.cos(turn / 2)
-
-        def near(
-            p: Sequence[float], o: Sequence[float], p2: Sequence[float], o2: Sequence[float]
-        ) -> bool:
-            return np.linalg.norm(np.subtract(p, p2)) <= pose and abs(np.dot(o, o2)) >= cos_half
-
         if (
             a is not None
             and b is not None
             and (
-                a.block != b.block or not near(a.position, a.orientation, b.position, b.orientation)
+                a.block != b.block
+                or not poses_near((a.position, a.orientation), (b.position, b.orientation),
+                                  pose, turn)
             )
         ):
             return False
-        return all(near(*self.poses[n], *other.poses[n]) for n in self.poses) and all(
-            near(*self.obstacles[n], *other.obstacles[n]) for n in self.obstacles
+        return all(
+            poses_near(self.poses[n], other.poses[n], pose, turn) for n in self.poses
+        ) and all(
+            poses_near(self.obstacles[n], other.obstacles[n], pose, turn) for n in self.obstacles
         )
+
+
+def poses_near(a: Pose, b: Pose, distance: float, turn: float) -> bool:
+    """Whether two poses lie within ``distance`` [m] and turn by less than ``turn`` [rad]
+    (unit quaternions: the turn's half-angle cosine is their dot product's magnitude).
+    Plain floats: the loop asks this for every block of every subtask every cycle."""
+    (px, py, pz), (qx, qy, qz) = a[0], b[0]
+    if math.sqrt((px - qx) ** 2 + (py - qy) ** 2 + (pz - qz) ** 2) > distance:
+        return False
+    o, o2 = a[1], b[1]
+    return abs(o[0] * o2[0] + o[1] * o2[1] + o[2] * o2[2] + o[3] * o2[3]) >= math.cos(turn / 2)
 
 
 class GripperCommand(str, Enum):

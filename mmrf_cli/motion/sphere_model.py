@@ -18,6 +18,7 @@ from __future__ import annotations
 import functools
 import json
 import math
+from collections import OrderedDict
 from collections.abc import Iterable, Sequence
 from pathlib import Path
 
@@ -41,6 +42,8 @@ SELF_PAIRS = ((0, 5), (0, 6), (0, 7), (0, 8), (0, 9), (0, 10), (1, 5), (1, 6), (
 HELD_SPLIT = 3
 #: Added to each cell's sphere [m]: its corners lie on the sphere, not just inside.
 HELD_PAD = 5e-4
+#: Packings of the model (with and without a held block) kept for reuse.
+PACKINGS_KEPT = 8
 
 
 def _transform(xyz: Sequence[float], rpy: Sequence[float]) -> np.ndarray:
@@ -76,6 +79,7 @@ class SphereModel:
         w = data["wrist"]
         table = np.array([[c == "1" for c in row] for row in w["rows"]], dtype=np.bool_)
         self.wrist = (table, np.array([*w["lo"], w["step"]], dtype=float))
+        self._packings: OrderedDict[bytes, tuple[np.ndarray, ...]] = OrderedDict()
 
     @property
     def count(self) -> int:
@@ -93,7 +97,18 @@ class SphereModel:
     def packed(self, held: np.ndarray | None = None) -> tuple[np.ndarray, ...]:
         """(local spheres (N, 4), start of each link's (13,), bounding sphere of each link
         (12, 4), radius -1 where a link has none) with ``held`` (H, 4) spheres in the grasp
-        frame, or none."""
+        frame, or none. Kept for the last few ``held`` (every scene of a query packs one)."""
+        key = b"" if held is None else np.asarray(held, dtype=float).tobytes()
+        hit = self._packings.get(key)
+        if hit is None:
+            hit = self._packings[key] = self._pack(held)
+            if len(self._packings) > PACKINGS_KEPT:
+                self._packings.popitem(last=False)
+        else:
+            self._packings.move_to_end(key)
+        return hit
+
+    def _pack(self, held: np.ndarray | None) -> tuple[np.ndarray, ...]:
         links = dict(self.link_spheres)
         if held is not None and len(held):
             links[HELD] = np.asarray(held, dtype=float)
@@ -120,7 +135,14 @@ def panda_model() -> SphereModel:
 def block_spheres(
     half: float, position: Sequence[float], orientation: Sequence[float]
 ) -> np.ndarray:
-    """(27, 4) spheres covering a cube of half size ``half`` [m] at a pose in the grasp frame."""
+    """(27, 4) spheres covering a cube of half size ``half`` [m] at a pose in the grasp frame
+    (read-only: kept for the last few grasps)."""
+    return _block_spheres(float(half), tuple(map(float, position)),
+                          tuple(map(float, orientation)))
+
+
+@functools.lru_cache(maxsize=PACKINGS_KEPT)
+def _block_spheres(half: float, position: tuple, orientation: tuple) -> np.ndarray:
     n = HELD_SPLIT
     cell = 2 * half / n
     t = pose_matrix(position, orientation)
@@ -130,7 +152,9 @@ def block_spheres(
             for k in range(n):
                 c = np.array([i, j, k]) * cell - half + cell / 2
                 out.append([*(t[:3, :3] @ c + t[:3, 3]), cell * math.sqrt(3) / 2 + HELD_PAD])
-    return np.array(out)
+    spheres = np.array(out)
+    spheres.flags.writeable = False
+    return spheres
 
 
 def pack(obstacles: Iterable[tuple[Primitive, int]]) -> np.ndarray:

@@ -9,6 +9,7 @@ joints, within the datasheet limits of :mod:`mmrf_cli.core.panda`. Quaternions a
 from __future__ import annotations
 
 import math
+from collections import OrderedDict
 from enum import Enum
 from typing import NamedTuple
 
@@ -21,6 +22,11 @@ from mmrf_cli.errors import MmrfError
 IK_TOLERANCE = 1e-4  # [m] position error a solution must reach
 IK_ANGLE_TOLERANCE = 1e-3  # [rad] orientation error a solution must reach
 IK_ROUNDS = 6  # from the seed, from home, then up to 4 from random configurations
+#: Rounds that draw no random restart (the seed's and home's).
+DETERMINISTIC_ROUNDS = 2
+#: Queries remembered: the Subtask Planner asks the same poses from the same seeds every
+#: cycle while the blocks they belong to stand still.
+MEMO_SIZE = 1024
 IK_ITERATIONS = 100
 IK_RESIDUAL = 1e-5
 REFINE_STEPS = 12
@@ -68,9 +74,10 @@ class Kinematics:
         client: pybullet client id.
         robot: body id of the Panda in that client.
         seed: seed of the generator for random IK restarts.
+        memo: IK queries remembered (0: none).
     """
 
-    def __init__(self, client: int, robot: int, seed: int = 0) -> None:
+    def __init__(self, client: int, robot: int, seed: int = 0, memo: int = MEMO_SIZE) -> None:
         from mmrf_cli.sim.client import bullet
 
         self._p = bullet()
@@ -80,6 +87,8 @@ class Kinematics:
         base = self._p.getBasePositionAndOrientation(robot, physicsClientId=client)[0]
         self._shoulder = np.array([base[0], base[1], base[2] + SHOULDER_HEIGHT])
         self._fingers = [[FINGER_OPEN], [FINGER_OPEN]]
+        self._memo: OrderedDict[tuple, IKResult] = OrderedDict()
+        self._memo_size = memo
 
     def set_q(self, q: np.ndarray) -> None:
         """Puts the arm at the (7,) configuration ``q`` [rad] (fingers open)."""
@@ -127,7 +136,9 @@ class Kinematics:
         brings the answer into the joint limits and refines it with Gauss-Newton steps that
         respect the limits, checking by forward kinematics. The first round starts from
         ``seed_q``, the second from :data:`HOME_Q`, the others from random configurations,
-        until both errors are below their tolerances or the rounds are spent.
+        until both errors are below their tolerances or the rounds are spent. A query solved
+        without a random restart is remembered (the same arguments give the same answer,
+        without moving the body).
 
         Args:
             position: (3,) target position [m].
@@ -146,7 +157,20 @@ class Kinematics:
         seed = HOME_Q if seed_q is None else np.asarray(seed_q, dtype=float).reshape(7)
         if np.linalg.norm(position - self._shoulder) > REACH:
             return IKResult(IKStatus.UNREACHABLE, seed.copy(), math.inf, math.inf, 0)
-        return self._solve(position, orientation, seed, tolerance, angle_tolerance, rounds)
+        key = (position.tobytes(), orientation.tobytes(), seed.tobytes(), tolerance,
+               angle_tolerance, rounds)
+        hit = self._memo.get(key)
+        if hit is not None:
+            self._memo.move_to_end(key)
+            return hit._replace(q=hit.q.copy())
+        result = self._solve(position, orientation, seed, tolerance, angle_tolerance, rounds)
+        # Kept only when no random restart was drawn: a later query then gets what solving
+        # again would give, and the generator is where it would be.
+        if result and result.rounds <= DETERMINISTIC_ROUNDS and self._memo_size:
+            self._memo[key] = result._replace(q=result.q.copy())
+            if len(self._memo) > self._memo_size:
+                self._memo.popitem(last=False)
+        return result
 
     def _solve(
         self,

@@ -10,7 +10,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from mmrf_cli.core.subtask import Motion, PlanState, Subtask, SubtaskParams
+from mmrf_cli.core.subtask import Motion, PlanState, Subtask, SubtaskParams, poses_near
 
 if TYPE_CHECKING:
     from mmrf_cli.scenario import Scenario
@@ -112,9 +112,6 @@ def moved_start(prior: Subtask, state: PlanState) -> tuple[Motion | None, PlanSt
 
 def _moved(start: PlanState, state: PlanState, same_pose: float) -> frozenset[str]:
     """The blocks ``state`` has beyond the tolerances of where ``start`` has them."""
-    out = set()
-    for n, pose in state.poses.items():
-        alone = start.moved(n, pose) if n in start.poses else None
-        if alone is not None and not alone.same_as(start, same_pose, np.inf, SAME_TURN):
-            out.add(n)
-    return frozenset(out)
+    return frozenset(n for n, pose in state.poses.items()
+                     if n in start.poses and not poses_near(pose, start.poses[n], same_pose,
+                                                            SAME_TURN))

@@ -66,11 +66,20 @@ class QueryChecker:
         rows = interpolate(path, resolution)
         rest = refinement_order(len(rows))[0 if first else 1 :]
         order = np.array([len(rows) - 1, *rest[rest != len(rows) - 1].tolist()])
-        if self.fast is not None:
-            free = self.fast(rows)
-            self.count += int(free[order].sum())
-            order = order[~free[order]]
-        return all(self.exact(rows[i]) for i in order.tolist())
+        if self.fast is None:
+            return all(self.exact(rows[i]) for i in order.tolist())
+        # The model up to its first refusal, then the exact check on that one: a stretch
+        # across an obstacle is refused after a few checks, not after all of them.
+        todo = rows[order]
+        at = 0
+        while at < len(todo):
+            free = self.fast(todo[at:], stop_at_first=True)
+            k = len(free) if free.all() else int(np.argmin(free))
+            self.count += k
+            if k == len(free) or not self.exact(todo[at + k]):
+                return k == len(free)
+            at += k + 1
+        return True
 
 
 def motion_validator(ob: ModuleType, si: Any, checker: QueryChecker, resolution: float) -> Any:

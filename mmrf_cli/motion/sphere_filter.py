@@ -58,9 +58,11 @@ class SceneFilter(NamedTuple):
     finger: float
     held: tuple | None
 
-    def free(self, qs: np.ndarray) -> np.ndarray:
-        """(M, 7) -> (M,) free in the sphere model."""
-        return self.packed.free(qs, finger=self.finger, held=self.held)
+    def free(self, qs: np.ndarray, stop_at_first: bool = False) -> np.ndarray:
+        """(M, 7) -> (M,) free in the sphere model (``stop_at_first``: the rows after the
+        first colliding one left False, unchecked)."""
+        return self.packed.free(qs, finger=self.finger, held=self.held,
+                                stop_at_first=stop_at_first)
 
 
 def sphere_filter(world: object, held: object, allowed: Collection[str]) -> SceneFilter | None:

@@ -4,15 +4,16 @@ driver, so ``episodes.jsonl`` is the file a local campaign writes.
 The task carries its files (:mod:`mmrf_cli.experiments.portable_job`): a node needs only the
 installed package. A worker or a node that dies takes its task along, and Ray runs the task
 again (:data:`TASK_RETRIES` times): the driver keeps each task's one result, so a record is
-written once, whoever ran it. Ctrl-C on the driver cancels the tasks still out and shuts the
-driver's connection down; the next run resumes from the file.
+written once, whoever ran it. Ctrl-C on the driver shuts its connection down, and Ray ends the
+job's tasks still out with it (they are not cancelled one by one: Ray 2.61 aborts the driver
+when a cancel crosses a task's reply, "Tried to complete task that was not pending"); the next
+run resumes from the file.
 
 Ray is an optional extra (``pip install -e '.[ray]'``), imported only when this back-end runs.
 """
 
 from __future__ import annotations
 
-import contextlib
 import logging
 import os
 from collections.abc import Callable, Sequence
@@ -107,11 +108,6 @@ def run_on_ray(
                         f"after {TASK_RETRIES} retries: {type(e).__name__}"
                     ) from None
                 keep(job, record)
-    except BaseException:
-        for ref in pending:  # Ctrl-C or a failure: nothing more is wanted from them
-            with contextlib.suppress(Exception):  # finished already, or its worker gone
-                ray.cancel(ref, force=True)
-        raise
     finally:
         ray.shutdown()
 

@@ -17,6 +17,7 @@ from mmrf_cli.scenario.motionbench import read_dataset, read_folder, read_proble
 from mmrf_cli.sim.primitive_world import PrimitiveWorld
 
 MBM = Path(__file__).parent / "data" / "mbm"
+MBM_DEV = Path(__file__).parent / "data" / "mbm-dev"
 
 
 def test_the_dataset_reads_every_scene_folder_and_problem() -> None:
@@ -68,6 +69,22 @@ def test_problems_are_solved_and_every_path_is_free_when_checked_exactly(scene: 
                     assert np.allclose(res.path[-1], problem.goal)
                     assert all(world.check(q) for q in interpolate(res.path, 0.005))
             assert solved >= 2, problem.name
+
+
+@pytest.mark.parametrize("name", ["table_under_pick_panda/0013", "table_pick_panda/0027"])
+def test_a_goal_in_a_pocket_of_the_model_is_left_and_reached(name: str) -> None:
+    """A grasp whose every step of the search meets the model's padding (not one in 400
+    random steps of 0.05-1 rad is free from the first of these): the goal's tree is rooted
+    again past the longest straight step out that the exact check passes, in every seed."""
+    scene, number = name.split("/")
+    (problem,) = [p for p in read_folder(MBM_DEV / scene) if p.number == int(number)]
+    with PrimitiveWorld(problem.obstacles) as world:
+        for seed in range(5):
+            res = MotionPlanner(world, seed=seed).plan(problem.start, problem.goal,
+                                                       budget=1.0)
+            assert res, (seed, res.detail)
+            assert np.allclose(res.path[-1], problem.goal)
+            assert all(world.check(q) for q in interpolate(res.path, 0.005))
 
 
 def test_the_exact_only_planner_gives_the_same_kind_of_answer() -> None:

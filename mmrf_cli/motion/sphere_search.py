@@ -8,7 +8,9 @@
    motion planner runs OMPL's search on the exact check instead: the model never makes a
    valid problem unsolvable.
 2. **The search**: :func:`~mmrf_cli.motion.sphere_rrt.rrt_connect` in slices until the
-   budget is spent, motions checked at ``search_resolution``.
+   budget is spent, motions checked at ``search_resolution``. A tree that does not grow
+   (an end free in the model but in a pocket of it, where every step meets its padding) is
+   rooted again at the end of the longest straight step out the exact check passes.
 3. **The path**: rope-shortened (or only checked, ``shorten=False``) at the search's
    resolution and then checked at ``resolution`` in the model,
    so every stretch is free in the model at the resolution of a result; should a stretch fail
@@ -36,6 +38,13 @@ ROPE_DELTA = 0.25
 #: Escape steps: lengths tried [rad] and directions per length.
 ESCAPE_LENGTHS = (0.05, 0.1, 0.2, 0.35, 0.5, 0.75, 1.0)
 ESCAPE_TRIES = 32
+#: Every this many slices (about 1,000 samples), a tree of at most CORNERED nodes is
+#: cornered and rooted again out of its pocket, up to CORNER_TRIES times, with
+#: CORNER_ESCAPES directions per length (the way out of a shelf is a narrow cone).
+CORNER_SLICES = 4
+CORNERED = 2
+CORNER_TRIES = 3
+CORNER_ESCAPES = 128
 #: The detail of a query whose start or goal the model could not leave: the caller's exact
 #: planner takes it.
 UNCLEARED = "the sphere model cannot clear the space around an end"
@@ -85,7 +94,7 @@ class SphereSearch:
             ends.append(e)
         detail = "Timeout"
         for attempt, search_res in enumerate(resolutions):
-            raw = self._search(ends[0], ends[1], search_res, deadline, attempt)
+            raw = self._search(ends, (a, b), search_res, res, deadline, attempt, rng)
             if raw is None:
                 break
             inner = self._shorten(raw, search_res, res, attempt) if do_shorten else (
@@ -114,11 +123,16 @@ class SphereSearch:
     def _free(self, q: np.ndarray) -> bool:
         return bool(self.scene.free(q, finger=self.finger, held=self.held)[0])
 
-    def _escape(self, q: np.ndarray, res: float, rng: np.random.Generator) -> np.ndarray | None:
+    def _escape(
+        self, q: np.ndarray, res: float, rng: np.random.Generator, longest: bool = False,
+        tries: int = ESCAPE_TRIES,
+    ) -> np.ndarray | None:
         """A configuration near ``q`` free in the model whose straight step from ``q`` is free
-        (the exact check deciding what the model does not clear), or None."""
-        for length in ESCAPE_LENGTHS:
-            d = rng.normal(size=(ESCAPE_TRIES, 7))
+        (the exact check deciding what the model does not clear), or None: the shortest such
+        step, or with ``longest`` the longest (out of a pocket, into the open); ``tries``
+        directions per length."""
+        for length in ESCAPE_LENGTHS[::-1] if longest else ESCAPE_LENGTHS:
+            d = rng.normal(size=(tries, 7))
             cand = np.clip(q + length * d / np.linalg.norm(d, axis=1, keepdims=True),
                            Q_LOWER, Q_UPPER)
             free = self.scene.free(cand, finger=self.finger, held=self.held)
@@ -127,8 +141,15 @@ class SphereSearch:
                     return c
         return None
 
-    def _search(self, a: np.ndarray, b: np.ndarray, res: float, deadline: float,
-                attempt: int) -> np.ndarray | None:
+    def _search(
+        self, ends: list, given: tuple[np.ndarray, np.ndarray], res: float, fine: float,
+        deadline: float, attempt: int, rng: np.random.Generator,
+    ) -> np.ndarray | None:
+        """RRT-Connect between ``ends`` in slices until ``deadline``. A tree that has not grown
+        after :data:`CORNER_SLICES` slices is rooted in a pocket of the model (a grasp deep in a
+        shelf: every step from it meets the model's padding); it is rooted again at the end of
+        the longest straight step out that the exact check passes, and ``ends`` says so."""
+        a, b = ends
         if np.array_equal(a, b):
             return np.vstack([a, b])
         trees = np.zeros((2, TREE_CAPACITY, 7))
@@ -143,6 +164,14 @@ class SphereSearch:
                 return path
             if counts[0] >= TREE_CAPACITY - 1 or counts[1] >= TREE_CAPACITY - 1:
                 return None
+            if counts[2] % CORNER_SLICES == 0 and counts[2] <= CORNER_SLICES * CORNER_TRIES:
+                for t in (0, 1):
+                    if counts[t] > CORNERED:
+                        continue
+                    out = self._escape(given[t], fine, rng, longest=True, tries=CORNER_ESCAPES)
+                    if out is not None:
+                        ends[t] = out
+                        trees[t, 0], counts[t] = out, 1
         return None
 
     def _tighten(self, path: np.ndarray, res: float, escaped: tuple[bool, bool]) -> np.ndarray:

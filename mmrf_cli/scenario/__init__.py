@@ -5,14 +5,12 @@
 """
 
 from mmrf_cli.core.predicates import Fact
+from mmrf_cli.scenario.events import Action, ActionKind, Interference, Trigger, TriggerKind
 from mmrf_cli.scenario.records import (
     COLORS,
     ROBOT_MODELS,
-    Action,
-    ActionKind,
     Block,
     Clock,
-    Interference,
     Limits,
     Obstacle,
     Region,
@@ -21,8 +19,6 @@ from mmrf_cli.scenario.records import (
     Sensing,
     Shape,
     Table,
-    Trigger,
-    TriggerKind,
 )
 
 __all__ = [

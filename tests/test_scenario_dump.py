@@ -95,9 +95,137 @@ def _obstacle(
     )
 
 
+def _blocks(
+    draw: st.DrawFn, names: list[str], corner: tuple[float, float], color: st.SearchStrategy
+) -> list[Block]:
+    """Blocks on the table, on a 0.15 m grid (cells 0..4 in x and y) from the table's
+    ``corner`` so that they never overlap, or on top of another block."""
+    x0, y0 = corner
+    cells = draw(st.permutations([(i, j) for i in range(5) for j in range(5)]))
+    blocks: list[Block] = []
+    tops: list[str] = []  # blocks nothing stands on yet
+    for k, name in enumerate(names):
+        common = {
+            "size": draw(st.floats(0.02, 0.06)),
+            "color": draw(color),
+            "yaw": draw(st.floats(-math.pi, math.pi)),
+            "mass": draw(st.floats(0.01, 2.0)),
+            "friction": draw(st.floats(0.1, 2.0)),
+        }
+        if tops and draw(st.booleans()):
+            below = draw(st.sampled_from(tops))
+            tops.remove(below)
+            blocks.append(Block(name, on=below, **common))
+        else:
+            i, j = cells[k]
+            jitter = st.floats(-0.02, 0.02)
+            position = (x0 + 0.12 + 0.15 * i + draw(jitter), y0 + 0.12 + 0.15 * j + draw(jitter))
+            blocks.append(Block(name, position=position, **common))
+        tops.append(name)
+    return blocks
+
+
+def _goal(draw: st.DrawFn, blocks: list[str], regions: list[str]) -> list[Fact]:
+    """A consistent goal: a tower of some blocks, the others on the table or in a region."""
+    order = draw(st.permutations(blocks))
+    height = draw(st.integers(1, len(order)))
+    goal = [Fact("on", pair) for pair in itertools.pairwise(order[:height])]
+    for name in order[height - 1 :]:
+        where = draw(st.sampled_from(["none", "table", *regions]))
+        if where == "table":
+            goal.append(Fact("on-table", (name,)))
+        elif where != "none":
+            goal.append(Fact("in", (name, where)))
+    if draw(st.booleans()) or not goal:
+        goal.append(Fact("hand-empty"))
+    return goal
+
+
+def _trigger(blocks: list[str], regions: list[str], limits: Limits) -> st.SearchStrategy:
+    """Any trigger: the start, a time within the limit, or before or after any subtask."""
+    surfaces = [*blocks, *regions, "table"]
+    subtask = st.one_of(
+        st.builds(
+            lambda t, b: SubtaskRef(t, (b,)),
+            st.sampled_from([SubtaskType.PICK, SubtaskType.MOVE_FREE]),
+            st.sampled_from(blocks),
+        ),
+        st.builds(
+            lambda t, b, s: SubtaskRef(t, (b, s)),
+            st.sampled_from([SubtaskType.PLACE, SubtaskType.MOVE_HOLD]),
+            st.sampled_from(blocks),
+            st.sampled_from(surfaces),
+        ).filter(lambda r: r.args[0] != r.args[1]),
+    )
+    return st.one_of(
+        st.just(Trigger(TriggerKind.START)),
+        st.builds(
+            lambda t: Trigger(TriggerKind.AT, time=t),
+            st.floats(0, limits.time, exclude_max=True),
+        ),
+        st.builds(
+            lambda k, r: Trigger(k, subtask=r),
+            st.sampled_from([TriggerKind.BEFORE, TriggerKind.AFTER]),
+            subtask,
+        ),
+    )
+
+
+def _actions(
+    table: Table, blocks: list[str], regions: list[str], obstacles: list[Obstacle],
+    band: tuple[st.SearchStrategy, float],
+) -> list[st.SearchStrategy]:
+    """Every kind of action on these blocks, regions and obstacles; an obstacle moves within
+    ``band`` (its x strategy and its y)."""
+    target = st.sampled_from(blocks)
+    small = st.floats(-0.2, 0.2)
+    actions = [
+        st.builds(
+            lambda b, o: Action(ActionKind.DISPLACE, b, offset=o),
+            target,
+            st.tuples(small, small, st.one_of(st.just(0.0), small)),
+        ),
+        st.builds(lambda b: Action(ActionKind.RESTORE, b), target),
+        st.builds(
+            lambda b, t: Action(ActionKind.BLOCK, b, duration=t), target, st.floats(0.01, 60)
+        ),
+        st.builds(
+            lambda b, p: Action(ActionKind.PUT, b, at=p),
+            target,
+            st.tuples(
+                st.floats(table.center[0] - 0.4, table.center[0] + 0.4),
+                st.floats(table.center[1] - 0.4, table.center[1] + 0.4),
+            ),
+        ),
+    ]
+    if len(blocks) > 1:
+        actions.append(
+            st.builds(
+                lambda p: Action(ActionKind.PUT, p[0], on=p[1]),
+                st.permutations(blocks).map(lambda p: p[:2]),
+            )
+        )
+    if regions:
+        actions.append(
+            st.builds(
+                lambda b, r: Action(ActionKind.PUT, b, region=r), target, st.sampled_from(regions)
+            )
+        )
+    xs, y = band
+    for o in obstacles:
+        lift = st.floats(o.extents[2], o.extents[2] + 0.5)
+        path = st.lists(st.tuples(xs, st.just(y), lift), min_size=1, max_size=4)
+        speed = st.floats(0.01, 2.0)
+        common = {"target": st.just(o.name), "path": path.map(tuple), "speed": speed}
+        actions.append(st.builds(Action, st.just(ActionKind.MOVE), **common))
+        actions.append(
+            st.builds(Action, st.just(ActionKind.REACH), **common, duration=st.floats(0, 60))
+        )
+    return actions
+
+
 @st.composite
 def _scenario_strategy(draw: st.DrawFn) -> Scenario:
-    finite = {"allow_nan": False, "allow_infinity": False}
     table = Table(
         size=(draw(st.floats(1.0, 2.0)), draw(st.floats(1.0, 2.0))),
         center=(draw(st.floats(-0.3, 0.3)), draw(st.floats(-0.3, 0.3))),
@@ -123,28 +251,7 @@ def _scenario_strategy(draw: st.DrawFn) -> Scenario:
         st.tuples(*[st.floats(0, 1)] * 3).map(lambda c: (*c, 1.0)),
         st.tuples(*[st.floats(0, 1)] * 4),
     )
-    # Table-standing blocks on a 0.15 m grid (cells 0..4 in x and y) so they never overlap.
-    cells = draw(st.permutations([(i, j) for i in range(5) for j in range(5)]))
-    blocks: list[Block] = []
-    tops: list[str] = []  # blocks nothing stands on yet
-    for k, name in enumerate(block_names):
-        common = {
-            "size": draw(st.floats(0.02, 0.06)),
-            "color": draw(color),
-            "yaw": draw(st.floats(-math.pi, math.pi)),
-            "mass": draw(st.floats(0.01, 2.0)),
-            "friction": draw(st.floats(0.1, 2.0)),
-        }
-        if tops and draw(st.booleans()):
-            below = draw(st.sampled_from(tops))
-            tops.remove(below)
-            blocks.append(Block(name, on=below, **common))
-        else:
-            i, j = cells[k]
-            jitter = st.floats(-0.02, 0.02)
-            position = (x0 + 0.12 + 0.15 * i + draw(jitter), y0 + 0.12 + 0.15 * j + draw(jitter))
-            blocks.append(Block(name, position=position, **common))
-        tops.append(name)
+    blocks = _blocks(draw, block_names, (x0, y0), color)
     regions = tuple(
         Region(
             name,
@@ -156,95 +263,16 @@ def _scenario_strategy(draw: st.DrawFn) -> Scenario:
     )
     # Obstacles in a band beyond the blocks' grid (y0 + 0.9), far from the robot base in the
     # table's corner, small enough never to overlap each other or leave the table.
-    obstacles: list[Obstacle] = []
-    band = st.floats(x0 + 0.1, x0 + 0.5)
-    for k, name in enumerate(obstacle_names):
-        obstacles.append(_obstacle(draw, name, (x0 + 0.1 + 0.2 * k, y0 + 0.9), color))
-    # A consistent goal: a tower of some blocks, the others on the table or in a region.
-    order = draw(st.permutations(block_names))
-    height = draw(st.integers(1, len(order)))
-    goal = [Fact("on", pair) for pair in itertools.pairwise(order[:height])]
-    for name in order[height - 1 :]:
-        where = draw(st.sampled_from(["none", "table", *region_names]))
-        if where == "table":
-            goal.append(Fact("on-table", (name,)))
-        elif where != "none":
-            goal.append(Fact("in", (name, where)))
-    if draw(st.booleans()) or not goal:
-        goal.append(Fact("hand-empty"))
-    surfaces = [*block_names, *region_names, "table"]
-    subtask = st.one_of(
-        st.builds(
-            lambda t, b: SubtaskRef(t, (b,)),
-            st.sampled_from([SubtaskType.PICK, SubtaskType.MOVE_FREE]),
-            st.sampled_from(block_names),
-        ),
-        st.builds(
-            lambda t, b, s: SubtaskRef(t, (b, s)),
-            st.sampled_from([SubtaskType.PLACE, SubtaskType.MOVE_HOLD]),
-            st.sampled_from(block_names),
-            st.sampled_from(surfaces),
-        ).filter(lambda r: r.args[0] != r.args[1]),
-    )
+    obstacles = [_obstacle(draw, name, (x0 + 0.1 + 0.2 * k, y0 + 0.9), color)
+                 for k, name in enumerate(obstacle_names)]
+    goal = _goal(draw, block_names, region_names)
     limits = Limits(*(draw(st.floats(0.1, 3600)) for _ in range(3)))
-    trigger = st.one_of(
-        st.just(Trigger(TriggerKind.START)),
-        st.builds(
-            lambda t: Trigger(TriggerKind.AT, time=t),
-            st.floats(0, limits.time, exclude_max=True),
-        ),
-        st.builds(
-            lambda k, r: Trigger(k, subtask=r),
-            st.sampled_from([TriggerKind.BEFORE, TriggerKind.AFTER]),
-            subtask,
-        ),
-    )
-    target = st.sampled_from(block_names)
-    small = st.floats(-0.2, 0.2)
-    actions = [
-        st.builds(
-            lambda b, o: Action(ActionKind.DISPLACE, b, offset=o),
-            target,
-            st.tuples(small, small, st.one_of(st.just(0.0), small)),
-        ),
-        st.builds(lambda b: Action(ActionKind.RESTORE, b), target),
-        st.builds(
-            lambda b, t: Action(ActionKind.BLOCK, b, duration=t), target, st.floats(0.01, 60)
-        ),
-        st.builds(
-            lambda b, p: Action(ActionKind.PUT, b, at=p),
-            target,
-            st.tuples(
-                st.floats(table.center[0] - 0.4, table.center[0] + 0.4),
-                st.floats(table.center[1] - 0.4, table.center[1] + 0.4),
-            ),
-        ),
-    ]
-    if len(block_names) > 1:
-        actions.append(
-            st.builds(
-                lambda p: Action(ActionKind.PUT, p[0], on=p[1]),
-                st.permutations(block_names).map(lambda p: p[:2]),
-            )
-        )
-    if region_names:
-        actions.append(
-            st.builds(
-                lambda b, r: Action(ActionKind.PUT, b, region=r),
-                target,
-                st.sampled_from(region_names),
-            )
-        )
-    for o in obstacles:
-        lift = st.floats(o.extents[2], o.extents[2] + 0.5)
-        path = st.lists(st.tuples(band, st.just(y0 + 0.9), lift), min_size=1, max_size=4)
-        speed = st.floats(0.01, 2.0)
-        common = {"target": st.just(o.name), "path": path.map(tuple), "speed": speed}
-        actions.append(st.builds(Action, st.just(ActionKind.MOVE), **common))
-        actions.append(
-            st.builds(Action, st.just(ActionKind.REACH), **common, duration=st.floats(0, 60))
-        )
-    events = draw(st.lists(st.builds(Interference, trigger, st.one_of(actions)), max_size=4))
+    actions = _actions(table, block_names, region_names, obstacles,
+                       (st.floats(x0 + 0.1, x0 + 0.5), y0 + 0.9))
+    events = draw(st.lists(
+        st.builds(Interference, _trigger(block_names, region_names, limits), st.one_of(actions)),
+        max_size=4,
+    ))
     source = draw(st.sampled_from([None, SCENARIOS / "generated.yaml"]))
     far_corner = (x0 + table.size[0] - 0.1, y0 + 0.1)  # at least 0.34 m from every obstacle
     base = far_corner if obstacles else table.center
@@ -260,7 +288,7 @@ def _scenario_strategy(draw: st.DrawFn) -> Scenario:
         obstacles=tuple(obstacles),
         goal=tuple(goal),
         interference=tuple(events),
-        layout_jitter=draw(st.floats(0, 0.05, **finite)),
+        layout_jitter=draw(st.floats(0, 0.05, allow_nan=False, allow_infinity=False)),
         limits=limits,
         sensing=Sensing(draw(st.floats(0, 0.05))),
         clock=draw(st.sampled_from(Clock)),

@@ -92,10 +92,9 @@ def run_on_ray(
         where = f"the Ray cluster at {address}" if address else "a local Ray"
         hint = ray_auth.hint_for(address, ray) if address is not None else ""
         raise MmrfError(f"cannot start or reach {where}: {e}{hint}") from None
-    pending: dict[Any, Job] = {}
     try:
         task = ray.remote(num_cpus=1, max_retries=TASK_RETRIES)(run_portable)
-        pending = {task.remote(portable(job)): job for job in jobs}
+        pending: dict[Any, Job] = {task.remote(portable(job)): job for job in jobs}
         while pending:
             done, _ = ray.wait(list(pending), num_returns=1)
             for ref in done:

@@ -57,10 +57,11 @@ def mbm_planners() -> str:
         except FileNotFoundError:
             continue
         t = r["total"]
-        compiled = r["spheres"] and PLANNERS[r["planner"]].compiled
+        spec = PLANNERS[r["planner"]]
+        compiled = r["spheres"] and spec.compiled  # without the model, OMPL's planner runs
         rows.append([
-            f"`{r['planner']}`" + ("" if compiled or not PLANNERS[r["planner"]].compiled
-                                   else " (OMPL's, on the exact check)"),
+            f"`{r['planner']}`" + (" (OMPL's, on the exact check)"
+                                   if spec.compiled and not r["spheres"] else ""),
             "sphere model first" if r["spheres"] else "exact only",
             f"{r['step']}" if compiled else "-",
             f"{t['solved']} of {t['valid']}", _ms(t["median_ms"], 2), _ms(t["p95_ms"]),

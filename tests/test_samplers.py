@@ -21,16 +21,14 @@ from mmrf_cli.core.geometry import (
 )
 from mmrf_cli.scenario import Obstacle, Shape
 from mmrf_cli.scenario.loader import load_scenario
+from mmrf_cli.skills.clearance import OBSTACLE_CLEARANCE, obstacle_footprint
 from mmrf_cli.skills.samplers import (
     NEIGHBOUR_CLEARANCE,
-    OBSTACLE_CLEARANCE,
-    PLACE_GAP,
     grasps,
-    obstacle_footprint,
     obstructions,
-    placement_pose,
     placements,
 )
+from mmrf_cli.skills.surfaces import PLACE_GAP, placement_pose
 
 STACK = load_scenario(SCENARIOS / "stack_none.yaml")
 REARRANGE = load_scenario(SCENARIOS / "rearrange_none.yaml")

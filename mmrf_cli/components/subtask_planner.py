@@ -129,7 +129,7 @@ class SubtaskPlanner(Closing):
             budget=budget,
             shorten=not raw_paths,
         )
-        self.binder = Binder(scenario, self.skills, np.random.default_rng(seed))
+        self.binder = Binder(scenario, self.skills, np.random.default_rng(seed), backtracks=0)
         self._pool: PlannerPool | None = None
         if workers:
             self._pool = PlannerPool(

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable, Iterator, Sequence
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
@@ -21,6 +21,7 @@ import numpy as np
 from mmrf_cli.core.geometry import gripper_yaw
 from mmrf_cli.core.subtask import Grasp, PlanState, Subtask, SubtaskParams
 from mmrf_cli.errors import MmrfError
+from mmrf_cli.skills.draws import Draws, chain_first, first_user, placed_before, revisit
 from mmrf_cli.skills.param_groups import ParamKey, param_groups
 from mmrf_cli.skills.registry import skill_of
 from mmrf_cli.skills.samplers import grasps, placements
@@ -34,8 +35,11 @@ if TYPE_CHECKING:
     from mmrf_cli.scenario import Scenario
 
 #: Subtask plannings of one chain at most before it is given up, beyond one per subtask (a
-#: chain of 64 subtasks gets 124).
+#: chain of 64 subtasks gets 124), and again after each step back to an earlier choice.
 MAX_BINDINGS = 60
+#: Steps back to an earlier choice of one chain at most (:mod:`mmrf_cli.skills.draws`): the
+#: planning budget bounds the search too.
+MAX_BACKTRACKS = 24
 
 #: Called with (index, subtask with its params, start state, target) once a target is known.
 TargetHook = Callable[[int, Subtask, PlanState, Target], None]
@@ -123,23 +127,6 @@ class BindFailure:
     prefix: tuple[Subtask, ...] = ()
 
 
-@dataclass(eq=False)
-class _Draws:
-    """The params drawn so far while one chain is bound.
-
-    Attributes:
-        values: each shared param's sample in use (a key of :func:`param_groups`).
-        samplers: where each param's next sample comes from.
-        in_way: the blocks found in the way of each param's samples so far.
-        reused: samples drawn that were their prior's value.
-    """
-
-    values: dict[ParamKey, object] = field(default_factory=dict)
-    samplers: dict[ParamKey, Iterator[object]] = field(default_factory=dict)
-    in_way: dict[ParamKey, set[str]] = field(default_factory=dict)
-    reused: int = 0
-
-
 class Binder:
     """Binds chains of subtasks in one planning world.
 
@@ -147,13 +134,26 @@ class Binder:
         scenario: the scene's geometry.
         skills: f_target and pi_n in the planning world.
         rng: draws the samples.
+        backtracks: steps back to an earlier choice per chain at most, once a subtask's own
+            samples are used up (0: a chain fails at its first subtask without a sample, as
+            the Subtask Planner wants it, whose failures go up to the TAMP Solver).
     """
 
-    def __init__(self, scenario: Scenario, skills: Skills, rng: np.random.Generator) -> None:
+    def __init__(
+        self,
+        scenario: Scenario,
+        skills: Skills,
+        rng: np.random.Generator,
+        backtracks: int = MAX_BACKTRACKS,
+    ) -> None:
+        if backtracks < 0:
+            raise MmrfError(f"backtracks must be >= 0, got {backtracks!r}")
         self.scenario = scenario
         self.skills = skills
         self.rng = rng
+        self.backtracks = backtracks
         self.same_pose = pose_tolerance(scenario)
+        self.regions = frozenset(r.name for r in scenario.regions)
 
     def bind(
         self,
@@ -202,13 +202,13 @@ class Binder:
     ) -> Binding | BindFailure:
         """Binds ``chain`` into ``steps``, which hold the bound prefix when it fails."""
         groups = param_groups(chain)
-        draws = _Draws()
+        draws = Draws()
         i, bindings = 0, 0
         while i < len(chain):  # steps holds subtasks 0 to i - 1, bound
             if time.perf_counter() > deadline:
                 return BindFailure(i, "out of time while binding")
             bindings += 1
-            if bindings > MAX_BINDINGS + len(chain):
+            if bindings > (MAX_BINDINGS + len(chain)) * (1 + draws.backtracks):
                 return BindFailure(i, "no params found that make it feasible")
             state = steps[-1].end if steps else start
             params = self._params(i, chain[i], state, priors[i], groups[i], draws)
@@ -234,7 +234,7 @@ class Binder:
         state: PlanState,
         prior: Subtask | None,
         keys: tuple[ParamKey | None, ParamKey | None],
-        draws: _Draws,
+        draws: Draws,
     ) -> SubtaskParams | BindFailure:
         """The params of ``st`` (subtask ``i``, its grasp and placement keys ``keys``): those
         drawn for its groups, a missing one drawn now (its prior's value first); the failure
@@ -245,7 +245,9 @@ class Binder:
                 continue
             prior_value = getattr(prior.params, kind) if prior is not None else None
             grasp = draws.values.get(gkey) if gkey is not None else None
-            draws.samplers[key] = self._sampler(kind, st, state, prior_value, grasp)
+            draws.samplers[key] = self._sampler(
+                kind, st, state, prior_value, grasp, draws.packed
+            )
             draws.values[key] = next(draws.samplers[key], None)
             if prior_value is not None and draws.values[key] is prior_value:
                 draws.reused += 1
@@ -304,7 +306,7 @@ class Binder:
         st: Subtask,
         state: PlanState,
         result: SkillResult,
-        draws: _Draws,
+        draws: Draws,
     ) -> int | BindFailure:
         """Where binding goes on after ``st`` (subtask ``i``) failed with ``result``: the
         first user of its param, resampled, or of the placement of a block put down earlier
@@ -325,24 +327,35 @@ class Binder:
         if key is None or draws.values[key] is None:
             surface = st.args[-1] if skill_of(st).holding else st.args[0]
             found = draws.in_way.get(key, set()) if key is not None else set()
-            moved = _placed_before(chain, groups, i, found, draws)
+            moved = placed_before(chain, groups, i, found, draws)
             if moved is not None and key is not None:
                 # A block this chain put down is in the way of every sample: put it
                 # elsewhere, and sample this subtask afresh after it.
                 del draws.values[key]
-                return _first_user(groups, moved)
+                return first_user(groups, moved)
+            if draws.backtracks < self.backtracks:
+                back = revisit(chain, groups, i, self.regions, draws)
+                if back is not None:
+                    return back
             blocks = tuple(sorted(found - {surface, st.args[0]}))
             reason = result.reason
             if blocks:  # what stood in the way says more than the last sample's failure
                 reason = f"{st}: {', '.join(blocks)} in the way of every sample tried"
             return BindFailure(i, reason, blocks, surface if blocks else "", result.status)
-        return _first_user(groups, key)
+        return first_user(groups, key)
 
     def _sampler(
-        self, kind: str, st: Subtask, state: PlanState, prior: object, grasp: object = None
+        self,
+        kind: str,
+        st: Subtask,
+        state: PlanState,
+        prior: object,
+        grasp: object = None,
+        packed: frozenset[str] | set[str] = frozenset(),
     ) -> Iterator[object]:
         """The sampler of a grasp or a placement of ``st``; a placement's knows the grasp that
-        carries the block there (``grasp``, else the one holding it now), for the hand."""
+        carries the block there (``grasp``, else the one holding it now), for the hand, and
+        draws from the packed cells of a region in ``packed``."""
         block = st.args[0]
         if kind == "grasp":
             if state.held is not None and state.held.block == block:
@@ -362,39 +375,8 @@ class Binder:
                 self.rng,
                 obstacles=state.obstacles,
                 grasp=grasp if isinstance(grasp, Grasp) else None,
+                packed=st.args[1] in packed,
             )
         if prior is None:
             return fresh
-        return _chain_first(prior, fresh)
-
-
-def _placed_before(
-    chain: Sequence[Subtask],
-    groups: list[tuple[ParamKey | None, ParamKey | None]],
-    i: int,
-    in_way: set[str],
-    draws: _Draws,
-) -> ParamKey | None:
-    """The placement key of a subtask before ``i`` that put down one of the blocks ``in_way``,
-    moved on to its next sample; None when there is none or its samples are used up."""
-    for j in range(i - 1, -1, -1):
-        st, pkey = chain[j], groups[j][1]
-        if pkey is None or st.args[0] not in in_way or not skill_of(st).releases:
-            continue
-        sampler = draws.samplers.get(pkey)
-        nxt = next(sampler, None) if sampler is not None else None
-        if nxt is not None:
-            draws.values[pkey] = nxt
-            return pkey
-    return None
-
-
-def _first_user(groups: list[tuple[ParamKey | None, ParamKey | None]], key: ParamKey) -> int:
-    """The first subtask that uses the param ``key``, where binding restarts once it is
-    resampled."""
-    return min(j for j, g in enumerate(groups) if key in g)
-
-
-def _chain_first(first: object, rest: Iterator[object]) -> Iterator[object]:
-    yield first
-    yield from rest
+        return chain_first(prior, fresh)

@@ -37,7 +37,7 @@ from mmrf_cli.motion.control_laws import Halt, Tracker
 from mmrf_cli.motion.trajectory import GRIPPER_TIME
 from mmrf_cli.sim.kinematics import Kinematics
 from mmrf_cli.sim.world import World
-from mmrf_cli.skills.samplers import placement_pose
+from mmrf_cli.skills.surfaces import placement_pose
 
 if TYPE_CHECKING:
     from mmrf_cli.skills.guard import ObstacleGuard

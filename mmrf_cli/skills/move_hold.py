@@ -9,9 +9,9 @@ from typing import TYPE_CHECKING
 from mmrf_cli.core.subtask import PlanState, Subtask, SubtaskType
 from mmrf_cli.skills.clear_ik import approach_above
 from mmrf_cli.skills.primitives import held_block_pose
-from mmrf_cli.skills.samplers import placement_pose
 from mmrf_cli.skills.skill import APPROACH
 from mmrf_cli.skills.skill_result import SkillResult, SkillStatus, Target
+from mmrf_cli.skills.surfaces import placement_pose
 from mmrf_cli.skills.transit import TransitSkill
 
 if TYPE_CHECKING:

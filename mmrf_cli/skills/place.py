@@ -20,9 +20,10 @@ from mmrf_cli.skills.execution import (
     off_placement,
 )
 from mmrf_cli.skills.primitives import Carry, gripper_pose
-from mmrf_cli.skills.samplers import PLACE_GAP, obstructions, placement_pose
+from mmrf_cli.skills.samplers import PLACE_GAP, obstructions
 from mmrf_cli.skills.skill import Skill, down_and_up_problem
 from mmrf_cli.skills.skill_result import SkillResult, SkillStatus, Target, obstructed
+from mmrf_cli.skills.surfaces import placement_pose
 
 if TYPE_CHECKING:
     from mmrf_cli.skills.execution import Executor

@@ -23,9 +23,9 @@ import numpy as np
 from mmrf_cli.core.geometry import top_down_orientation
 from mmrf_cli.core.subtask import Motion, PlanState, Segment, Subtask, SubtaskType
 from mmrf_cli.skills.execution import ExecutionFailure, off_placement
-from mmrf_cli.skills.samplers import placement_pose
 from mmrf_cli.skills.skill import Skill
 from mmrf_cli.skills.skill_result import SkillResult, SkillStatus, Target, obstructed
+from mmrf_cli.skills.surfaces import placement_pose
 
 if TYPE_CHECKING:
     from mmrf_cli.core.geometry import Pose

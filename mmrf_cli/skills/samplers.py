@@ -16,12 +16,8 @@ import numpy as np
 
 from mmrf_cli.core.geometry import (
     Pose,
-    compose_pose,
     footprint,
     overlap,
-    quat_conjugate,
-    quat_multiply,
-    quat_rotate,
     quaternion_yaw,
     relative_pose,
     top_down_orientation,
@@ -29,38 +25,20 @@ from mmrf_cli.core.geometry import (
     yaw_quaternion,
 )
 from mmrf_cli.core.subtask import Grasp, Placement
+from mmrf_cli.skills.clearance import hand_in_obstacles, in_obstacles
+from mmrf_cli.skills.packing import packed_cells
+from mmrf_cli.skills.surfaces import PLACE_GAP, TABLE, placement_pose
 
 if TYPE_CHECKING:
     from mmrf_cli.scenario import Scenario
 
-#: Gap left under a placed block: it is released this far above its support [m].
-PLACE_GAP = 0.002
 #: Clearance kept between a placed block and its neighbours [m].
 NEIGHBOUR_CLEARANCE = 0.01
-#: Clearance kept between a placed block and an obstacle [m]: the fingers, open 4 cm wider
-#: than a 5 cm block, reach 2 cm beyond its sides.
-OBSTACLE_CLEARANCE = 0.025
-#: Half sides [m] of the hand and wrist seen from above, across and along the finger axis
-#: (the Panda hand's collision box is 7.2 x 21.2 cm; link 7 above it stays inside 9 x 22 cm).
-HAND_HALF = (0.045, 0.11)
-#: Height [m] of the hand's underside above the grasp point (the fingers reach below it).
-HAND_BOTTOM = 0.035
-#: The wrist seen from above: a disc of this radius [m] whose centre is this far from the
-#: hand's axis towards the robot base (where joint 6 sits, 8.8 cm off the flange axis, in the
-#: elbow-up solutions IK finds), from this height [m] above the grasp point up.
-WRIST_RADIUS = 0.07
-WRIST_OFFSET = 0.088
-WRIST_BOTTOM = 0.13
-#: Clearance kept between the hand's outline and an obstacle when it sets a block down [m].
-HAND_CLEARANCE = 0.015
-#: Corners of the polygon standing in for a cylinder's circular footprint (circumscribed).
-_CIRCLE_CORNERS = 12
 #: Gap between neighbouring cells of a region's lattice [m]: the open fingers releasing a 5 cm
 #: block reach up to 4.5 cm past its sides (their collision boxes).
 PACK_GAP = 0.05
 #: Table placements stay within this distance band from the robot base [m].
 TABLE_REACH = (0.35, 0.65)
-TABLE = "table"
 
 
 #: Largest yaw perturbation of a grasp off the block's faces [rad]: a cube of side s closed on
@@ -102,26 +80,6 @@ def grasps(
             yield grasp_at(yaws[int(rng.integers(4))] + turn)
 
 
-def surface_frame(scenario: Scenario, surface: str, poses: Mapping[str, Pose]) -> Pose:
-    """Pose of a surface's frame: a block's pose, a region's centre or the table's centre."""
-    if surface in poses:
-        return poses[surface]
-    if surface == TABLE:
-        cx, cy = scenario.table.center
-    else:
-        cx, cy = scenario.region(surface).center
-    return ((cx, cy, 0.0), (0.0, 0.0, 0.0, 1.0))
-
-
-def placement_pose(scenario: Scenario, placement: Placement, poses: Mapping[str, Pose]) -> Pose:
-    """World pose of a block placed by ``placement`` with the surface where ``poses`` has it."""
-    frame = surface_frame(scenario, placement.surface, poses)
-    pos, orn = compose_pose(
-        np.asarray(frame[0]), np.asarray(frame[1]), placement.position, placement.orientation
-    )
-    return (tuple(map(float, pos)), tuple(map(float, orn)))  # type: ignore[return-value]
-
-
 def placements(
     scenario: Scenario,
     block: str,
@@ -131,6 +89,7 @@ def placements(
     tries: int = 40,
     obstacles: Mapping[str, Pose] | None = None,
     grasp: Grasp | None = None,
+    packed: bool = False,
 ) -> Iterator[Placement]:
     """Relative placements of ``block`` onto ``surface``, collision-free in the current scene.
 
@@ -155,8 +114,12 @@ def placements(
         tries: candidates drawn at most; the fitting ones among them are yielded.
         obstacles: obstacle name -> pose now (default: none is considered).
         grasp: the grasp the block is placed with (default: the hand is not considered).
+        packed: in a region, with ``grasp``: its packed cells first (:mod:`.packing`, tight
+            across the fingers, far to near), those the hand clears first; then the rest.
     """
     obstacles = obstacles or {}
+    if packed and grasp is not None and surface != TABLE and surface not in poses:
+        yield from _packed(scenario, block, surface, poses, obstacles, grasp)
     drawn = _candidates(scenario, block, surface, poses, rng, tries, obstacles)
     if grasp is None or not obstacles:
         yield from drawn
@@ -175,6 +138,24 @@ def placements(
             blocked.append(candidate)
     yield from clear
     yield from blocked
+
+
+def _packed(
+    scenario: Scenario,
+    block: str,
+    region: str,
+    poses: Mapping[str, Pose],
+    obstacles: Mapping[str, Pose],
+    grasp: Grasp,
+) -> Iterator[Placement]:
+    """The packed cells of ``region`` that fit, those the hand and wrist clear first."""
+    fitting = [
+        c for c in packed_cells(scenario, block, region, grasp)
+        if _fits(scenario, block, c, poses, obstacles)
+    ]
+    clear = [c for c in fitting if not hand_in_obstacles(scenario, c, poses, obstacles, grasp)]
+    yield from clear
+    yield from (c for c in fitting if c not in clear)
 
 
 def _candidates(
@@ -279,86 +260,6 @@ def _fits(
     if _side_by_side(scenario, block, placement, poses, NEIGHBOUR_CLEARANCE):
         return False
     return not obstacles or not in_obstacles(scenario, block, placement, poses, obstacles)
-
-
-def in_obstacles(
-    scenario: Scenario,
-    block: str,
-    placement: Placement,
-    poses: Mapping[str, Pose],
-    obstacles: Mapping[str, Pose],
-    clearance: float = OBSTACLE_CLEARANCE,
-) -> tuple[str, ...]:
-    """Obstacles at the placed block's height whose footprint comes within ``clearance`` [m]
-    of the placed block's footprint (or whose bottom lies within ``clearance`` above its top)."""
-    (x, y, z), orn = placement_pose(scenario, placement, poses)
-    size = scenario.block(block).size
-    fp = footprint(x, y, quaternion_yaw(orn), size)
-    out = []
-    for name, (opos, oorn) in obstacles.items():
-        shape = scenario.obstacle(name)
-        half_z = shape.size[2] / 2
-        if opos[2] - half_z >= z + size / 2 + clearance or opos[2] + half_z <= z - size / 2:
-            continue
-        if overlap(fp, obstacle_footprint(scenario, name, (opos, oorn)), clearance):
-            out.append(name)
-    return tuple(out)
-
-
-def hand_in_obstacles(
-    scenario: Scenario,
-    placement: Placement,
-    poses: Mapping[str, Pose],
-    obstacles: Mapping[str, Pose],
-    grasp: Grasp,
-    clearance: float = HAND_CLEARANCE,
-) -> tuple[str, ...]:
-    """Obstacles in the way of the hand and wrist setting the block down by ``placement``
-    held by ``grasp``: those standing higher than the hand's underside whose footprint comes
-    within ``clearance`` [m] of the hand's outline (:data:`HAND_HALF`), and those standing
-    higher than the wrist (:data:`WRIST_BOTTOM`) that come as near its disc."""
-    (x, y, z), orn = placement_pose(scenario, placement, poses)
-    # The grasp is the block's pose in the gripper frame: gripper = block * grasp^-1.
-    gripper = quat_multiply(np.asarray(orn), quat_conjugate(np.asarray(grasp.orientation)))
-    gx, gy, gz = np.array([x, y, z]) - quat_rotate(gripper, np.asarray(grasp.position))
-    ax, ay, _ = quat_rotate(gripper, np.array([0.0, 1.0, 0.0]))  # the finger axis
-    across, along = HAND_HALF
-    hand = footprint(gx, gy, math.atan2(ay, ax), 2 * along, 2 * across)
-    bx, by = scenario.robot.base
-    to_base = math.atan2(by - gy, bx - gx)
-    wx, wy = gx + WRIST_OFFSET * math.cos(to_base), gy + WRIST_OFFSET * math.sin(to_base)
-    wrist = _disc(wx, wy, WRIST_RADIUS)
-    out = []
-    for name, (opos, oorn) in obstacles.items():
-        top = opos[2] + scenario.obstacle(name).size[2] / 2
-        outline = obstacle_footprint(scenario, name, (opos, oorn))
-        hits_hand = top > gz + HAND_BOTTOM and overlap(hand, outline, clearance)
-        if hits_hand or (top > gz + WRIST_BOTTOM and overlap(wrist, outline, clearance)):
-            out.append(name)
-    return tuple(out)
-
-
-def _disc(x: float, y: float, radius: float) -> np.ndarray:
-    """(K, 2) corners [m] of a polygon around the circle of ``radius`` centred at (x, y)."""
-    k = np.arange(_CIRCLE_CORNERS) * (2 * math.pi / _CIRCLE_CORNERS)
-    r = radius / math.cos(math.pi / _CIRCLE_CORNERS)
-    return np.stack([x + r * np.cos(k), y + r * np.sin(k)], axis=1)
-
-
-def obstacle_footprint(scenario: Scenario, name: str, pose: Pose) -> np.ndarray:
-    """(K, 2) corners [m] of obstacle ``name``'s footprint at ``pose``: its turned rectangle,
-    or for a cylinder a polygon around its circle."""
-    from mmrf_cli.scenario import Shape
-
-    shape = scenario.obstacle(name)
-    (x, y, _), orn = pose
-    if shape.shape is Shape.SPHERE or (shape.shape is Shape.CYLINDER
-                                       and shape.orientation is None):
-        return _disc(x, y, shape.radius)
-    if shape.orientation is not None:  # turned at will: its bounding box's footprint
-        ex, ey, _ = shape.extents
-        return footprint(x, y, 0.0, 2 * ex, 2 * ey)
-    return footprint(x, y, quaternion_yaw(tuple(orn)), shape.size[0], shape.size[1])
 
 
 def obstructions(

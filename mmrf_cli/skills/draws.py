@@ -1,0 +1,135 @@
+"""The params drawn while one chain is bound, and the earlier choices a failure goes back to.
+
+When a subtask's own samples are used up, binding goes back over the choices that constrain
+it, in this order:
+
+1. conflict-directed: a block put down earlier in the chain that was found in the way of every
+   sample is put elsewhere (:func:`placed_before`);
+2. the region packed: when the failing subtask sets its block into a region, every placement
+   into that region, from the first, is drawn again from the region's packed cells
+   (:mod:`~mmrf_cli.skills.packing`), once per region and chain;
+3. another grasp of the block (a different quarter turn changes what the wrist meets);
+4. the placement of the block put into the same surface most recently before it, moved on to
+   its next sample (chronological: the failing check did not say what was hit).
+
+Going back to a choice forgets the params first drawn after it, so that they are drawn afresh
+from the state the new choice leaves. Each step back counts against the binder's limit.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator, Sequence
+from dataclasses import dataclass, field
+
+from mmrf_cli.core.subtask import Subtask
+from mmrf_cli.skills.param_groups import ParamKey
+from mmrf_cli.skills.registry import skill_of
+
+Groups = list[tuple[ParamKey | None, ParamKey | None]]
+
+
+@dataclass(eq=False)
+class Draws:
+    """The params drawn so far while one chain is bound.
+
+    Attributes:
+        values: each shared param's sample in use (a key of :func:`param_groups`).
+        samplers: where each param's next sample comes from.
+        in_way: the blocks found in the way of each param's samples so far.
+        reused: samples drawn that were their prior's value.
+        packed: regions whose placements are drawn from their packed cells.
+        backtracks: steps back to an earlier choice so far (kinds 2 to 4 of the module
+            docstring).
+    """
+
+    values: dict[ParamKey, object] = field(default_factory=dict)
+    samplers: dict[ParamKey, Iterator[object]] = field(default_factory=dict)
+    in_way: dict[ParamKey, set[str]] = field(default_factory=dict)
+    reused: int = 0
+    packed: set[str] = field(default_factory=set)
+    backtracks: int = 0
+
+    def forget_after(self, groups: Groups, j: int) -> None:
+        """Forgets every param first used after subtask ``j`` (drawn afresh when reached)."""
+        for key in [k for k in self.values if first_user(groups, k) > j]:
+            del self.values[key]
+            self.samplers.pop(key, None)
+            self.in_way.pop(key, None)
+
+
+def first_user(groups: Groups, key: ParamKey) -> int:
+    """The first subtask that uses the param ``key``, where binding restarts once it is
+    resampled."""
+    return min(j for j, g in enumerate(groups) if key in g)
+
+
+def placed_before(
+    chain: Sequence[Subtask], groups: Groups, i: int, in_way: set[str], draws: Draws
+) -> ParamKey | None:
+    """The placement key of a subtask before ``i`` that put down one of the blocks ``in_way``,
+    moved on to its next sample; None when there is none or its samples are used up."""
+    for j in range(i - 1, -1, -1):
+        st, pkey = chain[j], groups[j][1]
+        if pkey is None or st.args[0] not in in_way or not skill_of(st).releases:
+            continue
+        sampler = draws.samplers.get(pkey)
+        nxt = next(sampler, None) if sampler is not None else None
+        if nxt is not None:
+            draws.values[pkey] = nxt
+            return pkey
+    return None
+
+
+def revisit(
+    chain: Sequence[Subtask], groups: Groups, i: int, regions: frozenset[str], draws: Draws
+) -> int | None:
+    """Where binding restarts after subtask ``i`` used up its samples, one of the earlier
+    choices that constrain it changed (kinds 2 to 4 of the module docstring); None when
+    none is left."""
+    st = chain[i]
+    gkey, pkey = groups[i]
+    surface = st.args[-1] if skill_of(st).holding else None
+    if pkey is not None and surface in regions and surface not in draws.packed:
+        draws.packed.add(surface)
+        users = [
+            first_user(groups, k)
+            for j, (_, k) in enumerate(groups[: i + 1])
+            if k is not None and chain[j].args[-1] == surface and skill_of(chain[j]).holding
+        ]
+        return _restart(groups, min(users), draws, None)
+    if pkey is not None and gkey is not None and gkey in draws.samplers:
+        nxt = next(draws.samplers[gkey], None)
+        if nxt is not None:
+            draws.values[gkey] = nxt
+            return _restart(groups, first_user(groups, gkey), draws, gkey)
+    if surface is None:
+        return None
+    for j in range(i - 1, -1, -1):
+        key = groups[j][1]
+        if key is None or key == pkey or not skill_of(chain[j]).releases:
+            continue
+        if chain[j].args[-1] != surface or key not in draws.samplers:
+            continue
+        nxt = next(draws.samplers[key], None)
+        if nxt is not None:
+            draws.values[key] = nxt
+            return _restart(groups, first_user(groups, key), draws, key)
+    return None
+
+
+def _restart(groups: Groups, j: int, draws: Draws, kept: ParamKey | None) -> int:
+    """Subtask ``j``, where binding restarts, the params first used from it on forgotten
+    (``kept``, just drawn, stays); one more step back counted."""
+    draws.backtracks += 1
+    value = draws.values.get(kept) if kept is not None else None
+    sampler = draws.samplers.get(kept) if kept is not None else None
+    draws.forget_after(groups, j - 1)
+    if kept is not None:
+        draws.values[kept], draws.samplers[kept] = value, sampler  # type: ignore[assignment]
+    return j
+
+
+def chain_first(first: object, rest: Iterator[object]) -> Iterator[object]:
+    """``first``, then what ``rest`` yields."""
+    yield first
+    yield from rest

@@ -28,6 +28,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from mmrf_cli.components.move_aside import move_aside
 from mmrf_cli.core.geometry import cube_upright
 from mmrf_cli.core.panda import GRASPABLE_SIZE, Q_LOWER, Q_UPPER
 from mmrf_cli.core.predicates import Fact
@@ -49,6 +50,8 @@ if TYPE_CHECKING:
 
 #: Searches of one solve at most (each adds what the geometry found in the way).
 MAX_SEARCHES = 8
+#: Blocks moved aside of one solve at most (:mod:`mmrf_cli.components.move_aside`).
+MAX_ASIDES = 6
 
 
 class TampStatus(str, Enum):
@@ -103,12 +106,14 @@ class _SolveStats:
         search_time: time in symbolic search so far [s].
         searches: symbolic searches run so far.
         solver_facts: the facts the geometry added so far (``obstructs x s``).
+        asides: blocks moved aside so far, the skeleton repaired (later obstructions).
     """
 
     t0: float
     search_time: float = 0.0
     searches: int = 0
     solver_facts: set[Fact] = field(default_factory=set)
+    asides: int = 0
 
     def result(
         self,
@@ -231,6 +236,16 @@ class TampSolver:
                 last = (
                     f"subtask {bound.index + 1} ({st}) infeasible at motion level: {bound.reason}"
                 )
+                aside = None
+                if bound.obstructing and stats.asides < MAX_ASIDES:
+                    aside = move_aside(
+                        self.domain, self.scenario.object_types(), skeleton, bound.index,
+                        bound.obstructing, problem_init, goal,
+                    )
+                if aside is not None:  # a block the chain built past: moved aside first
+                    stats.asides += 1
+                    skeleton = aside
+                    continue
                 new = {Fact("obstructs", (x, bound.surface)) for x in bound.obstructing}
                 if not new or new <= stats.solver_facts:
                     return stats.result(TampStatus.INFEASIBLE, last)

@@ -72,12 +72,19 @@ def placed_before(
         st, pkey = chain[j], groups[j][1]
         if pkey is None or st.args[0] not in in_way or not skill_of(st).releases:
             continue
+        if st.args[-1] in chain_blocks(chain):
+            continue  # centred on the block below: another sample does not move it aside
         sampler = draws.samplers.get(pkey)
         nxt = next(sampler, None) if sampler is not None else None
         if nxt is not None:
             draws.values[pkey] = nxt
             return pkey
     return None
+
+
+def chain_blocks(chain: Sequence[Subtask]) -> frozenset[str]:
+    """The blocks a chain moves (the first argument of its subtasks)."""
+    return frozenset(st.args[0] for st in chain)
 
 
 def revisit(

@@ -21,13 +21,21 @@ import numpy as np
 from mmrf_cli.core.geometry import gripper_yaw
 from mmrf_cli.core.subtask import Grasp, PlanState, Subtask, SubtaskParams
 from mmrf_cli.errors import MmrfError
-from mmrf_cli.skills.draws import Draws, chain_first, first_user, placed_before, revisit
+from mmrf_cli.skills.draws import (
+    Draws,
+    chain_first,
+    fewest_in_way,
+    first_user,
+    placed_before,
+    revisit,
+)
 from mmrf_cli.skills.param_groups import ParamKey, param_groups
 from mmrf_cli.skills.registry import skill_of
 from mmrf_cli.skills.samplers import grasps, placements
 from mmrf_cli.skills.skill_result import SkillResult, SkillStatus, Target
 from mmrf_cli.skills.skill_set import Skills
 from mmrf_cli.skills.standing_on import on_surface, on_top
+from mmrf_cli.skills.surfaces import TABLE
 from mmrf_cli.skills.verdict_reuse import moved_start, pose_tolerance, standing
 from mmrf_cli.skills.work import Work
 
@@ -154,6 +162,7 @@ class Binder:
         self.backtracks = backtracks
         self.same_pose = pose_tolerance(scenario)
         self.regions = frozenset(r.name for r in scenario.regions)
+        self.open_surfaces = self.regions | {TABLE}
 
     def bind(
         self,
@@ -315,6 +324,7 @@ class Binder:
         key = pkey if pkey is not None else gkey
         if result.status is SkillStatus.OBSTRUCTED and key is not None:
             draws.in_way.setdefault(key, set()).update(result.obstructing)
+            draws.in_way_of.setdefault(key, []).append(frozenset(result.obstructing))
             covered = on_top(self.scenario, st, state, result.obstructing)
             if covered:
                 # Every grasp is top-down and a block surface one block wide: no other
@@ -327,7 +337,7 @@ class Binder:
         if key is None or draws.values[key] is None:
             surface = st.args[-1] if skill_of(st).holding else st.args[0]
             found = draws.in_way.get(key, set()) if key is not None else set()
-            moved = placed_before(chain, groups, i, found, draws)
+            moved = placed_before(chain, groups, i, found, draws, self.open_surfaces)
             if moved is not None and key is not None:
                 # A block this chain put down is in the way of every sample: put it
                 # elsewhere, and sample this subtask afresh after it.
@@ -341,7 +351,8 @@ class Binder:
             reason = result.reason
             if blocks:  # what stood in the way says more than the last sample's failure
                 reason = f"{st}: {', '.join(blocks)} in the way of every sample tried"
-            return BindFailure(i, reason, blocks, surface if blocks else "", result.status)
+            clear = fewest_in_way(draws.in_way_of.get(key, []), {surface, st.args[0]}, chain)
+            return BindFailure(i, reason, clear, surface if clear else "", result.status)
         return first_user(groups, key)
 
     def _sampler(

@@ -36,6 +36,7 @@ class Draws:
         values: each shared param's sample in use (a key of :func:`param_groups`).
         samplers: where each param's next sample comes from.
         in_way: the blocks found in the way of each param's samples so far.
+        in_way_of: for each param, the blocks in the way of each of its obstructed samples.
         reused: samples drawn that were their prior's value.
         packed: regions whose placements are drawn from their packed cells.
         backtracks: steps back to an earlier choice so far (kinds 2 to 4 of the module
@@ -45,6 +46,7 @@ class Draws:
     values: dict[ParamKey, object] = field(default_factory=dict)
     samplers: dict[ParamKey, Iterator[object]] = field(default_factory=dict)
     in_way: dict[ParamKey, set[str]] = field(default_factory=dict)
+    in_way_of: dict[ParamKey, list[frozenset[str]]] = field(default_factory=dict)
     reused: int = 0
     packed: set[str] = field(default_factory=set)
     backtracks: int = 0
@@ -55,6 +57,7 @@ class Draws:
             del self.values[key]
             self.samplers.pop(key, None)
             self.in_way.pop(key, None)
+            self.in_way_of.pop(key, None)
 
 
 def first_user(groups: Groups, key: ParamKey) -> int:
@@ -64,16 +67,25 @@ def first_user(groups: Groups, key: ParamKey) -> int:
 
 
 def placed_before(
-    chain: Sequence[Subtask], groups: Groups, i: int, in_way: set[str], draws: Draws
+    chain: Sequence[Subtask],
+    groups: Groups,
+    i: int,
+    in_way: set[str],
+    draws: Draws,
+    open_surfaces: frozenset[str],
 ) -> ParamKey | None:
-    """The placement key of a subtask before ``i`` that put down one of the blocks ``in_way``,
-    moved on to its next sample; None when there is none or its samples are used up."""
+    """The placement key of a subtask before ``i`` that put one of the blocks ``in_way`` down
+    on one of ``open_surfaces`` (the table, a region), moved on to its next sample; None when
+    there is none or its samples are used up. A block put onto a block is centred on it:
+    another sample does not move it aside."""
     for j in range(i - 1, -1, -1):
         st, pkey = chain[j], groups[j][1]
         if pkey is None or st.args[0] not in in_way or not skill_of(st).releases:
             continue
-        if st.args[-1] in chain_blocks(chain):
-            continue  # centred on the block below: another sample does not move it aside
+        if st.args[-1] not in open_surfaces or any(
+            later.args[0] == st.args[0] for later in chain[j + 1 : i]
+        ):
+            continue  # onto a block (centred on it), or no longer there when i needs the room
         sampler = draws.samplers.get(pkey)
         nxt = next(sampler, None) if sampler is not None else None
         if nxt is not None:
@@ -82,9 +94,20 @@ def placed_before(
     return None
 
 
-def chain_blocks(chain: Sequence[Subtask]) -> frozenset[str]:
-    """The blocks a chain moves (the first argument of its subtasks)."""
-    return frozenset(st.args[0] for st in chain)
+def fewest_in_way(
+    samples: Sequence[frozenset[str]], exclude: set[str], chain: Sequence[Subtask]
+) -> tuple[str, ...]:
+    """The blocks to move so that one of the obstructed samples is free: those of the sample
+    with the fewest blocks in the way that the chain does not move anyway, then the fewest in
+    all (a grasp is blocked on one side or the other, and clearing one side is enough; moving
+    everything found would ask the search for more than is needed, or for what cannot be
+    done: a tower's base in the way of a block that stands in the way of the base)."""
+    moved = {st.args[0] for st in chain}
+    sets = [sorted(s - exclude) for s in samples if s - exclude]
+    if not sets:
+        return ()
+    best = min(sets, key=lambda s: (sum(b not in moved for b in s), len(s), s))
+    return tuple(best)
 
 
 def revisit(

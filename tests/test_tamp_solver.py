@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 from conftest import SCENARIOS, STACK_PLAN
@@ -238,3 +240,55 @@ def test_a_measured_state_is_planned_from_as_the_robot_and_cubes_can_be():
     assert start.q[2] == Q_UPPER[2]
     orn = np.array(start.poses[numeric.blocks[0]][1])
     assert quat_rotate(orn, np.array([0.0, 0.0, 1.0]))[2] == pytest.approx(1.0)
+
+
+# -- geometry that does not give up: backtracking over earlier choices -----------------------
+
+STRESS = Path(__file__).parent / "data" / "stress"
+
+
+def solve_stress(name, seed=0, backtracks=None):
+    """The TAMP solve of ``tests/data/stress/NAME.yaml``, plan checked again (as ``solve``);
+    ``backtracks`` limits the binder's steps back to earlier choices."""
+    scenario = load_scenario(STRESS / f"{name}.yaml")
+    numeric, logic = measured(scenario, seed)
+    with PlanningWorld(scenario, seed=seed) as pw:
+        pw.set_state(numeric)
+        solver = TampSolver(scenario, pw, seed=seed)
+        if backtracks is not None:
+            solver.binder.backtracks = backtracks
+        start = start_state(numeric, logic)
+        result = solver.solve(start, logic)
+        if result:
+            again = check_plan(solver.domain, result.plan, logic, scenario.goal, world=pw,
+                               start=start, resolution=0.004)
+            assert again, again.problems
+    return result
+
+
+def test_three_blocks_go_into_the_bin_behind_the_wall_once_earlier_placements_are_revisited():
+    # The issue's reproducer: the first two placements took the bin's far side, loosely, and
+    # left the third only spots the arm cannot reach over the wall.
+    refused = solve_stress("repro_bin", backtracks=0)
+    assert refused.status is TampStatus.INFEASIBLE
+    assert "move_hold c bin" in refused.reason
+    result = solve_stress("repro_bin")
+    assert result, result.reason
+    assert [str(st) for st in result.plan if st.type is SubtaskType.PLACE] == [
+        "place a bin", "place b bin", "place c bin"]
+
+
+def test_a_block_the_tower_would_grow_past_is_moved_aside_before_it_is_built(monkeypatch):
+    # b3 stands 12 cm from the tower's base and 7.5 cm from b4: once b1 is on b0, every grasp
+    # of b3 meets the tower or b4.
+    from mmrf_cli.components import tamp_solver
+
+    monkeypatch.setattr(tamp_solver, "MAX_ASIDES", 0)
+    assert not solve_stress("crowd_boxed")
+    monkeypatch.undo()
+    result = solve_stress("crowd_boxed")
+    assert result, result.reason
+    steps = [" ".join((st.action, *st.args)) for st in result.plan]
+    aside = steps.index("place_on_table b3 table")
+    assert aside < steps.index("place b1 b0")
+    assert steps[-1] == "place b4 b3"

@@ -320,3 +320,35 @@ def test_a_custom_domain_with_an_action_of_no_known_type_is_reported_at_its_line
     assert "subtask types without an action: push" in result.output
     ready = _run("--mmrf", PDDL_DIR / "push_blocks.pddl")
     assert ready.exit_code == 0 and "actions mapped to subtask types: 7/7" in ready.output
+
+
+BEYOND = """\
+name: beyond
+blocks:
+  red:   {size: 0.05, color: red,   position: [0.45, -0.20]}
+  green: {size: 0.05, color: green, position: [0.45, 0.10]}
+  blue:  {size: 0.05, color: blue,  position: [0.93, 0.30]}
+regions:
+  ok: {center: [0.40, 0.35], size: [0.20, 0.20]}
+  far: {center: [0.78, -0.33], size: [0.10, 0.10]}
+goal: [in red far, in green far, on blue red]
+"""
+
+
+def test_validate_warns_at_their_lines_of_a_region_and_a_block_the_arm_cannot_serve(tmp_path):
+    scene = tmp_path / "beyond.yaml"
+    scene.write_text(BEYOND)
+    out = _run(scene)
+    assert out.exit_code == 0, out.output  # valid: a warning, not an error
+    far = _line_of(BEYOND, "far:")
+    assert f"beyond.yaml:{far}: warning: regions.far: region far holds at most 1 of the 2 " \
+           "blocks the goal puts in it" in out.output
+    blue = _line_of(BEYOND, "blue:")
+    assert f"beyond.yaml:{blue}: warning: blocks.blue: block blue stands 0.98 m from the " \
+           "robot base" in out.output
+    assert "ok" not in out.output.split("regions.far")[0].split("warning:")[-1]
+    # the same scene without what is out of reach: no warning
+    fine = BEYOND.replace("[0.93, 0.30]", "[0.60, 0.30]").replace("in green far, ", "")
+    scene.write_text(fine)
+    again = _run(scene)
+    assert again.exit_code == 0 and "warning" not in again.output, again.output

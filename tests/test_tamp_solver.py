@@ -178,14 +178,50 @@ goal:
 """
 
 
-def test_a_goal_that_cannot_be_reached_fails_with_the_reason_within_budget():
+def test_a_region_too_small_for_the_goal_is_proved_infeasible_at_once():
     scenario = parse_scenario(UNREACHABLE)
     numeric, logic = measured(scenario)
     result = solve(scenario, numeric, logic, budget=15.0)
-    assert result.status in (TampStatus.INFEASIBLE, TampStatus.UNREACHABLE)
-    assert result.time < 15.0 + 1.0
-    assert "small" in result.reason and "place" in result.reason
-    assert "motion level" in result.reason or "symbolic level" in result.reason
+    assert result.status is TampStatus.INFEASIBLE
+    assert result.reason.startswith("proved: region small holds at most 1 of the 2 blocks")
+    assert result.searches == 0 and result.time < 1.0
+
+
+FAR = """
+name: far
+blocks:
+  red:   {size: 0.05, color: red,   position: [0.45, -0.20]}
+  green: {size: 0.05, color: green, position: [0.45, 0.10]}
+  blue:  {size: 0.05, color: blue,  position: [0.93, 0.30]}
+regions:
+  beyond: {center: [0.90, -0.45], size: [0.12, 0.12]}
+goal: [%s]
+"""
+
+
+@pytest.mark.parametrize(
+    ("goal", "proof"),
+    [
+        ("in red beyond", "region beyond holds at most 0 of the 1 block the goal"),
+        ("on blue red", "block blue stands 0.98 m from the robot base"),
+        ("on red blue", "on red blue: blue stands 0.98 m from the robot base"),
+    ],
+)
+def test_what_lies_beyond_the_arms_reach_from_above_is_proved_infeasible(goal, proof):
+    scenario = parse_scenario(FAR % goal)
+    numeric, logic = measured(scenario)
+    result = solve(scenario, numeric, logic)
+    assert result.status is TampStatus.INFEASIBLE
+    assert proof in result.reason
+
+
+def test_a_search_that_gives_up_says_so_with_what_it_tried_and_the_closest_failure():
+    result = solve_stress("repro_bin", backtracks=0)
+    assert result.status is TampStatus.NO_PLAN  # not proved: the geometry is not all tried
+    assert result.reason.startswith("gave up after 1 symbolic search, ")
+    assert "0 steps back" in result.reason
+    assert "closest: subtask 11 of 12 (move_hold c bin) infeasible at motion level" in (
+        result.reason)
 
 
 def test_contradictory_goal_is_unreachable_at_symbolic_level():
@@ -270,7 +306,7 @@ def test_three_blocks_go_into_the_bin_behind_the_wall_once_earlier_placements_ar
     # The issue's reproducer: the first two placements took the bin's far side, loosely, and
     # left the third only spots the arm cannot reach over the wall.
     refused = solve_stress("repro_bin", backtracks=0)
-    assert refused.status is TampStatus.INFEASIBLE
+    assert refused.status is TampStatus.NO_PLAN
     assert "move_hold c bin" in refused.reason
     result = solve_stress("repro_bin")
     assert result, result.reason

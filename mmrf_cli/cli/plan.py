@@ -36,10 +36,9 @@ from mmrf_cli.motion.planners import DEFAULT_PLANNER, PLANNERS
 )
 @click.option(
     "--budget",
-    type=click.FloatRange(min=0.1),
-    default=20.0,
-    show_default=True,
-    help="Planning time limit [s].",
+    type=click.FloatRange(min=0.1, max=3600),
+    default=None,
+    help="Planning time limit [s] [default: the scenario's limits.planning, 30].",
 )
 @json_option("the plan as JSON", "the table and the summary")
 def plan(
@@ -48,7 +47,7 @@ def plan(
     search: str,
     planner: str,
     start_events: bool,
-    budget: float,
+    budget: float | None,
     json_file: str | None,
 ) -> None:
     """Plan a scenario's nominal subtask plan (TAMP Solver only, no execution).

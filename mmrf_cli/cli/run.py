@@ -5,6 +5,7 @@ from __future__ import annotations
 import sys
 from collections.abc import Callable, Mapping
 from contextlib import AbstractContextManager
+from dataclasses import replace
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -46,6 +47,12 @@ if TYPE_CHECKING:
     show_default=True,
     help="Robot Controller tracking: joint impedance (computed torque) or position control.",
 )
+@click.option(
+    "--budget",
+    type=click.FloatRange(min=0.1, max=3600),
+    default=None,
+    help="Wall-clock limit of each TAMP solve [s] [default: the scenario's limits.planning].",
+)
 @json_option("the result, every event included, as JSON", "the event lines and the summary")
 @media_options
 def run(
@@ -55,6 +62,7 @@ def run(
     clock_mode: str | None,
     workers: int,
     control: str,
+    budget: float | None,
     json_file: str | None,
     record: Path | None,
     fps: float,
@@ -77,6 +85,8 @@ def run(
     from mmrf_cli.scenario.loader import load_scenario
 
     sc, lines = load_scenario(scenario, with_lines=True)
+    if budget is not None:
+        sc = replace(sc, limits=replace(sc.limits, planning=budget))
     clock = ThinkingClock.of(sc, clock_mode)
     to_stderr = to_stdout(json_file)  # the JSON alone on stdout
     screen, observer = _screen(f"{sc.name}: {framework}", to_stderr)

@@ -41,7 +41,7 @@ def plan_scenario(
     search: str = "optimal",
     planner: str = "rrtconnect",
     start_events: bool = False,
-    budget: float = 20.0,
+    budget: float | None = None,
 ) -> ScenarioPlan:
     """Builds the scenario's world, measures its start state and plans from it.
 
@@ -52,7 +52,7 @@ def plan_scenario(
         planner: OMPL planner.
         start_events: apply the ``when: start`` interference before planning (so the plan
             sees, e.g., stack_heavy's yellow block on red).
-        budget: the solve's wall-clock limit [s].
+        budget: the solve's wall-clock limit [s] (default: the scenario's ``limits.planning``).
     """
     seed = scenario.seed if seed is None else seed
     with World(scenario, seed=seed) as world:
@@ -62,5 +62,8 @@ def plan_scenario(
     with PlanningWorld(scenario, seed=seed) as pw:
         pw.set_state(numeric)
         solver = TampSolver(scenario, pw, search=search, planner=planner, seed=seed)
-        result = solver.solve(start_state(numeric, logic), logic, budget=budget)
+        result = solver.solve(
+            start_state(numeric, logic), logic,
+            budget=scenario.limits.planning if budget is None else budget,
+        )
     return ScenarioPlan(result, logic, start.events, seed)

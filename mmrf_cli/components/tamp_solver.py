@@ -21,14 +21,14 @@ from __future__ import annotations
 
 import time
 from collections.abc import Sequence
-from dataclasses import dataclass, field, replace
-from enum import Enum
+from dataclasses import replace
 from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
 
 from mmrf_cli.components.move_aside import move_aside
+from mmrf_cli.components.tamp_result import SolveStats, TampResult, TampStatus
 from mmrf_cli.core.geometry import cube_upright
 from mmrf_cli.core.panda import GRASPABLE_SIZE, Q_LOWER, Q_UPPER
 from mmrf_cli.core.predicates import Fact
@@ -40,8 +40,9 @@ from mmrf_cli.logic.subtask_logic import SymbolicReplay, regress_preconditions, 
 from mmrf_cli.motion.motion_planner import MotionPlanner
 from mmrf_cli.sim.planning_world import PlanningWorld
 from mmrf_cli.skills.binding import Binder, BindFailure, Binding
-from mmrf_cli.skills.plan_check import PlanCheck, check_plan
+from mmrf_cli.skills.plan_check import check_plan
 from mmrf_cli.skills.skill_set import Skills
+from mmrf_cli.validation.reach import infeasibility
 
 if TYPE_CHECKING:
     from mmrf_cli.core.state import NumericState
@@ -52,92 +53,6 @@ if TYPE_CHECKING:
 MAX_SEARCHES = 8
 #: Blocks moved aside of one solve at most (:mod:`mmrf_cli.components.move_aside`).
 MAX_ASIDES = 6
-
-
-class TampStatus(str, Enum):
-    """Outcome of a TAMP solve."""
-
-    SOLVED = "solved"
-    UNREACHABLE = "unreachable"  # no symbolic plan reaches the goal
-    INFEASIBLE = "infeasible"  # plans exist symbolically but none could be bound geometrically
-    TIMEOUT = "timeout"
-    ERROR = "error"  # the symbolic planner failed (Fast Downward's reason in ``reason``)
-
-
-@dataclass(frozen=True, eq=False)
-class TampResult:
-    """What a TAMP solve returned.
-
-    Attributes:
-        status: the outcome.
-        plan: the nominal plan P_n, every subtask with params, motion and end state (SOLVED).
-        reason: for a failure, why, naming the subtask and the level.
-        time: wall time of the solve [s].
-        search_time: of it, time in symbolic search [s].
-        searches: symbolic searches run (0 when the previous skeleton was reused).
-        solver_facts: the facts the geometry added (``obstructs x s``).
-        reused_params: subtasks whose params came from the previous plan.
-        reused_motions: subtasks whose motion came from the previous plan.
-        check: the independent check of the returned plan.
-    """
-
-    status: TampStatus
-    plan: tuple[Subtask, ...] = ()
-    reason: str = ""
-    time: float = 0.0
-    search_time: float = 0.0
-    searches: int = 0
-    solver_facts: frozenset[Fact] = frozenset()
-    reused_params: int = 0
-    reused_motions: int = 0
-    check: PlanCheck | None = None
-
-    def __bool__(self) -> bool:
-        """Whether a plan was found."""
-        return self.status is TampStatus.SOLVED
-
-
-@dataclass(eq=False)
-class _SolveStats:
-    """What one solve has done so far, for its result.
-
-    Attributes:
-        t0: ``time.perf_counter()`` when it began [s].
-        search_time: time in symbolic search so far [s].
-        searches: symbolic searches run so far.
-        solver_facts: the facts the geometry added so far (``obstructs x s``).
-        asides: blocks moved aside so far, the skeleton repaired (later obstructions).
-    """
-
-    t0: float
-    search_time: float = 0.0
-    searches: int = 0
-    solver_facts: set[Fact] = field(default_factory=set)
-    asides: int = 0
-
-    def result(
-        self,
-        status: TampStatus,
-        reason: str = "",
-        *,
-        plan: tuple[Subtask, ...] = (),
-        reused_params: int = 0,
-        reused_motions: int = 0,
-        check: PlanCheck | None = None,
-    ) -> TampResult:
-        """The solve's result now: ``status`` with these counts and the time taken so far."""
-        return TampResult(
-            status,
-            plan,
-            reason,
-            time.perf_counter() - self.t0,
-            self.search_time,
-            self.searches,
-            frozenset(self.solver_facts),
-            reused_params,
-            reused_motions,
-            check,
-        )
 
 
 class TampSolver:
@@ -213,17 +128,24 @@ class TampSolver:
         previous: tuple[Subtask, ...],
         budget: float,
     ) -> TampResult:
-        stats = _SolveStats(time.perf_counter())
+        stats = SolveStats(time.perf_counter())
+        proof = infeasibility(
+            self.scenario, goal, {n: p[0] for n, p in start.poses.items() if n != _held(start)}
+        )
+        if proof is not None:
+            return stats.result(TampStatus.INFEASIBLE, f"proved: {proof}")
         skeleton = self._reusable_skeleton(logic, goal, previous)
         problem_init = _with_solver_facts(logic, self.scenario)
         last = "no plan"
         while True:
             left = budget - (time.perf_counter() - stats.t0)
             if left <= 0:
-                return stats.result(TampStatus.TIMEOUT, f"no plan within {budget:g} s: {last}")
+                return stats.result(
+                    TampStatus.TIMEOUT, f"no plan within {budget:g} s: {last} ({stats.tried()})"
+                )
             if skeleton is None:
                 if stats.searches >= MAX_SEARCHES:
-                    return stats.result(TampStatus.INFEASIBLE, last)
+                    return stats.result(TampStatus.NO_PLAN, stats.gave_up())
                 found = self._search(logic, goal, left, stats)
                 if isinstance(found, TampResult):
                     return found
@@ -232,10 +154,7 @@ class TampSolver:
             priors = [old.get((st.type, st.args)) for st in skeleton]
             bound = self.binder.bind(skeleton, start, priors, stats.t0 + budget)
             if isinstance(bound, BindFailure):
-                st = skeleton[bound.index] if bound.index < len(skeleton) else None
-                last = (
-                    f"subtask {bound.index + 1} ({st}) infeasible at motion level: {bound.reason}"
-                )
+                last = stats.failed(skeleton, bound)
                 aside = None
                 if bound.obstructing and stats.asides < MAX_ASIDES:
                     aside = move_aside(
@@ -248,14 +167,14 @@ class TampSolver:
                     continue
                 new = {Fact("obstructs", (x, bound.surface)) for x in bound.obstructing}
                 if not new or new <= stats.solver_facts:
-                    return stats.result(TampStatus.INFEASIBLE, last)
+                    return stats.result(TampStatus.NO_PLAN, stats.gave_up())
                 stats.solver_facts |= new
                 skeleton = None
                 continue
             return self._checked(bound, start, logic, goal, problem_init, stats)
 
     def _search(
-        self, logic: frozenset[Fact], goal: tuple[Fact, ...], left: float, stats: _SolveStats
+        self, logic: frozenset[Fact], goal: tuple[Fact, ...], left: float, stats: SolveStats
     ) -> tuple[tuple[Subtask, ...], frozenset[Fact]] | TampResult:
         """A skeleton from a symbolic search with the facts the geometry added so far, and
         the problem's initial state; the failed result when the search finds none.
@@ -298,7 +217,7 @@ class TampSolver:
         logic: frozenset[Fact],
         goal: tuple[Fact, ...],
         problem_init: frozenset[Fact],
-        stats: _SolveStats,
+        stats: SolveStats,
     ) -> TampResult:
         """The bound skeleton as the nominal plan, its preconditions regressed from the goal
         over ``problem_init``, once it passes its independent check."""
@@ -372,6 +291,10 @@ def read_domain(path: Path) -> tuple[str, Domain]:
     if parsed.domain is None or errors:
         raise PddlError(errors or [])
     return text, parsed.domain
+
+
+def _held(start: PlanState) -> str | None:
+    return start.held.block if start.held is not None else None
 
 
 def _ground(st: Subtask) -> symbolic.GroundAction:

@@ -102,7 +102,7 @@ class EpisodeLoop:
     def run(self) -> None:
         """Plans P_n, then turns until the goal, a failure or the time limit."""
         current, logic = self.rig.measure(self.rig.start)
-        initial = self.rig.solver.solve(current, logic, self.goal)
+        initial = self.rig.solver.solve(current, logic, self.goal, budget=self.limits.planning)
         self.result.initial_planning_time = initial.time
         if not initial:
             return self.log.fail(f"initial TAMP plan: {initial.reason}")
@@ -253,7 +253,9 @@ class EpisodeLoop:
         """The TAMP Solver's new P_n from here (the robot holds while it thinks); False if
         there is none, the run then failed."""
         rig = self.rig
-        found = rig.solver.solve(current, logic, self.goal, previous)
+        found = rig.solver.solve(
+            current, logic, self.goal, previous, budget=self.limits.planning
+        )
         cost = rig.clock.cost(found.time, symbolic=found.searches, bind=len(found.plan))
         self.pacer.pause(cost, "replan")
         self.result.tamp_replans += 1

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 import os
+from dataclasses import fields
 from pathlib import Path
 
 import yaml
@@ -178,7 +179,7 @@ def dump_scenario(scenario: Scenario, *, base: Path | None = None) -> str:
             lines.append(f"  - when: {_flow(_trigger(event.when))}")
             lines.append(f"    do: {_flow(_action(event.do))}")
     lines.append(f"layout_jitter: {_flow(s.layout_jitter)}")
-    limits = {k: getattr(s.limits, k) for k in ("time", "scheduler_patience", "planner_patience")}
+    limits = {f.name: getattr(s.limits, f.name) for f in fields(s.limits)}
     lines.append(f"limits: {_flow(limits)}")
     sensing: dict[str, object] = {"position_noise": s.sensing.position_noise}
     if s.sensing.mode.value != "truth":

@@ -65,7 +65,7 @@ ROBOT_KEYS = ("model", "base", "speed")
 #: The range of ``compute_scale`` (``mmrf compare --compute-scale`` takes the same).
 MIN_COMPUTE, MAX_COMPUTE = COMPUTE_SCALE["ge"], COMPUTE_SCALE["le"]
 TABLE_KEYS = ("size", "center")
-LIMIT_KEYS = ("time", "scheduler_patience", "planner_patience")
+LIMIT_KEYS = ("time", "scheduler_patience", "planner_patience", "planning")
 CLOCKS = tuple(c.value for c in Clock)
 
 

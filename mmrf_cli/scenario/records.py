@@ -193,11 +193,21 @@ class Obstacle:
 
 @dataclass(frozen=True)
 class Limits:
-    """Limits of a run [s of simulated time]."""
+    """Limits of a run [s of simulated time], and of one TAMP solve [s of wall time].
+
+    Attributes:
+        time: the run fails when the goal is not reached this long after execution began.
+        scheduler_patience, planner_patience: no actual plan, or no motion, this long: TAMP
+            replanning.
+        planning: wall-clock budget of one TAMP solve (``mmrf plan --budget``, ``mmrf run
+            --budget``). 30 s: the stress suite's hardest plans take 1-10 s on a 2-core
+            machine, twice that under load, and a solve that finds nothing stops there.
+    """
 
     time: float = 300.0
     scheduler_patience: float = 20.0
     planner_patience: float = 10.0
+    planning: float = 30.0
 
 
 @dataclass(frozen=True)

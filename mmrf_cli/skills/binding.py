@@ -125,6 +125,8 @@ class BindFailure:
         surface: what they are in the way of (a block, region or ``table``).
         status: the failing subtask's last skill status.
         prefix: the subtasks before it, bound (params, motions when planned, end states).
+        bindings: subtask bindings tried in all (each a set of params planned or refused).
+        backtracks: steps back to an earlier choice (:mod:`mmrf_cli.skills.draws`).
     """
 
     index: int
@@ -133,6 +135,8 @@ class BindFailure:
     surface: str = ""
     status: SkillStatus = SkillStatus.NO_TARGET
     prefix: tuple[Subtask, ...] = ()
+    bindings: int = 0
+    backtracks: int = 0
 
 
 class Binder:
@@ -194,9 +198,15 @@ class Binder:
         if len(priors) != len(chain):
             raise MmrfError(f"{len(priors)} priors for {len(chain)} subtasks")
         steps: list[BoundStep] = []
-        bound = self._bind(chain, start, priors, deadline, motions, steps, on_target)
+        draws = Draws()
+        bound = self._bind(chain, start, priors, deadline, motions, steps, on_target, draws)
         if isinstance(bound, BindFailure):
-            return replace(bound, prefix=tuple(s.subtask for s in steps[: bound.index]))
+            return replace(
+                bound,
+                prefix=tuple(s.subtask for s in steps[: bound.index]),
+                bindings=draws.bindings,
+                backtracks=draws.backtracks,
+            )
         return bound
 
     def _bind(
@@ -208,16 +218,17 @@ class Binder:
         motions: bool,
         steps: list[BoundStep],
         on_target: TargetHook | None,
+        draws: Draws,
     ) -> Binding | BindFailure:
-        """Binds ``chain`` into ``steps``, which hold the bound prefix when it fails."""
+        """Binds ``chain`` into ``steps``, which hold the bound prefix when it fails; ``draws``
+        keeps the params drawn and the counts."""
         groups = param_groups(chain)
-        draws = Draws()
-        i, bindings = 0, 0
+        i = 0
         while i < len(chain):  # steps holds subtasks 0 to i - 1, bound
             if time.perf_counter() > deadline:
                 return BindFailure(i, "out of time while binding")
-            bindings += 1
-            if bindings > (MAX_BINDINGS + len(chain)) * (1 + draws.backtracks):
+            draws.bindings += 1
+            if draws.bindings > (MAX_BINDINGS + len(chain)) * (1 + draws.backtracks):
                 return BindFailure(i, "no params found that make it feasible")
             state = steps[-1].end if steps else start
             params = self._params(i, chain[i], state, priors[i], groups[i], draws)

@@ -41,6 +41,7 @@ class Draws:
         packed: regions whose placements are drawn from their packed cells.
         backtracks: steps back to an earlier choice so far (kinds 2 to 4 of the module
             docstring).
+        bindings: subtask bindings tried so far.
     """
 
     values: dict[ParamKey, object] = field(default_factory=dict)
@@ -50,6 +51,7 @@ class Draws:
     reused: int = 0
     packed: set[str] = field(default_factory=set)
     backtracks: int = 0
+    bindings: int = 0
 
     def forget_after(self, groups: Groups, j: int) -> None:
         """Forgets every param first used after subtask ``j`` (drawn afresh when reached)."""

@@ -2,14 +2,19 @@
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
-from typing import Protocol
+from typing import TYPE_CHECKING, Protocol
 
 from mmrf_cli.core.predicates import normalize_predicate
 from mmrf_cli.errors import Finding, ScenarioError, did_you_mean
 from mmrf_cli.scenario.loader import load_scenario
+from mmrf_cli.validation.reach import overflowing_regions, reach_radius
 from mmrf_cli.validation.report import FileReport, blocking
 from mmrf_cli.validation.source import Source
+
+if TYPE_CHECKING:
+    from mmrf_cli.scenario import Scenario
 
 
 class Domains(Protocol):
@@ -83,4 +88,32 @@ def check_scenario(path: Path, validator: Domains) -> FileReport:
             continue
         line = lines.get(key, lines.get("goal", 0))
         findings.append(Finding(path, line, key, message, "error", 0, code))
+    findings += _beyond_reach(path, scenario, lines)
     return FileReport(path, "scenario", tuple(findings), against=domain)
+
+
+def _beyond_reach(path: Path, scenario: Scenario, lines: dict[str, int]) -> list[Finding]:
+    """Warnings, at the region's or the block's line, for what the arm provably cannot do
+    from above (:mod:`~mmrf_cli.validation.reach`): a region that cannot hold the blocks the
+    goal sends there, a block to be moved that stands out of reach."""
+    out = []
+    for name, proof in overflowing_regions(scenario, scenario.goal):
+        key = f"regions.{name}"
+        fix = "make it larger or nearer the robot, or send fewer blocks there"
+        out.append(Finding(path, lines.get(key, 0), key, f"{proof}: the goal cannot be reached; "
+                           f"{fix}", "warning", 0, "region-capacity"))
+    moved = {f.args[0] for f in scenario.goal if f.predicate in ("on", "in", "on-table")}
+    for block in scenario.blocks:
+        if block.name not in moved or block.position is None:
+            continue  # one standing on a block: the block below says where
+        x, y = block.position[:2]
+        bx, by = scenario.robot.base
+        r, limit = math.hypot(x - bx, y - by), reach_radius(block.size / 2)
+        if r > limit:
+            key = f"blocks.{block.name}"
+            out.append(Finding(
+                path, lines.get(key, 0), key,
+                f"block {block.name} stands {r:.2f} m from the robot base: no top-down grasp "
+                f"reaches farther than {limit:.2f} m, so the goal cannot be reached; move it "
+                "nearer", "warning", 0, "out-of-reach"))
+    return sorted(out, key=lambda f: f.line)

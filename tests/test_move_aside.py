@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from itertools import pairwise
 from pathlib import Path
 
 from mmrf_cli.components.move_aside import move_aside
@@ -24,7 +25,7 @@ GOAL = [Fact("on", ("b1", "b0")), Fact("on", ("b2", "b1")), Fact("on", ("b3", "b
 
 def tower(*blocks: str):
     steps = []
-    for below, top in zip(blocks, blocks[1:], strict=False):
+    for below, top in pairwise(blocks):
         steps += [("move_free", top), ("pick", top), ("move_hold", top, below),
                   ("place", top, below)]
     return subtasks_of(DOMAIN, [GroundAction(s[0], tuple(s[1:])) for s in steps])

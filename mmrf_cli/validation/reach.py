@@ -130,7 +130,8 @@ def overflowing_regions(scenario: Scenario, goal: Sequence[Fact]) -> list[tuple[
         if n > reach.capacity:
             out.append((region.name, (
                 f"region {region.name} holds at most {reach.capacity} of the {n} "
-                f"block{'s' if n != 1 else ''} the goal puts in it: its part within reach from above is "
+                f"block{'s' if n != 1 else ''} the goal puts in it: its part within reach "
+                f"from above is "
                 f"{reach.area * 1e4:.0f} cm^2, and a {size * 100:g} cm block covers "
                 f"{size * size * 1e4:.0f} cm^2")))
     return out

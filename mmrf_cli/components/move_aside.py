@@ -38,10 +38,17 @@ def move_aside(
     obstructing: Sequence[str],
     facts: frozenset[Fact],
     goal: Sequence[Fact],
+    neighbours: bool = False,
 ) -> tuple[Subtask, ...] | None:
     """``skeleton`` with the block of subtask ``index`` moved aside before the chain put the
     first of ``obstructing`` down; None when that is not the case or the repair does not
     reach ``goal`` from ``facts`` (see the module docstring).
+
+    A block ``facts`` say is in the way of the one moved aside (``obstructs``) is moved
+    aside before it. With ``neighbours``, for blocks in the way that stand where they
+    started: the first of them that the chain moves later is moved aside right before the
+    failing block's holding episode (its later move then starts from the table; ``obstructs`` only had it moved
+    earlier, straight to where it goes, which may be beside the block again).
 
     Args:
         domain: the parsed domain (it must have the four actions of :data:`ASIDE`).
@@ -59,14 +66,26 @@ def move_aside(
     if failing.type not in (SubtaskType.MOVE_FREE, SubtaskType.PICK):
         return None
     block = failing.args[0]
-    put = _first_build(skeleton[:index], set(obstructing))
-    if put is None:
-        return None
-    start = max((j for j in range(put) if skeleton[j].type is SubtaskType.MOVE_FREE
-                 and skeleton[j].args[0] == skeleton[put].args[0]), default=None)
-    if start is None or any(st.args[0] == block for st in skeleton[:start]):
-        return None
-    aside = [GroundAction(name, (block, TABLE) if on else (block,)) for name, on in ASIDE]
+    if neighbours:
+        moved_before = {st.args[0] for st in skeleton[:index]}
+        later = {st.args[0] for st in skeleton[index + 1 :]}
+        block = next((b for b in obstructing if b in later and b not in moved_before), "")
+        start = _episode_start(skeleton, index, failing.args[0])
+        if not block or start is None:
+            return None
+    else:
+        put = _first_build(skeleton[:index], set(obstructing))
+        if put is None:
+            return None
+        start = _episode_start(skeleton, put, skeleton[put].args[0])
+        if start is None or any(st.args[0] == block for st in skeleton[:start]):
+            return None
+    # a block known to be in the block's way (obstructs) goes aside first, if still there
+    moved = {st.args[0] for st in skeleton[:start]}
+    first = sorted(f.args[0] for f in facts if f.predicate == "obstructs"
+                   and f.args[1] == block and f.args[0] not in moved)
+    aside = [GroundAction(name, (b, TABLE) if on else (b,))
+             for b in (*first, block) for name, on in ASIDE]
     plan = [GroundAction(st.action, st.args) for st in skeleton]
     repaired = subtasks_of(domain, [*plan[:start], *aside, *plan[start:]])
     replay = SymbolicReplay(domain, objects)
@@ -77,6 +96,12 @@ def move_aside(
             return None
         state = replay.apply(state, step)
     return repaired if all(g in state for g in goal) else None
+
+
+def _episode_start(chain: Sequence[Subtask], at: int, block: str) -> int | None:
+    """The move_free that begins the holding episode of ``block`` subtask ``at`` is in."""
+    return max((j for j in range(at + 1) if chain[j].type is SubtaskType.MOVE_FREE
+                and chain[j].args[0] == block), default=None)
 
 
 def _first_build(chain: Sequence[Subtask], blocks: set[str]) -> int | None:

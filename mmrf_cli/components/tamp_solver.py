@@ -167,6 +167,17 @@ class TampSolver:
                     continue
                 new = {Fact("obstructs", (x, bound.surface)) for x in bound.obstructing}
                 if not new or new <= stats.solver_facts:
+                    # obstructs had the blocks in the way moved first, and they came back
+                    # beside it: moved aside to the table before its episode instead
+                    if bound.obstructing and stats.asides < MAX_ASIDES:
+                        aside = move_aside(
+                            self.domain, self.scenario.object_types(), skeleton, bound.index,
+                            bound.obstructing, problem_init, goal, neighbours=True,
+                        )
+                    if aside is not None:
+                        stats.asides += 1
+                        skeleton = aside
+                        continue
                     return stats.result(TampStatus.NO_PLAN, stats.gave_up())
                 stats.solver_facts |= new
                 skeleton = None

@@ -1,6 +1,6 @@
 """The scenario files a campaign runs: the paper's conditions, the obstacle scenarios, named
 suites of them (:data:`SUITES`: ``paper``, ``obstacles``, ``all``, ``push``, ``camera``,
-``scale``) and globs (:func:`campaign_scenarios`). Nothing here runs an episode, so
+``scale``, ``stress``) and globs (:func:`campaign_scenarios`). Nothing here runs an episode, so
 ``mmrf compare --help`` reads the suites without the loop's imports.
 """
 
@@ -32,6 +32,14 @@ SCALE_CONDITIONS: tuple[str, ...] = tuple(
 PUSH_CONDITIONS: tuple[str, ...] = (*(f"push_{level}" for level in LEVELS), "push_and_place_none")
 #: The paper's six conditions seen by a camera reading ArUco markers (``sensing.mode: camera``).
 CAMERA_CONDITIONS: tuple[str, ...] = tuple(f"camera/{name}" for name in PAPER_CONDITIONS)
+#: The stress scenes (``benchmarks/stress_scenes.py`` writes them, seeds 0-3 of each kind)
+#: and its two large tasks.
+STRESS_CONDITIONS: tuple[str, ...] = (
+    *(f"stress/{kind}_{seed}" for kind in ("bin", "crowd", "edge", "near", "pillar")
+      for seed in range(4)),
+    "stress/edge16",
+    "stress/tower12_near",
+)
 #: The obstacle scenarios: a wall in each domain at every level, and the crossing ones.
 OBSTACLE_CONDITIONS: tuple[str, ...] = (
     *(f"{domain}_wall_{level}" for domain in ("stack", "rearrange") for level in LEVELS),
@@ -107,6 +115,13 @@ SUITES: dict[str, Suite] = {
             "towers of 8-12 and rearranging 8-16 blocks: scale/*.yaml",
             SCALE_CONDITIONS,
             ("scale/*.yaml",),
+        ),
+        Suite(
+            "stress",
+            "seeded scenes where geometry decides (bins behind walls, pillars, crowds, towers "
+            "beside their blocks, regions at the edge of reach): stress/*.yaml",
+            STRESS_CONDITIONS,
+            ("stress/*.yaml",),
         ),
     )
 }

@@ -47,8 +47,9 @@ def move_aside(
     A block ``facts`` say is in the way of the one moved aside (``obstructs``) is moved
     aside before it. With ``neighbours``, for blocks in the way that stand where they
     started: the first of them that the chain moves later is moved aside right before the
-    failing block's holding episode (its later move then starts from the table; ``obstructs`` only had it moved
-    earlier, straight to where it goes, which may be beside the block again).
+    failing block's holding episode (its later move then starts from the table; ``obstructs``
+    only had it moved earlier, straight to where it goes, which may be beside the block
+    again).
 
     Args:
         domain: the parsed domain (it must have the four actions of :data:`ASIDE`).

@@ -6,7 +6,10 @@ come from the subtask's prior version first (kept while they work) and from the 
 a holding episode (move_free b, pick b, move_hold b s, place b s) shares one grasp, and a
 move_hold b s right before place b s shares its placement, so a resampled param restarts the
 chain at its first user. Blocks found in the way are reported only once no sample avoids them;
-when one of them was put down earlier in the chain, it is put elsewhere first.
+when one of them was put down earlier in the chain, it is put elsewhere first. When a subtask's
+samples are used up, binding goes back over the earlier choices that constrain it (a region
+packed, another grasp, an earlier placement into the same surface: :mod:`.draws`), up to
+``backtracks`` times per chain.
 """
 
 from __future__ import annotations

@@ -36,6 +36,7 @@ import results_motion
 import results_paper
 import results_readme
 import results_scale
+import results_stress
 from results_sources import ROOT, SOURCES, load, run
 
 DOC = ROOT / "docs" / "results.md"
@@ -62,6 +63,7 @@ BLOCKS: dict[str, Callable[[], str]] = {
     **results_bench.BLOCKS,
     **results_motion.BLOCKS,
     **results_scale.BLOCKS,
+    **results_stress.BLOCKS,
     "obstacles": results_more.obstacles,
     "obstacles-ratios": results_more.obstacles_ratios,
     "obstacles-totals": results_more.obstacles_totals,

@@ -13,8 +13,10 @@ scenes each (default 4), every number drawn from ``numpy.random.default_rng(seed
 - ``edge``: 4-6 blocks into a 26 x 22 cm region 0.70-0.76 m from the robot base, 3 more into
   a region near it.
 
-Plus the two large tasks: ``tower12_near`` (a tower of 12 whose blocks stand 10 cm from its
-base) and ``edge16`` (16 blocks into two 26 x 22 cm regions, one 0.75 m from the base).
+Plus the large tasks: ``tower12_near`` (a tower of 12 whose blocks stand 10 cm from its
+base), ``edge16`` (16 blocks into two regions, 6 of them into a 26 x 22 cm one 0.75 m from the
+base) and ``edge16_crowded`` (8 of them there: more than its part the arm reaches holds at
+the samplers' clearances, though the reach bound cannot prove it).
 Every scene is valid (``mmrf validate``); whether it is feasible is for the planner to say.
 """
 
@@ -193,7 +195,8 @@ def scenes(seeds: int) -> dict[str, str]:
     """File stem -> YAML of every stress scene."""
     out = {f"{kind}_{s}": make(s) for kind, make in KINDS.items() for s in range(seeds)}
     out["tower12_near"] = near_scene(0, n=12, name="tower12_near")
-    out["edge16"] = edge_scene(0, n_far=8, n_near=8, name="edge16")
+    out["edge16"] = edge_scene(0, n_far=6, n_near=10, name="edge16")
+    out["edge16_crowded"] = edge_scene(0, n_far=8, n_near=8, name="edge16_crowded")
     return out
 
 

@@ -38,6 +38,7 @@ STRESS_CONDITIONS: tuple[str, ...] = (
     *(f"stress/{kind}_{seed}" for kind in ("bin", "crowd", "edge", "near", "pillar")
       for seed in range(4)),
     "stress/edge16",
+    "stress/edge16_crowded",
     "stress/tower12_near",
 )
 #: The obstacle scenarios: a wall in each domain at every level, and the crossing ones.

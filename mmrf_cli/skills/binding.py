@@ -235,8 +235,15 @@ class Binder:
                 return BindFailure(i, "no params found that make it feasible")
             state = steps[-1].end if steps else start
             params = self._params(i, chain[i], state, priors[i], groups[i], draws)
-            if isinstance(params, BindFailure):
-                return params
+            if isinstance(params, BindFailure):  # a sampler with nothing at all (a full region)
+                back = None
+                if draws.backtracks < self.backtracks:
+                    back = revisit(chain, groups, i, self.regions, draws)
+                if back is None:
+                    return params
+                i = back
+                del steps[i:]
+                continue
             st = replace(chain[i], params=params)
             step = self._step(i, st, state, priors[i], motions, on_target)
             if isinstance(step, BoundStep):

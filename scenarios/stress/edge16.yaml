@@ -1,5 +1,5 @@
 name: edge16
-description: Put 8 blocks into a region 0.75 m from the robot base and 8 into one near it (seed 0).
+description: Put 6 blocks into a region 0.75 m from the robot base and 10 into one near it (seed 0).
 seed: 0
 robot:
   model: panda
@@ -35,8 +35,8 @@ goal:
   - in b3 far
   - in b4 far
   - in b5 far
-  - in b6 far
-  - in b7 far
+  - in b6 near
+  - in b7 near
   - in b8 near
   - in b9 near
   - in b10 near

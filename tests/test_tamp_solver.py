@@ -319,12 +319,12 @@ def test_a_block_the_tower_would_grow_past_is_moved_aside_before_it_is_built(mon
     # of b3 meets the tower or b4.
     from mmrf_cli.components import tamp_solver
 
-    monkeypatch.setattr(tamp_solver, "MAX_ASIDES", 0)
+    monkeypatch.setattr(tamp_solver, "built_in_the_way", lambda *args: None)
     assert not solve_stress("crowd_boxed")
     monkeypatch.undo()
     result = solve_stress("crowd_boxed")
     assert result, result.reason
+    assert Fact("obstructs", ("b3", "b0")) in result.solver_facts
     steps = [" ".join((st.action, *st.args)) for st in result.plan]
-    aside = steps.index("place_on_table b3 table")
-    assert aside < steps.index("place b1 b0")
+    assert steps.index("pick b3") < steps.index("place b1 b0")
     assert steps[-1] == "place b4 b3"

@@ -67,14 +67,15 @@ class SolveStats:
         search_time: time in symbolic search so far [s].
         searches: symbolic searches run so far.
         solver_facts: the facts the geometry added so far (``obstructs x s``).
-        asides: blocks moved aside so far, the skeleton repaired (later obstructions).
+        later: stacks found in the way of a block still to be picked, said to the search
+            (:mod:`~mmrf_cli.components.later_obstruction`).
     """
 
     t0: float
     search_time: float = 0.0
     searches: int = 0
     solver_facts: set[Fact] = field(default_factory=set)
-    asides: int = 0
+    later: int = 0
     bindings: int = 0
     backtracks: int = 0
     closest: tuple[float, str] = (-1.0, "no plan")
@@ -95,8 +96,9 @@ class SolveStats:
         """What the solve tried, for a failure's reason."""
         parts = [f"{self.searches} symbolic search{'es' if self.searches != 1 else ''}",
                  f"{self.bindings} subtask bindings", f"{self.backtracks} steps back"]
-        if self.asides:
-            parts.append(f"{self.asides} block{'s' if self.asides != 1 else ''} moved aside")
+        if self.later:
+            parts.append(f"{self.later} stack{'s' if self.later != 1 else ''} found in the way "
+                         "of a block still to pick")
         return ", ".join(parts)
 
     def gave_up(self) -> str:

@@ -27,7 +27,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from mmrf_cli.components.move_aside import move_aside
+from mmrf_cli.components.later_obstruction import built_in_the_way
 from mmrf_cli.components.tamp_result import SolveStats, TampResult, TampStatus
 from mmrf_cli.core.geometry import cube_upright
 from mmrf_cli.core.panda import GRASPABLE_SIZE, Q_LOWER, Q_UPPER
@@ -51,8 +51,6 @@ if TYPE_CHECKING:
 
 #: Searches of one solve at most (each adds what the geometry found in the way).
 MAX_SEARCHES = 8
-#: Blocks moved aside of one solve at most (:mod:`mmrf_cli.components.move_aside`).
-MAX_ASIDES = 6
 
 
 class TampSolver:
@@ -155,29 +153,13 @@ class TampSolver:
             bound = self.binder.bind(skeleton, start, priors, stats.t0 + budget)
             if isinstance(bound, BindFailure):
                 last = stats.failed(skeleton, bound)
-                aside = None
-                if bound.obstructing and stats.asides < MAX_ASIDES:
-                    aside = move_aside(
-                        self.domain, self.scenario.object_types(), skeleton, bound.index,
-                        bound.obstructing, problem_init, goal,
-                    )
-                if aside is not None:  # a block the chain built past: moved aside first
-                    stats.asides += 1
-                    skeleton = aside
-                    continue
-                new = {Fact("obstructs", (x, bound.surface)) for x in bound.obstructing}
+                later = built_in_the_way(skeleton, bound.index, bound.obstructing)
+                if later is not None:  # a stack the chain builds is in the way: move it first
+                    new = {later}
+                    stats.later += later not in stats.solver_facts
+                else:
+                    new = {Fact("obstructs", (x, bound.surface)) for x in bound.obstructing}
                 if not new or new <= stats.solver_facts:
-                    # obstructs had the blocks in the way moved first, and they came back
-                    # beside it: moved aside to the table before its episode instead
-                    if bound.obstructing and stats.asides < MAX_ASIDES:
-                        aside = move_aside(
-                            self.domain, self.scenario.object_types(), skeleton, bound.index,
-                            bound.obstructing, problem_init, goal, neighbours=True,
-                        )
-                    if aside is not None:
-                        stats.asides += 1
-                        skeleton = aside
-                        continue
                     return stats.result(TampStatus.NO_PLAN, stats.gave_up())
                 stats.solver_facts |= new
                 skeleton = None

@@ -359,6 +359,9 @@ class Binder:
             surface = st.args[-1] if skill_of(st).holding else st.args[0]
             found = draws.in_way.get(key, set()) if key is not None else set()
             moved = placed_before(chain, groups, i, found, draws, self.open_surfaces)
+            if moved is None and found and not skill_of(st).holding:
+                # every grasp of a block this chain put down is blocked: put it elsewhere
+                moved = placed_before(chain, groups, i, {st.args[0]}, draws, self.open_surfaces)
             if moved is not None and key is not None:
                 # A block this chain put down is in the way of every sample: put it
                 # elsewhere, and sample this subtask afresh after it.

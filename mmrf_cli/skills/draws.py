@@ -85,7 +85,7 @@ def placed_before(
         if pkey is None or st.args[0] not in in_way or not skill_of(st).releases:
             continue
         if st.args[-1] not in open_surfaces or any(
-            later.args[0] == st.args[0] for later in chain[j + 1 : i]
+            later.args[0] == st.args[0] and skill_of(later).grasps for later in chain[j + 1 : i]
         ):
             continue  # onto a block (centred on it), or no longer there when i needs the room
         sampler = draws.samplers.get(pkey)

@@ -159,6 +159,9 @@ class TampSolver:
                     stats.later += later not in stats.solver_facts
                 else:
                     new = {Fact("obstructs", (x, bound.surface)) for x in bound.obstructing}
+                # one in the way of the other and the other in the way of the one: no order
+                # frees either, and another grasp may well free one
+                new = {f for f in new if Fact("obstructs", f.args[::-1]) not in stats.solver_facts}
                 if not new or new <= stats.solver_facts:
                     return stats.result(TampStatus.NO_PLAN, stats.gave_up())
                 stats.solver_facts |= new
@@ -199,7 +202,14 @@ class TampSolver:
             }.get(found.status, TampStatus.ERROR)
             why = found.reason
             if stats.solver_facts:
-                why += " (given " + ", ".join(sorted(map(str, stats.solver_facts))) + ")"
+                given = ", ".join(sorted(map(str, stats.solver_facts)))
+                if status is TampStatus.UNREACHABLE:
+                    # proved only given what the samplers found in the way: not a proof
+                    return stats.result(
+                        TampStatus.NO_PLAN,
+                        f"{stats.gave_up()}; then no symbolic plan given {given}",
+                    )
+                why += f" (given {given})"
             return stats.result(status, f"symbolic level: {why}")
         return subtasks_of(self.domain, found.plan), problem.init
 

@@ -28,6 +28,7 @@ from mmrf_cli.core.subtask import Grasp, Placement
 from mmrf_cli.skills.clearance import hand_in_obstacles, in_obstacles
 from mmrf_cli.skills.packing import packed_cells
 from mmrf_cli.skills.surfaces import PLACE_GAP, TABLE, placement_pose
+from mmrf_cli.validation.reach import reach_radius
 
 if TYPE_CHECKING:
     from mmrf_cli.scenario import Scenario
@@ -256,7 +257,12 @@ def _fits(
     poses: Mapping[str, Pose],
     obstacles: Mapping[str, Pose],
 ) -> bool:
-    """Whether the placed block keeps clear of every other block and obstacle near its height."""
+    """Whether the placed block keeps clear of every other block and obstacle near its height,
+    and stands where the arm can reach it from above at all (:func:`reach_radius`)."""
+    (x, y, z), _ = placement_pose(scenario, placement, poses)
+    bx, by = scenario.robot.base
+    if math.hypot(x - bx, y - by) > reach_radius(z):
+        return False
     if _side_by_side(scenario, block, placement, poses, NEIGHBOUR_CLEARANCE):
         return False
     return not obstacles or not in_obstacles(scenario, block, placement, poses, obstacles)

@@ -27,6 +27,8 @@ QDOT_MAX = np.array([2.175] * 4 + [2.61] * 3)
 #: (7,) joint acceleration limits [rad/s^2].
 QDDOT_MAX = np.array([15.0, 7.5, 10.0, 12.5, 15.0, 20.0, 20.0])
 #: (7,) home configuration: the hand above the table, pointing down [rad].
+#: Height of the shoulder (joints 1 and 2) above the robot base [m] (the URDF's joint 1 origin).
+SHOULDER_HEIGHT = 0.333
 HOME_Q = np.array([0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785])
 FINGER_OPEN = 0.04  # [m] per finger
 #: The largest block the open fingers close on with room to spare [m].

@@ -16,7 +16,15 @@ from typing import NamedTuple
 import numpy as np
 
 from mmrf_cli.core.geometry import quat_angle, quat_conjugate, quat_multiply
-from mmrf_cli.core.panda import FINGER_OPEN, GRASP_LINK, HOME_Q, MOVABLE_JOINTS, Q_LOWER, Q_UPPER
+from mmrf_cli.core.panda import (
+    FINGER_OPEN,
+    GRASP_LINK,
+    HOME_Q,
+    MOVABLE_JOINTS,
+    Q_LOWER,
+    Q_UPPER,
+    SHOULDER_HEIGHT,
+)
 from mmrf_cli.errors import MmrfError
 
 IK_TOLERANCE = 1e-4  # [m] position error a solution must reach
@@ -33,7 +41,6 @@ REFINE_STEPS = 12
 REFINE_DAMPING = 1e-6  # Levenberg damping of the refinement [m^2]
 #: Farther than this from the shoulder no pose is reachable [m] (arm 0.855 + hand 0.17, rounded up).
 REACH = 1.1
-SHOULDER_HEIGHT = 0.333  # [m] above the base
 
 
 class IKStatus(str, Enum):

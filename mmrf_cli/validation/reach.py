@@ -24,12 +24,12 @@ from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
 
+from mmrf_cli.core.panda import SHOULDER_HEIGHT
+
 if TYPE_CHECKING:
     from mmrf_cli.core.predicates import Fact
     from mmrf_cli.scenario import Region, Scenario
 
-#: Height of the shoulder (joints 1 and 2) above the robot base [m].
-SHOULDER_HEIGHT = 0.333
 #: Longest distance from the shoulder to joint 6's origin [m]: |(0.316, 0.0825)| + |(0.384,
 #: 0.0825)|.
 ARM_REACH = math.hypot(0.316, 0.0825) + math.hypot(0.384, 0.0825)

@@ -15,12 +15,13 @@ from mmrf_cli.core.geometry import (
     footprint,
     overlap,
     quat_conjugate,
+    quat_rotate,
     quaternion_yaw,
     top_down_orientation,
     yaw_quaternion,
 )
 from mmrf_cli.scenario import Obstacle, Shape
-from mmrf_cli.scenario.loader import load_scenario
+from mmrf_cli.scenario.loader import load_scenario, parse_scenario
 from mmrf_cli.skills.clearance import OBSTACLE_CLEARANCE, obstacle_footprint
 from mmrf_cli.skills.samplers import (
     NEIGHBOUR_CLEARANCE,
@@ -197,3 +198,38 @@ def test_placements_beside_a_wall_put_first_those_the_hand_and_wrist_clear():
     blind = np.mean([free_rate(first(seed)) for seed in range(5)])
     assert aware >= 0.7
     assert aware >= blind + 0.2
+
+
+def test_grasps_whose_fingers_would_land_on_a_neighbour_come_after_the_others():
+    scenario = parse_scenario("""
+name: tight
+blocks:
+  a: {position: [0.45, 0.0]}
+  b: {position: [0.53, 0.0]}
+goal: [on a b]
+""")
+    poses = {"a": ((0.45, 0.0, 0.025), (0.0, 0.0, 0.0, 1.0)),
+             "b": ((0.53, 0.0, 0.025), (0.0, 0.0, 0.0, 1.0))}
+    from mmrf_cli.skills.clearance import fingers_blocked
+
+    def blocked(axis):
+        return fingers_blocked(scenario, "a", poses, {}, axis)
+
+    # b stands 8 cm away along x: 3 cm between the blocks, where the open fingers reach 4.5 cm
+    assert blocked(0.0) and not blocked(math.pi / 2)
+    first = list(grasps("a", poses["a"], 0.0, np.random.default_rng(0), tries=4,
+                        blocked=blocked))
+    plain = list(grasps("a", poses["a"], 0.0, np.random.default_rng(0), tries=4))
+    assert sorted(first) == sorted(plain) and first != plain
+    axes = [_axis_of(g) for g in first]
+    assert all(abs(math.sin(a)) > 0.99 for a in axes[:2])  # along y, clear of b, first
+    assert all(abs(math.cos(a)) > 0.99 for a in axes[2:])
+
+
+def _axis_of(grasp):
+    """The finger axis [rad, from above] of a grasp of a block standing unturned."""
+    from mmrf_cli.core.geometry import quat_conjugate, quat_multiply
+
+    gripper = quat_multiply(np.array([0, 0, 0, 1.0]), quat_conjugate(np.asarray(grasp.orientation)))
+    ax, ay, _ = quat_rotate(gripper, np.array([0.0, 1.0, 0.0]))
+    return math.atan2(ay, ax)

@@ -24,6 +24,7 @@ import numpy as np
 from mmrf_cli.core.geometry import gripper_yaw
 from mmrf_cli.core.subtask import Grasp, PlanState, Subtask, SubtaskParams
 from mmrf_cli.errors import MmrfError
+from mmrf_cli.skills.clearance import fingers_blocked
 from mmrf_cli.skills.draws import (
     Draws,
     chain_first,
@@ -398,7 +399,11 @@ class Binder:
             else:
                 q = np.asarray(state.q, dtype=float)
                 yaw = gripper_yaw(self.skills.world.kinematics.fk(q)[1])
-                fresh = grasps(block, state.poses[block], yaw, self.rng)
+                fresh = grasps(
+                    block, state.poses[block], yaw, self.rng,
+                    blocked=lambda axis: fingers_blocked(
+                        self.scenario, block, state.poses, state.obstacles, axis),
+                )
         else:
             if grasp is None and state.held is not None and state.held.block == block:
                 grasp = state.held

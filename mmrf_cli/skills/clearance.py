@@ -122,3 +122,42 @@ def obstacle_footprint(scenario: Scenario, name: str, pose: Pose) -> np.ndarray:
         ex, ey, _ = shape.extents
         return footprint(x, y, 0.0, 2 * ex, 2 * ey)
     return footprint(x, y, quaternion_yaw(tuple(orn)), shape.size[0], shape.size[1])
+
+
+#: Where the open fingers reach past a grasped block's sides along the finger axis [m], and
+#: how wide they are across it (the Panda's finger pads, with a margin).
+FINGER_REACH, FINGER_WIDTH = 0.045, 0.03
+
+
+def fingers_blocked(
+    scenario: Scenario,
+    block: str,
+    poses: Mapping[str, Pose],
+    obstacles: Mapping[str, Pose],
+    finger_axis: float,
+) -> bool:
+    """Whether the open fingers, closing on ``block`` where it stands along ``finger_axis``
+    [rad, seen from above], would land on another block or an obstacle beside it (one whose
+    height range meets the block's)."""
+    (x, y, z), _ = poses[block]
+    size = scenario.block(block).size
+    ux, uy = math.cos(finger_axis), math.sin(finger_axis)
+    d = size / 2 + FINGER_REACH / 2
+    zones = [footprint(x + k * d * ux, y + k * d * uy, finger_axis, FINGER_REACH, FINGER_WIDTH)
+             for k in (-1, 1)]
+    lo, hi = z - size / 2, z + size / 2
+    for name, (opos, oorn) in poses.items():
+        osize = scenario.block(name).size
+        if name == block or opos[2] - osize / 2 >= hi or opos[2] + osize / 2 <= lo:
+            continue
+        other = footprint(opos[0], opos[1], quaternion_yaw(tuple(oorn)), osize)
+        if any(overlap(zone, other) for zone in zones):
+            return True
+    for name, (opos, oorn) in obstacles.items():
+        half = scenario.obstacle(name).size[2] / 2
+        if opos[2] - half >= hi or opos[2] + half <= lo:
+            continue
+        outline = obstacle_footprint(scenario, name, (opos, oorn))
+        if any(overlap(zone, outline) for zone in zones):
+            return True
+    return False

@@ -9,7 +9,7 @@ its surface's frame, so both stay right when the objects move. IK and motions ar
 from __future__ import annotations
 
 import math
-from collections.abc import Iterator, Mapping
+from collections.abc import Callable, Iterator, Mapping
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -18,6 +18,7 @@ from mmrf_cli.core.geometry import (
     Pose,
     footprint,
     overlap,
+    quat_rotate,
     quaternion_yaw,
     relative_pose,
     top_down_orientation,
@@ -50,12 +51,18 @@ GRASP_TURN = 0.08
 
 
 def grasps(
-    block: str, pose: Pose, current_yaw: float, rng: np.random.Generator, tries: int = 8
+    block: str,
+    pose: Pose,
+    current_yaw: float,
+    rng: np.random.Generator,
+    tries: int = 8,
+    blocked: Callable[[float], bool] | None = None,
 ) -> Iterator[Grasp]:
     """Top-down grasps of a cube at its centre, fingers on two opposite faces.
 
     The four face-aligned yaws come first, the one nearest the gripper's current yaw first
-    (least wrist rotation); after them, the same yaws slightly perturbed.
+    (least wrist rotation), those whose fingers would land on something beside the block
+    (``blocked``) after the others; after them, the same yaws slightly perturbed.
 
     Args:
         block: its name.
@@ -63,11 +70,15 @@ def grasps(
         current_yaw: the gripper's current yaw about z [rad].
         rng: draws the perturbations.
         tries: grasps yielded at most.
+        blocked: the finger axis [rad, seen from above] -> whether the open fingers would land
+            on a neighbour there (default: never).
     """
     pos, orn = np.asarray(pose[0], dtype=float), np.asarray(pose[1], dtype=float)
     block_yaw = quaternion_yaw(tuple(orn))
     yaws = [wrap_angle(block_yaw + k * math.pi / 2) for k in range(4)]
     yaws.sort(key=lambda y: abs(wrap_angle(y - current_yaw)))
+    if blocked is not None:
+        yaws.sort(key=lambda y: blocked(_finger_axis(y)))  # stable: nearest first otherwise
 
     def grasp_at(yaw: float) -> Grasp:
         rel_pos, rel_orn = relative_pose(pos, top_down_orientation(yaw), pos, orn)
@@ -79,6 +90,12 @@ def grasps(
         else:
             turn = float(np.clip(rng.normal(0.0, 0.15), -GRASP_TURN, GRASP_TURN))
             yield grasp_at(yaws[int(rng.integers(4))] + turn)
+
+
+def _finger_axis(yaw: float) -> float:
+    """Direction [rad] of the finger axis, seen from above, of a top-down grasp at ``yaw``."""
+    ax, ay, _ = quat_rotate(top_down_orientation(yaw), np.array([0.0, 1.0, 0.0]))
+    return math.atan2(ay, ax)
 
 
 def placements(

@@ -89,3 +89,16 @@ def test_the_fewest_blocks_that_free_one_sample_are_fed_back_those_moved_anyway_
     assert fewest_in_way(samples, {"b4"}, chain) == ("b3",)
     assert fewest_in_way([frozenset({"b4"})], {"b4"}, chain) == ()
     assert fewest_in_way([frozenset({"b1", "b2"}), frozenset({"b7"})], set(), chain) == ("b7",)
+
+
+def test_only_what_the_chain_put_down_itself_is_left_to_its_earlier_choices():
+    from mmrf_cli.skills.draws import put_down_here
+
+    chain = chain_of(*into_bin("a", "b"), "move_free a", "pick a")
+    # at b's move_hold (6): a stands in the bin, put there by this chain
+    assert put_down_here(chain, 6, ("a",))
+    assert put_down_here(chain, 6, ())
+    # a block that was there from the start is the search's to move
+    assert not put_down_here(chain, 6, ("a", "crate"))
+    # once a is picked again it is no longer where the chain put it
+    assert not put_down_here(chain, 10, ("a",))

@@ -31,6 +31,7 @@ from mmrf_cli.skills.draws import (
     fewest_in_way,
     first_user,
     placed_before,
+    put_down_here,
     revisit,
 )
 from mmrf_cli.skills.param_groups import ParamKey, param_groups
@@ -238,7 +239,8 @@ class Binder:
             params = self._params(i, chain[i], state, priors[i], groups[i], draws)
             if isinstance(params, BindFailure):  # a sampler with nothing at all (a full region)
                 back = None
-                if draws.backtracks < self.backtracks:
+                ours = put_down_here(chain, i, params.obstructing)
+                if ours and draws.backtracks < self.backtracks:
                     back = revisit(chain, groups, i, self.regions, draws)
                 if back is None:
                     return params
@@ -368,11 +370,12 @@ class Binder:
                 # elsewhere, and sample this subtask afresh after it.
                 del draws.values[key]
                 return first_user(groups, moved)
-            if draws.backtracks < self.backtracks:
+            blocks = tuple(sorted(found - {surface, st.args[0]}))
+            if put_down_here(chain, i, blocks) and draws.backtracks < self.backtracks:
+                # nothing in the way but what this chain put down: its earlier choices were
                 back = revisit(chain, groups, i, self.regions, draws)
                 if back is not None:
                     return back
-            blocks = tuple(sorted(found - {surface, st.args[0]}))
             reason = result.reason
             if blocks:  # what stood in the way says more than the last sample's failure
                 reason = f"{st}: {', '.join(blocks)} in the way of every sample tried"

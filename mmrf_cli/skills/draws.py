@@ -112,6 +112,19 @@ def fewest_in_way(
     return tuple(best)
 
 
+def put_down_here(chain: Sequence[Subtask], i: int, blocks: Sequence[str]) -> bool:
+    """Whether every one of ``blocks`` (none at all included) was put down by a subtask
+    before ``i`` and not picked again since: what only the chain's own earlier choices put in
+    the way is for them to change, not for the search (which would carry those blocks off
+    their goals)."""
+    for block in blocks:
+        last = max((j for j in range(i) if chain[j].args[0] == block
+                    and (skill_of(chain[j]).releases or skill_of(chain[j]).grasps)), default=None)
+        if last is None or not skill_of(chain[last]).releases:
+            return False
+    return True
+
+
 def revisit(
     chain: Sequence[Subtask], groups: Groups, i: int, regions: frozenset[str], draws: Draws
 ) -> int | None:

@@ -102,3 +102,12 @@ def test_only_what_the_chain_put_down_itself_is_left_to_its_earlier_choices():
     assert not put_down_here(chain, 6, ("a", "crate"))
     # once a is picked again it is no longer where the chain put it
     assert not put_down_here(chain, 10, ("a",))
+
+
+def test_the_blocks_built_on_later_are_known_at_every_subtask():
+    from mmrf_cli.skills.draws import supports_after
+
+    chain = chain_of("move_free c", "pick c", "move_hold c table", "place_on_table c table",
+                     "move_free a", "pick a", "move_hold a b", "place a b")
+    later = supports_after(chain)
+    assert later[3] == {"b"} and later[6] == {"b"} and later[7] == frozenset()

@@ -233,3 +233,28 @@ def _axis_of(grasp):
     gripper = quat_multiply(np.array([0, 0, 0, 1.0]), quat_conjugate(np.asarray(grasp.orientation)))
     ax, ay, _ = quat_rotate(gripper, np.array([0.0, 1.0, 0.0]))
     return math.atan2(ay, ax)
+
+
+def test_a_block_set_down_on_the_table_keeps_away_from_stacks_still_to_be_built():
+    scenario = parse_scenario("""
+name: aside
+blocks:
+  a: {position: [0.45, 0.0]}
+  b: {position: [0.40, 0.20]}
+goal: [on a b]
+""")
+    poses = {"a": ((0.45, 0.0, 0.025), (0.0, 0.0, 0.0, 1.0)),
+             "b": ((0.40, 0.20, 0.025), (0.0, 0.0, 0.0, 1.0))}
+
+    def first_near_b(avoid):
+        """Where, in the order drawn, the first spot within 25 cm of b comes."""
+        spots = list(placements(scenario, "a", "table", poses, np.random.default_rng(3),
+                                avoid=avoid))
+        near = [math.dist(placement_pose(scenario, c, poses)[0][:2], (0.40, 0.20)) < 0.25
+                for c in spots]
+        return near.index(True), len(spots)
+
+    plain, n_plain = first_near_b(())
+    away, n_away = first_near_b([(0.40, 0.20)])
+    assert n_plain == n_away  # the same spots, in another order
+    assert away > plain  # b's stack counts 10 cm nearer: spots beside it come later

@@ -163,6 +163,9 @@ class TampSolver:
                 # frees either, and another grasp may well free one
                 new = {f for f in new if Fact("obstructs", f.args[::-1]) not in stats.solver_facts}
                 if not new or new <= stats.solver_facts:
+                    if stats.searches == 0:  # the previous skeleton, reused: search afresh
+                        skeleton = None
+                        continue
                     return stats.result(TampStatus.NO_PLAN, stats.gave_up())
                 stats.solver_facts |= new
                 skeleton = None

@@ -33,6 +33,7 @@ from mmrf_cli.skills.draws import (
     placed_before,
     put_down_here,
     revisit,
+    supports_after,
 )
 from mmrf_cli.skills.param_groups import ParamKey, param_groups
 from mmrf_cli.skills.registry import skill_of
@@ -228,6 +229,7 @@ class Binder:
         """Binds ``chain`` into ``steps``, which hold the bound prefix when it fails; ``draws``
         keeps the params drawn and the counts."""
         groups = param_groups(chain)
+        draws.supports_after = supports_after(chain)
         i = 0
         while i < len(chain):  # steps holds subtasks 0 to i - 1, bound
             if time.perf_counter() > deadline:
@@ -278,8 +280,9 @@ class Binder:
                 continue
             prior_value = getattr(prior.params, kind) if prior is not None else None
             grasp = draws.values.get(gkey) if gkey is not None else None
+            stacks = [state.poses[s][0][:2] for s in draws.supports_after[i] if s in state.poses]
             draws.samplers[key] = self._sampler(
-                kind, st, state, prior_value, grasp, draws.packed
+                kind, st, state, prior_value, grasp, draws.packed, stacks
             )
             draws.values[key] = next(draws.samplers[key], None)
             if prior_value is not None and draws.values[key] is prior_value:
@@ -391,10 +394,12 @@ class Binder:
         prior: object,
         grasp: object = None,
         packed: frozenset[str] | set[str] = frozenset(),
+        stacks_to_come: Sequence[tuple[float, float]] = (),
     ) -> Iterator[object]:
         """The sampler of a grasp or a placement of ``st``; a placement's knows the grasp that
-        carries the block there (``grasp``, else the one holding it now), for the hand, and
-        draws from the packed cells of a region in ``packed``."""
+        carries the block there (``grasp``, else the one holding it now), for the hand,
+        draws from the packed cells of a region in ``packed``, and keeps a block set down on
+        the table away from ``stacks_to_come`` ((x, y) [m] of blocks later built on)."""
         block = st.args[0]
         if kind == "grasp":
             if state.held is not None and state.held.block == block:
@@ -419,6 +424,7 @@ class Binder:
                 obstacles=state.obstacles,
                 grasp=grasp if isinstance(grasp, Grasp) else None,
                 packed=st.args[1] in packed,
+                avoid=stacks_to_come,
             )
         if prior is None:
             return fresh

@@ -42,6 +42,7 @@ class Draws:
         backtracks: steps back to an earlier choice so far (kinds 2 to 4 of the module
             docstring).
         bindings: subtask bindings tried so far.
+        supports_after: for each subtask, the blocks that subtasks after it build on.
     """
 
     values: dict[ParamKey, object] = field(default_factory=dict)
@@ -52,6 +53,7 @@ class Draws:
     packed: set[str] = field(default_factory=set)
     backtracks: int = 0
     bindings: int = 0
+    supports_after: list[frozenset[str]] = field(default_factory=list)
 
     def forget_after(self, groups: Groups, j: int) -> None:
         """Forgets every param first used after subtask ``j`` (drawn afresh when reached)."""
@@ -60,6 +62,17 @@ class Draws:
             self.samplers.pop(key, None)
             self.in_way.pop(key, None)
             self.in_way_of.pop(key, None)
+
+
+def supports_after(chain: Sequence[Subtask]) -> list[frozenset[str]]:
+    """For each subtask of ``chain``, the blocks that a ``place`` after it sets a block on."""
+    out: list[frozenset[str]] = []
+    later: frozenset[str] = frozenset()
+    for st in reversed(chain):
+        out.append(later)
+        if st.action == "place":
+            later = later | {st.args[1]}
+    return out[::-1]
 
 
 def first_user(groups: Groups, key: ParamKey) -> int:

@@ -9,7 +9,7 @@ its surface's frame, so both stay right when the objects move. IK and motions ar
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Iterator, Mapping
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -39,6 +39,10 @@ NEIGHBOUR_CLEARANCE = 0.01
 #: Gap between neighbouring cells of a region's lattice [m]: the open fingers releasing a 5 cm
 #: block reach up to 4.5 cm past its sides (their collision boxes).
 PACK_GAP = 0.05
+#: How much nearer a stack still to be built counts than a block standing there [m], when a
+#: block is set down on the table: the hand and wrist picking it later must clear the stack at
+#: its full height.
+STACK_MARGIN = 0.10
 #: Table placements stay within this distance band from the robot base [m].
 TABLE_REACH = (0.35, 0.65)
 
@@ -108,6 +112,7 @@ def placements(
     obstacles: Mapping[str, Pose] | None = None,
     grasp: Grasp | None = None,
     packed: bool = False,
+    avoid: Sequence[tuple[float, float]] = (),
 ) -> Iterator[Placement]:
     """Relative placements of ``block`` onto ``surface``, collision-free in the current scene.
 
@@ -134,11 +139,13 @@ def placements(
         grasp: the grasp the block is placed with (default: the hand is not considered).
         packed: in a region, with ``grasp``: its packed cells first (:mod:`.packing`, tight
             across the fingers, far to near), those the hand clears first; then the rest.
+        avoid: (x, y) [m] where stacks are still to be built: on the table, spots far from
+            them come first (the roomiest-first order counts them nearer, by STACK_MARGIN).
     """
     obstacles = obstacles or {}
     if packed and grasp is not None and surface != TABLE and surface not in poses:
         yield from _packed(scenario, block, surface, poses, obstacles, grasp)
-    drawn = _candidates(scenario, block, surface, poses, rng, tries, obstacles)
+    drawn = _candidates(scenario, block, surface, poses, rng, tries, obstacles, avoid)
     if grasp is None or not obstacles:
         yield from drawn
         return
@@ -184,6 +191,7 @@ def _candidates(
     rng: np.random.Generator,
     tries: int,
     obstacles: Mapping[str, Pose],
+    avoid: Sequence[tuple[float, float]] = (),
 ) -> Iterator[Placement]:
     """The fitting placements of :func:`placements`, in its order (without the hand); lazy on
     a block, so the draws the caller never asks for are never made."""
@@ -227,7 +235,8 @@ def _candidates(
         if candidate not in cells and _fits(scenario, block, candidate, poses, obstacles):
             drawn.append(candidate)
     # Roomiest first: far from the other blocks, so fingers and later blocks find space.
-    yield from sorted(drawn, key=lambda c: -_clearance(scenario, c, poses, others))
+    away = avoid if surface == TABLE else ()
+    yield from sorted(drawn, key=lambda c: -_clearance(scenario, c, poses, others, away))
 
 
 def _lattice(region: tuple[float, float], size: float) -> list[tuple[float, float]]:
@@ -245,10 +254,13 @@ def _clearance(
     placement: Placement,
     poses: Mapping[str, Pose],
     others: list[tuple[str, Pose]],
+    avoid: Sequence[tuple[float, float]] = (),
 ) -> float:
-    """Horizontal distance [m] from a placed block to the nearest other block (capped)."""
+    """Horizontal distance [m] from a placed block to the nearest other block (capped), a
+    point of ``avoid`` counting :data:`STACK_MARGIN` nearer than it is."""
     (x, y, _), _ = placement_pose(scenario, placement, poses)
     gaps = [math.hypot(p[0] - x, p[1] - y) for _, (p, _) in others]
+    gaps += [math.hypot(ax - x, ay - y) - STACK_MARGIN for ax, ay in avoid]
     return min([0.15, *gaps])
 
 

@@ -110,4 +110,10 @@ def test_the_blocks_built_on_later_are_known_at_every_subtask():
     chain = chain_of("move_free c", "pick c", "move_hold c table", "place_on_table c table",
                      "move_free a", "pick a", "move_hold a b", "place a b")
     later = supports_after(chain)
-    assert later[3] == {"b"} and later[6] == {"b"} and later[7] == frozenset()
+    assert later[3] == {"b": 1} and later[6] == {"b": 1} and later[7] == {}
+    tall = chain_of("move_free a", "pick a", "move_hold a b", "place a b",
+                    "move_free c", "pick c", "move_hold c a", "place c a")
+    # from the start: a, then c, go onto b's stack; after a is placed only c, onto a (where
+    # a stands then, on b)
+    assert supports_after(tall)[0] == {"b": 2, "a": 1}
+    assert supports_after(tall)[3] == {"a": 1}

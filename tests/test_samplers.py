@@ -255,6 +255,6 @@ goal: [on a b]
         return near.index(True), len(spots)
 
     plain, n_plain = first_near_b(())
-    away, n_away = first_near_b([(0.40, 0.20)])
+    away, n_away = first_near_b([(0.40, 0.20, 4)])
     assert n_plain == n_away  # the same spots, in another order
-    assert away > plain  # b's stack counts 10 cm nearer: spots beside it come later
+    assert away > plain  # b's stack grows by 4: it counts 10 cm nearer, spots beside it later

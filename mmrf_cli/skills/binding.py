@@ -280,7 +280,9 @@ class Binder:
                 continue
             prior_value = getattr(prior.params, kind) if prior is not None else None
             grasp = draws.values.get(gkey) if gkey is not None else None
-            stacks = [state.poses[s][0][:2] for s in draws.supports_after[i] if s in state.poses]
+            held = state.held.block if state.held is not None else None
+            stacks = [(*state.poses[s][0][:2], n) for s, n in draws.supports_after[i].items()
+                      if s in state.poses and s not in (st.args[0], held)]
             draws.samplers[key] = self._sampler(
                 kind, st, state, prior_value, grasp, draws.packed, stacks
             )
@@ -394,12 +396,13 @@ class Binder:
         prior: object,
         grasp: object = None,
         packed: frozenset[str] | set[str] = frozenset(),
-        stacks_to_come: Sequence[tuple[float, float]] = (),
+        stacks_to_come: Sequence[tuple[float, float, int]] = (),
     ) -> Iterator[object]:
         """The sampler of a grasp or a placement of ``st``; a placement's knows the grasp that
         carries the block there (``grasp``, else the one holding it now), for the hand,
         draws from the packed cells of a region in ``packed``, and keeps a block set down on
-        the table away from ``stacks_to_come`` ((x, y) [m] of blocks later built on)."""
+        the table away from ``stacks_to_come`` ((x, y) [m] of blocks later built on, and how
+        many blocks each gets on top)."""
         block = st.args[0]
         if kind == "grasp":
             if state.held is not None and state.held.block == block:

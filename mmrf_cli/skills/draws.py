@@ -42,7 +42,8 @@ class Draws:
         backtracks: steps back to an earlier choice so far (kinds 2 to 4 of the module
             docstring).
         bindings: subtask bindings tried so far.
-        supports_after: for each subtask, the blocks that subtasks after it build on.
+        supports_after: for each subtask, the blocks that subtasks after it build on, with
+            how many blocks each gets on top (:func:`supports_after`).
     """
 
     values: dict[ParamKey, object] = field(default_factory=dict)
@@ -53,7 +54,7 @@ class Draws:
     packed: set[str] = field(default_factory=set)
     backtracks: int = 0
     bindings: int = 0
-    supports_after: list[frozenset[str]] = field(default_factory=list)
+    supports_after: list[dict[str, int]] = field(default_factory=list)
 
     def forget_after(self, groups: Groups, j: int) -> None:
         """Forgets every param first used after subtask ``j`` (drawn afresh when reached)."""
@@ -64,14 +65,24 @@ class Draws:
             self.in_way_of.pop(key, None)
 
 
-def supports_after(chain: Sequence[Subtask]) -> list[frozenset[str]]:
-    """For each subtask of ``chain``, the blocks that a ``place`` after it sets a block on."""
-    out: list[frozenset[str]] = []
-    later: frozenset[str] = frozenset()
+def supports_after(chain: Sequence[Subtask]) -> list[dict[str, int]]:
+    """For each subtask of ``chain``: the blocks that a ``place`` after it sets a block on,
+    each with the number of blocks set on it, or on what stands on it, after that subtask
+    (how tall a stack still grows there)."""
+    out: list[dict[str, int]] = []
+    later: list[tuple[str, str]] = []  # (top, below) of the places after the subtask
     for st in reversed(chain):
-        out.append(later)
+        below_of = dict(later)
+        grows: dict[str, int] = {}
+        for _, below in later:
+            b, seen = below, set()
+            while b is not None and b not in seen:  # down the stack: each support grows
+                grows[b] = grows.get(b, 0) + 1
+                seen.add(b)
+                b = below_of.get(b)
+        out.append(grows)
         if st.action == "place":
-            later = later | {st.args[1]}
+            later.append((st.args[0], st.args[1]))
     return out[::-1]
 
 

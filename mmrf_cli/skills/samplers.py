@@ -39,10 +39,10 @@ NEIGHBOUR_CLEARANCE = 0.01
 #: Gap between neighbouring cells of a region's lattice [m]: the open fingers releasing a 5 cm
 #: block reach up to 4.5 cm past its sides (their collision boxes).
 PACK_GAP = 0.05
-#: How much nearer a stack still to be built counts than a block standing there [m], when a
-#: block is set down on the table: the hand and wrist picking it later must clear the stack at
-#: its full height.
-STACK_MARGIN = 0.10
+#: How much nearer a stack counts for each block it still grows by [m], when a block is set
+#: down on the table: the hand and wrist picking it later must clear the stack at its full
+#: height (a tower of 5 more counts 12.5 cm nearer).
+STACK_MARGIN = 0.025
 #: Table placements stay within this distance band from the robot base [m].
 TABLE_REACH = (0.35, 0.65)
 
@@ -112,7 +112,7 @@ def placements(
     obstacles: Mapping[str, Pose] | None = None,
     grasp: Grasp | None = None,
     packed: bool = False,
-    avoid: Sequence[tuple[float, float]] = (),
+    avoid: Sequence[tuple[float, float, int]] = (),
 ) -> Iterator[Placement]:
     """Relative placements of ``block`` onto ``surface``, collision-free in the current scene.
 
@@ -139,8 +139,8 @@ def placements(
         grasp: the grasp the block is placed with (default: the hand is not considered).
         packed: in a region, with ``grasp``: its packed cells first (:mod:`.packing`, tight
             across the fingers, far to near), those the hand clears first; then the rest.
-        avoid: (x, y) [m] where stacks are still to be built: on the table, spots far from
-            them come first (the roomiest-first order counts them nearer, by STACK_MARGIN).
+        avoid: (x, y [m], n) where stacks still grow by n blocks: on the table, spots far
+            from them come first (the roomiest-first order counts each n STACK_MARGIN nearer).
     """
     obstacles = obstacles or {}
     if packed and grasp is not None and surface != TABLE and surface not in poses:
@@ -191,7 +191,7 @@ def _candidates(
     rng: np.random.Generator,
     tries: int,
     obstacles: Mapping[str, Pose],
-    avoid: Sequence[tuple[float, float]] = (),
+    avoid: Sequence[tuple[float, float, int]] = (),
 ) -> Iterator[Placement]:
     """The fitting placements of :func:`placements`, in its order (without the hand); lazy on
     a block, so the draws the caller never asks for are never made."""
@@ -254,13 +254,13 @@ def _clearance(
     placement: Placement,
     poses: Mapping[str, Pose],
     others: list[tuple[str, Pose]],
-    avoid: Sequence[tuple[float, float]] = (),
+    avoid: Sequence[tuple[float, float, int]] = (),
 ) -> float:
     """Horizontal distance [m] from a placed block to the nearest other block (capped), a
-    point of ``avoid`` counting :data:`STACK_MARGIN` nearer than it is."""
+    stack still to grow by n blocks (``avoid``) counting n :data:`STACK_MARGIN` nearer."""
     (x, y, _), _ = placement_pose(scenario, placement, poses)
     gaps = [math.hypot(p[0] - x, p[1] - y) for _, (p, _) in others]
-    gaps += [math.hypot(ax - x, ay - y) - STACK_MARGIN for ax, ay in avoid]
+    gaps += [math.hypot(ax - x, ay - y) - n * STACK_MARGIN for ax, ay, n in avoid]
     return min([0.15, *gaps])
 
 

@@ -104,16 +104,19 @@ def test_only_what_the_chain_put_down_itself_is_left_to_its_earlier_choices():
     assert not put_down_here(chain, 10, ("a",))
 
 
-def test_the_blocks_built_on_later_are_known_at_every_subtask():
-    from mmrf_cli.skills.draws import supports_after
+def test_a_block_set_down_knows_how_tall_the_stacks_grow_before_it_is_picked_again():
+    from mmrf_cli.skills.draws import growth_before_pick
 
     chain = chain_of("move_free c", "pick c", "move_hold c table", "place_on_table c table",
-                     "move_free a", "pick a", "move_hold a b", "place a b")
-    later = supports_after(chain)
-    assert later[3] == {"b": 1} and later[6] == {"b": 1} and later[7] == {}
-    tall = chain_of("move_free a", "pick a", "move_hold a b", "place a b",
-                    "move_free c", "pick c", "move_hold c a", "place c a")
-    # from the start: a, then c, go onto b's stack; after a is placed only c, onto a (where
-    # a stands then, on b)
-    assert supports_after(tall)[0] == {"b": 2, "a": 1}
-    assert supports_after(tall)[3] == {"a": 1}
+                     "move_free a", "pick a", "move_hold a b", "place a b",
+                     "move_free d", "pick d", "move_hold d a", "place d a",
+                     "move_free c", "pick c", "move_hold c d", "place c d")
+    # c waits on the table while a and d go onto b's stack (d onto a, on b)
+    assert growth_before_pick(chain, 3, "c") == {"b": 2, "a": 1}
+    # a block picked back before anything is stacked waits beside nothing growing
+    back = chain_of("move_free g", "pick g", "move_hold g table", "place_on_table g table",
+                    "move_free g", "pick g", "move_hold g r", "place g r",
+                    "move_free h", "pick h", "move_hold h g", "place h g")
+    assert growth_before_pick(back, 3, "g") == {}
+    # and one never picked again needs no room at all
+    assert growth_before_pick(chain, 15, "c") == {} and growth_before_pick(chain, 7, "a") == {}

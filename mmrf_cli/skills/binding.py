@@ -30,10 +30,10 @@ from mmrf_cli.skills.draws import (
     chain_first,
     fewest_in_way,
     first_user,
+    growth_before_pick,
     placed_before,
     put_down_here,
     revisit,
-    supports_after,
 )
 from mmrf_cli.skills.param_groups import ParamKey, param_groups
 from mmrf_cli.skills.registry import skill_of
@@ -229,7 +229,6 @@ class Binder:
         """Binds ``chain`` into ``steps``, which hold the bound prefix when it fails; ``draws``
         keeps the params drawn and the counts."""
         groups = param_groups(chain)
-        draws.supports_after = supports_after(chain)
         i = 0
         while i < len(chain):  # steps holds subtasks 0 to i - 1, bound
             if time.perf_counter() > deadline:
@@ -238,7 +237,7 @@ class Binder:
             if draws.bindings > (MAX_BINDINGS + len(chain)) * (1 + draws.backtracks):
                 return BindFailure(i, "no params found that make it feasible")
             state = steps[-1].end if steps else start
-            params = self._params(i, chain[i], state, priors[i], groups[i], draws)
+            params = self._params(chain, i, state, priors[i], groups[i], draws)
             if isinstance(params, BindFailure):  # a sampler with nothing at all (a full region)
                 back = None
                 ours = put_down_here(chain, i, params.obstructing)
@@ -264,16 +263,17 @@ class Binder:
 
     def _params(
         self,
+        chain: Sequence[Subtask],
         i: int,
-        st: Subtask,
         state: PlanState,
         prior: Subtask | None,
         keys: tuple[ParamKey | None, ParamKey | None],
         draws: Draws,
     ) -> SubtaskParams | BindFailure:
-        """The params of ``st`` (subtask ``i``, its grasp and placement keys ``keys``): those
-        drawn for its groups, a missing one drawn now (its prior's value first); the failure
-        when a sampler has none."""
+        """The params of subtask ``i`` of ``chain`` (its grasp and placement keys ``keys``):
+        those drawn for its groups, a missing one drawn now (its prior's value first); the
+        failure when a sampler has none."""
+        st = chain[i]
         gkey, pkey = keys
         for key, kind in ((gkey, "grasp"), (pkey, "placement")):
             if key is None or key in draws.values:
@@ -281,7 +281,8 @@ class Binder:
             prior_value = getattr(prior.params, kind) if prior is not None else None
             grasp = draws.values.get(gkey) if gkey is not None else None
             held = state.held.block if state.held is not None else None
-            stacks = [(*state.poses[s][0][:2], n) for s, n in draws.supports_after[i].items()
+            grows = growth_before_pick(chain, i, st.args[0]) if kind == "placement" else {}
+            stacks = [(*state.poses[s][0][:2], n) for s, n in grows.items()
                       if s in state.poses and s not in (st.args[0], held)]
             draws.samplers[key] = self._sampler(
                 kind, st, state, prior_value, grasp, draws.packed, stacks

@@ -42,8 +42,6 @@ class Draws:
         backtracks: steps back to an earlier choice so far (kinds 2 to 4 of the module
             docstring).
         bindings: subtask bindings tried so far.
-        supports_after: for each subtask, the blocks that subtasks after it build on, with
-            how many blocks each gets on top (:func:`supports_after`).
     """
 
     values: dict[ParamKey, object] = field(default_factory=dict)
@@ -54,7 +52,6 @@ class Draws:
     packed: set[str] = field(default_factory=set)
     backtracks: int = 0
     bindings: int = 0
-    supports_after: list[dict[str, int]] = field(default_factory=list)
 
     def forget_after(self, groups: Groups, j: int) -> None:
         """Forgets every param first used after subtask ``j`` (drawn afresh when reached)."""
@@ -65,25 +62,29 @@ class Draws:
             self.in_way_of.pop(key, None)
 
 
-def supports_after(chain: Sequence[Subtask]) -> list[dict[str, int]]:
-    """For each subtask of ``chain``: the blocks that a ``place`` after it sets a block on,
-    each with the number of blocks set on it, or on what stands on it, after that subtask
-    (how tall a stack still grows there)."""
-    out: list[dict[str, int]] = []
-    later: list[tuple[str, str]] = []  # (top, below) of the places after the subtask
-    for st in reversed(chain):
-        below_of = dict(later)
-        grows: dict[str, int] = {}
-        for _, below in later:
-            b, seen = below, set()
-            while b is not None and b not in seen:  # down the stack: each support grows
-                grows[b] = grows.get(b, 0) + 1
-                seen.add(b)
-                b = below_of.get(b)
-        out.append(grows)
+def growth_before_pick(chain: Sequence[Subtask], i: int, block: str) -> dict[str, int]:
+    """The blocks that subtasks after ``i`` set a block on before ``block`` is picked again,
+    each with how many blocks it gets on top, itself or what stands on it (how tall a stack
+    grows beside the block while it waits where subtask ``i`` puts it); none when the block
+    is not picked again."""
+    places = []
+    for st in chain[i + 1 :]:
+        if st.args[0] == block and skill_of(st).grasps:
+            break
         if st.action == "place":
-            later.append((st.args[0], st.args[1]))
-    return out[::-1]
+            places.append((st.args[0], st.args[1]))
+    else:
+        return {}  # never picked again: no room to keep for the hand
+    below_of = dict(places)
+    grows: dict[str, int] = {}
+    for _, below in places:
+        b: str | None = below
+        seen: set[str] = set()
+        while b is not None and b not in seen:  # down the stack: each support grows
+            grows[b] = grows.get(b, 0) + 1
+            seen.add(b)
+            b = below_of.get(b)
+    return grows
 
 
 def first_user(groups: Groups, key: ParamKey) -> int:

@@ -44,7 +44,7 @@ def test_the_default_campaign_is_the_papers_experiment():
 
 
 def test_the_suites_paper_obstacles_and_all():
-    assert list(SUITES) == ["paper", "obstacles", "all", "push", "camera", "scale"]
+    assert list(SUITES) == ["paper", "obstacles", "all", "push", "camera", "scale", "stress"]
     assert SUITES["paper"].files() == paper_scenarios()
     assert campaign_scenarios() == paper_scenarios()  # the default
     assert set(OBSTACLE_CONDITIONS) == {
@@ -106,7 +106,7 @@ def test_condition_of_splits_the_level_off_obstacle_scenarios():
 
 def test_the_suite_option_is_in_the_help_and_a_missing_file_exits_2(monkeypatch):
     r = CliRunner().invoke(main, ["compare", "--help"], terminal_width=200)
-    assert r.exit_code == 0 and "--suite [paper|obstacles|all|push|camera|scale]" in r.output
+    assert r.exit_code == 0 and "--suite [paper|obstacles|all|push|camera|scale|stress]" in r.output
     gone = Suite("obstacles", "test", ("stack_wall_nowhere", "cross_nowhere"))
     monkeypatch.setitem(SUITES, "obstacles", gone)
     r = CliRunner().invoke(main, ["compare", "rc", "--suite", "obstacles"])

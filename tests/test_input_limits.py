@@ -223,10 +223,11 @@ NUMBERS = [
             ("name: base", f"name: base\nlimits: {{{{{name}: {{v}}}}}}"),
             f"limits.{name}",
             "(0, 3600]",
-            "`limits.time`, `limits.scheduler_patience`, `limits.planner_patience`",
+            "`limits.time`, `limits.scheduler_patience`, `limits.planner_patience`, "
+            "`limits.planning`",
             None,
         )
-        for name in ("time", "scheduler_patience", "planner_patience")
+        for name in ("time", "scheduler_patience", "planner_patience", "planning")
     ),
     (
         ("name: base", "name: base\ncompute_scale: {v}"),

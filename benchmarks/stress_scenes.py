@@ -28,25 +28,13 @@ from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
+from scale_layouts import COLORS, TAIL
+from scale_layouts import HEAD as SCALE_HEAD
 
 ROOT = Path(__file__).resolve().parent.parent
 OUT = ROOT / "scenarios" / "stress"
-COLORS = ("red", "green", "blue", "yellow", "purple", "orange", "cyan", "magenta", "white")
-HEAD = """seed: {seed}
-robot:
-  model: panda
-  base: [0.0, 0.0]
-  speed: 0.3
-table:
-  size: [1.2, 1.6]
-  center: [0.4, 0.0]
-"""
-TAIL = """layout_jitter: 0.005
-limits:
-  time: {time}
-  scheduler_patience: 20
-  planner_patience: 10
-"""
+#: The scale scenarios' robot, table and limits, with the scene's own seed.
+HEAD = SCALE_HEAD.replace("seed: 0\n", "seed: {seed}\n", 1)
 #: Closest the generator puts two blocks' centres unless a kind says otherwise [m].
 SPACING = 0.11
 

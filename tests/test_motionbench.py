@@ -53,6 +53,25 @@ def test_a_lying_cylinder_and_a_sphere_are_where_pybullet_puts_them() -> None:
     assert hit & {"ball", "bar"}  # the straight line meets them
 
 
+# Two configurations 0.005 rad apart along a path through the cage (problem 0019): the
+# finger passes 0.05 mm from a bar at the second.
+GRAZE = ([-0.5186346439569163, 0.394193836754243, 0.47869178562126324, -1.8990639606396114,
+          2.764633498436684, 2.429047589052494, -2.238114228967583],
+         [-0.5187389551527841, 0.39505723436428347, 0.4789618258203372, -1.8988157797587488,
+          2.769571286055162, 2.4302614952331707, -2.24259008483055])
+
+
+def test_a_check_does_not_depend_on_the_configuration_checked_before() -> None:
+    (problem,) = [p for p in read_folder(MBM_DEV / "cage_panda") if p.number == 19]
+    before, graze = GRAZE
+    with PrimitiveWorld(problem.obstacles) as world:
+        alone = world.check(graze)
+    with PrimitiveWorld(problem.obstacles) as world:
+        assert world.check(before)
+        after = world.check(graze)  # a contact point kept from `before` said 0.05 mm deep
+    assert alone and after
+
+
 @pytest.mark.parametrize("scene", ["box_panda", "table_pick_panda", "bookshelf_thin_panda",
                                    "primitives_panda"])
 def test_problems_are_solved_and_every_path_is_free_when_checked_exactly(scene: str) -> None:

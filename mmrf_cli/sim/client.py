@@ -15,6 +15,13 @@ from mmrf_cli.errors import MmrfError
 #: The window's size: smaller than pybullet's default 1024x768, which software OpenGL draws
 #: slowly.
 GUI_OPTIONS = "--width=800 --height=600"
+#: Contact breaking threshold of a client that only checks configurations [m]. Bullet keeps a
+#: contact point from one collision pass to the next while it lies within this distance, and
+#: refreshes its depth along the old normal: at pybullet's 2 cm a point kept from the previous
+#: configuration reported a 0.05 mm penetration where the fresh distance is +0.05 mm (a path
+#: checked in one order passed, in another failed). At 0.1 mm no point survives a move, and
+#: every penetration is still reported (0 would drop them).
+CHECK_BREAKING_THRESHOLD = 1e-4
 
 
 @functools.cache
@@ -76,6 +83,14 @@ def connect(*, gui: bool = False) -> int:
         cid = p.connect(p.DIRECT)
     p.setAdditionalSearchPath(pybullet_data.getDataPath(), physicsClientId=cid)
     return cid
+
+
+def checks_only(cid: int) -> None:
+    """Makes a client's collision checks independent of the configurations checked before
+    (:data:`CHECK_BREAKING_THRESHOLD`); for clients that never step physics."""
+    bullet().setPhysicsEngineParameter(
+        contactBreakingThreshold=CHECK_BREAKING_THRESHOLD, physicsClientId=cid
+    )
 
 
 class ClientOwner(Closing):

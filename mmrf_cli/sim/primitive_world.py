@@ -16,7 +16,7 @@ from collections.abc import Collection, Sequence
 from mmrf_cli.core.panda import FINGER_OPEN, HAND_LINK, MOVABLE_JOINTS, WRIST_LINK
 from mmrf_cli.core.primitives import CollisionScene, Kind, Primitive, Solid
 from mmrf_cli.errors import MmrfError
-from mmrf_cli.sim.client import ClientOwner, bullet
+from mmrf_cli.sim.client import ClientOwner, bullet, checks_only
 from mmrf_cli.sim.scene import PANDA_URDF
 
 
@@ -31,6 +31,7 @@ class PrimitiveWorld(ClientOwner):
         self._p = p = bullet()
         super().__init__()
         cid = self.client
+        checks_only(cid)
         self.obstacles = tuple(obstacles)
         self.robot = p.loadURDF(
             PANDA_URDF,

@@ -106,6 +106,21 @@ def test_a_goal_in_a_pocket_of_the_model_is_left_and_reached(name: str) -> None:
             assert all(world.check(q) for q in interpolate(res.path, 0.005))
 
 
+@pytest.mark.parametrize("name", ["bookshelf_tall_panda/0002", "bookshelf_small_panda/0005"])
+def test_a_grasp_deep_in_a_shelf_is_left_by_drawing_the_hand_back(name: str) -> None:
+    """The fingers around a can in a shelf, a wrist joint near its limit: random steps out
+    are rarely free (at 0.1 rad, 15 in 100 in the exact check, 1 in 400 in the model), and
+    the goal's tree did not grow in 5 of 6 seeds. The hand's straight retreat is free."""
+    scene, number = name.split("/")
+    (problem,) = [p for p in read_folder(MBM_DEV / scene) if p.number == int(number)]
+    with PrimitiveWorld(problem.obstacles) as world:
+        for seed in range(5):
+            res = MotionPlanner(world, seed=seed).plan(problem.start, problem.goal,
+                                                       budget=1.0)
+            assert res, (seed, res.detail)
+            assert all(world.check(q) for q in interpolate(res.path, 0.005))
+
+
 def test_the_exact_only_planner_gives_the_same_kind_of_answer() -> None:
     (problem,) = read_folder(MBM / "primitives_panda")
     with PrimitiveWorld(problem.obstacles) as world:

@@ -26,6 +26,7 @@ from collections.abc import Callable
 import numpy as np
 
 from mmrf_cli.core.panda import Q_LOWER, Q_UPPER
+from mmrf_cli.motion.retreat import retreat, retreat_directions
 from mmrf_cli.motion.sphere_model import SphereScene
 from mmrf_cli.motion.sphere_rrt import path_free, rrt_connect, shorten
 
@@ -88,7 +89,7 @@ class SphereSearch:
         rng = np.random.default_rng(self.seed)
         ends = []
         for q in (a, b):
-            e = q if self._free(q) else self._escape(q, res, rng)
+            e = q if self._free(q) else self._leave(q, res, rng)
             if e is None:
                 return None, None, UNCLEARED
             ends.append(e)
@@ -122,6 +123,31 @@ class SphereSearch:
 
     def _free(self, q: np.ndarray) -> bool:
         return bool(self.scene.free(q, finger=self.finger, held=self.held)[0])
+
+    def _leave(self, q: np.ndarray, res: float, rng: np.random.Generator) -> np.ndarray | None:
+        """An end the model calls colliding left: a short random step, else a straight
+        retreat of the hand, else many more random directions (None: none found)."""
+        for find in (lambda: self._escape(q, res, rng), lambda: self._retreat(q, res),
+                     lambda: self._escape(q, res, rng, tries=CORNER_ESCAPES)):
+            out = find()
+            if out is not None:
+                return out
+        return None
+
+    def _retreat(self, q: np.ndarray, res: float) -> np.ndarray | None:
+        """The farthest configuration of a straight retreat of the hand from ``q``
+        (:mod:`~mmrf_cli.motion.retreat`) free in the model whose straight step from ``q`` is
+        free (the exact check deciding what the model does not clear), or None."""
+        chain = self.args[0]
+        for direction in retreat_directions(q, chain, self.finger):
+            way = retreat(q, direction, chain, self.finger)
+            if not len(way):
+                continue
+            free = self.scene.free(way, finger=self.finger, held=self.held)
+            for c in way[free][::-1]:
+                if self.dense(np.vstack([q, c]), res, first=False):
+                    return c
+        return None
 
     def _escape(
         self, q: np.ndarray, res: float, rng: np.random.Generator, longest: bool = False,
@@ -168,7 +194,10 @@ class SphereSearch:
                 for t in (0, 1):
                     if counts[t] > CORNERED:
                         continue
-                    out = self._escape(given[t], fine, rng, longest=True, tries=CORNER_ESCAPES)
+                    out = self._retreat(given[t], fine)
+                    if out is None:
+                        out = self._escape(given[t], fine, rng, longest=True,
+                                           tries=CORNER_ESCAPES)
                     if out is not None:
                         ends[t] = out
                         trees[t, 0], counts[t] = out, 1

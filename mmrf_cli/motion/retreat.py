@@ -59,7 +59,7 @@ def retreat(
     d = np.asarray(direction, dtype=float)
     _jac, start = jacobian(cur, chain, finger)
     out = []
-    for k in range(1, int(round(length / step)) + 1):
+    for k in range(1, round(length / step) + 1):
         jac, frame = jacobian(cur, chain, finger)
         twist = np.concatenate([start[:3, 3] + k * step * d - frame[:3, 3],
                                 _rotation_error(start[:3, :3], frame[:3, :3])])

@@ -12,6 +12,7 @@ the caller picks which configurations of a chain it can reach.
 from __future__ import annotations
 
 import numpy as np
+from numba import njit
 
 from mmrf_cli.core.panda import Q_LOWER, Q_UPPER
 from mmrf_cli.motion.sphere_kernels import HELD, frames
@@ -32,14 +33,22 @@ OFF_LINE = 0.005
 def jacobian(q: np.ndarray, chain: np.ndarray, finger: float) -> tuple[np.ndarray, np.ndarray]:
     """(6, 7) Jacobian of the grasp point's linear and angular velocity [m/rad, 1], and the
     (4, 4) grasp frame at ``q``. Every joint turns about its frame's z."""
+    return _jacobian(np.asarray(q, dtype=float), chain, float(finger))
+
+
+@njit(cache=True)
+def _jacobian(q: np.ndarray, chain: np.ndarray, finger: float) -> tuple[np.ndarray, np.ndarray]:
     fr = frames(q, chain, finger)
-    tip = fr[HELD][:3, 3]
+    tip = fr[HELD, :3, 3]
     jac = np.empty((6, 7))
     for j in range(7):
-        z, o = fr[j + 1][:3, 2], fr[j + 1][:3, 3]
-        jac[:3, j] = np.cross(z, tip - o)
+        z, o = fr[j + 1, :3, 2], fr[j + 1, :3, 3]
+        r = tip - o
+        jac[0, j] = z[1] * r[2] - z[2] * r[1]
+        jac[1, j] = z[2] * r[0] - z[0] * r[2]
+        jac[2, j] = z[0] * r[1] - z[1] * r[0]
         jac[3:, j] = z
-    return jac, fr[HELD]
+    return jac, fr[HELD].copy()
 
 
 def retreat(

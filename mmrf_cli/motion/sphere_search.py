@@ -39,13 +39,17 @@ ROPE_DELTA = 0.25
 #: Escape steps: lengths tried [rad] and directions per length.
 ESCAPE_LENGTHS = (0.05, 0.1, 0.2, 0.35, 0.5, 0.75, 1.0)
 ESCAPE_TRIES = 32
-#: Every this many slices (about 1,000 samples), a tree of at most CORNERED nodes is
-#: cornered and rooted again out of its pocket, up to CORNER_TRIES times, with
+#: Every this many slices (about 1,000 samples), a tree of at most CORNERED nodes, or
+#: CORNERED_SHARE of the other tree's, is cornered and rooted again out of its pocket, up
+#: to CORNER_TRIES times: at the end of a retreat of the hand, else of a straight step with
 #: CORNER_ESCAPES directions per length (the way out of a shelf is a narrow cone).
 CORNER_SLICES = 4
 CORNERED = 2
+CORNERED_SHARE = 0.01
 CORNER_TRIES = 3
 CORNER_ESCAPES = 128
+#: A retreat this many steps long (of 1 cm) ends the search for a better direction.
+RETREAT_ENOUGH = 5
 #: The detail of a query whose start or goal the model could not leave: the caller's exact
 #: planner takes it.
 UNCLEARED = "the sphere model cannot clear the space around an end"
@@ -87,15 +91,17 @@ class SphereSearch:
         (None, None, why)."""
         res = resolutions[-1]
         rng = np.random.default_rng(self.seed)
-        ends = []
+        # Per end, the configurations from it (excluded) to its tree's root (included),
+        # each straight step free: empty while the end is its own root.
+        leads: list[list[np.ndarray]] = []
         for q in (a, b):
-            e = q if self._free(q) else self._leave(q, res, rng)
-            if e is None:
+            lead = [] if self._free(q) else self._leave(q, res, rng)
+            if lead is None:
                 return None, None, UNCLEARED
-            ends.append(e)
+            leads.append(lead)
         detail = "Timeout"
         for attempt, search_res in enumerate(resolutions):
-            raw = self._search(ends, (a, b), search_res, res, deadline, attempt, rng)
+            raw = self._search(leads, (a, b), search_res, res, deadline, attempt, rng)
             if raw is None:
                 break
             inner = self._shorten(raw, search_res, res, attempt) if do_shorten else (
@@ -103,9 +109,9 @@ class SphereSearch:
             if len(inner) == 0:
                 detail = "the path found touches an obstacle between the search's checks"
                 continue
-            path, found = self._ends(a, b, inner, ends), self._ends(a, b, raw, ends)
+            path, found = self._ends(a, b, inner, leads), self._ends(a, b, raw, leads)
             if do_shorten:
-                path = self._tighten(path, res, escaped=(ends[0] is not a, ends[1] is not b))
+                path = self._tighten(path, res, (len(leads[0]), len(leads[1])))
             if not all(self.exact(q) for q in path):
                 detail = "the exact check refused a waypoint the sphere model passed"
                 continue
@@ -119,35 +125,66 @@ class SphereSearch:
             short = shorten(raw, ROPE_DELTA, coarse, self.args, self.tally)
             if len(short) and path_free(short, fine, self.args, self.tally):
                 return short
-        return shorten(raw, ROPE_DELTA, fine, self.args, self.tally)
+        short = shorten(raw, ROPE_DELTA, fine, self.args, self.tally)
+        if len(short) == 0 and path_free(raw, fine, self.args, self.tally):
+            # The rope's states lie between the checks of the path's own: one of them can
+            # graze an obstacle the path passes. The path as found is still a path.
+            return raw
+        return short
 
     def _free(self, q: np.ndarray) -> bool:
         return bool(self.scene.free(q, finger=self.finger, held=self.held)[0])
 
-    def _leave(self, q: np.ndarray, res: float, rng: np.random.Generator) -> np.ndarray | None:
-        """An end the model calls colliding left: a short random step, else a straight
-        retreat of the hand, else many more random directions (None: none found)."""
-        for find in (lambda: self._escape(q, res, rng), lambda: self._retreat(q, res),
-                     lambda: self._escape(q, res, rng, tries=CORNER_ESCAPES)):
-            out = find()
-            if out is not None:
-                return out
-        return None
+    def _leave(
+        self, q: np.ndarray, res: float, rng: np.random.Generator
+    ) -> list[np.ndarray] | None:
+        """The lead out of an end the model calls colliding: a short random step, else a
+        straight retreat of the hand, else many more random directions (None: none)."""
+        out = self._escape(q, res, rng)
+        if out is not None:
+            return [out]
+        lead = self._retreat(q, res)
+        if lead:
+            return lead
+        out = self._escape(q, res, rng, tries=CORNER_ESCAPES)
+        return None if out is None else [out]
 
-    def _retreat(self, q: np.ndarray, res: float) -> np.ndarray | None:
-        """The farthest configuration of a straight retreat of the hand from ``q``
-        (:mod:`~mmrf_cli.motion.retreat`) free in the model whose straight step from ``q`` is
-        free (the exact check deciding what the model does not clear), or None."""
-        chain = self.args[0]
+    def _retreat(self, q: np.ndarray, res: float) -> list[np.ndarray]:
+        """A lead out of ``q`` along a straight retreat of the hand
+        (:mod:`~mmrf_cli.motion.retreat`): the farthest configuration of the retreat each
+        straight step reaches (the exact check deciding what the model does not clear), to
+        the last one free in the model. The first direction whose lead goes all that way and
+        at least :data:`RETREAT_ENOUGH` steps, else the longest; [] when none leaves ``q``."""
+        chain, best, best_reach = self.args[0], [], 0
         for direction in retreat_directions(q, chain, self.finger):
             way = retreat(q, direction, chain, self.finger)
-            if not len(way):
+            free = np.flatnonzero(self.scene.free(way, finger=self.finger, held=self.held))
+            if not len(free):
                 continue
-            free = self.scene.free(way, finger=self.finger, held=self.held)
-            for c in way[free][::-1]:
-                if self.dense(np.vstack([q, c]), res, first=False):
-                    return c
-        return None
+            lead, reach = self._along(q, way[: free[-1] + 1], res)
+            while lead and not self._free(lead[-1]):
+                lead.pop()
+            if lead and reach > best_reach:
+                best, best_reach = lead, reach
+            if lead and reach == free[-1] + 1 and reach >= RETREAT_ENOUGH:
+                break
+        return best
+
+    def _along(
+        self, q: np.ndarray, way: np.ndarray, res: float
+    ) -> tuple[list[np.ndarray], int]:
+        """(configurations of ``way`` joined by straight free steps from ``q``, the farthest
+        each step reaches; how many rows of ``way`` they cover)."""
+        lead, at, cur = [], -1, q
+        while at < len(way) - 1:
+            for j in _farthest_first(at, len(way)):
+                if self.dense(np.vstack([cur, way[j]]), res, first=False):
+                    break
+            else:
+                break
+            lead.append(way[j])
+            at, cur = j, way[j]
+        return lead, at + 1
 
     def _escape(
         self, q: np.ndarray, res: float, rng: np.random.Generator, longest: bool = False,
@@ -168,14 +205,15 @@ class SphereSearch:
         return None
 
     def _search(
-        self, ends: list, given: tuple[np.ndarray, np.ndarray], res: float, fine: float,
-        deadline: float, attempt: int, rng: np.random.Generator,
+        self, leads: list[list[np.ndarray]], given: tuple[np.ndarray, np.ndarray], res: float,
+        fine: float, deadline: float, attempt: int, rng: np.random.Generator,
     ) -> np.ndarray | None:
-        """RRT-Connect between ``ends`` in slices until ``deadline``. A tree that has not grown
-        after :data:`CORNER_SLICES` slices is rooted in a pocket of the model (a grasp deep in a
-        shelf: every step from it meets the model's padding); it is rooted again at the end of
-        the longest straight step out that the exact check passes, and ``ends`` says so."""
-        a, b = ends
+        """RRT-Connect between the ends of ``leads`` in slices until ``deadline``. A tree that
+        has not grown after :data:`CORNER_SLICES` slices is rooted in a pocket of the model (a
+        grasp deep in a shelf: every step from it meets the model's padding); it is rooted
+        again at the end of a straight retreat of the hand, or of the longest straight step
+        out, that the exact check passes, and ``leads`` says so."""
+        a, b = (lead[-1] if lead else q for lead, q in zip(leads, given, strict=True))
         if np.array_equal(a, b):
             return np.vstack([a, b])
         trees = np.zeros((2, TREE_CAPACITY, 7))
@@ -192,31 +230,58 @@ class SphereSearch:
                 return None
             if counts[2] % CORNER_SLICES == 0 and counts[2] <= CORNER_SLICES * CORNER_TRIES:
                 for t in (0, 1):
-                    if counts[t] > CORNERED:
+                    if counts[t] > max(CORNERED, CORNERED_SHARE * counts[1 - t]):
                         continue
-                    out = self._retreat(given[t], fine)
-                    if out is None:
+                    lead = self._retreat(given[t], fine)
+                    if not lead:
                         out = self._escape(given[t], fine, rng, longest=True,
                                            tries=CORNER_ESCAPES)
-                    if out is not None:
-                        ends[t] = out
-                        trees[t, 0], counts[t] = out, 1
+                        lead = [] if out is None else [out]
+                    if lead:
+                        leads[t] = lead
+                        trees[t, 0], counts[t] = lead[-1], 1
         return None
 
-    def _tighten(self, path: np.ndarray, res: float, escaped: tuple[bool, bool]) -> np.ndarray:
-        """The escape points dropped where the straight line past them is free (the exact
-        check deciding what the model does not clear): the arm stops at every waypoint."""
-        if escaped[0] and len(path) > 2 and self.dense(path[[0, 2]], res, first=False):
-            path = np.delete(path, 1, axis=0)
-        if escaped[1] and len(path) > 2 and self.dense(path[[-3, -1]], res, first=False):
-            path = np.delete(path, -2, axis=0)
+    def _tighten(self, path: np.ndarray, res: float, leads: tuple[int, int]) -> np.ndarray:
+        """The leads' configurations (``leads``: how many follow the start, how many precede
+        the goal) skipped where a straight step past them is free (the exact check deciding
+        what the model does not clear): the arm stops at every waypoint."""
+        if leads[0] and len(path) > 2:
+            for j in _farthest_first(0, min(leads[0] + 2, len(path))):
+                if j >= 2 and self.dense(path[[0, j]], res, first=False):
+                    path = np.delete(path, np.s_[1:j], axis=0)
+                    break
+        if leads[1] and len(path) > 2:
+            flipped = path[::-1]
+            for j in _farthest_first(0, min(leads[1] + 2, len(path))):
+                if j >= 2 and self.dense(flipped[[0, j]], res, first=False):
+                    path = np.delete(flipped, np.s_[1:j], axis=0)[::-1].copy()
+                    break
         return path
 
     @staticmethod
-    def _ends(a: np.ndarray, b: np.ndarray, inner: np.ndarray, ends: list) -> np.ndarray:
+    def _ends(
+        a: np.ndarray, b: np.ndarray, inner: np.ndarray, leads: list[list[np.ndarray]]
+    ) -> np.ndarray:
+        """The whole path: ``a``, its lead, ``inner`` (root to root), the goal's lead back,
+        ``b``."""
         rows = [inner]
-        if ends[0] is not a:
-            rows.insert(0, a[None])
-        if ends[1] is not b:
-            rows.append(b[None])
+        if leads[0]:
+            rows.insert(0, np.array([a, *leads[0][:-1]]))
+        if leads[1]:
+            rows.append(np.array([*leads[1][:-1][::-1], b]))
         return np.vstack(rows)
+
+
+def _farthest_first(at: int, n: int) -> list[int]:
+    """Indices after ``at`` below ``n`` to try, farthest first, then halving the way back
+    to ``at + 1``: a few tries, not all of them."""
+    out, span = [], n - 1 - at
+    while span >= 1:
+        j = at + span
+        if not out or j != out[-1]:
+            out.append(j)
+        span //= 2
+    if out and out[-1] != at + 1:
+        out.append(at + 1)
+    return out

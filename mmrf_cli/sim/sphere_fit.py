@@ -1,11 +1,13 @@
 """Fits the sphere model of the Panda to pybullet's collision meshes, and reads its chain.
 
 pybullet collides each link of the Panda as the convex hull of its collision mesh's vertices
-(``pybullet_data/franka_panda/meshes/collision``). :func:`fit` covers every hull by spheres:
-points are sampled on the mesh's faces and inside it, clustered (k-means, seeded), and each
-cluster's sphere is centred on its mean with the radius of its farthest point plus
-:data:`PAD`. :func:`chain` reads the joint origins and axes from the URDF, so the model's
-forward kinematics uses the same numbers as pybullet.
+(``pybullet_data/franka_panda/meshes/collision``). :func:`fit` covers every hull by spheres
+that stick out of it little: a candidate sphere is centred at a point of the hull with the
+radius of the largest ball inside the hull there plus :data:`BULGE`, and a greedy set cover
+picks candidates until every point sampled on and inside the hull is held; denser samples
+then grow the picked spheres until they hold those too, plus :data:`PAD`. :func:`chain` reads
+the joint origins and axes from the URDF, so the model's forward kinematics uses the same
+numbers as pybullet.
 
 ``python -m mmrf_cli.sim.sphere_fit`` writes ``mmrf_cli/motion/panda_spheres.json``, which the
 motion layer reads (it never imports pybullet). ``tests/test_sphere_model.py`` checks that
@@ -28,8 +30,15 @@ from mmrf_cli.core.primitives import quat_matrix, rpy_quat
 #: Every sphere's radius exceeds its farthest sampled point by this [m]: room for the points
 #: between the samples and for pybullet's collision margin.
 PAD = 0.002
-#: Spheres per pybullet link index (-1: the base, 0-6: links 1-7, 8: the hand, 9-10: fingers).
-SPHERES = {-1: 10, 0: 12, 1: 12, 2: 12, 3: 12, 4: 16, 5: 16, 6: 14, 8: 30, 9: 10, 10: 10}
+#: A sphere reaches at most this far [m] past the face of its hull nearest its centre. Less
+#: bulge is a tighter model (fewer false collisions near contact) and more spheres: 8 mm
+#: gives about 540 spheres; 12 mm about 270; 20 mm about 120.
+BULGE = 0.008
+#: Directions over which the hull's support function is sampled to find how deep a point
+#: lies: the depth's error is under 0.1 mm for these hulls.
+DIRECTIONS = 3000
+#: At most this many candidate centres per link, drawn from the fitting samples.
+CANDIDATES = 20_000
 #: pybullet's link index -> the URDF's link name.
 LINK_NAMES = {
     -1: "panda_link0",
@@ -114,42 +123,78 @@ def sample_hull(link: int, n: int, rng: np.random.Generator) -> np.ndarray:
     return np.vstack([v, surface, inner])
 
 
-def _kmeans(points: np.ndarray, k: int, rng: np.random.Generator) -> np.ndarray:
-    """(k,) ... labels of a k-means clustering (k-means++ start, 50 rounds)."""
-    centers = [points[rng.integers(len(points))]]
-    for _ in range(k - 1):
-        d = np.min([np.sum((points - c) ** 2, axis=1) for c in centers], axis=0)
-        centers.append(points[rng.choice(len(points), p=d / d.sum())])
-    c = np.array(centers)
-    for _ in range(50):
-        labels = np.argmin(((points[:, None] - c[None]) ** 2).sum(-1), axis=1)
-        c = np.array([points[labels == j].mean(0) if np.any(labels == j) else c[j]
-                      for j in range(k)])
-    return np.argmin(((points[:, None] - c[None]) ** 2).sum(-1), axis=1)
+def _directions(n: int) -> np.ndarray:
+    """(n, 3) unit vectors spread evenly over the sphere (a Fibonacci lattice)."""
+    i = np.arange(n) + 0.5
+    z = 1.0 - 2.0 * i / n
+    r = np.sqrt(1.0 - z * z)
+    phi = i * math.pi * (3.0 - math.sqrt(5.0))
+    return np.stack([r * np.cos(phi), r * np.sin(phi), z], axis=1)
 
 
-def fit_link(link: int, k: int, seed: int = 0, samples: int = 6000) -> np.ndarray:
-    """(k, 4) spheres (centre [m], radius [m]) covering link ``link``'s hull."""
+def depth(points: np.ndarray, vertices: np.ndarray, n: int = DIRECTIONS) -> np.ndarray:
+    """(N,) how deep each of (N, 3) points lies in the convex hull of (V, 3) vertices [m]:
+    the least, over ``n`` directions u, of the support h(u) = max_v u.v less u.p (negative
+    outside the hull)."""
+    u = _directions(n)
+    support = (vertices @ u.T).max(axis=0)
+    return (support[None, :] - points @ u.T).min(axis=1)
+
+
+def _need(points: np.ndarray, spheres: np.ndarray) -> np.ndarray:
+    """(S, N) how far [m] each of (N, 3) points lies outside each of (S, 4) spheres."""
+    d2 = ((spheres[:, None, :3] - points[None, :, :]) ** 2).sum(axis=2)
+    return np.sqrt(d2) - spheres[:, 3:4]
+
+
+def _holds(points: np.ndarray, spheres: np.ndarray) -> np.ndarray:
+    """(S, N) whether each of (S, 4) spheres holds each of (N, 3) points, a few spheres at a
+    time (memory)."""
+    return np.concatenate([_need(points, part) <= 0.0
+                           for part in np.array_split(spheres, max(1, len(spheres) // 100))])
+
+
+def _cover(points: np.ndarray, spheres: np.ndarray) -> np.ndarray:
+    """(K,) indices of a greedy set cover of ``points`` (N, 3) by candidate ``spheres`` (C, 4):
+    each round takes the sphere that holds the most points not yet held."""
+    holds = _holds(points, spheres)
+    left = np.ones(len(points), dtype=bool)
+    picked: list[int] = []
+    counts = holds.sum(axis=1)
+    while left.any():
+        best = int(np.argmax(counts))
+        if counts[best] == 0:
+            raise ValueError(f"{int(left.sum())} points lie in no candidate sphere")
+        picked.append(best)
+        newly = holds[best] & left
+        left &= ~holds[best]
+        counts -= holds[:, newly].sum(axis=1)
+    return np.array(picked)
+
+
+def fit_link(link: int, bulge: float = BULGE, seed: int = 0, samples: int = 6000) -> np.ndarray:
+    """(K, 4) spheres (centre [m], radius [m]) covering link ``link``'s hull, each reaching at
+    most about ``bulge`` [m] out of it (plus :data:`PAD`)."""
     rng = np.random.default_rng([seed, link + 1])
+    vertices, _ = link_mesh(link)
     pts = sample_hull(link, samples, rng)
-    labels = _kmeans(pts, k, rng)
-    out = []
-    for j in range(k):
-        mine = pts[labels == j]
-        if len(mine) == 0:
-            continue
-        c = mine.mean(0)
-        out.append([*c, float(np.max(np.linalg.norm(mine - c, axis=1)))])
-    spheres = np.array(out)
+    centres = pts[rng.permutation(len(pts))[:CANDIDATES]]
+    candidates = np.column_stack([centres, np.maximum(depth(centres, vertices), 0.0) + bulge])
+    # A point no candidate holds (a sharp corner) is a candidate itself.
+    alone = pts[~_holds(pts, candidates).any(axis=0)]
+    if len(alone):
+        candidates = np.vstack([candidates, np.column_stack(
+            [alone, np.maximum(depth(alone, vertices), 0.0) + bulge])])
+    spheres = candidates[_cover(pts, candidates)].copy()
     # Denser samples of the same hull: each one outside every sphere grows the sphere that
     # needs the least growth to hold it (the gaps between the fitting samples close).
     check = sample_hull(link, 10 * samples, np.random.default_rng([seed, link + 1, 1]))
-    need = np.linalg.norm(check[:, None] - spheres[None, :, :3], axis=2) - spheres[None, :, 3]
-    best = np.argmin(need, axis=1)
-    for j in range(len(spheres)):
-        grow = need[best == j, j]
-        if len(grow):
-            spheres[j, 3] += max(0.0, float(grow.max()))
+    grow = np.zeros(len(spheres))
+    for part in np.array_split(check, max(1, len(check) // 4000)):
+        need = _need(part, spheres)
+        best = np.argmin(need, axis=0)
+        np.maximum.at(grow, best, need[best, np.arange(len(part))])
+    spheres[:, 3] += grow
     spheres[:, 3] += PAD
     return spheres
 
@@ -206,10 +251,11 @@ def fit(seed: int = 0) -> dict[str, object]:
         "wrist": wrist_table(),
         "source": "pybullet_data/franka_panda (collision meshes); mmrf_cli.sim.sphere_fit",
         "pad": PAD,
+        "bulge": BULGE,
         "seed": seed,
         "chain": chain(),
-        "spheres": {str(link): fit_link(link, k, seed).round(5).tolist()
-                    for link, k in SPHERES.items()},
+        "spheres": {str(link): fit_link(link, seed=seed).round(5).tolist()
+                    for link in LINK_NAMES},
     }
 
 

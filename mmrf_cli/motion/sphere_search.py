@@ -143,18 +143,19 @@ class SphereSearch:
         out = self._escape(q, res, rng)
         if out is not None:
             return [out]
-        lead = self._retreat(q, res)
+        lead, _ = self._retreat(q, res)
         if lead:
             return lead
         out = self._escape(q, res, rng, tries=CORNER_ESCAPES)
         return None if out is None else [out]
 
-    def _retreat(self, q: np.ndarray, res: float) -> list[np.ndarray]:
+    def _retreat(self, q: np.ndarray, res: float) -> tuple[list[np.ndarray], int]:
         """A lead out of ``q`` along a straight retreat of the hand
         (:mod:`~mmrf_cli.motion.retreat`): the farthest configuration of the retreat each
         straight step reaches (the exact check deciding what the model does not clear), to
         the last one free in the model. The first direction whose lead goes all that way and
-        at least :data:`RETREAT_ENOUGH` steps, else the longest; [] when none leaves ``q``."""
+        at least :data:`RETREAT_ENOUGH` steps, else the longest; ([], 0) when none leaves ``q``.
+        The second item is how many steps of its retreat the lead covers."""
         chain, best, best_reach = self.args[0], [], 0
         for direction in retreat_directions(q, chain, self.finger):
             way = retreat(q, direction, chain, self.finger)
@@ -168,7 +169,7 @@ class SphereSearch:
                 best, best_reach = lead, reach
             if lead and reach == free[-1] + 1 and reach >= RETREAT_ENOUGH:
                 break
-        return best
+        return best, best_reach
 
     def _along(
         self, q: np.ndarray, way: np.ndarray, res: float
@@ -221,6 +222,7 @@ class SphereSearch:
         counts = np.array([1, 1, 0], dtype=np.int64)
         trees[0, 0], trees[1, 0] = a, b
         seed = (self.seed * 1_000_003 + attempt) % (2**31 - 1)
+        retreated = [False, False]
         while time.perf_counter() < deadline:
             path = rrt_connect(trees, parents, counts, Q_LOWER, Q_UPPER, self.step, res,
                                SLICE, seed, self.args, self.tally)
@@ -232,15 +234,26 @@ class SphereSearch:
                 for t in (0, 1):
                     if counts[t] > max(CORNERED, CORNERED_SHARE * counts[1 - t]):
                         continue
-                    lead = self._retreat(given[t], fine)
-                    if not lead:
-                        out = self._escape(given[t], fine, rng, longest=True,
-                                           tries=CORNER_ESCAPES)
-                        lead = [] if out is None else [out]
+                    lead = self._corner(given[t], fine, rng, retreated[t])
+                    retreated[t] = True
                     if lead:
                         leads[t] = lead
                         trees[t, 0], counts[t] = lead[-1], 1
         return None
+
+    def _corner(
+        self, q: np.ndarray, res: float, rng: np.random.Generator, retreated: bool
+    ) -> list[np.ndarray]:
+        """A new lead out of the pocket at ``q``: the first time, the hand's straight retreat
+        when it goes at least :data:`RETREAT_ENOUGH` steps (the way out of a shelf); else,
+        and every later time, the longest random straight step out ([] when none is free).
+        The retreat is deterministic: tried once, its end is a pocket again."""
+        if not retreated:
+            lead, reach = self._retreat(q, res)
+            if reach >= RETREAT_ENOUGH:
+                return lead
+        out = self._escape(q, res, rng, longest=True, tries=CORNER_ESCAPES)
+        return [] if out is None else [out]
 
     def _tighten(self, path: np.ndarray, res: float, leads: tuple[int, int]) -> np.ndarray:
         """The leads' configurations (``leads``: how many follow the start, how many precede

@@ -158,3 +158,21 @@ def test_the_compiled_kernels_decide_as_the_plain_numpy_check(seed: int) -> None
     held = (0.025, (0.0, 0.0, 0.01), (0.0, 0.0, 0.3826834, 0.9238795))
     assert (scene.free(qs, finger=0.025, held=held).tolist()
             == reference_free(scene, qs, 0.025, held).tolist())
+
+
+@pytest.mark.parametrize("held", [False, True])
+def test_the_groups_split_each_link_and_hold_their_spheres(held: bool) -> None:
+    """The kernels skip a group's spheres when its sphere meets nothing: each group must hold
+    its spheres, and a link's groups must take all of that link's spheres, once each."""
+    spheres, starts, _, groups, gstarts = panda_model().packed(
+        block_spheres(0.025, (0.0, 0.0, 0.01), (0.0, 0.0, 0.0, 1.0)) if held else None)
+    for link in range(len(starts) - 1):
+        own = groups[gstarts[link]:gstarts[link + 1]]
+        spans = own[:, 4:].astype(int)
+        assert spans.ravel().tolist() == sorted(spans.ravel().tolist())
+        assert (spans[0, 0] if len(own) else starts[link]) == starts[link]
+        assert (spans[-1, 1] if len(own) else starts[link]) == starts[link + 1]
+        assert np.all(spans[1:, 0] == spans[:-1, 1])
+        for g, (first, end) in zip(own, spans, strict=True):
+            s = spheres[first:end]
+            assert np.all(np.linalg.norm(s[:, :3] - g[:3], axis=1) + s[:, 3] <= g[3] + 1e-12)

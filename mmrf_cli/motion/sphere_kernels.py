@@ -12,11 +12,15 @@ Model links: 0 the base, 1-7 the arm's links 1-7, 8 the hand, 9 and 10 the finge
 held block (in the grasp frame). Obstacles are rows of :data:`OBSTACLE_WIDTH` numbers:
 kind (:data:`BOX`, :data:`CYLINDER`, :data:`SPHERE`), a bit mask of the model links it never
 collides with, the centre (3), the rotation matrix row by row (9) and the dimensions (3: a
-box's half extents; a cylinder's radius and half length along its own z; a sphere's radius).
+box's half extents; a cylinder's radius and half length along its own z; a sphere's radius),
+then the radius of a sphere about the centre that holds it, for a quick rejection.
 Few arguments, each one array: a call from Python costs about 1 us before any work.
 """
 
 from __future__ import annotations
+
+import hashlib
+from pathlib import Path
 
 import numpy as np
 from numba import njit
@@ -24,7 +28,33 @@ from numba import njit
 N_LINKS = 12
 HELD = 11
 BOX, CYLINDER, SPHERE = 0, 1, 2
-OBSTACLE_WIDTH = 17
+OBSTACLE_WIDTH = 18
+#: Modules of compiled code that inline these kernels. numba checks a cached function
+#: against its own file only, so a change here would leave the others' caches stale.
+COMPILED_MODULES = ("sphere_kernels", "sphere_rrt", "retreat")
+
+
+def _drop_stale_caches() -> None:
+    """Removes the cached machine code of :data:`COMPILED_MODULES` when any of their sources
+    changed since it was written (before anything is loaded from it)."""
+    here = Path(__file__).parent
+    digest = hashlib.sha256()
+    for name in COMPILED_MODULES:
+        digest.update((here / f"{name}.py").read_bytes())
+    cache, stamp = here / "__pycache__", here / "__pycache__" / "compiled-kernels.stamp"
+    try:
+        if stamp.is_file() and stamp.read_text() == digest.hexdigest():
+            return
+        for name in COMPILED_MODULES:
+            for old in [*cache.glob(f"{name}.*.nbi"), *cache.glob(f"{name}.*.nbc")]:
+                old.unlink()
+        cache.mkdir(exist_ok=True)
+        stamp.write_text(digest.hexdigest())
+    except OSError:  # a read-only install: numba keeps its cache elsewhere
+        pass
+
+
+_drop_stale_caches()
 
 
 @njit(cache=True, fastmath=True)
@@ -79,46 +109,51 @@ def frames(q: np.ndarray, chain: np.ndarray, finger: float) -> np.ndarray:
 
 
 @njit(cache=True, fastmath=True)
-def _hits_obstacle(x: float, y: float, z: float, r: float, o: np.ndarray) -> bool:
-    """Whether the sphere (x, y, z, r) meets the obstacle row ``o``."""
-    dx, dy, dz = x - o[2], y - o[3], z - o[4]
-    kind = int(o[0])
+def _hits_obstacle(x: float, y: float, z: float, r: float, obs: np.ndarray, i: int) -> bool:
+    """Whether the sphere (x, y, z, r) meets obstacle row ``i`` of ``obs`` (indexed, not
+    sliced: a row view in a hot loop costs a reference count each time)."""
+    dx, dy, dz = x - obs[i, 2], y - obs[i, 3], z - obs[i, 4]
+    rr = r + obs[i, 17]
+    d2 = dx * dx + dy * dy + dz * dz
+    if d2 >= rr * rr:  # beyond the obstacle's bounding sphere: most tests end here
+        return False
+    kind = int(obs[i, 0])
     if kind == SPHERE:
-        rr = r + o[14]
-        return dx * dx + dy * dy + dz * dz < rr * rr
+        return True
     if kind == BOX:
         d2 = 0.0
         for k in range(3):
-            u = o[5 + k] * dx + o[8 + k] * dy + o[11 + k] * dz
-            e = abs(u) - o[14 + k]
+            u = obs[i, 5 + k] * dx + obs[i, 8 + k] * dy + obs[i, 11 + k] * dz
+            e = abs(u) - obs[i, 14 + k]
             if e > 0.0:
                 d2 += e * e
                 if d2 >= r * r:
                     return False
         return d2 < r * r
-    ax, ay, az = o[7], o[10], o[13]  # the cylinder's axis: its own z
+    ax, ay, az = obs[i, 7], obs[i, 10], obs[i, 13]  # the cylinder's axis: its own z
     t = dx * ax + dy * ay + dz * az
     rx, ry, rz = dx - t * ax, dy - t * ay, dz - t * az
     rho = np.sqrt(rx * rx + ry * ry + rz * rz)
-    ea, er = max(abs(t) - o[15], 0.0), max(rho - o[14], 0.0)
+    ea, er = max(abs(t) - obs[i, 15], 0.0), max(rho - obs[i, 14], 0.0)
     return ea * ea + er * er < r * r
 
 
 @njit(cache=True, fastmath=True)
 def _hits_env(x: float, y: float, z: float, r: float, bit: int, obstacles: np.ndarray) -> bool:
     for i in range(obstacles.shape[0]):
-        o = obstacles[i]
-        if not (int(o[1]) & bit) and _hits_obstacle(x, y, z, r, o):
+        if not (int(obstacles[i, 1]) & bit) and _hits_obstacle(x, y, z, r, obstacles, i):
             return True
     return False
 
 
 @njit(cache=True, fastmath=True)
-def _place(t: np.ndarray, s: np.ndarray, out: np.ndarray) -> None:
-    """Writes the local sphere ``s`` moved by transform ``t`` into ``out`` (4,)."""
+def _place(fr: np.ndarray, link: int, s: np.ndarray, i: int, out: np.ndarray, io: int) -> None:
+    """Writes the local sphere ``s[i]`` moved by the frame ``fr[link]`` into ``out[io]``
+    (indices, not row views: see :func:`_hits_obstacle`)."""
     for k in range(3):
-        out[k] = t[k, 0] * s[0] + t[k, 1] * s[1] + t[k, 2] * s[2] + t[k, 3]
-    out[3] = s[3]
+        out[io, k] = (fr[link, k, 0] * s[i, 0] + fr[link, k, 1] * s[i, 1]
+                      + fr[link, k, 2] * s[i, 2] + fr[link, k, 3])
+    out[io, 3] = s[i, 3]
 
 
 @njit(cache=True, fastmath=True)
@@ -135,72 +170,94 @@ def wrist_near(q: np.ndarray, table: np.ndarray, grid: np.ndarray) -> bool:
 @njit(cache=True, fastmath=True)
 def config_collides(
     fr: np.ndarray, spheres: np.ndarray, starts: np.ndarray, coarse: np.ndarray,
-    obstacles: np.ndarray, pairs: np.ndarray, world: np.ndarray, cw: np.ndarray,
-    hit: np.ndarray,
+    groups: np.ndarray, gstarts: np.ndarray, obstacles: np.ndarray, pairs: np.ndarray,
+    world: np.ndarray, cw: np.ndarray, gw: np.ndarray, hit: np.ndarray, ghit: np.ndarray,
 ) -> bool:
     """Whether the model at frames ``fr`` (12, 4, 4) meets an obstacle, or two links of a
     pair meet: a link's bounding sphere first (``coarse``, radius < 0: no such link), then
-    its spheres. ``world`` (N, 4), ``cw`` (12, 4) and ``hit`` (K,) are scratch space."""
+    its groups' (``groups`` (G, 6), a link's from ``gstarts``), then the spheres of a group
+    that meets something. ``world`` (N, 4), ``cw`` (12, 4), ``gw`` (G, 4), ``hit`` and
+    ``ghit`` (K,) are scratch space."""
     for link in range(N_LINKS):
         if coarse[link, 3] < 0:
             continue
-        _place(fr[link], coarse[link], cw[link])
-    done = 0  # bit mask of the links whose spheres are in ``world``
+        _place(fr, link, coarse, link, cw, link)
+    placed = 0  # bit mask of the links whose groups are in ``gw``
     for link in range(N_LINKS):
         if coarse[link, 3] < 0:
             continue
         bit = 1 << link
-        # The obstacles the link's bounding sphere meets; its spheres are tested on those.
+        # The obstacles the link's bounding sphere meets; its groups are tested on those.
         n = 0
         for k in range(obstacles.shape[0]):
-            o = obstacles[k]
-            if not (int(o[1]) & bit) and _hits_obstacle(cw[link, 0], cw[link, 1], cw[link, 2],
-                                                       cw[link, 3], o):
+            if not (int(obstacles[k, 1]) & bit) and _hits_obstacle(
+                    cw[link, 0], cw[link, 1], cw[link, 2], cw[link, 3], obstacles, k):
                 hit[n] = k
                 n += 1
         if n == 0:
             continue
-        for i in range(starts[link], starts[link + 1]):
-            _place(fr[link], spheres[i], world[i])
+        placed |= bit
+        for g in range(gstarts[link], gstarts[link + 1]):
+            _place(fr, link, groups, g, gw, g)
+            m = 0
             for k in range(n):
-                if _hits_obstacle(world[i, 0], world[i, 1], world[i, 2], world[i, 3],
-                                  obstacles[hit[k]]):
-                    return True
-        done |= bit
+                if _hits_obstacle(gw[g, 0], gw[g, 1], gw[g, 2], gw[g, 3], obstacles, hit[k]):
+                    ghit[m] = hit[k]
+                    m += 1
+            if m == 0:
+                continue
+            for i in range(int(groups[g, 4]), int(groups[g, 5])):
+                _place(fr, link, spheres, i, world, i)
+                for k in range(m):
+                    if _hits_obstacle(world[i, 0], world[i, 1], world[i, 2], world[i, 3],
+                                      obstacles, ghit[k]):
+                        return True
+    done = 0  # bit mask of the links whose spheres are all in ``world``
     for k in range(pairs.shape[0]):
         a, b = pairs[k, 0], pairs[k, 1]
         if coarse[a, 3] < 0 or coarse[b, 3] < 0:
             continue
-        ex, ey, ez = cw[a, 0] - cw[b, 0], cw[a, 1] - cw[b, 1], cw[a, 2] - cw[b, 2]
-        rr = cw[a, 3] + cw[b, 3]
-        if ex * ex + ey * ey + ez * ez >= rr * rr:
+        if not _meet(cw, a, cw, b):
             continue
         for link in (a, b):
-            if not (done >> link) & 1:
-                for i in range(starts[link], starts[link + 1]):
-                    _place(fr[link], spheres[i], world[i])
-                done |= 1 << link
-        for i in range(starts[a], starts[a + 1]):
-            # Sphere i against link b's bounding sphere first.
-            ex, ey, ez = world[i, 0] - cw[b, 0], world[i, 1] - cw[b, 1], world[i, 2] - cw[b, 2]
-            rr = world[i, 3] + cw[b, 3]
-            if ex * ex + ey * ey + ez * ez >= rr * rr:
+            if not (placed >> link) & 1:
+                for g in range(gstarts[link], gstarts[link + 1]):
+                    _place(fr, link, groups, g, gw, g)
+                placed |= 1 << link
+        for ga in range(gstarts[a], gstarts[a + 1]):
+            if not _meet(gw, ga, cw, b):
                 continue
-            for j in range(starts[b], starts[b + 1]):
-                ex = world[i, 0] - world[j, 0]
-                ey = world[i, 1] - world[j, 1]
-                ez = world[i, 2] - world[j, 2]
-                rr = world[i, 3] + world[j, 3]
-                if ex * ex + ey * ey + ez * ez < rr * rr:
-                    return True
+            for gb in range(gstarts[b], gstarts[b + 1]):
+                if not _meet(gw, ga, gw, gb):
+                    continue
+                for link in (a, b):
+                    if not (done >> link) & 1:
+                        for i in range(starts[link], starts[link + 1]):
+                            _place(fr, link, spheres, i, world, i)
+                        done |= 1 << link
+                for i in range(int(groups[ga, 4]), int(groups[ga, 5])):
+                    if not _meet(world, i, gw, gb):
+                        continue
+                    for j in range(int(groups[gb, 4]), int(groups[gb, 5])):
+                        if _meet(world, i, world, j):
+                            return True
     return False
+
+
+@njit(cache=True, fastmath=True)
+def _meet(a: np.ndarray, i: int, b: np.ndarray, j: int) -> bool:
+    """Whether spheres a[i] and b[j] (rows x, y, z, r) overlap."""
+    ex, ey, ez = a[i, 0] - b[j, 0], a[i, 1] - b[j, 1], a[i, 2] - b[j, 2]
+    rr = a[i, 3] + b[j, 3]
+    return ex * ex + ey * ey + ez * ez < rr * rr
 
 
 @njit(cache=True, fastmath=True)
 def batch_free(
     qs: np.ndarray, chain: np.ndarray, finger: np.ndarray, spheres: np.ndarray,
-    starts: np.ndarray, coarse: np.ndarray, obstacles: np.ndarray, pairs: np.ndarray,
-    table: np.ndarray, grid: np.ndarray, stop_at_first: bool,
+    starts: np.ndarray, coarse: np.ndarray, groups: np.ndarray, gstarts: np.ndarray,
+    obstacles: np.ndarray, pairs: np.ndarray, table: np.ndarray, grid: np.ndarray,
+    stop_at_first: bool,
 ) -> np.ndarray:
     """(M,) whether each of (M, 7) configurations is free in the sphere model.
 
@@ -210,6 +267,8 @@ def batch_free(
         finger: (1,) each finger's opening [m].
         spheres, starts, coarse: the model's spheres (N, 4) grouped by link (13,) starts,
             and each link's bounding sphere (12, 4).
+        groups, gstarts: the groups of each link's spheres (G, 6) and each link's first
+            (13,) (see ``SphereModel.packed``).
         obstacles: (K, 17) rows (see the module docstring).
         pairs: (P, 2) model links checked against each other.
         table, grid: the wrist table and its (lo6, lo7, step).
@@ -219,7 +278,9 @@ def batch_free(
     world = np.empty_like(spheres)
     cw = np.empty((N_LINKS, 4))
     fr = np.empty((N_LINKS, 4, 4))
+    gw = np.empty((groups.shape[0], 4))
     hit = np.empty(obstacles.shape[0], dtype=np.int64)
+    ghit = np.empty(obstacles.shape[0], dtype=np.int64)
     for m in range(qs.shape[0]):
         q = qs[m]
         if wrist_near(q, table, grid):
@@ -227,7 +288,8 @@ def batch_free(
                 break
             continue
         frames_into(q, chain, finger[0], fr)
-        out[m] = not config_collides(fr, spheres, starts, coarse, obstacles, pairs, world, cw, hit)
+        out[m] = not config_collides(fr, spheres, starts, coarse, groups, gstarts, obstacles,
+                                     pairs, world, cw, gw, hit, ghit)
         if stop_at_first and not out[m]:
             break
     return out

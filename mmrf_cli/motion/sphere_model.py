@@ -42,6 +42,8 @@ SELF_PAIRS = ((0, 5), (0, 6), (0, 7), (0, 8), (0, 9), (0, 10), (1, 5), (1, 6), (
 HELD_SPLIT = 3
 #: Added to each cell's sphere [m]: its corners lie on the sphere, not just inside.
 HELD_PAD = 5e-4
+#: Most spheres in a group of one link's (see :meth:`SphereModel.packed`).
+GROUP_SIZE = 8
 #: Packings of the model (with and without a held block) kept for reuse.
 PACKINGS_KEPT = 8
 
@@ -96,8 +98,12 @@ class SphereModel:
 
     def packed(self, held: np.ndarray | None = None) -> tuple[np.ndarray, ...]:
         """(local spheres (N, 4), start of each link's (13,), bounding sphere of each link
-        (12, 4), radius -1 where a link has none) with ``held`` (H, 4) spheres in the grasp
-        frame, or none. Kept for the last few ``held`` (every scene of a query packs one)."""
+        (12, 4), radius -1 where a link has none, groups (G, 6), first group of each link
+        (13,)) with ``held`` (H, 4) spheres in the grasp frame, or none. A link's spheres are
+        split into groups of at most :data:`GROUP_SIZE` neighbours, each a row (bounding
+        sphere (4), first sphere, end sphere), so a check near an obstacle tests a few groups
+        and the spheres of those that meet it. Kept for the last few ``held`` (every scene of
+        a query packs one)."""
         key = b"" if held is None else np.asarray(held, dtype=float).tobytes()
         hit = self._packings.get(key)
         if hit is None:
@@ -112,18 +118,38 @@ class SphereModel:
         links = dict(self.link_spheres)
         if held is not None and len(held):
             links[HELD] = np.asarray(held, dtype=float)
-        local, starts = [], [0]
+        local, starts, groups, gstarts, n = [], [0], [], [0], 0
         coarse = np.zeros((HELD + 1, 4))
         coarse[:, 3] = -1.0
         for link in range(HELD + 1):
             s = links.get(link, np.zeros((0, 4)))
-            local.append(s)
-            starts.append(starts[-1] + len(s))
             if len(s):
-                c = 0.5 * (s[:, :3].min(0) + s[:, :3].max(0))
-                coarse[link, :3] = c
-                coarse[link, 3] = float(np.max(np.linalg.norm(s[:, :3] - c, axis=1) + s[:, 3]))
-        return np.vstack(local), np.array(starts, dtype=np.int64), coarse
+                coarse[link] = _bounding(s)
+                for part in _split(s):
+                    groups.append([*_bounding(part), n, n + len(part)])
+                    local.append(part)
+                    n += len(part)
+            starts.append(n)
+            gstarts.append(len(groups))
+        return (np.vstack(local), np.array(starts, dtype=np.int64), coarse,
+                np.array(groups, dtype=float).reshape(-1, 6), np.array(gstarts, dtype=np.int64))
+
+
+def _bounding(s: np.ndarray) -> np.ndarray:
+    """(4,) a sphere around the spheres ``s`` (n, 4): centred between their extremes."""
+    c = 0.5 * (s[:, :3].min(0) + s[:, :3].max(0))
+    return np.array([*c, float(np.max(np.linalg.norm(s[:, :3] - c, axis=1) + s[:, 3]))])
+
+
+def _split(s: np.ndarray) -> list[np.ndarray]:
+    """``s`` (n, 4) in groups of at most :data:`GROUP_SIZE`: halved across the widest spread
+    of the centres until small enough, so each group's spheres are neighbours."""
+    if len(s) <= GROUP_SIZE:
+        return [s]
+    axis = int(np.argmax(np.ptp(s[:, :3], axis=0)))
+    order = np.argsort(s[:, axis], kind="stable")
+    half = len(s) // 2
+    return [*_split(s[order[:half]]), *_split(s[order[half:]])]
 
 
 @functools.cache
@@ -158,7 +184,7 @@ def _block_spheres(half: float, position: tuple, orientation: tuple) -> np.ndarr
 
 
 def pack(obstacles: Iterable[tuple[Primitive, int]]) -> np.ndarray:
-    """(K, 17) obstacle rows (see :mod:`~mmrf_cli.motion.sphere_kernels`) of (primitive, bit
+    """(K, 18) obstacle rows (see :mod:`~mmrf_cli.motion.sphere_kernels`) of (primitive, bit
     mask of the model links it never collides with) pairs."""
     from mmrf_cli.motion.sphere_kernels import BOX, CYLINDER, OBSTACLE_WIDTH, SPHERE
 
@@ -166,8 +192,10 @@ def pack(obstacles: Iterable[tuple[Primitive, int]]) -> np.ndarray:
     rows = []
     for prim, mask in obstacles:
         dims = [*prim.dims, 0.0, 0.0][:3]
+        reach = {Kind.BOX: math.sqrt(sum(d * d for d in dims)),
+                 Kind.CYLINDER: math.hypot(dims[0], dims[1]), Kind.SPHERE: dims[0]}[prim.kind]
         rows.append([kinds[prim.kind], float(mask), *prim.position,
-                     *prim.rotation().ravel(), *dims])
+                     *prim.rotation().ravel(), *dims, reach])
     return np.array(rows, dtype=float).reshape(-1, OBSTACLE_WIDTH)
 
 
@@ -232,7 +260,8 @@ class SphereScene:
         held: tuple[float, Sequence[float], Sequence[float]] | None = None,
     ) -> tuple[np.ndarray, ...]:
         """The scene as :mod:`~mmrf_cli.motion.sphere_rrt` takes it: (chain, (1,) finger,
-        spheres, starts, coarse, obstacles, pairs, wrist table, wrist grid)."""
+        spheres, starts, coarse, groups, group starts, obstacles, pairs, wrist table, wrist
+        grid)."""
         model, pairs = self._packed(held)
         table, grid = self.model.wrist
         return (self._chain, np.array([float(finger)]), *model, self.obstacles, pairs, table, grid)

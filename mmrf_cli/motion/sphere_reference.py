@@ -42,7 +42,7 @@ def reference_free(scene: SphereScene, qs: np.ndarray, finger: float = 0.04,
     """(M,) whether each of (M, 7) configurations is free, as the kernels decide."""
     from mmrf_cli.motion.sphere_kernels import wrist_near
 
-    chain, fingers, spheres, starts, coarse, obstacles, pairs, table, grid = \
+    chain, fingers, spheres, starts, coarse, _, _, obstacles, pairs, table, grid = \
         scene.kernel_scene(finger, held)
     qs = np.atleast_2d(np.asarray(qs, dtype=float))
     fr = _frames(qs, chain, float(fingers[0]))

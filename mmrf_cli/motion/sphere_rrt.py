@@ -26,23 +26,25 @@ from mmrf_cli.motion.sphere_kernels import N_LINKS, config_collides, frames_into
 
 @njit(cache=True)
 def _free(q, scene, scr) -> bool:
-    chain, finger, spheres, starts, coarse, obstacles, pairs, table, grid = scene
-    world, cw, hit, tally = scr
+    chain, finger, spheres, starts, coarse, groups, gstarts, obstacles, pairs, table, grid = scene
+    world, cw, gw, hit, ghit, tally = scr
     tally[0] += 1
     if wrist_near(q, table, grid):
         return False
     fr = world[spheres.shape[0]:].reshape(N_LINKS, 4, 4)  # scratch after the spheres
     frames_into(q, chain, finger[0], fr)
-    return not config_collides(fr, spheres, starts, coarse, obstacles, pairs, world, cw, hit)
+    return not config_collides(fr, spheres, starts, coarse, groups, gstarts, obstacles, pairs,
+                               world, cw, gw, hit, ghit)
 
 
 @njit(cache=True)
 def _scratch(scene, tally):
     """Scratch space of the checks: the world spheres, then the 12 frames ((N + 48, 4)); the
-    links' bounding spheres (12, 4); the obstacles a link meets (K,); and ``tally`` (1,),
-    the configurations checked, counted."""
+    links' bounding spheres (12, 4); the groups' (G, 4); the obstacles a link meets and a
+    group meets (K,) each; and ``tally`` (1,), the configurations checked, counted."""
     return (np.empty((scene[2].shape[0] + 4 * N_LINKS, 4)), np.empty((N_LINKS, 4)),
-            np.empty(scene[5].shape[0], dtype=np.int64), tally)
+            np.empty((scene[5].shape[0], 4)), np.empty(scene[7].shape[0], dtype=np.int64),
+            np.empty(scene[7].shape[0], dtype=np.int64), tally)
 
 
 @njit(cache=True)

@@ -30,6 +30,7 @@ from mmrf_cli.core.panda import within_limits
 from mmrf_cli.motion.motion_planner import LIMIT_TOLERANCE, SEARCH_RESOLUTION, MotionPlanner
 from mmrf_cli.motion.path_sampling import interpolate
 from mmrf_cli.motion.planners import DEFAULT_PLANNER, PLANNERS
+from mmrf_cli.motion.sphere_search import warm_up
 from mmrf_cli.scenario.motionbench import MotionProblem, read_dataset
 from mmrf_cli.sim.primitive_world import PrimitiveWorld
 
@@ -125,7 +126,9 @@ def main() -> int:
 
 
 def _warm_up(problem: MotionProblem) -> None:
-    """One query untimed: the compiled code is loaded (or compiled, once per install)."""
+    """Every compiled kernel run once, and one query, untimed: the compiled code is loaded
+    (or compiled, once per install)."""
+    warm_up()
     with PrimitiveWorld(problem.obstacles) as world:
         MotionPlanner(world).plan(problem.start, problem.goal, budget=0.5)
 

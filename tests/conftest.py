@@ -35,3 +35,12 @@ def ipc_corpus() -> Path:
     if not IPC_CORPUS.is_dir():
         pytest.fail(f"IPC corpus not found at {IPC_CORPUS}")
     return IPC_CORPUS
+
+
+@pytest.fixture(scope="session", autouse=True)
+def compiled_kernels() -> None:
+    """The sphere model's compiled kernels loaded (compiled on a fresh clone) before any test
+    runs, so no test's planning budget pays for it."""
+    from mmrf_cli.motion.sphere_search import warm_up
+
+    warm_up()

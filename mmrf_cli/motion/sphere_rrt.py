@@ -208,31 +208,17 @@ def shorten(path, delta, resolution, scene, tally):
     """The rope shortcut: the path cut into states every ``delta``, each joined to the
     farthest later one it reaches, then the same backwards; every joining checked at
     ``resolution``. Few waypoints, taut: the arm stops at every waypoint, so fewer is faster.
-    (0, 7) when a stretch of the path itself is not free at ``resolution``."""
+    (0, 7) when a stretch of the path itself is not free at ``resolution``. One order only:
+    starting backwards as well found paths 1-2 % shorter on MotionBenchMaker at a quarter
+    more planning time (``benchmarks/bench_mbm.py``)."""
     scr = _scratch(scene, tally)
-    best = np.zeros((0, 7))
-    for first in range(2):  # forwards first, then backwards first: the quicker of the two
-        p = path if first == 0 else path[::-1].copy()
-        one = _farthest(densify(p, delta), resolution, scene, scr)
-        if one.shape[0] == 0:
-            return one
-        two = _farthest(densify(one[::-1].copy(), delta), resolution, scene, scr)
-        if two.shape[0] == 0:
-            two = one[::-1].copy()
-        cand = two[::-1].copy() if first == 0 else two
-        if best.shape[0] == 0 or _slowness(cand) < _slowness(best):
-            best = cand
-    return best
-
-
-@njit(cache=True)
-def _slowness(path):
-    """The sum over segments of the largest joint step [rad]: what a rest-to-rest trajectory's
-    duration grows with (every joint moves at once, the farthest sets the time)."""
-    total = 0.0
-    for i in range(path.shape[0] - 1):
-        total += np.max(np.abs(path[i + 1] - path[i]))
-    return total
+    one = _farthest(densify(path, delta), resolution, scene, scr)
+    if one.shape[0] == 0:
+        return one
+    two = _farthest(densify(one[::-1].copy(), delta), resolution, scene, scr)
+    if two.shape[0] == 0:
+        return one
+    return two[::-1].copy()
 
 
 @njit(cache=True)

@@ -10,7 +10,9 @@
 2. **The search**: :func:`~mmrf_cli.motion.sphere_rrt.rrt_connect` in slices until the
    budget is spent, motions checked at ``search_resolution``. A tree that does not grow
    (an end free in the model but in a pocket of it, where every step meets its padding) is
-   rooted again at the end of the longest straight step out the exact check passes.
+   rooted again: first at the end of the hand's straight retreat, when it goes far enough
+   (the way out of a shelf), then at the end of the longest straight step out the exact
+   check passes.
 3. **The path**: rope-shortened (or only checked, ``shorten=False``) at the search's
    resolution and then checked at ``resolution`` in the model,
    so every stretch is free in the model at the resolution of a result; should a stretch fail
@@ -26,6 +28,7 @@ from collections.abc import Callable
 import numpy as np
 
 from mmrf_cli.core.panda import Q_LOWER, Q_UPPER
+from mmrf_cli.core.primitives import Kind, primitive
 from mmrf_cli.motion.retreat import retreat, retreat_directions
 from mmrf_cli.motion.sphere_model import SphereScene
 from mmrf_cli.motion.sphere_rrt import path_free, rrt_connect, shorten
@@ -298,3 +301,22 @@ def _farthest_first(at: int, n: int) -> list[int]:
     if out and out[-1] != at + 1:
         out.append(at + 1)
     return out
+
+
+def warm_up() -> None:
+    """Runs every compiled kernel of a query once on a small scene, so that a timed query
+    does not pay for loading the machine code (or compiling it, once per installation):
+    about 0.3 s when cached."""
+    scene = SphereScene([(primitive("box", Kind.BOX, (0.1, 0.1, 0.1), (0.6, 0.0, 0.3)), 0)])
+    args, tally = scene.kernel_scene(), np.zeros(1, dtype=np.int64)
+    q = 0.5 * (Q_LOWER + Q_UPPER)
+    scene.free(np.vstack([q, q]))
+    trees, parents = np.zeros((2, 64, 7)), -np.ones((2, 64), dtype=np.int64)
+    trees[0, 0], trees[1, 0] = q, np.clip(q + 0.3, Q_LOWER, Q_UPPER)
+    rrt_connect(trees, parents, np.array([1, 1, 0], dtype=np.int64), Q_LOWER, Q_UPPER, 0.5,
+                0.02, 4, 0, args, tally)
+    path = np.vstack([q, trees[1, 0]])
+    shorten(path, ROPE_DELTA, 0.02, args, tally)
+    path_free(path, 0.02, args, tally)
+    for direction in retreat_directions(q, args[0], 0.04)[:1]:
+        retreat(q, direction, args[0], 0.04)

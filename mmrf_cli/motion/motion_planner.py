@@ -2,7 +2,7 @@
 
 Valid means free at every configuration :func:`interpolate` gives at ``resolution`` (0.005
 rad, as ``PlanningWorld.check_motion``), and every segment of a returned path was checked so.
-A first search checks every 0.02 rad, four times cheaper; should a stretch of its path fail at
+A first search checks every 0.04 rad, eight times cheaper; should a stretch of its path fail at
 ``resolution``, it runs again at ``resolution``, as anytime planners do at once (their paths
 lie taut along obstacles). Searched paths are shortened by a rope shortcut (each state joined
 to the farthest it reaches), unless the query asks for the path as found (``shorten=False``).
@@ -43,7 +43,8 @@ if TYPE_CHECKING:
     PathLike = np.ndarray | Sequence[Sequence[float]]
 
 RESOLUTION = 0.005  # [rad] largest joint step between checked configurations of a result
-SEARCH_RESOLUTION = 0.02  # [rad] the same during a search by a planner that is not anytime
+SEARCH_RESOLUTION = 0.04  # [rad] the same during a search by a planner that is not anytime
+# (0.02 took a third longer on MotionBenchMaker: benchmarks/bench_mbm.py --search-resolution)
 ROPE_DELTA = 0.25  # [rad] spacing of the states the rope shortcut tries to connect
 LIMIT_TOLERANCE = 1e-6  # [rad] outside the joint limits by at most this: clipped, not refused
 MIN_RETRY_TIME = 0.1  # [s] a search at the fine resolution gets at least this, over budget

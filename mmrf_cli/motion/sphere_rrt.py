@@ -27,11 +27,10 @@ from mmrf_cli.motion.sphere_kernels import N_LINKS, config_collides, frames_into
 @njit(cache=True)
 def _free(q, scene, scr) -> bool:
     chain, finger, spheres, starts, coarse, groups, gstarts, obstacles, pairs, table, grid = scene
-    world, cw, gw, hit, ghit, tally = scr
+    world, cw, gw, hit, ghit, fr, _, tally = scr
     tally[0] += 1
     if wrist_near(q, table, grid):
         return False
-    fr = world[spheres.shape[0]:].reshape(N_LINKS, 4, 4)  # scratch after the spheres
     frames_into(q, chain, finger[0], fr)
     return not config_collides(fr, spheres, starts, coarse, groups, gstarts, obstacles, pairs,
                                world, cw, gw, hit, ghit)
@@ -39,19 +38,23 @@ def _free(q, scene, scr) -> bool:
 
 @njit(cache=True)
 def _scratch(scene, tally):
-    """Scratch space of the checks: the world spheres, then the 12 frames ((N + 48, 4)); the
-    links' bounding spheres (12, 4); the groups' (G, 4); the obstacles a link meets and a
-    group meets (K,) each; and ``tally`` (1,), the configurations checked, counted."""
-    return (np.empty((scene[2].shape[0] + 4 * N_LINKS, 4)), np.empty((N_LINKS, 4)),
+    """Scratch space of the checks: the world spheres (N, 4); the links' bounding spheres
+    (12, 4); the groups' (G, 4); the obstacles a link meets and a group meets (K,) each; the
+    12 frames (12, 4, 4); a configuration along an edge (7,); and ``tally`` (1,), the
+    configurations checked, counted."""
+    return (np.empty((scene[2].shape[0], 4)), np.empty((N_LINKS, 4)),
             np.empty((scene[5].shape[0], 4)), np.empty(scene[7].shape[0], dtype=np.int64),
-            np.empty(scene[7].shape[0], dtype=np.int64), tally)
+            np.empty(scene[7].shape[0], dtype=np.int64), np.empty((N_LINKS, 4, 4)),
+            np.empty(7), tally)
 
 
 @njit(cache=True)
 def edge_free(a, b, resolution, scene, scr) -> bool:
     """Whether the straight motion a -> b is free at every ``resolution`` step, b included
     (a is known to be free), coarse to fine."""
-    d = np.max(np.abs(b - a))
+    d = 0.0
+    for k in range(7):
+        d = max(d, abs(b[k] - a[k]))
     n = max(1, int(np.ceil(d / resolution)))
     if not _free(b, scene, scr):
         return False
@@ -59,7 +62,7 @@ def edge_free(a, b, resolution, scene, scr) -> bool:
     while stride * 2 < n:
         stride *= 2
     top = stride
-    q = np.empty(7)
+    q = scr[6]
     while stride >= 1:
         for i in range(stride, n, stride):
             if stride != top and (i // stride) % 2 == 0:

@@ -32,7 +32,7 @@ from mmrf_cli.core.primitives import quat_matrix, rpy_quat
 PAD = 0.002
 #: A sphere reaches at most this far [m] past the face of its hull nearest its centre. Less
 #: bulge is a tighter model (fewer false collisions near contact) and more spheres: 8 mm
-#: gives about 540 spheres; 12 mm about 270; 20 mm about 120.
+#: gives 485 spheres; 12 mm about 270; 20 mm about 120.
 BULGE = 0.008
 #: Directions over which the hull's support function is sampled to find how deep a point
 #: lies: the depth's error is under 0.1 mm for these hulls.

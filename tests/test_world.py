@@ -162,6 +162,24 @@ def _everything(world: World) -> np.ndarray:
     )
 
 
+def _falling_block_run() -> np.ndarray:
+    with World(STACK, seed=3) as world:
+        world.set_block_pose("green", (0.4, 0.15, 0.2), (0.1, 0.2, 0.0, 0.97))
+        _commands(world)
+        return _everything(world)
+
+
+def test_a_collision_check_leaves_the_simulation_of_the_process_as_it_was() -> None:
+    """Bullet's contact breaking threshold is one value per process: a planning world's check
+    sets its own for the check only, so a block falls and the arm moves as they did."""
+    before = _falling_block_run()
+    with PlanningWorld(STACK) as pw:
+        pw.check(HOME_Q)
+        assert np.array_equal(_falling_block_run(), before)
+        pw.check(HOME_Q)
+    assert np.array_equal(_falling_block_run(), before)
+
+
 @pytest.mark.parametrize("exact", [True, False], ids=["exact", "plain"])
 def test_snapshot_restore_is_exact(exact: bool) -> None:
     noisy = replace(STACK, sensing=Sensing(position_noise=0.002))

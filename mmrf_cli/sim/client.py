@@ -15,13 +15,17 @@ from mmrf_cli.errors import MmrfError
 #: The window's size: smaller than pybullet's default 1024x768, which software OpenGL draws
 #: slowly.
 GUI_OPTIONS = "--width=800 --height=600"
-#: Contact breaking threshold of a client that only checks configurations [m]. Bullet keeps a
-#: contact point from one collision pass to the next while it lies within this distance, and
-#: refreshes its depth along the old normal: at pybullet's 2 cm a point kept from the previous
-#: configuration reported a 0.05 mm penetration where the fresh distance is +0.05 mm (a path
-#: checked in one order passed, in another failed). At 0.1 mm no point survives a move, and
-#: every penetration is still reported (0 would drop them).
+#: Contact breaking threshold of a collision check [m]. Bullet keeps a contact point from one
+#: collision pass to the next while it lies within this distance, and refreshes its depth
+#: along the old normal: at pybullet's 2 cm a point kept from the previous configuration
+#: reported a 0.05 mm penetration where the fresh distance is +0.05 mm (a path checked in one
+#: order passed, in another failed). At 0.1 mm no point survives a move, and every
+#: penetration is still reported (0 would drop them).
 CHECK_BREAKING_THRESHOLD = 1e-4
+#: Bullet's own breaking threshold [m], which simulation needs. The threshold is one value
+#: for the whole process (``gContactBreakingThreshold``), not per client: a check sets its
+#: own and puts this one back, or every simulated world in the process would step with it.
+SIM_BREAKING_THRESHOLD = 0.02
 
 
 @functools.cache
@@ -85,12 +89,18 @@ def connect(*, gui: bool = False) -> int:
     return cid
 
 
-def checks_only(cid: int) -> None:
-    """Makes a client's collision checks independent of the configurations checked before
-    (:data:`CHECK_BREAKING_THRESHOLD`); for clients that never step physics."""
-    bullet().setPhysicsEngineParameter(
-        contactBreakingThreshold=CHECK_BREAKING_THRESHOLD, physicsClientId=cid
-    )
+def detect_collisions(cid: int) -> None:
+    """Runs client ``cid``'s collision detection independently of the configurations checked
+    before (:data:`CHECK_BREAKING_THRESHOLD`), leaving the process's threshold as Bullet
+    has it for simulation."""
+    p = bullet()
+    p.setPhysicsEngineParameter(contactBreakingThreshold=CHECK_BREAKING_THRESHOLD,
+                                physicsClientId=cid)
+    try:
+        p.performCollisionDetection(physicsClientId=cid)
+    finally:
+        p.setPhysicsEngineParameter(contactBreakingThreshold=SIM_BREAKING_THRESHOLD,
+                                    physicsClientId=cid)
 
 
 class ClientOwner(Closing):

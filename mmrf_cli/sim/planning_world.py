@@ -51,7 +51,7 @@ from mmrf_cli.core.state import NumericState
 from mmrf_cli.core.subtask import Grasp
 from mmrf_cli.errors import MmrfError
 from mmrf_cli.scenario import Scenario
-from mmrf_cli.sim.client import ClientOwner, bullet, checks_only
+from mmrf_cli.sim.client import ClientOwner, bullet, detect_collisions
 from mmrf_cli.sim.kinematics import Kinematics
 from mmrf_cli.sim.planning_scene import collision_scene
 from mmrf_cli.sim.scene import SceneBodies, add_box, build_scene, parking_spot, start_poses
@@ -107,7 +107,6 @@ class PlanningWorld(ClientOwner):
         self.obstacle_clearance = obstacle_clearance
         super().__init__()
         cid = self.client
-        checks_only(cid)
         poses = start_poses(scenario)
         self._poses = dict(poses)
         self.bodies: SceneBodies = build_scene(
@@ -352,7 +351,7 @@ class PlanningWorld(ClientOwner):
     ) -> list[Collision]:
         p, cid, robot = self._p, self.client, self.bodies.robot
         proxy = self._pose(q, held)
-        p.performCollisionDetection(physicsClientId=cid)
+        detect_collisions(cid)
         found: list[Collision] = []
         names, table = self._names, self.bodies.table
         for c in p.getContactPoints(bodyA=robot, physicsClientId=cid):

@@ -16,7 +16,7 @@ from collections.abc import Collection, Sequence
 from mmrf_cli.core.panda import FINGER_OPEN, HAND_LINK, MOVABLE_JOINTS, WRIST_LINK
 from mmrf_cli.core.primitives import CollisionScene, Kind, Primitive, Solid
 from mmrf_cli.errors import MmrfError
-from mmrf_cli.sim.client import ClientOwner, bullet, checks_only
+from mmrf_cli.sim.client import ClientOwner, bullet, detect_collisions
 from mmrf_cli.sim.scene import PANDA_URDF
 
 
@@ -31,7 +31,6 @@ class PrimitiveWorld(ClientOwner):
         self._p = p = bullet()
         super().__init__()
         cid = self.client
-        checks_only(cid)
         self.obstacles = tuple(obstacles)
         self.robot = p.loadURDF(
             PANDA_URDF,
@@ -92,7 +91,7 @@ class PrimitiveWorld(ClientOwner):
         p.resetJointStatesMultiDof(
             robot, MOVABLE_JOINTS, [[float(v)] for v in q] + self._fingers, physicsClientId=cid
         )
-        p.performCollisionDetection(physicsClientId=cid)
+        detect_collisions(cid)
         found = []
         for c in p.getContactPoints(bodyA=robot, physicsClientId=cid):
             if c[8] >= 0:

@@ -90,11 +90,9 @@ def test_problems_are_solved_and_every_path_is_free_when_checked_exactly(scene: 
             assert solved >= 2, problem.name
 
 
-@pytest.mark.parametrize("name", ["table_under_pick_panda/0013", "table_pick_panda/0027"])
-def test_a_goal_in_a_pocket_of_the_model_is_left_and_reached(name: str) -> None:
-    """A grasp whose every step of the search meets the model's padding (not one in 400
-    random steps of 0.05-1 rad is free from the first of these): the goal's tree is rooted
-    again past the longest straight step out that the exact check passes, in every seed."""
+def _reached_in_every_seed(name: str) -> None:
+    """MotionBenchMaker problem ``name`` (scene/number) solved in 1 s in seeds 0-4, from its
+    start to its goal, and free when checked exactly every 0.005 rad."""
     scene, number = name.split("/")
     (problem,) = [p for p in read_folder(MBM_DEV / scene) if p.number == int(number)]
     with PrimitiveWorld(problem.obstacles) as world:
@@ -102,8 +100,18 @@ def test_a_goal_in_a_pocket_of_the_model_is_left_and_reached(name: str) -> None:
             res = MotionPlanner(world, seed=seed).plan(problem.start, problem.goal,
                                                        budget=1.0)
             assert res, (seed, res.detail)
+            assert np.allclose(res.path[0], problem.start)
             assert np.allclose(res.path[-1], problem.goal)
             assert all(world.check(q) for q in interpolate(res.path, 0.005))
+
+
+@pytest.mark.parametrize("name", ["table_under_pick_panda/0013", "table_pick_panda/0027"])
+def test_a_goal_in_a_pocket_of_the_model_is_left_and_reached(name: str) -> None:
+    """A grasp whose every step of the search meets the model's padding (not one in 400
+    random steps of 0.05-1 rad is free from the first of these): the goal's tree is rooted
+    again out of the pocket (the hand's retreat, then the longest straight step out that the
+    exact check passes), in every seed."""
+    _reached_in_every_seed(name)
 
 
 @pytest.mark.parametrize("name", ["bookshelf_tall_panda/0002", "bookshelf_small_panda/0005"])
@@ -111,14 +119,7 @@ def test_a_grasp_deep_in_a_shelf_is_left_by_drawing_the_hand_back(name: str) -> 
     """The fingers around a can in a shelf, a wrist joint near its limit: random steps out
     are rarely free (at 0.1 rad, 15 in 100 in the exact check, 1 in 400 in the model), and
     the goal's tree did not grow in 5 of 6 seeds. The hand's straight retreat is free."""
-    scene, number = name.split("/")
-    (problem,) = [p for p in read_folder(MBM_DEV / scene) if p.number == int(number)]
-    with PrimitiveWorld(problem.obstacles) as world:
-        for seed in range(5):
-            res = MotionPlanner(world, seed=seed).plan(problem.start, problem.goal,
-                                                       budget=1.0)
-            assert res, (seed, res.detail)
-            assert all(world.check(q) for q in interpolate(res.path, 0.005))
+    _reached_in_every_seed(name)
 
 
 def test_the_exact_only_planner_gives_the_same_kind_of_answer() -> None:

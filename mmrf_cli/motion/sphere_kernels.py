@@ -139,14 +139,6 @@ def _hits_obstacle(x: float, y: float, z: float, r: float, obs: np.ndarray, i: i
 
 
 @njit(cache=True, fastmath=True)
-def _hits_env(x: float, y: float, z: float, r: float, bit: int, obstacles: np.ndarray) -> bool:
-    for i in range(obstacles.shape[0]):
-        if not (int(obstacles[i, 1]) & bit) and _hits_obstacle(x, y, z, r, obstacles, i):
-            return True
-    return False
-
-
-@njit(cache=True, fastmath=True)
 def _place(fr: np.ndarray, link: int, s: np.ndarray, i: int, out: np.ndarray, io: int) -> None:
     """Writes the local sphere ``s[i]`` moved by the frame ``fr[link]`` into ``out[io]``
     (indices, not row views: see :func:`_hits_obstacle`)."""
@@ -269,7 +261,7 @@ def batch_free(
             and each link's bounding sphere (12, 4).
         groups, gstarts: the groups of each link's spheres (G, 6) and each link's first
             (13,) (see ``SphereModel.packed``).
-        obstacles: (K, 17) rows (see the module docstring).
+        obstacles: (K, 18) rows (see the module docstring).
         pairs: (P, 2) model links checked against each other.
         table, grid: the wrist table and its (lo6, lo7, step).
         stop_at_first: leave the rows after the first colliding one False, unchecked.

@@ -262,17 +262,16 @@ class SphereSearch:
         """The leads' configurations (``leads``: how many follow the start, how many precede
         the goal) skipped where a straight step past them is free (the exact check deciding
         what the model does not clear): the arm stops at every waypoint."""
-        if leads[0] and len(path) > 2:
-            for j in _farthest_first(0, min(leads[0] + 2, len(path))):
+        path = self._skip_lead(path, res, leads[0])
+        return self._skip_lead(path[::-1], res, leads[1])[::-1].copy()
+
+    def _skip_lead(self, path: np.ndarray, res: float, n: int) -> np.ndarray:
+        """``path`` without the lead configurations (``n`` after its start) that a straight
+        free step from the start to a later waypoint skips, the farthest such step first."""
+        if n and len(path) > 2:
+            for j in _farthest_first(0, min(n + 2, len(path))):
                 if j >= 2 and self.dense(path[[0, j]], res, first=False):
-                    path = np.delete(path, np.s_[1:j], axis=0)
-                    break
-        if leads[1] and len(path) > 2:
-            flipped = path[::-1]
-            for j in _farthest_first(0, min(leads[1] + 2, len(path))):
-                if j >= 2 and self.dense(flipped[[0, j]], res, first=False):
-                    path = np.delete(flipped, np.s_[1:j], axis=0)[::-1].copy()
-                    break
+                    return np.delete(path, np.s_[1:j], axis=0)
         return path
 
     @staticmethod
@@ -305,8 +304,7 @@ def _farthest_first(at: int, n: int) -> list[int]:
 
 def warm_up() -> None:
     """Runs every compiled kernel of a query once on a small scene, so that a timed query
-    does not pay for loading the machine code (or compiling it, once per installation):
-    about 0.3 s when cached."""
+    does not pay for loading the machine code (or compiling it, once per installation)."""
     scene = SphereScene([(primitive("box", Kind.BOX, (0.1, 0.1, 0.1), (0.6, 0.0, 0.3)), 0)])
     args, tally = scene.kernel_scene(), np.zeros(1, dtype=np.int64)
     q = 0.5 * (Q_LOWER + Q_UPPER)

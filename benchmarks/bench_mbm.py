@@ -1,16 +1,18 @@
 """MotionBenchMaker through this project's motion planner: solved, times, path lengths.
 
 Run: python benchmarks/bench_mbm.py DIR [--budget S] [--planner NAME] [--no-spheres]
-[--limit N] [--seed K] [--json FILE]
+[--limit N] [--seed K] [--repeats R] [--json FILE]
 
 DIR holds one folder per scene, each with ``sceneNNNN.yaml`` and ``requestNNNN.yaml`` files
 (MotionBenchMaker's layout; ``tests/data/mbm`` has a few). Per problem: the obstacles as
 pybullet bodies at their poses, not grown (:class:`~mmrf_cli.sim.primitive_world
 .PrimitiveWorld`); valid when start and goal lie within this project's joint limits and are
 free in the exact check; then one :meth:`MotionPlanner.plan` with ``--budget`` seconds,
-timed whole (straight line, search, shortening). A returned path counts as solved only when
-every configuration :func:`interpolate` gives at 0.005 rad along it is free in the exact
-check again. Prints per scene: problems, valid, solved, median and 95th percentile time
+timed whole (straight line, search, shortening); with ``--repeats R``, R such plans by fresh
+planners with the same seed, each packing the scene anew, and the median time kept (this
+machine's speed varies from second to second). A returned path counts as solved only when every configuration
+:func:`interpolate` gives at 0.005 rad along it is free in the exact check again (each of
+the R paths). Prints per scene: problems, valid, solved, median and 95th percentile time
 [ms], median path length [rad], and the same over all scenes.
 """
 
@@ -30,6 +32,7 @@ from mmrf_cli.core.panda import within_limits
 from mmrf_cli.motion.motion_planner import LIMIT_TOLERANCE, SEARCH_RESOLUTION, MotionPlanner
 from mmrf_cli.motion.path_sampling import interpolate
 from mmrf_cli.motion.planners import DEFAULT_PLANNER, PLANNERS
+from mmrf_cli.motion.sphere_filter import forget_scenes
 from mmrf_cli.motion.sphere_search import warm_up
 from mmrf_cli.scenario.motionbench import MotionProblem, read_dataset
 from mmrf_cli.sim.primitive_world import PrimitiveWorld
@@ -49,20 +52,23 @@ def run_problem(problem: MotionProblem, args: argparse.Namespace) -> dict[str, A
                 out["why"] = f"{what} collides"
                 return out
         out["valid"] = True
-        planner = MotionPlanner(
-            world, seed=args.seed, spheres=not args.no_spheres, step=args.step,
-            search_resolution=args.search_resolution,
-        )
-        result = planner.plan(problem.start, problem.goal, planner=args.planner,
-                              budget=args.budget)
-        out["ms"] = result.time * 1e3
-        out["checks"] = result.checks
-        if not result:
-            out["why"] = f"{result.status.value}: {result.detail}"
-            return out
-        rows = interpolate(result.path, RECHECK)
-        if not all(world.check(q) for q in rows):
-            out["why"] = "the path collides when re-checked"
+        times, why = [], ""
+        for _ in range(args.repeats):  # each a fresh planner with the same seed
+            forget_scenes()  # as a first query in a scene: packing it is part of the time
+            planner = MotionPlanner(
+                world, seed=args.seed, spheres=not args.no_spheres, step=args.step,
+                search_resolution=args.search_resolution,
+            )
+            result = planner.plan(problem.start, problem.goal, planner=args.planner,
+                                  budget=args.budget)
+            times.append(result.time * 1e3)
+            if not result:
+                why = why or f"{result.status.value}: {result.detail}"
+            elif not all(world.check(q) for q in interpolate(result.path, RECHECK)):
+                why = why or "the path collides when re-checked"
+        out["ms"], out["checks"] = statistics.median(times), result.checks
+        if why:
+            out["why"] = why
             return out
         out["solved"], out["length"] = True, result.length
     return out
@@ -93,9 +99,13 @@ def main() -> int:
     ap.add_argument("--step", type=float, default=None, help="compiled search's step [rad]")
     ap.add_argument("--search-resolution", type=float, default=SEARCH_RESOLUTION,
                     help="the search's check resolution [rad]")
+    ap.add_argument("--repeats", type=int, default=1,
+                    help="plans per problem, the median time kept (solved: every one)")
     ap.add_argument("--failures", action="store_true", help="print each unsolved problem")
     add_json_option(ap)
     args = ap.parse_args()
+    if args.repeats < 1:
+        ap.error(f"--repeats must be at least 1, got {args.repeats}")
     started = time.perf_counter()
     dataset = read_dataset(args.dir)
     _warm_up(next(iter(dataset.values()))[0])
@@ -121,7 +131,8 @@ def main() -> int:
                            "spheres": not args.no_spheres, "seed": args.seed,
                            # the compiled search's step; OMPL's planners keep their own range
                            "step": args.step or PLANNERS[args.planner].range,
-                           "search_resolution": args.search_resolution}, started)
+                           "search_resolution": args.search_resolution,
+                           "repeats": args.repeats}, started)
     return 0
 
 

@@ -4,7 +4,10 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
 import pytest
+
+from mmrf_cli.core.primitives import primitive, rpy_quat
 
 #: The paper's stack and rearrange tasks as fixtures (``stack``, ``rearrange``).
 pytest_plugins = ["scheduler_tasks", "stack_plan"]
@@ -44,3 +47,20 @@ def compiled_kernels() -> None:
     from mmrf_cli.motion.sphere_search import warm_up
 
     warm_up()
+
+
+def random_solids(rng: np.random.Generator, n: int) -> list:
+    """``n`` random boxes, cylinders and spheres at random poses about the robot."""
+    out = []
+    for i in range(n):
+        kind = rng.choice(["box", "cylinder", "sphere"])
+        pos = (rng.uniform(-0.7, 0.8), rng.uniform(-0.7, 0.7), rng.uniform(-0.1, 1.0))
+        orn = rpy_quat(*rng.uniform(-np.pi, np.pi, 3))
+        if kind == "box":
+            dims = rng.uniform(0.01, 0.2, 3)
+        elif kind == "cylinder":
+            dims = (rng.uniform(0.01, 0.08), rng.uniform(0.02, 0.3))
+        else:
+            dims = (rng.uniform(0.01, 0.1),)
+        out.append(primitive(f"o{i}", kind, dims, pos, orn))
+    return out

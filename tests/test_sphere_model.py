@@ -19,6 +19,7 @@ from mmrf_cli.motion.sphere_model import (
 )
 from mmrf_cli.sim.primitive_world import PrimitiveWorld
 from mmrf_cli.sim.sphere_fit import LINK_NAMES, sample_hull
+from tests.conftest import random_solids
 
 HOME = np.array([0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785])
 
@@ -73,26 +74,10 @@ def test_the_model_frames_are_pybullets() -> None:
                 assert np.allclose(quat_matrix(state[5]), fr[model_link][:3, :3], atol=1e-6)
 
 
-def _random_solids(rng: np.random.Generator, n: int) -> list:
-    out = []
-    for i in range(n):
-        kind = rng.choice(["box", "cylinder", "sphere"])
-        pos = (rng.uniform(-0.7, 0.8), rng.uniform(-0.7, 0.7), rng.uniform(-0.1, 1.0))
-        orn = rpy_quat(*rng.uniform(-np.pi, np.pi, 3))
-        if kind == "box":
-            dims = rng.uniform(0.01, 0.2, 3)
-        elif kind == "cylinder":
-            dims = (rng.uniform(0.01, 0.08), rng.uniform(0.02, 0.3))
-        else:
-            dims = (rng.uniform(0.01, 0.1),)
-        out.append(primitive(f"o{i}", kind, dims, pos, orn))
-    return out
-
-
 @pytest.mark.parametrize("seed", range(6))
 def test_a_configuration_the_model_calls_free_is_free_in_pybullet(seed: int) -> None:
     rng = np.random.default_rng(seed)
-    with PrimitiveWorld(_random_solids(rng, 8)) as world:
+    with PrimitiveWorld(random_solids(rng, 8)) as world:
         fast = sphere_filter(world, None, ())
         assert fast is not None
         qs = np.vstack([
@@ -119,7 +104,7 @@ def test_self_collisions_are_never_cleared() -> None:
 
 def test_batched_and_single_checks_agree() -> None:
     rng = np.random.default_rng(3)
-    scene = SphereScene([(s, 0) for s in _random_solids(rng, 6)])
+    scene = SphereScene([(s, 0) for s in random_solids(rng, 6)])
     qs = rng.uniform(Q_LOWER, Q_UPPER, (200, 7))
     batch = scene.free(qs)
     assert batch.tolist() == [bool(scene.free(q)[0]) for q in qs]
@@ -152,7 +137,7 @@ def test_the_compiled_kernels_decide_as_the_plain_numpy_check(seed: int) -> None
     from mmrf_cli.motion.sphere_reference import reference_free
 
     rng = np.random.default_rng(10 + seed)
-    scene = SphereScene([(s, 0) for s in _random_solids(rng, 6)])
+    scene = SphereScene([(s, 0) for s in random_solids(rng, 6)])
     qs = rng.uniform(Q_LOWER, Q_UPPER, (400, 7))
     assert scene.free(qs).tolist() == reference_free(scene, qs).tolist()
     held = (0.025, (0.0, 0.0, 0.01), (0.0, 0.0, 0.3826834, 0.9238795))

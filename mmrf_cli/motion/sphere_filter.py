@@ -45,6 +45,12 @@ def sphere_scene(scene: CollisionScene, allowed: Collection[str] = ()) -> Sphere
     return packed
 
 
+def forget_scenes() -> None:
+    """Empties the cache of packed scenes: the next query of every world packs its scene
+    again (a benchmark timing first queries)."""
+    _cache.clear()
+
+
 class SceneFilter(NamedTuple):
     """A world's scene on the sphere model, for one held block and allowed set.
 

@@ -31,7 +31,7 @@ BOX, CYLINDER, SPHERE = 0, 1, 2
 OBSTACLE_WIDTH = 18
 #: Modules of compiled code that inline these kernels. numba checks a cached function
 #: against its own file only, so a change here would leave the others' caches stale.
-COMPILED_MODULES = ("sphere_kernels", "sphere_rrt", "retreat")
+COMPILED_MODULES = ("sphere_kernels", "sphere_rrt", "retreat", "sphere_clearance")
 
 
 def _drop_stale_caches() -> None:
@@ -58,19 +58,6 @@ _drop_stale_caches()
 
 
 @njit(cache=True, fastmath=True)
-def _mul3(a: np.ndarray, ia: int, b: np.ndarray, ib: int, out: np.ndarray, io: int) -> None:
-    """out[io] = a[ia] @ b[ib] for (4, 4) rigid transforms stacked in 3-D arrays (indices,
-    not views: no allocation; numba's @ needs a BLAS)."""
-    for i in range(3):
-        a0, a1, a2, a3 = a[ia, i, 0], a[ia, i, 1], a[ia, i, 2], a[ia, i, 3]
-        for j in range(3):
-            out[io, i, j] = a0 * b[ib, 0, j] + a1 * b[ib, 1, j] + a2 * b[ib, 2, j]
-        out[io, i, 3] = a0 * b[ib, 0, 3] + a1 * b[ib, 1, 3] + a2 * b[ib, 2, 3] + a3
-    out[io, 3, 0] = out[io, 3, 1] = out[io, 3, 2] = 0.0
-    out[io, 3, 3] = 1.0
-
-
-@njit(cache=True, fastmath=True)
 def frames_into(q: np.ndarray, chain: np.ndarray, finger: float, out: np.ndarray) -> None:
     """Writes the (12, 4, 4) world frames of the model links at ``q`` into ``out``.
 
@@ -83,21 +70,80 @@ def frames_into(q: np.ndarray, chain: np.ndarray, finger: float, out: np.ndarray
         finger: each finger's opening [m].
         out: (12, 4, 4) written.
     """
-    out[0] = chain[0]
+    # The running transform lives in local variables: read back from ``out``, each product
+    # would wait on the stores before it (the compiler cannot tell they do not overlap).
+    r00, r01, r02, p0 = chain[0, 0, 0], chain[0, 0, 1], chain[0, 0, 2], chain[0, 0, 3]
+    r10, r11, r12, p1 = chain[0, 1, 0], chain[0, 1, 1], chain[0, 1, 2], chain[0, 1, 3]
+    r20, r21, r22, p2 = chain[0, 2, 0], chain[0, 2, 1], chain[0, 2, 2], chain[0, 2, 3]
+    _store(out, 0, r00, r01, r02, p0, r10, r11, r12, p1, r20, r21, r22, p2)
     for j in range(7):
-        _mul3(out, j, chain, 1 + j, out, j + 1)
         c, s = np.cos(q[j]), np.sin(q[j])
-        for i in range(3):  # then turned about its own z
-            x, y = out[j + 1, i, 0], out[j + 1, i, 1]
-            out[j + 1, i, 0] = x * c + y * s
-            out[j + 1, i, 1] = -x * s + y * c
-    _mul3(out, 7, chain, 8, out, 8)
+        k = 1 + j
+        # The joint's origin, then turned about its own z: columns 0 and 1 of C Rz(q).
+        a00 = chain[k, 0, 0] * c + chain[k, 0, 1] * s
+        a01 = chain[k, 0, 1] * c - chain[k, 0, 0] * s
+        a10 = chain[k, 1, 0] * c + chain[k, 1, 1] * s
+        a11 = chain[k, 1, 1] * c - chain[k, 1, 0] * s
+        a20 = chain[k, 2, 0] * c + chain[k, 2, 1] * s
+        a21 = chain[k, 2, 1] * c - chain[k, 2, 0] * s
+        a02, a12, a22 = chain[k, 0, 2], chain[k, 1, 2], chain[k, 2, 2]
+        (r00, r01, r02, p0, r10, r11, r12, p1, r20, r21, r22, p2) = _compose(
+            r00, r01, r02, p0, r10, r11, r12, p1, r20, r21, r22, p2,
+            a00, a01, a02, chain[k, 0, 3], a10, a11, a12, chain[k, 1, 3],
+            a20, a21, a22, chain[k, 2, 3])
+        _store(out, k, r00, r01, r02, p0, r10, r11, r12, p1, r20, r21, r22, p2)
+    h = _times(r00, r01, r02, p0, r10, r11, r12, p1, r20, r21, r22, p2, chain, 8)
+    _store(out, 8, *h)
     for f in range(2):
-        _mul3(out, 8, chain, 9 + f, out, 9 + f)
-        for k in range(3):  # the finger's own translation along its axis, in the hand frame
-            out[9 + f, k, 3] += finger * (out[8, k, 0] * chain[12, f, 0] + out[8, k, 1]
-                                          * chain[12, f, 1] + out[8, k, 2] * chain[12, f, 2])
-    _mul3(out, 8, chain, 11, out, HELD)
+        g = _times(*h, chain, 9 + f)
+        # The finger's own translation along its axis, in the hand frame.
+        u0, u1, u2 = chain[12, f, 0], chain[12, f, 1], chain[12, f, 2]
+        _store(out, 9 + f, g[0], g[1], g[2], g[3] + finger * (h[0] * u0 + h[1] * u1 + h[2] * u2),
+               g[4], g[5], g[6], g[7] + finger * (h[4] * u0 + h[5] * u1 + h[6] * u2),
+               g[8], g[9], g[10], g[11] + finger * (h[8] * u0 + h[9] * u1 + h[10] * u2))
+    _store(out, HELD, *_times(*h, chain, 11))
+
+
+@njit(cache=True, fastmath=True)
+def _times(
+    r00: float, r01: float, r02: float, p0: float, r10: float, r11: float, r12: float,
+    p1: float, r20: float, r21: float, r22: float, p2: float, chain: np.ndarray, k: int,
+) -> tuple:
+    """The rigid transform (rotation rows r0*, r1*, r2*; translation p) times chain[k], as
+    the same 12 numbers."""
+    return _compose(r00, r01, r02, p0, r10, r11, r12, p1, r20, r21, r22, p2,
+                    chain[k, 0, 0], chain[k, 0, 1], chain[k, 0, 2], chain[k, 0, 3],
+                    chain[k, 1, 0], chain[k, 1, 1], chain[k, 1, 2], chain[k, 1, 3],
+                    chain[k, 2, 0], chain[k, 2, 1], chain[k, 2, 2], chain[k, 2, 3])
+
+
+@njit(cache=True, fastmath=True)
+def _compose(
+    r00: float, r01: float, r02: float, p0: float, r10: float, r11: float, r12: float,
+    p1: float, r20: float, r21: float, r22: float, p2: float, a00: float, a01: float,
+    a02: float, t0: float, a10: float, a11: float, a12: float, t1: float, a20: float,
+    a21: float, a22: float, t2: float,
+) -> tuple:
+    """The product of two rigid transforms given by their top three rows (r, p) and (a, t),
+    as the same 12 numbers."""
+    return (r00 * a00 + r01 * a10 + r02 * a20, r00 * a01 + r01 * a11 + r02 * a21,
+            r00 * a02 + r01 * a12 + r02 * a22, r00 * t0 + r01 * t1 + r02 * t2 + p0,
+            r10 * a00 + r11 * a10 + r12 * a20, r10 * a01 + r11 * a11 + r12 * a21,
+            r10 * a02 + r11 * a12 + r12 * a22, r10 * t0 + r11 * t1 + r12 * t2 + p1,
+            r20 * a00 + r21 * a10 + r22 * a20, r20 * a01 + r21 * a11 + r22 * a21,
+            r20 * a02 + r21 * a12 + r22 * a22, r20 * t0 + r21 * t1 + r22 * t2 + p2)
+
+
+@njit(cache=True, fastmath=True)
+def _store(
+    out: np.ndarray, i: int, r00: float, r01: float, r02: float, p0: float, r10: float,
+    r11: float, r12: float, p1: float, r20: float, r21: float, r22: float, p2: float,
+) -> None:
+    """out[i] = the rigid transform with rotation rows (r0*, r1*, r2*) and translation p."""
+    out[i, 0, 0], out[i, 0, 1], out[i, 0, 2], out[i, 0, 3] = r00, r01, r02, p0
+    out[i, 1, 0], out[i, 1, 1], out[i, 1, 2], out[i, 1, 3] = r10, r11, r12, p1
+    out[i, 2, 0], out[i, 2, 1], out[i, 2, 2], out[i, 2, 3] = r20, r21, r22, p2
+    out[i, 3, 0], out[i, 3, 1], out[i, 3, 2], out[i, 3, 3] = 0.0, 0.0, 0.0, 1.0
 
 
 @njit(cache=True, fastmath=True)
@@ -139,7 +185,7 @@ def _hits_obstacle(x: float, y: float, z: float, r: float, obs: np.ndarray, i: i
 
 
 @njit(cache=True, fastmath=True)
-def _place(fr: np.ndarray, link: int, s: np.ndarray, i: int, out: np.ndarray, io: int) -> None:
+def place(fr: np.ndarray, link: int, s: np.ndarray, i: int, out: np.ndarray, io: int) -> None:
     """Writes the local sphere ``s[i]`` moved by the frame ``fr[link]`` into ``out[io]``
     (indices, not row views: see :func:`_hits_obstacle`)."""
     for k in range(3):
@@ -173,7 +219,7 @@ def config_collides(
     for link in range(N_LINKS):
         if coarse[link, 3] < 0:
             continue
-        _place(fr, link, coarse, link, cw, link)
+        place(fr, link, coarse, link, cw, link)
     placed = 0  # bit mask of the links whose groups are in ``gw``
     for link in range(N_LINKS):
         if coarse[link, 3] < 0:
@@ -190,7 +236,7 @@ def config_collides(
             continue
         placed |= bit
         for g in range(gstarts[link], gstarts[link + 1]):
-            _place(fr, link, groups, g, gw, g)
+            place(fr, link, groups, g, gw, g)
             m = 0
             for k in range(n):
                 if _hits_obstacle(gw[g, 0], gw[g, 1], gw[g, 2], gw[g, 3], obstacles, hit[k]):
@@ -199,7 +245,7 @@ def config_collides(
             if m == 0:
                 continue
             for i in range(int(groups[g, 4]), int(groups[g, 5])):
-                _place(fr, link, spheres, i, world, i)
+                place(fr, link, spheres, i, world, i)
                 for k in range(m):
                     if _hits_obstacle(world[i, 0], world[i, 1], world[i, 2], world[i, 3],
                                       obstacles, ghit[k]):
@@ -214,7 +260,7 @@ def config_collides(
         for link in (a, b):
             if not (placed >> link) & 1:
                 for g in range(gstarts[link], gstarts[link + 1]):
-                    _place(fr, link, groups, g, gw, g)
+                    place(fr, link, groups, g, gw, g)
                 placed |= 1 << link
         for ga in range(gstarts[a], gstarts[a + 1]):
             if not _meet(gw, ga, cw, b):
@@ -225,7 +271,7 @@ def config_collides(
                 for link in (a, b):
                     if not (done >> link) & 1:
                         for i in range(starts[link], starts[link + 1]):
-                            _place(fr, link, spheres, i, world, i)
+                            place(fr, link, spheres, i, world, i)
                         done |= 1 << link
                 for i in range(int(groups[ga, 4]), int(groups[ga, 5])):
                     if not _meet(world, i, gw, gb):

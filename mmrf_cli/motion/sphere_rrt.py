@@ -21,6 +21,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from mmrf_cli.motion.sphere_clearance import segment_free
 from mmrf_cli.motion.sphere_kernels import N_LINKS, config_collides, frames_into, wrist_near
 
 
@@ -37,7 +38,7 @@ def _free(q, scene, scr) -> bool:
 
 
 @njit(cache=True)
-def _scratch(scene, tally):
+def scratch(scene, tally):
     """Scratch space of the checks: the world spheres (N, 4); the links' bounding spheres
     (12, 4); the groups' (G, 4); the obstacles a link meets and a group meets (K,) each; the
     12 frames (12, 4, 4); a configuration along an edge (7,); and ``tally`` (1,), the
@@ -52,12 +53,17 @@ def _scratch(scene, tally):
 def edge_free(a, b, resolution, scene, scr) -> bool:
     """Whether the straight motion a -> b is free at every ``resolution`` step, b included
     (a is known to be free), coarse to fine."""
+    return _free(b, scene, scr) and _between_free(a, b, resolution, scene, scr)
+
+
+@njit(cache=True)
+def _between_free(a, b, resolution, scene, scr) -> bool:
+    """Whether the configurations strictly between a and b at every ``resolution`` step are
+    free, coarse to fine."""
     d = 0.0
     for k in range(7):
         d = max(d, abs(b[k] - a[k]))
     n = max(1, int(np.ceil(d / resolution)))
-    if not _free(b, scene, scr):
-        return False
     stride = 1
     while stride * 2 < n:
         stride *= 2
@@ -91,11 +97,21 @@ def _nearest(nodes, count, q) -> int:
 
 
 @njit(cache=True)
-def _toward(a, b, step):
-    d = np.sqrt(np.sum((b - a) ** 2))
+def _toward(a, b, step, out) -> bool:
+    """Writes into ``out`` the state ``step`` from ``a`` towards ``b`` (``b`` when it is
+    nearer); whether that is ``b``. No temporaries: a search calls it thousands of times."""
+    d = 0.0
+    for k in range(7):
+        e = b[k] - a[k]
+        d += e * e
+    d = np.sqrt(d)
     if d <= step:
-        return b.copy(), True
-    return a + (b - a) * (step / d), False
+        out[:] = b
+        return True
+    f = step / d
+    for k in range(7):
+        out[k] = a[k] + (b[k] - a[k]) * f
+    return False
 
 
 @njit(cache=True)
@@ -109,23 +125,25 @@ def rrt_connect(trees, parents, counts, lo, hi, step, resolution, iterations, se
     """
     np.random.seed(seed + 7919 * counts[2])
     counts[2] += 1
-    scr = _scratch(scene, tally)
+    scr = scratch(scene, tally)
     cap = trees.shape[1]
+    q, new, nxt = np.empty(7), np.empty(7), np.empty(7)
     for it in range(iterations):
         a = (counts[2] + it) % 2
         b = 1 - a
         if counts[0] >= cap - 1 or counts[1] >= cap - 1:
             break
-        q = lo + np.random.random(7) * (hi - lo)
+        for k in range(7):
+            q[k] = lo[k] + np.random.random() * (hi[k] - lo[k])
         near = _nearest(trees[a], counts[a], q)
-        new, _ = _toward(trees[a, near], q, step)
+        _toward(trees[a, near], q, step, new)
         if not edge_free(trees[a, near], new, resolution, scene, scr):
             continue
         ia = _grow(trees, parents, counts, a, new, near)
         # Connect the other tree to the new state, one step at a time.
         cur = _nearest(trees[b], counts[b], new)
         while counts[b] < cap - 1:
-            nxt, reached = _toward(trees[b, cur], new, step)
+            reached = _toward(trees[b, cur], new, step, nxt)
             if not edge_free(trees[b, cur], nxt, resolution, scene, scr):
                 break
             cur = _grow(trees, parents, counts, b, nxt, cur)
@@ -189,13 +207,19 @@ def densify(path, delta):
 @njit(cache=True)
 def _farthest(nodes, resolution, scene, scr):
     """Each state joined to the farthest later one it reaches straight: the kept states, or
-    (0, 7) when a stretch of the path itself is not free at ``resolution``."""
+    (0, 7) when a stretch of the path itself is not free at ``resolution``. Each state is
+    checked once, however many joinings end at it (most joinings tried fail)."""
     keep = [0]
     n = nodes.shape[0]
+    seen = np.zeros(n, dtype=np.int8)  # 0 unchecked, 1 free, 2 not
     while keep[-1] < n - 1:
         i = keep[-1]
         j = n - 1
-        while j > i and not edge_free(nodes[i], nodes[j], resolution, scene, scr):
+        while j > i:
+            if seen[j] == 0:
+                seen[j] = 1 if _free(nodes[j], scene, scr) else 2
+            if seen[j] == 1 and _between_free(nodes[i], nodes[j], resolution, scene, scr):
+                break
             j -= 1
         if j == i:
             return np.zeros((0, 7))
@@ -214,7 +238,7 @@ def shorten(path, delta, resolution, scene, tally):
     (0, 7) when a stretch of the path itself is not free at ``resolution``. One order only:
     starting backwards as well found paths 1-2 % shorter on MotionBenchMaker at a quarter
     more planning time (``benchmarks/bench_mbm.py``)."""
-    scr = _scratch(scene, tally)
+    scr = scratch(scene, tally)
     one = _farthest(densify(path, delta), resolution, scene, scr)
     if one.shape[0] == 0:
         return one
@@ -227,9 +251,9 @@ def shorten(path, delta, resolution, scene, tally):
 @njit(cache=True)
 def path_free(path, resolution, scene, tally) -> bool:
     """Whether every stretch of a (K, 7) path is free at ``resolution`` (its first state is
-    taken as free)."""
-    scr = _scratch(scene, tally)
+    taken as free): by clearance, many steps per evaluation where the arm is in the open
+    (:func:`~mmrf_cli.motion.sphere_clearance.segment_free`, the same answer)."""
     for i in range(path.shape[0] - 1):
-        if not edge_free(path[i], path[i + 1], resolution, scene, scr):
+        if not segment_free(path[i], path[i + 1], resolution, scene, tally):
             return False
     return True

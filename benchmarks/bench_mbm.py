@@ -10,10 +10,11 @@ pybullet bodies at their poses, not grown (:class:`~mmrf_cli.sim.primitive_world
 free in the exact check; then one :meth:`MotionPlanner.plan` with ``--budget`` seconds,
 timed whole (straight line, search, shortening); with ``--repeats R``, R such plans by fresh
 planners with the same seed, each packing the scene anew, and the median time kept (this
-machine's speed varies from second to second). A returned path counts as solved only when every configuration
-:func:`interpolate` gives at 0.005 rad along it is free in the exact check again (each of
-the R paths). Prints per scene: problems, valid, solved, median and 95th percentile time
-[ms], median path length [rad], and the same over all scenes.
+machine's speed varies from second to second). A returned path counts as solved only
+when every configuration :func:`interpolate` gives at 0.005 rad along it is free in the
+exact check again (each of the R paths). Prints per scene: problems, valid, solved,
+median and 95th percentile time [ms], median path length [rad], and the same over all
+scenes.
 """
 
 from __future__ import annotations

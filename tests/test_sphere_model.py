@@ -146,6 +146,26 @@ def test_the_compiled_kernels_decide_as_the_plain_numpy_check(seed: int) -> None
 
 
 @pytest.mark.parametrize("held", [False, True])
+def test_links_spared_the_obstacles_they_cannot_reach_decide_as_before(held: bool) -> None:
+    rng = np.random.default_rng(21)
+    solids = random_solids(rng, 10)
+    # A shelf across the room: only the links far along the chain can reach it.
+    solids.append(primitive("far", Kind.BOX, (0.05, 0.3, 0.3), (1.05, 0.0, 0.4)))
+    scene = SphereScene([(s, 0) for s in solids])
+    grasp = (0.025, (0.0, 0.0, 0.01), (0.0, 0.0, 0.0, 1.0)) if held else None
+    culled = scene.kernel_scene(0.04, grasp)[7]
+    spared = culled[:, 1].astype(int) & ~scene.obstacles[:, 1].astype(int)
+    assert spared[-1] & 0b110 == 0b110 and not spared[-1] & (1 << 8)  # links 1-2; not the hand
+    qs = np.vstack([rng.uniform(Q_LOWER, Q_UPPER, (300, 7)),
+                    np.clip(HOME + rng.normal(0, 0.6, (300, 7)), Q_LOWER, Q_UPPER)])
+    with_culling = scene.free(qs, held=grasp)
+    scene._culled = scene.obstacles  # the same key: the masks as given
+    assert scene.kernel_scene(0.04, grasp)[7] is scene.obstacles
+    assert scene.free(qs, held=grasp).tolist() == with_culling.tolist()
+    assert 0 < with_culling.sum() < len(qs)
+
+
+@pytest.mark.parametrize("held", [False, True])
 def test_the_groups_split_each_link_and_hold_their_spheres(held: bool) -> None:
     """The kernels skip a group's spheres when its sphere meets nothing: each group must hold
     its spheres, and a link's groups must take all of that link's spheres, once each."""

@@ -226,6 +226,8 @@ class SphereScene:
         self._held_packed: tuple[np.ndarray, ...] = self._plain
 
         self._chain = self.model.chain(self.base)
+        self._reach_key: tuple | None = None
+        self._culled = self.obstacles
 
     def free(
         self,
@@ -264,7 +266,28 @@ class SphereScene:
         grid)."""
         model, pairs = self._packed(held)
         table, grid = self.model.wrist
-        return (self._chain, np.array([float(finger)]), *model, self.obstacles, pairs, table, grid)
+        obstacles = self._out_of_reach(model[2], float(finger), held is not None)
+        return (self._chain, np.array([float(finger)]), *model, obstacles, pairs, table, grid)
+
+    def _out_of_reach(self, coarse: np.ndarray, finger: float, held: bool) -> np.ndarray:
+        """The obstacle rows with, in their masks, the links that cannot reach them in any
+        configuration: farther from joint 1 than the chain's offsets add up to (the links
+        near the base never meet a shelf across the room, so their tests are skipped)."""
+        key = (finger, coarse[HELD].tobytes() if held else b"")
+        if key != self._reach_key:
+            from mmrf_cli.motion.sphere_clearance import reach
+
+            bound = reach(self._chain, coarse, finger)[0] + np.maximum(coarse[:, 3], 0.0)
+            joint1 = (self._chain[0] @ self._chain[1])[:3, 3]
+            far = (np.linalg.norm(self.obstacles[:, 2:5] - joint1, axis=1)
+                   - self.obstacles[:, 17])[:, None] >= bound[None, :]
+            far[:, 0] = False  # the base: ``spares_base`` decides
+            far &= coarse[:, 3][None, :] >= 0
+            bits = (far * (1 << np.arange(len(bound)))).sum(axis=1)
+            culled = self.obstacles.copy()
+            culled[:, 1] = (self.obstacles[:, 1].astype(np.int64) | bits).astype(float)
+            self._reach_key, self._culled = key, culled
+        return self._culled
 
     def _packed(self, held: tuple | None) -> tuple[tuple[np.ndarray, ...], np.ndarray]:
         if held is None:

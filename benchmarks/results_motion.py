@@ -40,7 +40,9 @@ def mbm(name: str = "mbm") -> str:
         "",
         f"Planner `{r['planner']}`, budget {r['budget']:g} s, seed {r['seed']}, "
         f"{'the sphere model first' if r['spheres'] else 'exact checks only'}; time is "
-        "planning plus shortening, an unsolved problem counted at the time it took.",
+        "planning plus shortening, an unsolved problem counted at the time it took"
+        + (f"; per problem the median of {r['repeats']} plans, each packing the scene anew."
+           if r.get("repeats", 1) > 1 else "."),
     ])
 
 

@@ -17,7 +17,8 @@
    resolution and then checked at ``resolution`` in the model,
    so every stretch is free in the model at the resolution of a result; should a stretch fail
    there, the search runs again at ``resolution``. The exact check then confirms every
-   waypoint (the model is conservative by test; this guards the model's inputs).
+   waypoint between the ends (the model is conservative by test; this guards the model's
+   inputs; the ends were checked as the query began).
 """
 
 from __future__ import annotations
@@ -115,7 +116,8 @@ class SphereSearch:
             path, found = self._ends(a, b, inner, leads), self._ends(a, b, raw, leads)
             if do_shorten:
                 path = self._tighten(path, res, (len(leads[0]), len(leads[1])))
-            if not all(self.exact(q) for q in path):
+            # The ends were checked when the query began (by the model or exactly).
+            if not all(self.exact(q) for q in path[1:-1]):
                 detail = "the exact check refused a waypoint the sphere model passed"
                 continue
             return path, found, "Exact solution"

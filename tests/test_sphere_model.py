@@ -159,7 +159,8 @@ def test_links_spared_the_obstacles_they_cannot_reach_decide_as_before(held: boo
     qs = np.vstack([rng.uniform(Q_LOWER, Q_UPPER, (300, 7)),
                     np.clip(HOME + rng.normal(0, 0.6, (300, 7)), Q_LOWER, Q_UPPER)])
     with_culling = scene.free(qs, held=grasp)
-    scene._culled = scene.obstacles  # the same key: the masks as given
+    for key in scene._culled:  # the masks as given
+        scene._culled[key] = scene.obstacles
     assert scene.kernel_scene(0.04, grasp)[7] is scene.obstacles
     assert scene.free(qs, held=grasp).tolist() == with_culling.tolist()
     assert 0 < with_culling.sum() < len(qs)

@@ -226,8 +226,7 @@ class SphereScene:
         self._held_packed: tuple[np.ndarray, ...] = self._plain
 
         self._chain = self.model.chain(self.base)
-        self._reach_key: tuple | None = None
-        self._culled = self.obstacles
+        self._culled: dict[tuple, np.ndarray] = {}  # (finger, held's bound) -> rows
 
     def free(
         self,
@@ -274,20 +273,24 @@ class SphereScene:
         configuration: farther from joint 1 than the chain's offsets add up to (the links
         near the base never meet a shelf across the room, so their tests are skipped)."""
         key = (finger, coarse[HELD].tobytes() if held else b"")
-        if key != self._reach_key:
-            from mmrf_cli.motion.sphere_clearance import reach
+        hit = self._culled.get(key)
+        if hit is not None:
+            return hit
+        from mmrf_cli.motion.sphere_clearance import reach
 
-            bound = reach(self._chain, coarse, finger)[0] + np.maximum(coarse[:, 3], 0.0)
-            joint1 = (self._chain[0] @ self._chain[1])[:3, 3]
-            far = (np.linalg.norm(self.obstacles[:, 2:5] - joint1, axis=1)
-                   - self.obstacles[:, 17])[:, None] >= bound[None, :]
-            far[:, 0] = False  # the base: ``spares_base`` decides
-            far &= coarse[:, 3][None, :] >= 0
-            bits = (far * (1 << np.arange(len(bound)))).sum(axis=1)
-            culled = self.obstacles.copy()
-            culled[:, 1] = (self.obstacles[:, 1].astype(np.int64) | bits).astype(float)
-            self._reach_key, self._culled = key, culled
-        return self._culled
+        bound = reach(self._chain, coarse, finger)[0] + np.maximum(coarse[:, 3], 0.0)
+        joint1 = (self._chain[0] @ self._chain[1])[:3, 3]
+        far = (np.linalg.norm(self.obstacles[:, 2:5] - joint1, axis=1)
+               - self.obstacles[:, 17])[:, None] >= bound[None, :]
+        far[:, 0] = False  # the base: ``spares_base`` decides
+        far &= coarse[:, 3][None, :] >= 0
+        bits = (far * (1 << np.arange(len(bound)))).sum(axis=1)
+        culled = self.obstacles.copy()
+        culled[:, 1] = (self.obstacles[:, 1].astype(np.int64) | bits).astype(float)
+        if len(self._culled) >= PACKINGS_KEPT:  # a loop alternates between a few
+            self._culled.pop(next(iter(self._culled)))
+        self._culled[key] = culled
+        return culled
 
     def _packed(self, held: tuple | None) -> tuple[tuple[np.ndarray, ...], np.ndarray]:
         if held is None:

@@ -87,8 +87,23 @@ def sphere_check() -> str:
     ])
 
 
+def path_check() -> str:
+    r = _r("path-check")
+    ev = r["evaluated"]
+    return "\n".join([
+        f"- {r['paths']} final paths of the development subset (the first {r['limit']} "
+        f"problems of each scene), best of {r['repeats']} per path, the two checks "
+        "interleaved:",
+        f"  by clearance **{r['clearance_us']:.0f} us** per path (median), every step "
+        f"checked {r['sampled_us']:.0f} us: **{r['ratio']:.2f}**; {ev['clearance']} "
+        f"configurations evaluated against {ev['sampled']}; answers that differ: "
+        f"{r['disagree']}.",
+    ])
+
+
 BLOCKS: dict[str, Callable[[], str]] = {
     "mbm": mbm,
+    "path-check": path_check,
     "mbm-exact": mbm_exact,
     "mbm-planners": mbm_planners,
     "sphere-check": sphere_check,

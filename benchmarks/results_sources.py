@@ -149,6 +149,7 @@ SOURCES: dict[str, Source] = {
         _bench("mbm-bkpiece", "bench_mbm", "tests/data/mbm-dev", "--planner", "bkpiece"),
         _bench("mbm-prm", "bench_mbm", "tests/data/mbm-dev", "--planner", "prm"),
         _bench("sphere-check", "bench_sphere_check"),
+        _bench("path-check", "bench_path_check"),
         _compare("scale-runs", "mmrf", "--suite", "scale", "--trials", "5", "--clock",
                  "measured", "--jobs", "2", quiet=True),
         _bench("scale-rtf", "bench_episode", "--suite", "scale", "--seeds", "3", "--fresh",

@@ -69,7 +69,8 @@ class MotionResult(NamedTuple):
         length: joint-space length of ``path``, after shortening if any [rad] (nan unless
             SOLVED).
         time: wall time of the query [s].
-        checks: configurations checked (by the sphere model or the world's exact check).
+        checks: configurations checked (by the sphere model or the world's exact check; a
+            clearance evaluation, which clears the steps after it too, counts once).
         planner: the planner's name (also when the straight line did it).
         straight_line: whether ``path`` is the straight line from start to goal.
         detail: what OMPL said ("Exact solution", "Timeout", ...), "" when not asked.

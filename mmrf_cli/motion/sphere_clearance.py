@@ -25,13 +25,13 @@ import numpy as np
 from numba import njit
 
 from mmrf_cli.motion.sphere_kernels import (
-    BOX,
     HELD,
     N_LINKS,
     SPHERE,
     config_collides,
     frames_into,
     place,
+    solid_distance2,
     wrist_near,
 )
 
@@ -52,23 +52,9 @@ def _distance(x: float, y: float, z: float, obs: np.ndarray, i: int) -> float:
     box or a cylinder, negative inside a sphere): a sphere of radius r about the point meets
     the solid exactly when the distance is below r."""
     dx, dy, dz = x - obs[i, 2], y - obs[i, 3], z - obs[i, 4]
-    kind = int(obs[i, 0])
-    if kind == SPHERE:
+    if int(obs[i, 0]) == SPHERE:
         return np.sqrt(dx * dx + dy * dy + dz * dz) - obs[i, 17]
-    if kind == BOX:
-        d2 = 0.0
-        for k in range(3):
-            u = obs[i, 5 + k] * dx + obs[i, 8 + k] * dy + obs[i, 11 + k] * dz
-            e = abs(u) - obs[i, 14 + k]
-            if e > 0.0:
-                d2 += e * e
-        return np.sqrt(d2)
-    ax, ay, az = obs[i, 7], obs[i, 10], obs[i, 13]
-    t = dx * ax + dy * ay + dz * az
-    rx, ry, rz = dx - t * ax, dy - t * ay, dz - t * az
-    rho = np.sqrt(rx * rx + ry * ry + rz * rz)
-    ea, er = max(abs(t) - obs[i, 15], 0.0), max(rho - obs[i, 14], 0.0)
-    return np.sqrt(ea * ea + er * er)
+    return np.sqrt(solid_distance2(dx, dy, dz, obs, i))
 
 
 @njit(cache=True, fastmath=True)

@@ -160,28 +160,32 @@ def _hits_obstacle(x: float, y: float, z: float, r: float, obs: np.ndarray, i: i
     sliced: a row view in a hot loop costs a reference count each time)."""
     dx, dy, dz = x - obs[i, 2], y - obs[i, 3], z - obs[i, 4]
     rr = r + obs[i, 17]
-    d2 = dx * dx + dy * dy + dz * dz
-    if d2 >= rr * rr:  # beyond the obstacle's bounding sphere: most tests end here
-        return False
-    kind = int(obs[i, 0])
-    if kind == SPHERE:
+    if dx * dx + dy * dy + dz * dz >= rr * rr:  # beyond the obstacle's bounding sphere:
+        return False  # most tests end here
+    if int(obs[i, 0]) == SPHERE:
         return True
-    if kind == BOX:
+    return solid_distance2(dx, dy, dz, obs, i) < r * r
+
+
+@njit(cache=True, fastmath=True, inline="always")
+def solid_distance2(dx: float, dy: float, dz: float, obs: np.ndarray, i: int) -> float:
+    """Squared distance [m^2] from the point at (dx, dy, dz) from the centre of obstacle row
+    ``i``, a box or a cylinder, to its solid (0 inside). Inlined by numba itself: called
+    through LLVM instead, it doubled the cost of a check near obstacles (measured)."""
+    if int(obs[i, 0]) == BOX:
         d2 = 0.0
         for k in range(3):
             u = obs[i, 5 + k] * dx + obs[i, 8 + k] * dy + obs[i, 11 + k] * dz
             e = abs(u) - obs[i, 14 + k]
             if e > 0.0:
                 d2 += e * e
-                if d2 >= r * r:
-                    return False
-        return d2 < r * r
+        return d2
     ax, ay, az = obs[i, 7], obs[i, 10], obs[i, 13]  # the cylinder's axis: its own z
     t = dx * ax + dy * ay + dz * az
     rx, ry, rz = dx - t * ax, dy - t * ay, dz - t * az
     rho = np.sqrt(rx * rx + ry * ry + rz * rz)
     ea, er = max(abs(t) - obs[i, 15], 0.0), max(rho - obs[i, 14], 0.0)
-    return ea * ea + er * er < r * r
+    return ea * ea + er * er
 
 
 @njit(cache=True, fastmath=True)

@@ -46,7 +46,7 @@ MAX_PLAIN = 32
 SLACK = 1e-9
 
 
-@njit(cache=True, fastmath=True)
+@njit(cache=True, fastmath=True, inline="always")
 def _distance(x: float, y: float, z: float, obs: np.ndarray, i: int) -> float:
     """Distance [m] from the point (x, y, z) to the solid of obstacle row ``i`` (0 inside a
     box or a cylinder, negative inside a sphere): a sphere of radius r about the point meets
@@ -57,7 +57,7 @@ def _distance(x: float, y: float, z: float, obs: np.ndarray, i: int) -> float:
     return np.sqrt(solid_distance2(dx, dy, dz, obs, i))
 
 
-@njit(cache=True, fastmath=True)
+@njit(cache=True, fastmath=True, inline="always")
 def _gap(a: np.ndarray, i: int, b: np.ndarray, j: int) -> float:
     """Distance [m] between the surfaces of spheres a[i] and b[j] (negative: overlapping)."""
     ex, ey, ez = a[i, 0] - b[j, 0], a[i, 1] - b[j, 1], a[i, 2] - b[j, 2]
@@ -145,7 +145,7 @@ def _pair_clearance(
     return best
 
 
-@njit(cache=True, fastmath=True)
+@njit(cache=True, fastmath=True, inline="always")
 def _place_link(
     fr: np.ndarray, link: int, spheres: np.ndarray, starts: np.ndarray, groups: np.ndarray,
     gstarts: np.ndarray, world: np.ndarray, gw: np.ndarray, placed: np.ndarray,

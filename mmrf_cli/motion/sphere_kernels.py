@@ -15,6 +15,9 @@ collides with, the centre (3), the rotation matrix row by row (9) and the dimens
 box's half extents; a cylinder's radius and half length along its own z; a sphere's radius),
 then the radius of a sphere about the centre that holds it, for a quick rejection.
 Few arguments, each one array: a call from Python costs about 1 us before any work.
+The small helpers of the inner loops (a sphere against an obstacle, two spheres, a sphere
+moved by a frame, the wrist table) are inlined by numba (``inline="always"``): called as
+functions, they made a MotionBenchMaker query about a sixth slower (measured side by side).
 """
 
 from __future__ import annotations
@@ -154,7 +157,7 @@ def frames(q: np.ndarray, chain: np.ndarray, finger: float) -> np.ndarray:
     return out
 
 
-@njit(cache=True, fastmath=True)
+@njit(cache=True, fastmath=True, inline="always")
 def _hits_obstacle(x: float, y: float, z: float, r: float, obs: np.ndarray, i: int) -> bool:
     """Whether the sphere (x, y, z, r) meets obstacle row ``i`` of ``obs`` (indexed, not
     sliced: a row view in a hot loop costs a reference count each time)."""
@@ -188,7 +191,7 @@ def solid_distance2(dx: float, dy: float, dz: float, obs: np.ndarray, i: int) ->
     return ea * ea + er * er
 
 
-@njit(cache=True, fastmath=True)
+@njit(cache=True, fastmath=True, inline="always")
 def place(fr: np.ndarray, link: int, s: np.ndarray, i: int, out: np.ndarray, io: int) -> None:
     """Writes the local sphere ``s[i]`` moved by the frame ``fr[link]`` into ``out[io]``
     (indices, not row views: see :func:`_hits_obstacle`)."""
@@ -198,7 +201,7 @@ def place(fr: np.ndarray, link: int, s: np.ndarray, i: int, out: np.ndarray, io:
     out[io, 3] = s[i, 3]
 
 
-@njit(cache=True, fastmath=True)
+@njit(cache=True, fastmath=True, inline="always")
 def wrist_near(q: np.ndarray, table: np.ndarray, grid: np.ndarray) -> bool:
     """Whether the wrist table marks joints 6 and 7 of ``q``; ``grid`` is (lo6, lo7, step)
     (outside the table: marked)."""
@@ -286,7 +289,7 @@ def config_collides(
     return False
 
 
-@njit(cache=True, fastmath=True)
+@njit(cache=True, fastmath=True, inline="always")
 def _meet(a: np.ndarray, i: int, b: np.ndarray, j: int) -> bool:
     """Whether spheres a[i] and b[j] (rows x, y, z, r) overlap."""
     ex, ey, ez = a[i, 0] - b[j, 0], a[i, 1] - b[j, 1], a[i, 2] - b[j, 2]

@@ -25,7 +25,7 @@ from mmrf_cli.motion.sphere_clearance import segment_free
 from mmrf_cli.motion.sphere_kernels import N_LINKS, config_collides, frames_into, wrist_near
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _free(q, scene, scr) -> bool:
     chain, finger, spheres, starts, coarse, groups, gstarts, obstacles, pairs, table, grid = scene
     world, cw, gw, hit, ghit, fr, _, tally = scr

@@ -80,7 +80,7 @@ def frames_into(q: np.ndarray, chain: np.ndarray, finger: float, out: np.ndarray
     r20, r21, r22, p2 = chain[0, 2, 0], chain[0, 2, 1], chain[0, 2, 2], chain[0, 2, 3]
     _store(out, 0, r00, r01, r02, p0, r10, r11, r12, p1, r20, r21, r22, p2)
     for j in range(7):
-        c, s = np.cos(q[j]), np.sin(q[j])
+        s, c = _sincos(q[j])
         k = 1 + j
         # The joint's origin, then turned about its own z: columns 0 and 1 of C Rz(q).
         a00 = chain[k, 0, 0] * c + chain[k, 0, 1] * s
@@ -105,6 +105,32 @@ def frames_into(q: np.ndarray, chain: np.ndarray, finger: float, out: np.ndarray
                g[4], g[5], g[6], g[7] + finger * (h[4] * u0 + h[5] * u1 + h[6] * u2),
                g[8], g[9], g[10], g[11] + finger * (h[8] * u0 + h[9] * u1 + h[10] * u2))
     _store(out, HELD, *_times(*h, chain, 11))
+
+
+# fdlibm's kernels: sin on [-pi/4, pi/4] as r + r^3 S(r^2), cos as 1 - r^2/2 + r^4 C(r^2)
+# (within 1 ulp there), after the angle is brought there by quarter turns (pi/2 in two parts).
+_S = (-1.66666666666666324348e-01, 8.33333333332248946124e-03, -1.98412698298579493134e-04,
+      2.75573137070700676789e-06, -2.50507602534068634195e-08, 1.58969099521155010221e-10)
+_C = (4.16666666666666019037e-02, -1.38888888888741095749e-03, 2.48015872894767294178e-05,
+      -2.75573143513906633035e-07, 2.08757232129817482790e-09, -1.13596475577881948265e-11)
+_PIO2_HI, _PIO2_LO, _TWO_OVER_PI = 1.57079632673412561417, 6.07710050650619224932e-11, \
+    0.63661977236758134308
+
+
+@njit(cache=True, fastmath=True, inline="always")
+def _sincos(x: float) -> tuple[float, float]:
+    """(sin x, cos x) within 2.3e-16 for the joints' range, without a branch: libm's two
+    calls cost about half of the forward kinematics."""
+    k = np.floor(x * _TWO_OVER_PI + 0.5)
+    r = (x - k * _PIO2_HI) - k * _PIO2_LO
+    z = r * r
+    s = r + r * z * (_S[0] + z * (_S[1] + z * (_S[2] + z * (_S[3] + z * (_S[4] + z * _S[5])))))
+    c = 1.0 - 0.5 * z + z * z * (_C[0] + z * (_C[1] + z * (_C[2] + z * (_C[3] + z * (
+        _C[4] + z * _C[5])))))
+    n = int(k)
+    odd = n & 1  # an odd quarter turn swaps them; the signs follow the quadrant
+    a, b = (c, s) if odd else (s, c)
+    return a * (1 - 2 * ((n >> 1) & 1)), b * (1 - 2 * (((n + 1) >> 1) & 1))
 
 
 @njit(cache=True, fastmath=True)

@@ -222,8 +222,11 @@ class SphereSearch:
         a, b = (lead[-1] if lead else q for lead, q in zip(leads, given, strict=True))
         if np.array_equal(a, b):
             return np.vstack([a, b])
-        trees = np.zeros((2, TREE_CAPACITY, 7))
-        parents = -np.ones((2, TREE_CAPACITY), dtype=np.int64)
+        # Only the first ``counts[t]`` rows are ever read: left unwritten, the pages of a
+        # large tree are not touched unless it grows (filling them took ~0.1 ms a query).
+        trees = np.empty((2, TREE_CAPACITY, 7))
+        parents = np.empty((2, TREE_CAPACITY), dtype=np.int64)
+        parents[:, 0] = -1  # a root, also once rooted again
         counts = np.array([1, 1, 0], dtype=np.int64)
         trees[0, 0], trees[1, 0] = a, b
         seed = (self.seed * 1_000_003 + attempt) % (2**31 - 1)

@@ -3,6 +3,7 @@ scripts in ``benchmarks/``), and the one static source."""
 
 from __future__ import annotations
 
+import statistics
 from collections.abc import Callable
 from typing import Any
 
@@ -193,13 +194,19 @@ def _rtf(name: str) -> str:
         "wall, median [s]",
         "real-time factor, median",
     ]
+    factors = [s["real_time_factor_median"] for s in r["scenarios"]]
     return "\n".join(
         [
             table(header, rows),
             "",
+            f"Median over the scenarios: {statistics.median(factors):.1f}x; "
             f"{r['below_target']} scenario(s) below the target of {r['target']:g}x.",
         ]
     )
+
+
+def paper_rtf() -> str:
+    return _rtf("paper-rtf")
 
 
 def obstacles_rtf() -> str:
@@ -301,6 +308,7 @@ BLOCKS: dict[str, Callable[[], str]] = {
     "noise": noise,
     "clock": clock,
     "workers": workers,
+    "paper-rtf": paper_rtf,
     "obstacles-rtf": obstacles_rtf,
     "wall-motion": wall_motion,
     "scale-rtf": scale_rtf,

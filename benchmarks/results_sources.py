@@ -132,6 +132,7 @@ SOURCES: dict[str, Source] = {
         _bench("workers", "bench_subtask_planner", "--cycles", "30"),
         _compare("obstacles", "rlds", "mmrf", "rlds-raw", "--suite", "obstacles", "--trials",
                  "5", "--clock", "measured", "--jobs", "2", quiet=True),
+        _bench("paper-rtf", "bench_episode", "--seeds", "3", "--fresh"),
         _bench("obstacles-rtf", "bench_episode", "--suite", "obstacles", "--seeds", "3",
                "--fresh"),
         _bench("wall-motion", "bench_wall_motion", "--seeds", "30", "--star-seeds", "3",

@@ -22,12 +22,12 @@ from pathlib import Path
 
 import numpy as np
 
-from mmrf_cli.core.geometry import relative_pose, top_down_orientation
+from mmrf_cli.core.geometry import yaw_quaternion
 from mmrf_cli.core.panda import Q_LOWER, Q_UPPER, within_limits
-from mmrf_cli.core.subtask import Grasp
 from mmrf_cli.scenario.loader import load_scenario
 from mmrf_cli.sim.planning_world import PlanningWorld
 from mmrf_cli.skills.primitives import gripper_pose
+from mmrf_cli.skills.samplers import top_down_grasp
 from mmrf_cli.skills.skill import APPROACH
 
 
@@ -44,17 +44,13 @@ def main() -> int:
     starts = scenario.start_positions()
     if args.block not in starts:
         ap.error(f"unknown block {args.block!r}; the blocks: {', '.join(sorted(starts))}")
-    block = scenario.block(args.block)
-    yaw0 = block.yaw
-    pose = (starts[args.block], (0.0, 0.0, math.sin(yaw0 / 2), math.cos(yaw0 / 2)))
-    pos, orn = np.asarray(pose[0]), np.asarray(pose[1])
+    pose = (starts[args.block], yaw_quaternion(scenario.block(args.block).yaw))
     rng = np.random.default_rng(args.seed)
     tally: dict[str, collections.Counter[str]] = {"grasp": collections.Counter(),
                                                   "approach": collections.Counter()}
     with PlanningWorld(scenario, seed=args.seed, obstacle_clearance=args.clearance) as world:
         for yaw in np.linspace(-math.pi, math.pi, args.yaws, endpoint=False):
-            rel_pos, rel_orn = relative_pose(pos, top_down_orientation(float(yaw)), pos, orn)
-            grasp = Grasp(args.block, tuple(map(float, rel_pos)), tuple(map(float, rel_orn)))  # type: ignore[arg-type]
+            grasp = top_down_grasp(args.block, pose, float(yaw))
             for name, lift in (("grasp", 0.0), ("approach", APPROACH)):
                 target = gripper_pose(pose, grasp, lift)
                 for _ in range(args.seeds):

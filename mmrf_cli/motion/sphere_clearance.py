@@ -30,6 +30,7 @@ from mmrf_cli.motion.sphere_kernels import (
     SPHERE,
     config_collides,
     frames_into,
+    motion_steps,
     place,
     solid_distance2,
     wrist_near,
@@ -215,10 +216,7 @@ def segment_free(a, b, resolution, scene, tally) -> bool:
     chain, finger, spheres, starts, coarse, groups, gstarts, obstacles, pairs, table, grid = (
         scene)
     backoff = 1
-    d = 0.0
-    for k in range(7):
-        d = max(d, abs(b[k] - a[k]))
-    n = max(1, int(np.ceil(d / resolution)))
+    n = motion_steps(a, b, resolution)
     bound = reach(chain, coarse, finger[0])
     rates, pair_rates = np.zeros(N_LINKS), np.zeros(pairs.shape[0])
     for j in range(7):

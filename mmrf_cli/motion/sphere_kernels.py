@@ -119,8 +119,8 @@ _PIO2_HI, _PIO2_LO, _TWO_OVER_PI = 1.57079632673412561417, 6.0771005065061922493
 
 @njit(cache=True, fastmath=True, inline="always")
 def _sincos(x: float) -> tuple[float, float]:
-    """(sin x, cos x) within 2.3e-16 for the joints' range, without a branch: libm's two
-    calls cost about half of the forward kinematics."""
+    """(sin x, cos x) as libm's to rounding (2.2e-16 apart at most, measured; tested to
+    4.5e-16), without a branch: libm's two calls cost about half of the forward kinematics."""
     k = np.floor(x * _TWO_OVER_PI + 0.5)
     r = (x - k * _PIO2_HI) - k * _PIO2_LO
     z = r * r
@@ -225,6 +225,17 @@ def place(fr: np.ndarray, link: int, s: np.ndarray, i: int, out: np.ndarray, io:
         out[io, k] = (fr[link, k, 0] * s[i, 0] + fr[link, k, 1] * s[i, 1]
                       + fr[link, k, 2] * s[i, 2] + fr[link, k, 3])
     out[io, 3] = s[i, 3]
+
+
+@njit(cache=True, inline="always")  # no fastmath: the cut must be numpy's, to the last tie
+def motion_steps(a: np.ndarray, b: np.ndarray, resolution: float) -> int:
+    """How many equal steps cut the straight motion a -> b so that no joint turns more than
+    ``resolution`` [rad] in one (at least one): the cut every check of a motion makes, as
+    :func:`~mmrf_cli.motion.path_sampling.interpolate` makes it."""
+    d = 0.0
+    for k in range(7):
+        d = max(d, abs(b[k] - a[k]))
+    return max(1, int(np.ceil(d / resolution)))
 
 
 @njit(cache=True, fastmath=True, inline="always")

@@ -22,7 +22,13 @@ import numpy as np
 from numba import njit
 
 from mmrf_cli.motion.sphere_clearance import segment_free
-from mmrf_cli.motion.sphere_kernels import N_LINKS, config_collides, frames_into, wrist_near
+from mmrf_cli.motion.sphere_kernels import (
+    N_LINKS,
+    config_collides,
+    frames_into,
+    motion_steps,
+    wrist_near,
+)
 
 
 @njit(cache=True, inline="always")
@@ -60,10 +66,7 @@ def edge_free(a, b, resolution, scene, scr) -> bool:
 def _between_free(a, b, resolution, scene, scr) -> bool:
     """Whether the configurations strictly between a and b at every ``resolution`` step are
     free, coarse to fine."""
-    d = 0.0
-    for k in range(7):
-        d = max(d, abs(b[k] - a[k]))
-    n = max(1, int(np.ceil(d / resolution)))
+    n = motion_steps(a, b, resolution)
     stride = 1
     while stride * 2 < n:
         stride *= 2
@@ -193,7 +196,7 @@ def densify(path, delta):
     n = path.shape[0]
     steps = np.empty(n - 1, dtype=np.int64)
     for i in range(n - 1):
-        steps[i] = max(1, int(np.ceil(np.max(np.abs(path[i + 1] - path[i])) / delta)))
+        steps[i] = motion_steps(path[i], path[i + 1], delta)
     out = np.empty((int(steps.sum()) + 1, 7))
     k = 0
     for i in range(n - 1):

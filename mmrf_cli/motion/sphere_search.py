@@ -223,7 +223,7 @@ class SphereSearch:
         if np.array_equal(a, b):
             return np.vstack([a, b])
         # Only the first ``counts[t]`` rows are ever read: left unwritten, the pages of a
-        # large tree are not touched unless it grows (filling them took ~0.1 ms a query).
+        # large tree are not touched unless it grows (filling them took about 45 us a search).
         trees = np.empty((2, TREE_CAPACITY, 7))
         parents = np.empty((2, TREE_CAPACITY), dtype=np.int64)
         parents[:, 0] = -1  # a root, also once rooted again

@@ -77,23 +77,25 @@ def grasps(
         blocked: the finger axis [rad, seen from above] -> whether the open fingers would land
             on a neighbour there (default: never).
     """
-    pos, orn = np.asarray(pose[0], dtype=float), np.asarray(pose[1], dtype=float)
-    block_yaw = quaternion_yaw(tuple(orn))
+    block_yaw = quaternion_yaw(tuple(pose[1]))
     yaws = [wrap_angle(block_yaw + k * math.pi / 2) for k in range(4)]
     yaws.sort(key=lambda y: abs(wrap_angle(y - current_yaw)))
     if blocked is not None:
         yaws.sort(key=lambda y: blocked(_finger_axis(y)))  # stable: nearest first otherwise
-
-    def grasp_at(yaw: float) -> Grasp:
-        rel_pos, rel_orn = relative_pose(pos, top_down_orientation(yaw), pos, orn)
-        return Grasp(block, tuple(map(float, rel_pos)), tuple(map(float, rel_orn)))  # type: ignore[arg-type]
-
     for i in range(tries):
         if i < 4:
-            yield grasp_at(yaws[i])
+            yield top_down_grasp(block, pose, yaws[i])
         else:
             turn = float(np.clip(rng.normal(0.0, 0.15), -GRASP_TURN, GRASP_TURN))
-            yield grasp_at(yaws[int(rng.integers(4))] + turn)
+            yield top_down_grasp(block, pose, yaws[int(rng.integers(4))] + turn)
+
+
+def top_down_grasp(block: str, pose: Pose, yaw: float) -> Grasp:
+    """The top-down grasp of a cube at ``pose`` at its centre, the gripper turned ``yaw``
+    [rad] about z."""
+    pos, orn = np.asarray(pose[0], dtype=float), np.asarray(pose[1], dtype=float)
+    rel_pos, rel_orn = relative_pose(pos, top_down_orientation(yaw), pos, orn)
+    return Grasp(block, tuple(map(float, rel_pos)), tuple(map(float, rel_orn)))  # type: ignore[arg-type]
 
 
 def _finger_axis(yaw: float) -> float:

@@ -11,8 +11,15 @@ Rules (all lengths in [m]; ``top(s)`` is the z of a surface's top, 0 for a regio
 - ``hand-empty``: no ``holding b`` holds.
 - ``gripper-on s``: the gripper is above s, ready to descend: horizontal distance to a block's
   centre < above_xy (for a region: inside it; for the ``table``: over the table, outside every
-  region and farther than one block size from every block not held), and
+  region and farther than one block size from every block not held, and, once the plan has
+  named its table spots, within above_xy of one of them), and
   approach_min <= z_gripper - top(s) <= approach_max.
+
+The table spots (:meth:`StateEvaluator.put_down_at`) are where the nominal plan puts blocks
+down on the table. Without them, the gripper is "on the table" anywhere over it: right after
+a pick from the table it is, above the spot just emptied, and Algorithm 1 would take the
+chain's ``place b table`` for ready, skip the ``move_hold b table`` before it, and set b down
+where it was lifted from (often where the plan moved it away from, to clear another block).
 - ``on a b``: a is not held, |xy_a - xy_b| < stack_xy and
   |z_a - z_b - (size_a + size_b)/2| < rest_z.
 - ``on-table b``: b is not held and |z_b - size_b/2| < rest_z.
@@ -21,7 +28,7 @@ Rules (all lengths in [m]; ``top(s)`` is the z of a surface's top, 0 for a regio
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterable
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -86,6 +93,7 @@ class StateEvaluator:
 
     def __init__(self, tolerances: Tolerances | None = None) -> None:
         self.tolerances = tolerances or Tolerances()
+        self._spots: np.ndarray | None = None  # (S, 2) table spots [m]; None: anywhere
         self._rules: dict[str, Callable[[NumericState, _Masks], Iterable[Fact]]] = {
             "holding": self._holding,
             "hand-empty": self._hand_empty,
@@ -115,6 +123,21 @@ class StateEvaluator:
         for name in names:
             facts.update(self._rules[name](state, masks))
         return frozenset(facts)
+
+    def put_down_at(self, spots: Iterable[Sequence[float]] | None) -> None:
+        """Where the plan puts blocks down on the table: (x, y) [m] of each placement's
+        centre; ``gripper-on table`` then holds only above one of them (an empty list: above
+        none). None: anywhere over the table, as before any plan."""
+        if spots is None:
+            self._spots = None
+            return
+        rows = [tuple(map(float, spot)) for spot in spots]
+        if any(len(r) != 2 for r in rows):
+            raise MmrfError(f"a table spot is (x, y) [m], got {rows}")
+        xy = np.array(rows, dtype=float).reshape(-1, 2)
+        if not np.all(np.isfinite(xy)):
+            raise MmrfError(f"table spots must be finite (x, y) [m], got {xy.tolist()}")
+        self._spots = xy
 
     def holds(self, state: NumericState, fact: Fact) -> bool:
         """Whether ``fact`` holds in ``state``; its predicate and arguments are checked first."""
@@ -181,7 +204,9 @@ class StateEvaluator:
         # (held ones excepted) within one block size of the gripper's vertical.
         over_table = np.all(np.abs(grip[:2] - state.table_center) <= state.table_size / 2)
         over_block = (np.linalg.norm(m.pos[:, :2] - grip[:2], axis=1) < m.sizes) & ~m.held
-        if over_table and not inside.any() and not over_block.any():
+        at_spot = self._spots is None or bool(
+            np.any(np.linalg.norm(self._spots - grip[:2], axis=1) < tol.above_xy))
+        if over_table and not inside.any() and not over_block.any() and at_spot:
             facts.append(Fact("gripper-on", ("table",)))
         return facts
 

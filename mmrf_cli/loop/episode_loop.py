@@ -16,14 +16,15 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, Protocol
 
 from mmrf_cli.components.state_evaluator import goal_reached, lost_block
+from mmrf_cli.core.predicates import Fact
 from mmrf_cli.loop.failure_streak import Escalation, FailureStreak
 from mmrf_cli.loop.in_the_way import known_in_way, still_in_way
 from mmrf_cli.loop.subtask_run import SubtaskRunner
+from mmrf_cli.skills.surfaces import table_spots
 
 if TYPE_CHECKING:
     from mmrf_cli.components.subtask_planner import CycleResult
     from mmrf_cli.components.tamp_solver import TampResult
-    from mmrf_cli.core.predicates import Fact
     from mmrf_cli.core.subtask import PlanState, Subtask, SubtaskRef
     from mmrf_cli.loop.episode_log import EpisodeLog
     from mmrf_cli.loop.pacing import Pacer
@@ -102,7 +103,9 @@ class EpisodeLoop:
     def run(self) -> None:
         """Plans P_n, then turns until the goal, a failure or the time limit."""
         current, logic = self.rig.measure(self.rig.start)
-        initial = self.rig.solver.solve(current, logic, self.goal, budget=self.limits.planning)
+        initial = self.rig.solver.solve(
+            current, _for_solver(logic), self.goal, budget=self.limits.planning
+        )
         self.result.initial_planning_time = initial.time
         if not initial:
             return self.log.fail(f"initial TAMP plan: {initial.reason}")
@@ -254,7 +257,7 @@ class EpisodeLoop:
         there is none, the run then failed."""
         rig = self.rig
         found = rig.solver.solve(
-            current, logic, self.goal, previous, budget=self.limits.planning
+            current, _for_solver(logic), self.goal, previous, budget=self.limits.planning
         )
         cost = rig.clock.cost(found.time, symbolic=found.searches, bind=len(found.plan))
         self.pacer.pause(cost, "replan")
@@ -281,6 +284,7 @@ class EpisodeLoop:
         cost = self.rig.clock.cost(found.time, symbolic=found.searches, bind=len(found.plan))
         self.log.view.new_nominal(found.plan, self.nominal, replan=replan)
         self.nominal = found.plan
+        self.rig.evaluator.put_down_at(table_spots(self.rig.scenario, found.plan))
         self.obstructs = known_in_way(logic, found.solver_facts)
         self.memory = {st.ref: st for st in found.plan}
         self.rig.activity.reset(found.plan, self.rig.t)
@@ -288,3 +292,10 @@ class EpisodeLoop:
         what = "replanned" if replan else "initial plan"
         searches = f"{found.searches} search{'es' if found.searches != 1 else ''}"
         self.log.log("tamp", f"{what}: {len(found.plan)} subtasks ({searches}, {cost:.2f} s)")
+
+
+def _for_solver(logic: frozenset[Fact]) -> frozenset[Fact]:
+    """L_curr as the TAMP Solver plans from it: the gripper on no table spot, since a new
+    plan chooses its own (a ``place b table`` it starts with would otherwise descend wherever
+    the gripper happens to be, often onto the spot b was just moved away from)."""
+    return logic - {Fact("gripper-on", ("table",))}

@@ -2,13 +2,13 @@
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Iterable, Mapping
 from typing import TYPE_CHECKING
 
 import numpy as np
 
 from mmrf_cli.core.geometry import Pose, compose_pose
-from mmrf_cli.core.subtask import Placement
+from mmrf_cli.core.subtask import Placement, Subtask, SubtaskType
 
 if TYPE_CHECKING:
     from mmrf_cli.scenario import Scenario
@@ -37,3 +37,15 @@ def placement_pose(scenario: Scenario, placement: Placement, poses: Mapping[str,
         np.asarray(frame[0]), np.asarray(frame[1]), placement.position, placement.orientation
     )
     return (tuple(map(float, pos)), tuple(map(float, orn)))  # type: ignore[return-value]
+
+
+def table_spots(scenario: Scenario, plan: Iterable[Subtask]) -> list[tuple[float, float]]:
+    """(x, y) [m] of every block centre ``plan`` puts down on the table (its ``place b table``
+    subtasks' placements), for :meth:`StateEvaluator.put_down_at`."""
+    out = []
+    for st in plan:
+        placement = st.params.placement
+        if st.type is SubtaskType.PLACE and placement is not None and placement.surface == TABLE:
+            (x, y, _), _ = placement_pose(scenario, placement, {})
+            out.append((x, y))
+    return out

@@ -67,3 +67,21 @@ def test_a_seeded_model_clock_run_gives_its_stored_record(expected) -> None:
     assert sorted(got) == sorted(expected)
     for key in expected:  # field by field, so that a difference names its field
         assert got[key] == expected[key], key
+
+
+def test_a_block_moved_aside_goes_to_its_table_spot_not_back_where_it_was_lifted() -> None:
+    # near_3 moves b5 out of the way onto the table. Right after the pick the hand is above
+    # the spot b5 left; were that "on the table", Algorithm 1 would skip move_hold b5 table
+    # and the place would aim at a spot the hand is not above.
+    scenario = load_scenario(REPO_ROOT / "scenarios" / "stress" / "near_3.yaml")
+    result = Episode(scenario, framework="rlds", seed=0,
+                     clock=ThinkingClock(Clock.MODEL, scenario.compute_scale)).run()
+    assert result.success, result.failure_reason
+    assert not [e.detail for e in result.events if "from its placement" in e.detail]
+    done = [e.detail.split(" done")[0] for e in result.events
+            if e.level == "execution" and " done" in e.detail]
+    placed = [i for i, d in enumerate(done) if d.startswith("place ") and d.endswith(" table")]
+    assert placed, "near_3 no longer moves a block onto the table: pick another scene"
+    for i in placed:
+        block = done[i].split()[1]
+        assert done[i - 1] == f"move_hold {block} table", done[max(0, i - 3): i + 1]

@@ -112,6 +112,31 @@ def test_gripper_on_table_only_where_nothing_is_below():
     assert {"holding red", "gripper-on table"} <= facts(state)
 
 
+
+def test_once_the_plan_names_its_table_spots_the_gripper_is_on_the_table_only_above_one():
+    # Right after a pick from the table the hand is above the spot it emptied: without the
+    # plan's spots that counts, and Algorithm 1 would set the block down where it was lifted.
+    ev = StateEvaluator()
+    lifted = (0.5, -0.2, 0.125)
+    holding = scene({"red": lifted}, gripper=lifted, width=S)
+    assert "gripper-on table" in {str(f) for f in ev.evaluate(holding)}
+    ev.put_down_at([(0.7, 0.1)])
+    assert "gripper-on table" not in {str(f) for f in ev.evaluate(holding)}
+    above = (0.7 + 0.5 * TOL.above_xy, 0.1, 0.125)
+    there = scene({"red": above}, gripper=above, width=S)
+    assert {"holding red", "gripper-on table"} <= {str(f) for f in ev.evaluate(there)}
+    ev.put_down_at([])  # a plan that puts nothing on the table
+    assert "gripper-on table" not in {str(f) for f in ev.evaluate(there)}
+    ev.put_down_at(None)  # no plan: anywhere over the table, as before
+    assert "gripper-on table" in {str(f) for f in ev.evaluate(holding)}
+
+
+def test_table_spots_are_checked():
+    with pytest.raises(MmrfError, match="table spot is"):
+        StateEvaluator().put_down_at([(0.7, 0.1, 0.0)])
+    with pytest.raises(MmrfError, match="finite"):
+        StateEvaluator().put_down_at([(float("nan"), 0.1)])
+
 def test_in_region():
     state = scene({"red": (0.50, 0.40, S / 2), "green": (0.7, 0.0, S / 2)}, regions=REGION)
     got = facts(state)

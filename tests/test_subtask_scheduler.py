@@ -315,3 +315,38 @@ def test_obstructs_facts_are_checked() -> None:
         SubtaskScheduler("paper-repaired", domain=DOMAIN).refine(
             facts("hand-empty"), facts("on a c"), nominal, frozenset(facts("on-table a"))
         )
+
+
+def test_a_state_seen_again_after_the_obstruction_was_picked_is_not_the_plans_rest() -> None:
+    """The plan puts b down, picks a (in the way of c) and puts it back, then builds: after its
+    ``move_free b`` the State Evaluator's facts are those right after b was put down. Seen
+    there with a still in the way, the rest of that plan would skip picking a."""
+    plan = [
+        GroundAction(a.split()[0], tuple(a.split()[1:]))
+        for a in (
+            "place_on_table b table",
+            "move_free a",
+            "pick a",
+            "move_hold a table",
+            "place_on_table a table",
+            "move_free b",
+            "pick b",
+            "move_hold b a",
+            "place b a",
+            "move_free c",
+            "pick c",
+            "move_hold c b",
+            "place c b",
+        )
+    ]
+    nominal = subtasks_of(DOMAIN, plan)
+    goal = facts("on b a", "on c b")
+    obstructs = frozenset({Fact("obstructs", ("a", "c"))})
+    along = SubtaskScheduler("paper-repaired", domain=DOMAIN)
+    holding = facts("holding b", "gripper-on table", "on-table a", "on-table c")
+    assert names(along.refine(holding, goal, nominal, obstructs).plan) == [str(s) for s in nominal]
+    put_down = facts("hand-empty", "gripper-on b", "on-table a", "on-table b", "on-table c")
+    got = names(along.refine(put_down, goal, nominal, obstructs).plan)
+    fresh = SubtaskScheduler("paper-repaired", domain=DOMAIN)
+    assert got == names(fresh.refine(put_down, goal, nominal, obstructs).plan)
+    assert got.index("pick a") < got.index("pick c")

@@ -262,8 +262,11 @@ def _shortest(task: Task, search: DeleteSearch, paper: tuple[Subtask, ...] | Non
     if memo is None:  # refine_optimal called on its own, without a SubtaskScheduler
         return search.shortest(paper, task.options["max_nodes"])
     assert task.domain is not None  # both callers checked
-    key = (task.goal, task.nominal, task.options.get("obstructs"))
-    return memo.shortest(search, paper, task.options["max_nodes"], key, task.current, task.domain)
+    key = (task.goal, task.nominal)
+    obstructs = task.options.get("obstructs") or frozenset()
+    return memo.shortest(
+        search, paper, task.options["max_nodes"], key, task.current, obstructs, task.domain
+    )
 
 
 # -- Algorithm 1, repaired where deletes break it (the loop's) --------------------------------

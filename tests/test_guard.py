@@ -93,16 +93,19 @@ def test_a_guard_sees_the_obstacle_through_the_noise_only_when_it_moves(planned)
     scenario, _, seed = planned
     noisy = replace(scenario, sensing=replace(scenario.sensing, position_noise=0.005))
     with World(noisy, seed=seed) as world, ObstacleGuard(world) as guard:
+
+        def measure() -> np.ndarray:
+            return guard.track.update(world.time, world.measure_obstacles()[0])
+
         for _ in range(20):
-            guard._measure()
+            measure()
             world.step(12)
-            assert not guard._velocity.any()  # still: noise is no motion
+            assert not guard.track.velocity.any()  # still: noise is no motion
         world.apply(Action(ActionKind.MOVE, "arm", path=((0.30, 0.0, 0.85),), speed=0.6))
         world.step(12)
-        guard._measure()
+        measure()
         world.step(12)
-        guard._measure()
-        assert guard._velocity[0, 1] == pytest.approx(-0.6, abs=0.3)
+        assert measure()[0, 1] == pytest.approx(-0.6, abs=0.3)
 
 
 @pytest.mark.parametrize("seed", range(20))

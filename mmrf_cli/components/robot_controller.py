@@ -46,14 +46,14 @@ restoring one taken at another moment.
 from __future__ import annotations
 
 import math
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from enum import Enum
 
 import numpy as np
 
 from mmrf_cli.core.closing import Closing
-from mmrf_cli.core.subtask import Subtask
+from mmrf_cli.core.subtask import Grasp, Subtask
 from mmrf_cli.errors import MmrfError
 from mmrf_cli.motion.control_laws import NATURAL_FREQUENCY, Tracker
 from mmrf_cli.motion.control_modes import DEFAULT_CONTROL_MODE, make_law
@@ -62,6 +62,7 @@ from mmrf_cli.sim.client import ClientOwner
 from mmrf_cli.sim.kinematics import Kinematics
 from mmrf_cli.sim.scene import add_robot
 from mmrf_cli.sim.world import World
+from mmrf_cli.skills.evasion import EVADE_SPEED, Evasion, Retreat
 from mmrf_cli.skills.execution import OPEN_TIME, ExecutionFailure, Executor, is_open
 from mmrf_cli.skills.guard import ObstacleGuard
 from mmrf_cli.skills.registry import skill_of
@@ -145,6 +146,7 @@ class RobotController(Closing):
         law = make_law(mode, world, natural_frequency=natural_frequency)
         self._tracker = Tracker(world, law, self.speed)
         self._guard = ObstacleGuard(world) if world.scenario.obstacles else None
+        self._evasion = Evasion(world) if world.scenario.obstacles else None
         self._executor = Executor(world, self._tracker, self._kin, self._guard)
         self._kinematics = kinematics
         self._model: _KinematicsModel | None = None
@@ -166,7 +168,7 @@ class RobotController(Closing):
     @property
     def phase(self) -> str:
         """What the controller is doing: idle, transit, look, approach, close, open, retreat,
-        recover."""
+        recover, evade."""
         return self._executor.phase
 
     @property
@@ -218,6 +220,40 @@ class RobotController(Closing):
             raise
         return ControllerStatus.RUNNING
 
+    def look_out(self, held: Callable[[], Grasp | None]) -> tuple[str, Retreat | None] | None:
+        """While the arm holds still: (the obstacle, the retreat out of its way, or None when
+        there is none) when a moving obstacle comes at it, else None. ``held`` says what the
+        gripper holds; it is asked only then."""
+        ev = self._evasion
+        if ev is None or self.busy or not ev.moving():
+            return None
+        grasp = held()
+        name = ev.threat(self.world.q, grasp)
+        if name is None:
+            return None
+        return name, ev.way_out(self.world.q, grasp, name)
+
+    def start_retreat(self, retreat: Retreat) -> None:
+        """Begins moving the still arm along ``retreat.path``, outside any subtask (the
+        gripper stays as it is); then :meth:`step` as for a subtask.
+
+        Raises:
+            MmrfError: a subtask is running.
+        """
+        if self._program is not None:
+            raise MmrfError(
+                f"cannot retreat: the controller is executing {self._subtask}; a retreat is "
+                "for the still arm"
+            )
+        self._subtask = None
+        self._result = None
+        self._reason = ""
+        self._stopped_for = ""
+        self._start_time = self.world.time
+        self._executor.begin()
+        self._tracker.reset()
+        self._program = self._retreat(np.asarray(retreat.path, dtype=float))
+
     def execute(self, subtask: Subtask, max_time: float | None = None) -> ExecutionResult:
         """Runs ``subtask`` to its end, stepping the world: start, then step and world.step.
 
@@ -257,9 +293,12 @@ class RobotController(Closing):
         return self._result
 
     def close(self) -> None:
-        """Frees the private kinematics client and the guard's planning world, if built."""
+        """Frees the private kinematics client and the guard's and the evasion's planning
+        worlds, if built."""
         if self._guard is not None:
             self._guard.close()
+        if self._evasion is not None:
+            self._evasion.close()
         if self._model is not None:
             self._model.close()
             self._model = None
@@ -270,7 +309,7 @@ class RobotController(Closing):
         tracker.release()
         status = ControllerStatus.FAILED if self._reason else ControllerStatus.DONE
         self._result = ExecutionResult(
-            str(self._subtask),
+            str(self._subtask) if self._subtask is not None else "retreat",
             status,
             self._reason,
             self.world.time - self._start_time,
@@ -292,6 +331,10 @@ class RobotController(Closing):
             self._stopped_for = failure.obstacle
             self._tracker.stop()
             yield from self._recover(failure)
+
+    def _retreat(self, path: np.ndarray) -> Iterator[None]:
+        self._executor.phase = "evade"
+        yield from self._tracker.follow(path, speed=max(self.speed, EVADE_SPEED))
 
     def _recover(self, abort: ExecutionFailure) -> Iterator[None]:
         self._executor.phase = "recover"

@@ -28,7 +28,7 @@ SUBTASK_COLORS = {
     "push": "#fb9a99",
 }
 #: Bars of the other lanes.
-LANE_COLORS = {"planning": "#6a3d9a", "replan": "#e31a1c", "hold": "#969696"}
+LANE_COLORS = {"planning": "#6a3d9a", "replan": "#e31a1c", "hold": "#969696", "retreat": "#ff7f00"}
 #: Moments: (marker, colour).
 MOMENT_STYLES = {"interference": ("v", "#ff7f00"), "failure": ("X", "#d62728")}
 #: Text size of labels in the plots [pt].

@@ -19,6 +19,7 @@ from mmrf_cli.components.state_evaluator import goal_reached, lost_block
 from mmrf_cli.core.predicates import Fact
 from mmrf_cli.loop.failure_streak import Escalation, FailureStreak
 from mmrf_cli.loop.in_the_way import known_in_way, still_in_way
+from mmrf_cli.loop.obstacle_watch import ObstacleWatch
 from mmrf_cli.loop.subtask_run import SubtaskRunner
 from mmrf_cli.skills.surfaces import table_spots
 
@@ -37,6 +38,8 @@ HOLD = 0.25
 class Policy(Protocol):
     """The decisions the loop asks of a framework (:class:`~mmrf_cli.loop.frameworks.Framework`
     documents each)."""
+
+    follows_obstacles: bool
 
     def actual(self, loop: EpisodeLoop, logic: frozenset[Fact]) -> tuple[Subtask, ...] | None:
         """P_a from L_curr, or None."""
@@ -99,6 +102,9 @@ class EpisodeLoop:
         self.repair_logged = False  # the scheduler's repair is said once per P_n
         self.streak = FailureStreak()
         self.waiting = Waiting()
+        self.watch = ObstacleWatch(rig.world, rig.activity.same_pose)
+        self.pacer.still = self._look_out
+        self._no_way_out = ""  # the obstacle last found coming with no retreat from it
 
     def run(self) -> None:
         """Plans P_n, then turns until the goal, a failure or the time limit."""
@@ -147,7 +153,7 @@ class EpisodeLoop:
         if cycle is None:
             return False  # the robot waited for the planner; look again
         self._audit_wait("planner", not cycle)
-        if not cycle:
+        if not cycle and not self._past_obstacle(actual, cycle, current):
             return self._infeasible(actual, cycle, current, logic)
         self.waiting.infeasible = None
         return self._start(actual, cycle)
@@ -179,7 +185,10 @@ class EpisodeLoop:
         self.log.view.set_motion(bad, "infeasible")
         hold = self.policy.infeasible(self, self.rig.t - w.infeasible)
         if hold is not None:
-            self.pacer.hold(hold, label="motion infeasible")
+            until = None
+            if self.policy.follows_obstacles:  # verified again once an obstacle has moved
+                until = lambda: bool(self.watch.moved_from(current.obstacles))  # noqa: E731
+            self.pacer.hold(hold, label="motion infeasible", until=until)
             return False
         self.log.log("tamp", f"{bad} infeasible at motion level ({cycle.reason}): replanning")
         known = tuple(self.rig.activity.memory.get(st.ref, st) for st in actual)
@@ -187,6 +196,46 @@ class EpisodeLoop:
             return True
         w.infeasible = None
         return False
+
+    def _past_obstacle(
+        self, actual: tuple[Subtask, ...], cycle: CycleResult, current: PlanState
+    ) -> bool:
+        """Whether the verified subtasks before P_a's infeasible one may start: for a policy
+        that follows obstacles, while one is about (a person's hand, which may be gone by the
+        time the arm gets there). A block in the way stays there; a hand seldom does."""
+        k = cycle.infeasible
+        if not self.policy.follows_obstacles or not k:
+            return False
+        about = self.watch.about(current.obstacles)
+        if not about:
+            return False
+        self.log.log(
+            "motion",
+            f"{actual[k]} infeasible at motion level ({cycle.reason}) while {', '.join(about)} "
+            f"is about: {actual[0]} starts, verified",
+        )
+        return True
+
+    def _look_out(self) -> None:
+        """While the robot holds still: out of the way of an obstacle coming at the arm."""
+        rig = self.rig
+        found = rig.controller.look_out(lambda: rig.measure()[0].held)
+        if found is None:
+            return
+        name, retreat = found
+        if retreat is None:
+            if self._no_way_out != name:
+                self._no_way_out = name
+                self.log.log("execution", f"{name} comes at the arm: no retreat is free")
+            return
+        self._no_way_out = ""
+        d = retreat.direction
+        self.log.log(
+            "execution",
+            f"retreat out of {name}'s way: the hand moves ({d[0]:+.2f}, {d[1]:+.2f}, "
+            f"{d[2]:+.2f}) for {retreat.duration:.1f} s",
+        )
+        self.runner.evade(retreat)
 
     def _start(self, actual: tuple[Subtask, ...], cycle: CycleResult) -> bool:
         """Runs P_a's first subtask, unless a person acts the moment it would start."""

@@ -54,6 +54,7 @@ class EpisodeResult:
         ee_path_length: length of the grasp point's executed path [m].
         obstacle_contacts: times a robot link began touching an obstacle (0 is the target).
         guard_stops: times the Robot Controller stopped short of an obstacle in its way.
+        retreats: times the still arm moved out of the way of an obstacle coming at it.
         wall_time: wall seconds of the whole run [s].
         initial_planning_time: wall seconds of the initial TAMP plan (not counted) [s].
         clock: measured or model.
@@ -83,6 +84,7 @@ class EpisodeResult:
     ee_path_length: float = 0.0
     obstacle_contacts: int = 0
     guard_stops: int = 0
+    retreats: int = 0
     wall_time: float = 0.0
     initial_planning_time: float = 0.0
     clock: str = "measured"
@@ -113,6 +115,7 @@ class EpisodeResult:
             "ee_path_length": round(self.ee_path_length, 4),
             "obstacle_contacts": self.obstacle_contacts,
             "guard_stops": self.guard_stops,
+            "retreats": self.retreats,
             "wall_time": round(self.wall_time, 3),
             "initial_planning_time": round(self.initial_planning_time, 3),
             "clock": self.clock,

@@ -41,6 +41,9 @@ class Framework:
         optimize: the Subtask Planner's anytime step shortens kept paths (a rig option).
         raw_paths: searched transit paths are executed as found, not rope-shortened.
         eager: replan the moment motion planning fails, not after the planner's patience.
+        follows_obstacles: a verdict that fell is verified again as soon as an obstacle has
+            moved (not at the next recheck), and while an obstacle is about (a person's hand)
+            the verified subtasks before an infeasible one start.
     """
 
     name: ClassVar[str]
@@ -48,6 +51,7 @@ class Framework:
     optimize: ClassVar[bool] = False
     raw_paths: ClassVar[bool] = False
     eager: ClassVar[bool] = False
+    follows_obstacles: ClassVar[bool] = False
 
     def actual(self, loop: EpisodeLoop, logic: frozenset[Fact]) -> tuple[Subtask, ...] | None:
         """P_a from L_curr: the Subtask Scheduler's (None: no plan from P_n reaches the goal)."""
@@ -158,7 +162,9 @@ class RC(RLDS):
 class MMRF(Framework):
     """MMRF: the Subtask Scheduler, and the Subtask Planner verifying the whole P_a every cycle
     beside execution, optimizing; a subtask starts once a cycle over all of P_a has passed
-    from a state that still holds (the paper's rule).
+    from a state that still holds (the paper's rule). Beyond the paper, it follows obstacles
+    (:attr:`Framework.follows_obstacles`): the paper's rule would keep the arm still while a
+    person's hand stands where a later subtask goes, and verify again only at the next recheck.
 
     Attributes:
         prefix: a subtask starts once its own motion is verified, the rest still verifying.
@@ -167,6 +173,7 @@ class MMRF(Framework):
     name = "mmrf"
     summary = "MMRF: scheduler, look-ahead planner with online optimization, TAMP"
     optimize = True
+    follows_obstacles = True
     prefix: ClassVar[bool] = False
 
     def verdict(
@@ -203,6 +210,15 @@ class MMRFPrefix(MMRF):
     name = "mmrf-prefix"
     summary = "MMRF starting a subtask once its own motion is verified, the rest still verifying"
     prefix = True
+
+
+class MMRFTimer(MMRF):
+    """MMRF as the paper has it where obstacles move: a fallen verdict verified again at the
+    next recheck, and no subtask started before all of P_a is feasible."""
+
+    name = "mmrf-timer"
+    summary = "MMRF not following obstacles: rechecks on a timer, all of P_a verified first"
+    follows_obstacles = False
 
 
 class MMRFEager(MMRF):
@@ -265,7 +281,7 @@ FRAMEWORKS: dict[str, type[Framework]] = {
     f.name: f
     for f in (
         MMRF, RLDS, RC, MMRFNoOpt, MMRFPrefix, MMRFNoLookahead, RLDSShorten, RLDSRaw, RLDSKeep,
-        MMRFEager, RLDSEager,
+        MMRFEager, RLDSEager, MMRFTimer,
     )
 }  # fmt: skip
 DEFAULT_FRAMEWORK = "mmrf"

@@ -4,7 +4,10 @@ each hold and pause written to the run's trace."""
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import TYPE_CHECKING, Protocol
+
+from mmrf_cli.skills.guard import LOOK_PERIOD
 
 if TYPE_CHECKING:
     from mmrf_cli.loop.episode_log import EpisodeLog
@@ -13,6 +16,10 @@ if TYPE_CHECKING:
     from mmrf_cli.loop.trace import Trace
     from mmrf_cli.scenario import Action
     from mmrf_cli.sim.world import World
+
+
+#: How often a hold that may end early looks [s]: as often as the Robot Controller's guard.
+LOOK = LOOK_PERIOD
 
 
 class StepWatcher(Protocol):
@@ -55,6 +62,9 @@ class Pacer:
         self.watcher = watcher
         #: Thinking charged but not held for yet, under half a physics step [s] (:meth:`owe`).
         self.owed = 0.0
+        #: Asked every :data:`LOOK` while the robot holds still (the loop's look-out for
+        #: obstacles coming at the arm); it may move the arm and step the world.
+        self.still: Callable[[], None] | None = None
 
     def step(self) -> None:
         """One physics step, then the watcher."""
@@ -64,15 +74,32 @@ class Pacer:
             self.log.view.t = now
             self.watcher(self.world, self.log.view, now)
 
-    def hold(self, duration: float, lane: str = "hold", label: str = "") -> None:
+    def hold(
+        self,
+        duration: float,
+        lane: str = "hold",
+        label: str = "",
+        until: Callable[[], bool] | None = None,
+    ) -> None:
         """The robot holds still for ``duration`` [s] while the world goes on; the trace
-        files the time under ``lane``."""
+        files the time under ``lane``. ``until``, asked every :data:`LOOK` [s], ends the hold
+        early when it says True."""
         steps = max(1, round(duration / self.world.time_step))
+        every = max(1, round(LOOK / self.world.time_step))
         start = self.log.now()
-        for _ in range(steps):
+        end = self.world.steps + steps
+        i = 0
+        while self.world.steps < end:
             for ev in self.timeline.due(self.log.now()):
                 self.interfere(ev.do)
             self.step()
+            i += 1
+            if i % every or self.world.steps >= end:
+                continue
+            if self.still is not None:
+                self.still()  # a retreat steps the world: the hold ends on time all the same
+            if until is not None and until():
+                break
         self.trace.span(lane, start, self.log.now(), label)
 
     def pause(self, duration: float, lane: str = "planning") -> None:

@@ -16,13 +16,13 @@ params the last cycle did not.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import NamedTuple
 
 from mmrf_cli.components.subtask_planner import CycleResult, SubtaskPlanner
 from mmrf_cli.core.subtask import PlanState, Subtask, SubtaskRef
 from mmrf_cli.loop.clock import ThinkingClock
-from mmrf_cli.skills.verdict_reuse import SAME_Q, SAME_TURN
+from mmrf_cli.skills.verdict_reuse import SAME_Q, SAME_TURN, moved_obstacles, obstacles_clear
 from mmrf_cli.skills.work import Work
 
 
@@ -226,8 +226,23 @@ class PlannerActivity:
         now: PlanState,
     ) -> bool:
         """Whether P_a ``other`` from ``now`` is P_a ``refs`` from ``verified_from``, within
-        the verdict tolerances."""
-        return refs == other and verified_from.same_as(now, self.same_pose, SAME_Q, SAME_TURN)
+        the verdict tolerances, or but for obstacles that moved clear of every motion of the
+        newest feasible verdict on it (a hand moving about elsewhere changes no verdict)."""
+        if refs != other:
+            return False
+        if verified_from.same_as(now, self.same_pose, SAME_Q, SAME_TURN):
+            return True
+        done = self.latest
+        if done is None or not done.result or done.refs != refs:
+            return False
+        gone = moved_obstacles(verified_from, now, self.same_pose)
+        if not gone:
+            return False
+        moved = {n: now.obstacles[n] for n in gone}
+        shifted = replace(verified_from, obstacles={**verified_from.obstacles, **moved})
+        return shifted.same_as(now, self.same_pose, SAME_Q, SAME_TURN) and obstacles_clear(
+            self.planner.scenario, (st.motion for st in done.result.plan), moved
+        )
 
 
 def _refs(actual: tuple[Subtask, ...]) -> tuple[SubtaskRef, ...]:

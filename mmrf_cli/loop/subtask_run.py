@@ -15,6 +15,7 @@ if TYPE_CHECKING:
     from mmrf_cli.loop.episode_log import EpisodeLog
     from mmrf_cli.loop.pacing import Pacer
     from mmrf_cli.loop.rig import Rig
+    from mmrf_cli.skills.evasion import Retreat
 
 
 class SubtaskRunner:
@@ -62,6 +63,22 @@ class SubtaskRunner:
         for ev in pacer.timeline.after(subtask.ref):
             pacer.interfere(ev.do)
         return outcome
+
+    def evade(self, retreat: Retreat) -> None:
+        """Moves the still arm along ``retreat`` to its end, the world going on meanwhile."""
+        rig, pacer = self.rig, self.pacer
+        began = rig.t
+        rig.controller.start_retreat(retreat)
+        pacer.sample()
+        while True:
+            for ev in pacer.timeline.due(rig.t):
+                pacer.interfere(ev.do)
+            if rig.controller.step() is not ControllerStatus.RUNNING:
+                break
+            pacer.step()
+            pacer.sample()
+        self.log.result.retreats += 1
+        pacer.trace.span("retreat", began, rig.t, f"out of {retreat.obstacle}'s way")
 
     def _record(self, subtask: Subtask, outcome: ExecutionResult, began: float) -> None:
         result, log = self.log.result, self.log

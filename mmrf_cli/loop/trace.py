@@ -3,9 +3,10 @@ path, with the scene they happened in.
 
 The timeline has one lane per kind of activity (:data:`LANES`): each subtask executed, the
 robot holding still for thinking (``planning``) or for a TAMP replan (``replan``), holding
-still for anything else (``hold``: waiting out the patience, a guard stop), and the moments of
-interference and of execution failures. The path is the measured grasp point, sampled every
-:data:`PATH_PERIOD` of simulated time while the arm executes.
+still for anything else (``hold``: waiting out the patience, a guard stop), moving out of an
+obstacle's way (``retreat``), and the moments of interference and of execution failures.
+The path is the measured grasp point, sampled every :data:`PATH_PERIOD` of simulated time
+while the arm executes.
 
 Size budget: a span is about 40 bytes of JSON and a path sample about 35, so a paper scenario
 (40-80 s, 30-60 spans) adds 10-20 kB to its record and a 16-block run (140 s) about 30 kB.
@@ -16,7 +17,7 @@ from __future__ import annotations
 from typing import Any, NamedTuple
 
 #: The timeline's lanes, top to bottom in a figure.
-LANES = ("subtask", "planning", "replan", "hold", "interference", "failure")
+LANES = ("subtask", "planning", "replan", "hold", "retreat", "interference", "failure")
 #: Lanes whose entries are moments, not spans.
 MOMENTS = ("interference", "failure")
 #: Simulated seconds between two path samples [s].

@@ -253,7 +253,12 @@ class Tracker:
         self.law.release(self.hold_q)
 
     def follow(
-        self, path: np.ndarray, *, stall: float | None = None, watch: Watch | None = None
+        self,
+        path: np.ndarray,
+        *,
+        stall: float | None = None,
+        watch: Watch | None = None,
+        speed: float | None = None,
     ) -> Generator[None, None, float | Halt | None]:
         """Tracks the quintic trajectory through ``path`` from the measured configuration,
         then holds its end until the arm is within SETTLE_TOLERANCE or SETTLE_STEPS passed.
@@ -264,6 +269,7 @@ class Tracker:
                 stops there, leaving the present step's commands unset; None: never.
             watch: looks ahead every ``watch.period`` steps while the reference moves; when
                 it halts, the arm is stopped on its path (:func:`stop_profile`) and held.
+            speed: fraction of the limits for this motion (default the tracker's).
 
         Returns (as the generator's value): the tracking error [rad] that stopped the motion,
         the watch's Halt, or None when it ran to its end.
@@ -272,7 +278,7 @@ class Tracker:
         path = np.array(path, dtype=float)
         path[0] = positions[:7]
         dt = self.world.time_step
-        traj = time_parameterize(path, self.speed)
+        traj = time_parameterize(path, self.speed if speed is None else speed)
         n = math.ceil(traj.duration / dt - 1e-9)
         refs_q, refs_qd, refs_qdd = traj.sample_many(np.arange(n + 1) * dt)
         for k in range(n + SETTLE_STEPS + 1):

@@ -234,6 +234,8 @@ class Binder:
             self.skills.meter.add("kept", time.perf_counter() - deciding)
             if moved:  # the subtask leaves them where they are now
                 end = replace(end, poses={**end.poses, **{n: state.poses[n] for n in moved}})
+            if end.obstacles is not state.obstacles:  # the rest of the chain sees them now
+                end = replace(end, obstacles=state.obstacles)
             st = replace(st, motion=motion, end=end, start=prior.start)
             return BoundStep(st, None, prior.motion is not None, True, self.skills.meter.total)
         target = self.skills.target(st, state)

@@ -5,11 +5,12 @@ The paper never switches a subtask mid-execution; a real robot must still not dr
 person's arm. Every :data:`LOOK_PERIOD` the :class:`ObstacleGuard` measures the obstacles (the
 same, optionally noisy, measurement the State Evaluator reads) and checks the reference of the
 next :data:`HORIZON` against them, in a planning world of its own where the obstacles have
-their true size. A moving obstacle (one measured to move between two looks) is checked where
-it will be if it keeps its velocity, with a margin for what it can do before the next look; a
-still one only for contact, as the Subtask Planner already kept its paths clear of it (its
-planning world inflates obstacles by :data:`~mmrf_cli.sim.planning_world.OBSTACLE_CLEARANCE`).
-When the stretch ahead comes too near, the tracker stops the arm on its path
+their true size. A moving obstacle (one measured to move,
+:mod:`mmrf_cli.core.obstacle_track`) is checked where it will be if it keeps its velocity, with
+a margin for what it can do before the next look; a still one only for contact, as the Subtask
+Planner already kept its paths clear of it (its planning world inflates obstacles by
+:data:`~mmrf_cli.sim.planning_world.OBSTACLE_CLEARANCE`). When the stretch ahead comes too
+near, the tracker stops the arm on its path
 (:func:`mmrf_cli.motion.control_laws.stop_profile`) and the subtask fails naming the obstacle.
 
 The horizon: stopping from the Panda's velocity limits within its acceleration limits (both
@@ -27,6 +28,7 @@ import math
 import numpy as np
 
 from mmrf_cli.core.closing import Closing
+from mmrf_cli.core.obstacle_track import ObstacleTrack
 from mmrf_cli.core.subtask import Grasp
 from mmrf_cli.motion.control_laws import Halt
 from mmrf_cli.sim.planning_world import PlanningWorld
@@ -42,14 +44,6 @@ STRIDE = 3
 #: Distance a moving obstacle must keep from the arm, besides what it covers until the next
 #: look [m].
 MOVING_MARGIN = 0.02
-#: Measured displacement below this many noise deviations is noise, not motion: two
-#: measurements of a still obstacle differ by more once in 4000 times.
-NOISE_DEVIATIONS = 4.5 * 2**0.5
-#: How far back the guard compares measurements to see an obstacle move [s]: with sensor noise
-#: a slow motion shows only over a longer baseline (at 5 mm of noise, 0.13 m/s over 0.25 s).
-BASELINE = 0.25
-#: Measured displacement below this between two looks is no motion, without noise [m].
-STILL = 1e-4
 
 
 class ObstacleGuard(Closing):
@@ -64,8 +58,7 @@ class ObstacleGuard(Closing):
         self.names = tuple(o.name for o in world.scenario.obstacles)
         self.period = max(1, round(LOOK_PERIOD / world.time_step))
         self._checker: PlanningWorld | None = None
-        self._history: list[tuple[float, np.ndarray]] = []  # (time, (M, 3) positions) measured
-        self._velocity = np.zeros((len(self.names), 3))
+        self.track = ObstacleTrack(self.names, world.scenario.sensing.position_noise)
         self._held: Grasp | None = None
         self._refs: np.ndarray | None = None
         self._clear_to = 0  # rows of the reference found clear of the still obstacles
@@ -86,8 +79,9 @@ class ObstacleGuard(Closing):
             return None
         self.looks += 1
         checker = self._world()
-        positions, orientations = self._measure()
-        moving = np.linalg.norm(self._velocity, axis=1) > 0
+        positions, orientations = self.world.measure_obstacles()
+        velocity = self.track.update(self.world.time, positions)
+        moving = self.track.moving
         still = ~moving
         if self._refs is not refs:
             self._refs, self._clear_to, self._checked_at = refs, k, None
@@ -97,7 +91,7 @@ class ObstacleGuard(Closing):
             or np.any(still != self._still)
             or np.any(
                 np.linalg.norm(positions[still] - self._checked_at[still], axis=1)
-                > self._tolerance()
+                > self.track.tolerance
             )
         ):
             self._clear_to = k  # a still obstacle is measured elsewhere, or newly still
@@ -109,9 +103,9 @@ class ObstacleGuard(Closing):
             poses = {}
             for i, name in enumerate(self.names):
                 if moving[i]:
-                    centre = positions[i] + self._velocity[i] * ahead
+                    centre = positions[i] + velocity[i] * ahead
                     poses[name] = (tuple(centre), tuple(orientations[i]))
-                    speed = float(np.linalg.norm(self._velocity[i]))
+                    speed = float(np.linalg.norm(velocity[i]))
                     margins[name] = MOVING_MARGIN + speed * self.period * dt
                 elif row >= self._clear_to:
                     poses[name] = (tuple(positions[i]), tuple(orientations[i]))
@@ -136,24 +130,3 @@ class ObstacleGuard(Closing):
         if self._checker is None:
             self._checker = PlanningWorld(self.world.scenario, obstacle_clearance=0.0)
         return self._checker
-
-    def _tolerance(self) -> float:
-        return max(STILL, NOISE_DEVIATIONS * self.world.scenario.sensing.position_noise)
-
-    def _measure(self) -> tuple[np.ndarray, np.ndarray]:
-        """(M, 3) measured obstacle centres [m] and (M, 4) orientations; updates the
-        velocities: an obstacle moves when it is measured farther than the noise allows from
-        where it was a look ago, or else from where it was up to BASELINE ago."""
-        now = self.world.time
-        positions, orientations = self.world.measure_obstacles()
-        history = [(t, p) for t, p in self._history if now - t <= BASELINE and t < now]
-        velocity = np.zeros_like(positions)
-        found = np.zeros(len(positions), dtype=bool)
-        for then, before in reversed(history):  # the shortest baseline first
-            moved = positions - before
-            far = ~found & (np.linalg.norm(moved, axis=1) > self._tolerance())
-            velocity[far] = moved[far] / (now - then)
-            found |= far
-        self._velocity = velocity
-        self._history = [*history, (now, positions)]
-        return positions, orientations

@@ -1,16 +1,24 @@
 """When a subtask's last verdict still stands (the Subtask Planner's incremental
 verification): the tolerances within which a start state counts as the same, and the test that
-lets a verdict stand when blocks moved clear of everything its motion sweeps.
+lets a verdict stand when blocks or obstacles moved clear of everything its motion sweeps.
+
+Obstacles move (a person's hand); a verdict that fell whenever one moved anywhere would keep
+the robot waiting for a fresh one as long as the hand moves. A moved obstacle leaves a verdict
+standing when its box, grown by the planning world's clearance, lies clear of every box the
+motion sweeps; whether it comes into the way while the arm moves is the guard's to see.
 """
 
 from __future__ import annotations
 
+from collections.abc import Iterable, Mapping
 from dataclasses import replace
 from typing import TYPE_CHECKING
 
 import numpy as np
 
-from mmrf_cli.core.subtask import Motion, PlanState, Subtask, SubtaskParams, poses_near
+from mmrf_cli.core.geometry import Pose
+from mmrf_cli.core.subtask import Motion, PlanState, Segment, Subtask, SubtaskParams, poses_near
+from mmrf_cli.sim.planning_world import OBSTACLE_CLEARANCE
 
 if TYPE_CHECKING:
     from mmrf_cli.scenario import Scenario
@@ -66,23 +74,62 @@ def standing(
     if start.same_as(state, same_pose, SAME_Q, SAME_TURN):
         return frozenset()
     moved = _moved(start, state, same_pose)
-    if not moved or moved & set(prior.args):
+    gone = moved_obstacles(start, state, same_pose)
+    if not (moved or gone) or moved & set(prior.args):
         return None
-    if not start.moved_many(state, moved).same_as(state, same_pose, SAME_Q, SAME_TURN):
+    shifted = replace(
+        start.moved_many(state, moved),
+        obstacles={**start.obstacles, **{n: state.obstacles[n] for n in gone}},
+    )
+    if not shifted.same_as(state, same_pose, SAME_Q, SAME_TURN):
         return None  # something else changed too: the arm, the grasp
     segments = prior.motion.segments
     if any(seg.sweep is None for seg in segments):
         return None
     for n in moved:
         half = scenario.block(n).size * _HALF_DIAGONAL + CLEARANCE
-        centre = np.asarray(state.poses[n][0], dtype=float)
-        lo, hi = centre - half, centre + half
-        for seg in segments:
-            boxes = seg.sweep
-            assert boxes is not None
-            if np.any(np.all((boxes[:, 0] <= hi) & (boxes[:, 1] >= lo), axis=1)):
-                return None
+        if _meets(segments, np.asarray(state.poses[n][0], dtype=float), half):
+            return None
+    if not obstacles_clear(scenario, (prior.motion,), {n: state.obstacles[n] for n in gone}):
+        return None
     return moved
+
+
+def moved_obstacles(start: PlanState, state: PlanState, same_pose: float) -> frozenset[str]:
+    """The obstacles ``state`` has beyond the tolerances of where ``start`` has them."""
+    return frozenset(
+        n
+        for n, pose in state.obstacles.items()
+        if n in start.obstacles and not poses_near(pose, start.obstacles[n], same_pose, SAME_TURN)
+    )
+
+
+def obstacles_clear(
+    scenario: Scenario, motions: Iterable[Motion | None], obstacles: Mapping[str, Pose]
+) -> bool:
+    """Whether each of ``obstacles`` (name -> pose), its box grown by the planning world's
+    clearance, lies clear of every box the ``motions`` sweep (False when one has no boxes)."""
+    if not obstacles:
+        return True
+    segments = [seg for m in motions if m is not None for seg in m.segments]
+    if any(seg.sweep is None for seg in segments):
+        return False
+    for n, (pos, _) in obstacles.items():
+        half = np.asarray(scenario.obstacle(n).extents, dtype=float) + OBSTACLE_CLEARANCE
+        if _meets(segments, np.asarray(pos, dtype=float), half):
+            return False
+    return True
+
+
+def _meets(segments: Iterable[Segment], centre: np.ndarray, half: float | np.ndarray) -> bool:
+    """Whether the box ``centre`` +- ``half`` [m] overlaps a box the segments sweep."""
+    lo, hi = centre - half, centre + half
+    for seg in segments:
+        boxes = seg.sweep
+        assert boxes is not None
+        if np.any(np.all((boxes[:, 0] <= hi) & (boxes[:, 1] >= lo), axis=1)):
+            return True
+    return False
 
 
 def moved_start(prior: Subtask, state: PlanState) -> tuple[Motion | None, PlanState]:

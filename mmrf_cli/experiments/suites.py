@@ -1,7 +1,7 @@
 """The scenario files a campaign runs: the paper's conditions, the obstacle scenarios, named
 suites of them (:data:`SUITES`: ``paper``, ``obstacles``, ``all``, ``push``, ``camera``,
-``scale``, ``stress``) and globs (:func:`campaign_scenarios`). Nothing here runs an episode, so
-``mmrf compare --help`` reads the suites without the loop's imports.
+``scale``, ``moving``, ``stress``) and globs (:func:`campaign_scenarios`). Nothing here runs an
+episode, so ``mmrf compare --help`` reads the suites without the loop's imports.
 """
 
 from __future__ import annotations
@@ -40,6 +40,13 @@ STRESS_CONDITIONS: tuple[str, ...] = (
     "stress/edge16",
     "stress/edge16_crowded",
     "stress/tower12_near",
+)
+#: The moving-obstacle scenarios: people's hands and arms sweeping, reaching, staying; with
+#: the two crossing ones.
+MOVING_CONDITIONS: tuple[str, ...] = (
+    "cross_move",
+    "cross_place",
+    *(f"moving/{name}" for name in ("sweep", "hand_tower", "toward_hand", "two_arms", "stays")),
 )
 #: The obstacle scenarios: a wall in each domain at every level, and the crossing ones.
 OBSTACLE_CONDITIONS: tuple[str, ...] = (
@@ -116,6 +123,13 @@ SUITES: dict[str, Suite] = {
             "towers of 8-12 and rearranging 8-16 blocks: scale/*.yaml",
             SCALE_CONDITIONS,
             ("scale/*.yaml",),
+        ),
+        Suite(
+            "moving",
+            "people's hands and arms moving through the scene (sweeping, reaching, staying, "
+            "two at once): moving/*.yaml and cross_*.yaml",
+            MOVING_CONDITIONS,
+            ("moving/*.yaml",),
         ),
         Suite(
             "stress",

@@ -35,6 +35,11 @@ if TYPE_CHECKING:
 HOLD = 0.25
 
 
+#: A verdict that fell is verified again at most this often while an obstacle moves [s]: each
+#: time is a planner cycle, and a hand at 0.3 m/s moves 7.5 cm meanwhile.
+FOLLOW_PERIOD = 0.25
+
+
 class Policy(Protocol):
     """The decisions the loop asks of a framework (:class:`~mmrf_cli.loop.frameworks.Framework`
     documents each)."""
@@ -187,7 +192,13 @@ class EpisodeLoop:
         if hold is not None:
             until = None
             if self.policy.follows_obstacles:  # verified again once an obstacle has moved
-                until = lambda: bool(self.watch.moved_from(current.obstacles))  # noqa: E731
+                since = self.rig.t
+
+                def until() -> bool:
+                    return self.rig.t - since >= FOLLOW_PERIOD and bool(
+                        self.watch.moved_from(current.obstacles)
+                    )
+
             self.pacer.hold(hold, label="motion infeasible", until=until)
             return False
         self.log.log("tamp", f"{bad} infeasible at motion level ({cycle.reason}): replanning")

@@ -19,7 +19,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from mmrf_cli.core.geometry import Pose
-from mmrf_cli.core.panda import Q_LOWER, Q_UPPER
+from mmrf_cli.core.panda import Q_LOWER, Q_UPPER, WRIST_LINK
 from mmrf_cli.core.subtask import Grasp
 from mmrf_cli.skills.primitives import STRAIGHT_RESOLUTION, gripper_pose
 
@@ -49,6 +49,8 @@ def approach_above(
     q, why = tools.ik_above(block_pose, grasp, rise, seed)
     if q is None or _clear(tools, q, block_pose, grasp, held):
         return q, why
+    if _hand_blocked(tools, q, block_pose, grasp, held):
+        return q, why  # the hand's own poses meet the obstacle: no elbow frees them
     # The binder asks again for the same pose while it redraws other params: answer once.
     world = tools.world
     key = (block_pose, grasp, rise, held, tuple(round(float(v), 4) for v in seed),
@@ -80,6 +82,21 @@ def _other_elbow(
         if c is not None and _clear(tools, c, block_pose, grasp, held):
             return c
     return None
+
+
+def _hand_blocked(tools: Primitives, q: np.ndarray, block_pose: Pose, grasp: Grasp,
+                  held: Grasp | None) -> bool:
+    """Whether the hand (or the block it holds) meets an obstacle above or at the target:
+    poses every elbow shares (a person's hand held over the block, not a wall beside it)."""
+    obstacles = set(tools.world.bodies.obstacles)
+    down, _ = tools.ik_at(gripper_pose(block_pose, grasp, 0.0), tuple(map(float, q)))
+    for c in (q, down):
+        if c is None:
+            continue
+        for hit in tools.world.collisions(c, held, ()):
+            if hit.b in obstacles and (hit.a != "robot" or hit.link_a >= WRIST_LINK):
+                return True
+    return False
 
 
 def _clear(tools: Primitives, q: np.ndarray, block_pose: Pose, grasp: Grasp,

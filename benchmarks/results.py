@@ -33,6 +33,7 @@ from collections.abc import Callable
 import results_bench
 import results_more
 import results_motion
+import results_moving
 import results_paper
 import results_readme
 import results_scale
@@ -64,6 +65,7 @@ BLOCKS: dict[str, Callable[[], str]] = {
     **results_motion.BLOCKS,
     **results_scale.BLOCKS,
     **results_stress.BLOCKS,
+    **results_moving.BLOCKS,
     "obstacles": results_more.obstacles,
     "obstacles-ratios": results_more.obstacles_ratios,
     "obstacles-totals": results_more.obstacles_totals,

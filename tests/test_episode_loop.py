@@ -1,7 +1,8 @@
 """The loop as a template over a framework's policy (mmrf_cli.loop.episode_loop): a framework
 written here runs an episode, and seeded model-clock runs give, field by field, the records
 stored in ``tests/data/loop_records.jsonl`` (made before the loop's code was last rearranged,
-and again when the motion layer changed, since motions shape the records: ``python
+and again when the motion layer changed, since motions shape the records, and when the
+record gained its retreats and MMRF began to follow moving obstacles: ``python
 benchmarks/equivalence.py record FILE --only SCENARIO:FRAMEWORK ...`` makes them)."""
 
 from __future__ import annotations

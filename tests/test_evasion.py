@@ -71,4 +71,4 @@ def test_a_forearm_sweeping_at_the_stopped_arm_meets_a_retreat_not_the_arm(scena
     assert result.success, result.failure_reason
     assert result.obstacle_contacts == 0
     assert result.guard_stops >= 1 and result.retreats >= 1
-    assert any(e.detail.startswith("retreat out of arm's way") for e in result.events)
+    assert any(e.detail.startswith("retreat from the obstacle arm") for e in result.events)

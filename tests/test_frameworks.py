@@ -33,6 +33,7 @@ def test_the_registry_holds_the_papers_frameworks_and_the_ablations():
         "rlds-shorten",
         "rlds-eager",
         "rlds-keep",
+        "mmrf-timer",
     }
     assert {"mmrf", "rlds", "rc"} | ablations <= set(FRAMEWORKS)
     assert all(name == f.name for name, f in FRAMEWORKS.items())
@@ -204,3 +205,26 @@ def test_elsewhere_mmrf_is_never_slower_than_rlds_by_more_than_3_percent(paper_e
             mmrf = paper_experiment.cell(domain, "mmrf", level)
             rlds = paper_experiment.cell(domain, "rlds", level)
             assert mmrf.path_length <= rlds.path_length * 1.03, (domain, level)
+
+
+def _started(result, subtask: str) -> float:
+    """When ``subtask`` last started [s]."""
+    return max(s[1] for s in result.trace["spans"] if s[0] == "subtask" and s[3] == subtask)
+
+
+def test_mmrf_follows_a_hand_over_the_target_and_goes_on_the_moment_it_has_gone():
+    """A hand comes over red as green sets off and stays 3 s. The paper's rule (mmrf-timer)
+    keeps the arm still while the place is infeasible and looks again every 2 s; MMRF moves
+    green over red once the way there is clear, verifies again as the hand withdraws, and
+    places before it, and no later than RLDS, which looks again on its timer."""
+    scenario = load_scenario(SCENARIOS / "moving" / "hand_tower.yaml")
+    got = {}
+    for framework in ("mmrf", "mmrf-timer", "rlds"):
+        clock = ThinkingClock(Clock.MODEL, scenario.compute_scale)
+        result = Episode(scenario, seed=0, framework=framework, clock=clock).run()
+        assert result.success and result.obstacle_contacts == 0, framework
+        got[framework] = result
+    place = {fw: _started(r, "place green red") for fw, r in got.items()}
+    assert place["mmrf"] <= place["rlds"] and place["mmrf"] < place["mmrf-timer"]
+    assert any("while hand is about" in e.detail for e in got["mmrf"].events)
+    assert not any("while hand is about" in e.detail for e in got["mmrf-timer"].events)

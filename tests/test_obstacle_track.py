@@ -95,3 +95,31 @@ def test_moved_from_and_bad_input():
         track.update(0.0, np.zeros((1, 3)))
     with pytest.raises(MmrfError, match="baseline"):
         ObstacleTrack(("hand",), 0.0, baseline=0)
+
+
+def test_the_prediction_covers_where_a_scripted_obstacle_went():
+    """A forearm's scripted sweep (the scenario's ``move``), measured every look with 2 mm
+    of noise: from each look on its straight stretch, the box swept over the next 0.6 s
+    holds the whole forearm, where it truly is, at every moment of it."""
+    from mmrf_cli.scenario import Action, ActionKind
+    from mmrf_cli.sim.obstacle_driver import scripted_motion
+
+    start, half = (0.55, 0.62, 0.20), np.array([0.15, 0.04, 0.04])
+    motion = scripted_motion(
+        Action(ActionKind.MOVE, "arm", path=((0.55, -0.62, 0.20),), speed=0.5), start, 1.0
+    )
+    rng = np.random.default_rng(0)
+    track = ObstacleTrack(("arm",), noise=0.002)
+    orn, horizon = np.array([0.0, 0.0, 0.0, 1.0]), 0.6
+    checked = 0
+    for t in np.arange(0.0, motion.until, DT):
+        true, _ = motion.at(t)
+        track.update(t, np.asarray(true)[None] + rng.normal(0, 0.002, (1, 3)))
+        if t < 1.0 + track.baseline or t + horizon > motion.until:
+            continue  # not yet seen moving, or its stretch ends within the horizon
+        box = track.swept(0, orn, half, horizon)
+        for s in np.linspace(t, t + horizon, 7):
+            later, _ = motion.at(s)
+            assert np.all(np.abs(np.asarray(later) - box.center) + half <= box.half_extents)
+        checked += 1
+    assert checked >= 20

@@ -10,9 +10,11 @@ passes the test about once in 6,600 comparisons (chi-square with 3 degrees of fr
 
 The prediction (:meth:`ObstacleTrack.swept`) is the box each obstacle sweeps if it keeps its
 velocity for a horizon: its own box grown along its motion by what it covers in that time
-(in its own frame, so that a turned box grows along its own axes) and centred halfway. It
-contains the obstacle over the whole horizon when the velocity holds; what a person does
-otherwise is left to the margin the caller adds and to the next look.
+(in its own frame, so that a turned box grows along its own axes) and centred halfway, and
+grown further by what the velocity's noise could add over the horizon
+(:data:`VELOCITY_DEVIATIONS` of sqrt(2) noise / baseline per axis). It contains the obstacle
+over the whole horizon when the velocity holds; what a person does otherwise is left to the
+margin the caller adds and to the next look.
 """
 
 from __future__ import annotations
@@ -31,6 +33,8 @@ NOISE_DEVIATIONS = 4.5 * 2**0.5
 BASELINE = 0.25
 #: Measured displacement below this is no motion, without noise [m].
 STILL = 1e-4
+#: Deviations of the velocity's noise the swept box allows for, per axis.
+VELOCITY_DEVIATIONS = 3.0
 
 
 class SweptBox(NamedTuple):
@@ -71,8 +75,10 @@ class ObstacleTrack:
         self.tolerance = motion_tolerance(noise)
         self.baseline = float(baseline)
         self._history: list[tuple[float, np.ndarray]] = []  # (time [s], (M, 3) centres [m])
+        self.noise = float(noise)
         self.velocity = np.zeros((len(self.names), 3))
         self.positions = np.zeros((len(self.names), 3))
+        self._span = np.full(len(self.names), np.inf)  # each velocity's baseline [s]
         self.time: float | None = None
 
     @property
@@ -96,13 +102,15 @@ class ObstacleTrack:
             return self.velocity
         history = [(s, p) for s, p in self._history if t - s <= self.baseline]
         velocity = np.zeros_like(pos)
+        span = np.full(len(pos), np.inf)
         found = np.zeros(len(pos), dtype=bool)
         for then, before in reversed(history):  # the shortest baseline first
             moved = pos - before
             far = ~found & (np.linalg.norm(moved, axis=1) > self.tolerance)
             velocity[far] = moved[far] / (t - then)
+            span[far] = t - then
             found |= far
-        self.velocity, self.positions, self.time = velocity, pos, float(t)
+        self.velocity, self.positions, self.time, self._span = velocity, pos, float(t), span
         self._history = [*history, (float(t), pos)]
         return velocity
 
@@ -132,8 +140,11 @@ class ObstacleTrack:
         travel = self.velocity[k] * float(horizon)
         orn = np.asarray(orientation, dtype=float)
         own = quat_rotate(quat_conjugate(orn), travel)  # the travel along the box's own axes
+        doubt = 0.0  # a still obstacle's velocity is zero, not noisy
+        if np.isfinite(self._span[k]):
+            doubt = VELOCITY_DEVIATIONS * 2**0.5 * self.noise / self._span[k] * float(horizon)
         return SweptBox(
             self.positions[k] + travel / 2,
             orn,
-            np.asarray(half_extents, dtype=float) + np.abs(own) / 2,
+            np.asarray(half_extents, dtype=float) + np.abs(own) / 2 + doubt,
         )

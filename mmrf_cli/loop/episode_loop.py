@@ -237,13 +237,15 @@ class EpisodeLoop:
         if retreat is None:
             if self._no_way_out != name:
                 self._no_way_out = name
-                self.log.log("execution", f"{name} comes at the arm: no retreat is free")
+                self.log.log(
+                    "execution", f"the obstacle {name} comes at the still arm: no retreat is free"
+                )
             return
         self._no_way_out = ""
         d = retreat.direction
         self.log.log(
             "execution",
-            f"retreat out of {name}'s way: the hand moves ({d[0]:+.2f}, {d[1]:+.2f}, "
+            f"retreat from the obstacle {name}: the hand moves ({d[0]:+.2f}, {d[1]:+.2f}, "
             f"{d[2]:+.2f}) for {retreat.duration:.1f} s",
         )
         self.runner.evade(retreat)

@@ -78,7 +78,7 @@ class SubtaskRunner:
             pacer.step()
             pacer.sample()
         self.log.result.retreats += 1
-        pacer.trace.span("retreat", began, rig.t, f"out of {retreat.obstacle}'s way")
+        pacer.trace.span("retreat", began, rig.t, f"from {retreat.obstacle}")
 
     def _record(self, subtask: Subtask, outcome: ExecutionResult, began: float) -> None:
         result, log = self.log.result, self.log

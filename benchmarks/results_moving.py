@@ -1,0 +1,64 @@
+"""Generated blocks of ``docs/results.md`` on the moving-obstacle suite (``mmrf compare
+--suite moving``): per scenario and framework, success, completion, contacts, guard stops and
+retreats, and MMRF's completion against RLDS's."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+from results_format import label, mean_std, table
+from results_more import _by_scenario, _cell, _frameworks, _scenarios
+
+#: Frameworks in the order of the table, those the stored run has.
+ORDER = ("rc", "rlds", "mmrf-timer", "mmrf")
+
+
+def _count(records: list[dict], key: str) -> int:
+    return sum(int(r.get(key) or 0) for r in records)
+
+
+def moving_runs() -> str:
+    """Per scenario and framework: success, completion, contacts, guard stops, retreats."""
+    groups = _by_scenario("moving")
+    frameworks = [f for f in ORDER if f in _frameworks("moving")]
+    rows = []
+    for sc in _scenarios("moving"):
+        for f in frameworks:
+            rs = groups.get((sc, f))
+            if not rs:
+                continue
+            c = _cell(rs)
+            rows.append([sc, label(f), f"{c.successes}/{c.trials}", mean_std(c), c.path,
+                         c.obstacle_contacts, _count(rs, "guard_stops"),
+                         _count(rs, "retreats")])
+    header = ["scenario", "framework", "success", "completion [s]", "path [rad]", "contacts",
+              "guard stops", "retreats"]
+    return table(header, rows)
+
+
+def moving_ratios() -> str:
+    """MMRF's mean completion over RLDS's, per scenario (target <= 0.85), and the totals."""
+    groups = _by_scenario("moving")
+    rows, worst = [], 0.0
+    for sc in _scenarios("moving"):
+        m, r = _cell(groups[(sc, "mmrf")]), _cell(groups[(sc, "rlds")])
+        if m.completion_mean is None or r.completion_mean is None:
+            rows.append([sc, "-", "-", "-"])
+            continue
+        q = m.completion_mean / r.completion_mean
+        worst = max(worst, q)
+        rows.append([sc, f"{m.completion_mean:.1f}", f"{r.completion_mean:.1f}", f"{q:.2f}"])
+    lines = [table(["scenario", "mmrf [s]", "rlds [s]", "mmrf / rlds"], rows), ""]
+    everything = [e for rs in groups.values() for e in rs]
+    contacts = _count(everything, "obstacle_contacts")
+    ok = sum(bool(e["success"]) for e in everything)
+    lines.append(f"- {ok} of {len(everything)} episodes reached the goal; robot-obstacle "
+                 f"contacts: {contacts}; the largest MMRF / RLDS ratio: {worst:.2f} "
+                 "(target <= 0.85 on every scenario).")
+    return "\n".join(lines)
+
+
+BLOCKS: dict[str, Callable[[], str]] = {
+    "moving-runs": moving_runs,
+    "moving-ratios": moving_ratios,
+}

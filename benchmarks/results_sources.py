@@ -48,6 +48,7 @@ KEPT_FIELDS = (
     "ee_path_length",
     "obstacle_contacts",
     "guard_stops",
+    "retreats",
     "wall_time",
     "initial_planning_time",
     "planner_cycles",

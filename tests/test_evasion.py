@@ -44,8 +44,8 @@ def test_an_obstacle_coming_at_the_arm_is_a_threat_and_one_going_away_is_not(sce
         retreat = evasion.way_out(q, None, "arm")
         assert retreat is not None and retreat.duration < HORIZON
         # its end stays clear of the obstacle over a whole horizon after it gets there
-        assert evasion._meets(retreat.path[-1], None, retreat.duration,
-                              retreat.duration + HORIZON) is None
+        assert not evasion._meets(retreat.path[-1], None, retreat.duration,
+                                  retreat.duration + HORIZON)
         with PlanningWorld(scenario) as pw:
             for s in np.linspace(0, 1, 20):
                 assert pw.check(retreat.path[0] + (retreat.path[1] - retreat.path[0]) * s)

@@ -8,11 +8,12 @@ checks the still arm against where each moving obstacle will be over :data:`HORI
 keeps its velocity. When one would come within :data:`MARGIN` of it, it plans a retreat: the
 hand drawn straight along a few directions (up, toward the robot's base, sideways out of the
 obstacle's way, back along its approach; :func:`~mmrf_cli.motion.retreat.retreat`), each
-tried at growing lengths; the first, quickest one whose every configuration on the way is free
-of the scene (the blocks as measured, the still obstacles) and of the moving obstacles where
-they will be when the arm passes, and whose end stays clear of them for a whole horizon after
-it gets there. The arm comes back by the plan: the loop measures the state again, and the next
-subtask's motion starts from where the retreat left the arm.
+tried at growing lengths, and up and away at once; the quickest one whose every configuration
+on the way is free of the scene (the blocks as measured, the still obstacles) and of the
+moving obstacles where they will be when the arm passes, and whose end stays clear of them
+for a whole horizon after it gets there; failing that, the one whose end they reach the
+latest, if later than where the arm is. The arm comes back by the plan: the loop measures the
+state again, and the next subtask's motion starts from where the retreat left the arm.
 
 The horizon: a retreat of 10-20 cm at the scenario's speed takes 0.5-1 s, and a person's hand
 moves at up to about 0.5 m/s across a table; looking 1.2 s ahead sees a hand 60 cm away, in
@@ -129,6 +130,8 @@ class Evasion(Closing):
             c.b for c in checker.collisions(q, held, ()) if c.b in checker.bodies.blocks
         )
         best: Retreat | None = None
+        # None clear for a whole horizon: the one met the latest, if later than where it is.
+        partial, partial_at = None, self._first_meet(q, held, 0.0, HORIZON) or 0.0
         for direction in self._directions(q, obstacle):
             way = retreat(q, direction, self._chain, FINGER)
             for length in LENGTHS:
@@ -139,10 +142,16 @@ class Evasion(Closing):
                 duration = time_parameterize(np.array([q, target]), self.speed).duration
                 if best is not None and duration >= best.duration:
                     break
-                if self._clear(q, target, held, allowed, duration):
+                if not self._path_clear(q, target, held, allowed, duration):
+                    continue
+                met = self._first_meet(target, held, duration, duration + HORIZON)
+                if met is None:
                     best = Retreat(np.array([q, target]), obstacle, direction, duration)
                     break
-        return best
+                if met > partial_at:
+                    partial = Retreat(np.array([q, target]), obstacle, direction, duration)
+                    partial_at = met
+        return best if best is not None else partial
 
     def close(self) -> None:
         """Frees the planning world, if one was built."""
@@ -179,25 +188,30 @@ class Evasion(Closing):
             margins[name] = MARGIN if moving[i] else 0.0
         return poses, margins
 
-    def _meets(self, q: np.ndarray, held: Grasp | None, t0: float, t1: float) -> str | None:
-        """The obstacle too near the arm at ``q`` at some moment in [t0, t1] [s], if any."""
+    def _first_meet(
+        self, q: np.ndarray, held: Grasp | None, t0: float, t1: float
+    ) -> float | None:
+        """The first moment in [t0, t1] [s] an obstacle comes too near the arm at ``q``."""
         if not self.track.moving.any():
             return None
         checker = self._world()
         for t in np.arange(t0, t1 + 1e-9, SAMPLE):
             poses, margins = self._poses_at(float(t))
             checker.set_obstacles(poses)
-            near = checker.nearest_obstacle(q, held, margins)
-            if near is not None:
-                return near[0]
+            if checker.nearest_obstacle(q, held, margins) is not None:
+                return float(t)
         return None
 
-    def _clear(
+    def _meets(self, q: np.ndarray, held: Grasp | None, t0: float, t1: float) -> bool:
+        """Whether an obstacle comes too near the arm at ``q`` in [t0, t1] [s]."""
+        return self._first_meet(q, held, t0, t1) is not None
+
+    def _path_clear(
         self, q: np.ndarray, target: np.ndarray, held: Grasp | None, allowed: tuple[str, ...],
         duration: float,
     ) -> bool:
-        """Whether the straight motion q -> target (``duration`` [s]) and its end over a
-        horizon after it are clear of the scene and of the moving obstacles."""
+        """Whether the straight motion q -> target (``duration`` [s]) is clear of the scene
+        and of the obstacles where they will be as the arm passes."""
         checker = self._world()
         for j in range(1, CHECKS + 1):
             s = j / CHECKS
@@ -205,9 +219,9 @@ class Evasion(Closing):
             checker.set_obstacles(self._poses_at(duration * s)[0])
             if not checker.check(c, held, allowed):
                 return False  # the scene, or an obstacle where it will be then
-            if self._meets(c, held, duration * s, duration * s) is not None:
+            if self._meets(c, held, duration * s, duration * s):
                 return False
-        return self._meets(target, held, duration, duration + HORIZON) is None
+        return True
 
     def _directions(self, q: np.ndarray, obstacle: str) -> list[np.ndarray]:
         """Up, toward the base, sideways out of the obstacle's way, and back along the
@@ -231,4 +245,7 @@ class Evasion(Closing):
                 dirs.append(side / np.linalg.norm(side))
             dirs.append(v / speed)  # ahead of it, when it comes from behind
         dirs.append(-grasp[:3, 2])
+        # up and away at once, where neither alone is free (two people reaching in)
+        dirs += [(dirs[0] + d) / np.linalg.norm(dirs[0] + d) for d in dirs[1:3]
+                 if np.linalg.norm(dirs[0] + d) > 1e-6]
         return dirs

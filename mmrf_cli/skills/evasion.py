@@ -11,9 +11,10 @@ obstacle's way, back along its approach; :func:`~mmrf_cli.motion.retreat.retreat
 tried at growing lengths, and up and away at once; the quickest one whose every configuration
 on the way is free of the scene (the blocks as measured, the still obstacles) and of the
 moving obstacles where they will be when the arm passes, and whose end stays clear of them
-for a whole horizon after it gets there; failing that, the one whose end they reach the
-latest, if later than where the arm is. The arm comes back by the plan: the loop measures the
-state again, and the next subtask's motion starts from where the retreat left the arm.
+for a whole horizon after it gets there; failing that, the one (touching nothing on the way)
+whose end they reach the latest, if later than where the arm is. The arm comes back by the
+plan: the loop measures the state again, and the next subtask's motion starts from where the
+retreat left the arm.
 
 The horizon: a retreat of 10-20 cm at the scenario's speed takes 0.5-1 s, and a person's hand
 moves at up to about 0.5 m/s across a table; looking 1.2 s ahead sees a hand 60 cm away, in
@@ -47,8 +48,9 @@ MARGIN = 0.04
 APPROACH = 0.005
 #: Distances are measured up to this [m]; farther counts as this far.
 REACH = 0.5
-#: Fraction of the Panda's limits a retreat moves at (at least; the task's own speed if
-#: higher): a reflex, out of the way in 0.5-0.8 s for 10-20 cm of hand.
+#: Fraction of the Panda's limits a retreat moves at (the task's own motions go at
+#: ``robot.speed``, 0.3 in the scenarios): a reflex, out of the way in 0.5-0.8 s for 10-20 cm
+#: of hand. Full speed did not spare the one contact left in the moving suite (two_arms).
 EVADE_SPEED = 0.8
 #: Retreat lengths tried, shortest first [m].
 LENGTHS = (0.08, 0.12, 0.16, 0.22, 0.3)
@@ -142,12 +144,14 @@ class Evasion(Closing):
                 duration = time_parameterize(np.array([q, target]), self.speed).duration
                 if best is not None and duration >= best.duration:
                     break
-                if not self._path_clear(q, target, held, allowed, duration):
-                    continue
+                kept = self._path_clear(q, target, held, allowed, duration)
+                if not kept and not self._path_clear(q, target, held, allowed, duration, 0.0):
+                    continue  # it would touch something on the way
                 met = self._first_meet(target, held, duration, duration + HORIZON)
-                if met is None:
+                if met is None and kept:
                     best = Retreat(np.array([q, target]), obstacle, direction, duration)
                     break
+                met = duration + HORIZON if met is None else met
                 if met > partial_at:
                     partial = Retreat(np.array([q, target]), obstacle, direction, duration)
                     partial_at = met
@@ -208,10 +212,10 @@ class Evasion(Closing):
 
     def _path_clear(
         self, q: np.ndarray, target: np.ndarray, held: Grasp | None, allowed: tuple[str, ...],
-        duration: float,
+        duration: float, margin: float = MARGIN,
     ) -> bool:
         """Whether the straight motion q -> target (``duration`` [s]) is clear of the scene
-        and of the obstacles where they will be as the arm passes."""
+        and keeps ``margin`` [m] from the obstacles where they will be as the arm passes."""
         checker = self._world()
         for j in range(1, CHECKS + 1):
             s = j / CHECKS
@@ -219,7 +223,7 @@ class Evasion(Closing):
             checker.set_obstacles(self._poses_at(duration * s)[0])
             if not checker.check(c, held, allowed):
                 return False  # the scene, or an obstacle where it will be then
-            if self._meets(c, held, duration * s, duration * s):
+            if margin > 0 and self._meets(c, held, duration * s, duration * s):
                 return False
         return True
 

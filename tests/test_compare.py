@@ -44,7 +44,9 @@ def test_the_default_campaign_is_the_papers_experiment():
 
 
 def test_the_suites_paper_obstacles_and_all():
-    assert list(SUITES) == ["paper", "obstacles", "all", "push", "camera", "scale", "stress"]
+    assert list(SUITES) == [
+        "paper", "obstacles", "all", "push", "camera", "scale", "moving", "stress"
+    ]
     assert SUITES["paper"].files() == paper_scenarios()
     assert campaign_scenarios() == paper_scenarios()  # the default
     assert set(OBSTACLE_CONDITIONS) == {
@@ -64,6 +66,9 @@ def test_the_suites_paper_obstacles_and_all():
         p.relative_to(SUITES["camera"].files()[0].parents[1]) for p in SUITES["camera"].files()
     ]
     assert [str(p) for p in camera] == [f"camera/{c}.yaml" for c in PAPER_CONDITIONS]
+    moving = [p.relative_to(SUITES["moving"].files()[0].parent) for p in SUITES["moving"].files()]
+    assert [str(p) for p in moving[:2]] == ["cross_move.yaml", "cross_place.yaml"]
+    assert len(moving) >= 6 and all(str(p).startswith("moving/") for p in moving[2:])
 
 
 def test_a_suite_with_files_missing_names_every_one(tmp_path):
@@ -106,7 +111,8 @@ def test_condition_of_splits_the_level_off_obstacle_scenarios():
 
 def test_the_suite_option_is_in_the_help_and_a_missing_file_exits_2(monkeypatch):
     r = CliRunner().invoke(main, ["compare", "--help"], terminal_width=200)
-    assert r.exit_code == 0 and "--suite [paper|obstacles|all|push|camera|scale|stress]" in r.output
+    suites = "--suite [paper|obstacles|all|push|camera|scale|moving|stress]"
+    assert r.exit_code == 0 and suites in r.output
     gone = Suite("obstacles", "test", ("stack_wall_nowhere", "cross_nowhere"))
     monkeypatch.setitem(SUITES, "obstacles", gone)
     r = CliRunner().invoke(main, ["compare", "rc", "--suite", "obstacles"])

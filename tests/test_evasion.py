@@ -72,3 +72,16 @@ def test_a_forearm_sweeping_at_the_stopped_arm_meets_a_retreat_not_the_arm(scena
     assert result.obstacle_contacts == 0
     assert result.guard_stops >= 1 and result.retreats >= 1
     assert any(e.detail.startswith("retreat from the obstacle arm") for e in result.events)
+
+
+def test_without_the_retreat_the_sweeping_forearm_touches_the_stopped_arm(scenario, monkeypatch):
+    """The same run with the look-out switched off: the forearm meets the arm the guard
+    stopped, and each contact is an event of the record, at its time."""
+    from mmrf_cli.components.robot_controller import RobotController
+
+    monkeypatch.setattr(RobotController, "look_out", lambda self, held: None)
+    clock = ThinkingClock(Clock.MODEL, scenario.compute_scale)
+    result = Episode(scenario, framework="rlds", seed=0, clock=clock).run()
+    touched = [e for e in result.events if e.detail.startswith("contact: robot link")]
+    assert result.obstacle_contacts >= 1 and len(touched) == result.obstacle_contacts
+    assert result.retreats == 0 and all("the obstacle arm" in e.detail for e in touched)

@@ -65,10 +65,15 @@ class Pacer:
         #: Asked every :data:`LOOK` while the robot holds still (the loop's look-out for
         #: obstacles coming at the arm); it may move the arm and step the world.
         self.still: Callable[[], None] | None = None
+        self._contacts = 0  # robot-obstacle contacts logged so far
 
     def step(self) -> None:
-        """One physics step, then the watcher."""
+        """One physics step, a robot-obstacle contact it began logged, then the watcher."""
         self.world.step()
+        contacts = self.world.obstacle_contacts
+        for _, obstacle, link in contacts[self._contacts :]:
+            self.log.log("execution", f"contact: robot link {link} touched the obstacle {obstacle}")
+        self._contacts = len(contacts)
         if self.watcher is not None:
             now = self.log.now()
             self.log.view.t = now

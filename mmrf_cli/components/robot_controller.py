@@ -190,14 +190,7 @@ class RobotController(Closing):
                 "switches subtasks in the middle of one; wait until step() returns done or failed"
             )
         _check_subtask(subtask, self.world)
-        self._subtask = subtask
-        self._result = None
-        self._reason = ""
-        self._stopped_for = ""
-        self._start_time = self.world.time
-        self._executor.begin()
-        self._tracker.reset()
-        self._program = self._run(subtask)
+        self._begin(subtask, self._run(subtask))
 
     def step(self) -> ControllerStatus:
         """Reads the robot's state and sets its commands for the next physics step.
@@ -245,14 +238,7 @@ class RobotController(Closing):
                 f"cannot retreat: the controller is executing {self._subtask}; a retreat is "
                 "for the still arm"
             )
-        self._subtask = None
-        self._result = None
-        self._reason = ""
-        self._stopped_for = ""
-        self._start_time = self.world.time
-        self._executor.begin()
-        self._tracker.reset()
-        self._program = self._retreat(np.asarray(retreat.path, dtype=float))
+        self._begin(None, self._retreat(np.asarray(retreat.path, dtype=float)))
 
     def execute(self, subtask: Subtask, max_time: float | None = None) -> ExecutionResult:
         """Runs ``subtask`` to its end, stepping the world: start, then step and world.step.
@@ -303,6 +289,17 @@ class RobotController(Closing):
             self._model.close()
             self._model = None
             self._kinematics = None
+
+    def _begin(self, subtask: Subtask | None, program: Iterator[None]) -> None:
+        """Starts ``program`` (a subtask's, or a retreat's when ``subtask`` is None) afresh."""
+        self._subtask = subtask
+        self._result = None
+        self._reason = ""
+        self._stopped_for = ""
+        self._start_time = self.world.time
+        self._executor.begin()
+        self._tracker.reset()
+        self._program = program
 
     def _finish(self) -> ControllerStatus:
         tracker = self._tracker

@@ -15,6 +15,7 @@ from mmrf_cli.scenario.loader import load_scenario
 from mmrf_cli.sim.planning_world import PlanningWorld
 from mmrf_cli.sim.world import World
 from mmrf_cli.skills.evasion import HORIZON, Evasion
+from mmrf_cli.skills.guard import ObstacleGuard
 
 SWEEP = REPO_ROOT / "scenarios" / "moving" / "sweep.yaml"
 
@@ -31,7 +32,8 @@ def scenario():
 
 
 def test_an_obstacle_coming_at_the_arm_is_a_threat_and_one_going_away_is_not(scenario):
-    with World(scenario, seed=0) as world, Evasion(world) as evasion:
+    with World(scenario, seed=0) as world, ObstacleGuard(world) as guard:
+        evasion = Evasion(world, guard.checker)
         q = world.q
         hand = world.grasp_pose()[0]
         assert evasion.threat(q, None) is None  # nothing moves
@@ -58,7 +60,8 @@ def test_an_obstacle_coming_at_the_arm_is_a_threat_and_one_going_away_is_not(sce
 
 def test_a_still_arm_is_no_threat_to_itself_without_obstacles():
     plain = load_scenario(REPO_ROOT / "scenarios" / "stack_none.yaml")
-    with World(plain, seed=0) as world, Evasion(world) as evasion:
+    with World(plain, seed=0) as world, ObstacleGuard(world) as guard:
+        evasion = Evasion(world, guard.checker)
         assert not evasion.moving() and evasion.threat(world.q, None) is None
 
 

@@ -146,7 +146,7 @@ class RobotController(Closing):
         law = make_law(mode, world, natural_frequency=natural_frequency)
         self._tracker = Tracker(world, law, self.speed)
         self._guard = ObstacleGuard(world) if world.scenario.obstacles else None
-        self._evasion = Evasion(world) if world.scenario.obstacles else None
+        self._evasion = Evasion(world, self._guard.checker) if self._guard is not None else None
         self._executor = Executor(world, self._tracker, self._kin, self._guard)
         self._kinematics = kinematics
         self._model: _KinematicsModel | None = None
@@ -279,12 +279,10 @@ class RobotController(Closing):
         return self._result
 
     def close(self) -> None:
-        """Frees the private kinematics client and the guard's and the evasion's planning
-        worlds, if built."""
+        """Frees the private kinematics client and the guard's planning world (the evasion's
+        too), if built."""
         if self._guard is not None:
             self._guard.close()
-        if self._evasion is not None:
-            self._evasion.close()
         if self._model is not None:
             self._model.close()
             self._model = None

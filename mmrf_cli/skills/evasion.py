@@ -23,11 +23,11 @@ time to be gone before it arrives.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import NamedTuple
 
 import numpy as np
 
-from mmrf_cli.core.closing import Closing
 from mmrf_cli.core.obstacle_track import ObstacleTrack
 from mmrf_cli.core.subtask import Grasp
 from mmrf_cli.motion.retreat import jacobian, retreat
@@ -77,21 +77,24 @@ class Retreat(NamedTuple):
     duration: float
 
 
-class Evasion(Closing):
+class Evasion:
     """Looks out for obstacles coming at the still arm, and plans its retreat.
 
     Args:
         world: the physics world (the obstacles and blocks are measured there).
+        checker: the planning world to check in, with the obstacles at their true size (the
+            guard's, :meth:`~mmrf_cli.skills.guard.ObstacleGuard.checker`: the guard looks only
+            while the arm moves, the evasion only while it is still); its owner closes it.
     """
 
-    def __init__(self, world: World) -> None:
+    def __init__(self, world: World, checker: Callable[[], PlanningWorld]) -> None:
         scenario = world.scenario
         self.world = world
         self.names = tuple(o.name for o in scenario.obstacles)
         self.track = ObstacleTrack(self.names, scenario.sensing.position_noise)
         self.speed = max(scenario.robot.speed, EVADE_SPEED)
         self._orientations = [tuple(map(float, o.quaternion)) for o in scenario.obstacles]
-        self._checker: PlanningWorld | None = None
+        self._checker = checker
         self._chain: np.ndarray | None = None
         self.looks = 0
 
@@ -157,21 +160,15 @@ class Evasion(Closing):
                     partial_at = met
         return best if best is not None else partial
 
-    def close(self) -> None:
-        """Frees the planning world, if one was built."""
-        if self._checker is not None:
-            self._checker.close()
-            self._checker = None
-
     # -- pieces --------------------------------------------------------------------------
 
     def _world(self) -> PlanningWorld:
-        if self._checker is None:
-            self._checker = PlanningWorld(self.world.scenario, obstacle_clearance=0.0)
+        checker = self._checker()
+        if self._chain is None:
             base = np.eye(4)
-            base[:3, 3] = self._checker.collision_scene(None).base
+            base[:3, 3] = checker.collision_scene(None).base
             self._chain = panda_model().chain(base)
-        return self._checker
+        return checker
 
     def _measure_blocks(self, checker: PlanningWorld) -> None:
         numeric = self.world.numeric_state()

@@ -78,7 +78,7 @@ class ObstacleGuard(Closing):
         if not self.names:
             return None
         self.looks += 1
-        checker = self._world()
+        checker = self.checker()
         positions, orientations = self.world.measure_obstacles()
         velocity = self.track.update(self.world.time, positions)
         moving = self.track.moving
@@ -126,7 +126,9 @@ class ObstacleGuard(Closing):
             self._checker.close()
             self._checker = None
 
-    def _world(self) -> PlanningWorld:
+    def checker(self) -> PlanningWorld:
+        """The planning world the guard checks in (the obstacles at their true size), built
+        on first use; the evasion checks in it too, while the arm is still."""
         if self._checker is None:
             self._checker = PlanningWorld(self.world.scenario, obstacle_clearance=0.0)
         return self._checker

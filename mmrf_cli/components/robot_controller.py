@@ -62,6 +62,7 @@ from mmrf_cli.sim.client import ClientOwner
 from mmrf_cli.sim.kinematics import Kinematics
 from mmrf_cli.sim.scene import add_robot
 from mmrf_cli.sim.world import World
+from mmrf_cli.skills.detour import Detour, Rerouter
 from mmrf_cli.skills.evasion import EVADE_SPEED, Evasion, Retreat
 from mmrf_cli.skills.execution import OPEN_TIME, ExecutionFailure, Executor, is_open
 from mmrf_cli.skills.guard import ObstacleGuard
@@ -125,6 +126,9 @@ class RobotController(Closing):
         kinematics: IK for re-aimed descents, on a Panda of the same base in another client
             (e.g. a planning world's); default a private one, built on the first pick or place.
         natural_frequency: wn of the impedance law [rad/s].
+        reroute: a transit the guard would stop takes a detour around the obstacle's
+            predicted volume instead, when one is found in time (:mod:`mmrf_cli.skills.
+            detour`); False: it stops.
     """
 
     def __init__(
@@ -135,6 +139,7 @@ class RobotController(Closing):
         speed: float | None = None,
         kinematics: Kinematics | None = None,
         natural_frequency: float = NATURAL_FREQUENCY,
+        reroute: bool = False,
     ) -> None:
         self.world = world
         self.speed = world.scenario.robot.speed if speed is None else float(speed)
@@ -147,7 +152,16 @@ class RobotController(Closing):
         self._tracker = Tracker(world, law, self.speed)
         self._guard = ObstacleGuard(world) if world.scenario.obstacles else None
         self._evasion = Evasion(world, self._guard.checker) if self._guard is not None else None
-        self._executor = Executor(world, self._tracker, self._kin, self._guard)
+        guard = self._guard
+        self._rerouter = (
+            Rerouter(
+                world, guard.checker, guard.track, lambda: guard.orientations,
+                speed=self.speed, seed=world.seed,
+            )
+            if guard is not None and reroute
+            else None
+        )
+        self._executor = Executor(world, self._tracker, self._kin, guard, self._rerouter)
         self._kinematics = kinematics
         self._model: _KinematicsModel | None = None
         self._program: Iterator[None] | None = None
@@ -170,6 +184,11 @@ class RobotController(Closing):
         """What the controller is doing: idle, transit, look, approach, close, open, retreat,
         recover, evade."""
         return self._executor.phase
+
+    @property
+    def detours(self) -> tuple[Detour, ...]:
+        """Every detour the arm took around a moving obstacle, in order."""
+        return () if self._rerouter is None else tuple(self._rerouter.detours)
 
     @property
     def result(self) -> ExecutionResult | None:

@@ -125,26 +125,36 @@ class ObstacleTrack:
         return self.positions + self.velocity * float(dt)
 
     def swept(
-        self, k: int, orientation: np.ndarray, half_extents: np.ndarray, horizon: float
+        self,
+        k: int,
+        orientation: np.ndarray,
+        half_extents: np.ndarray,
+        horizon: float,
+        start: float = 0.0,
     ) -> SweptBox:
-        """The box obstacle ``k`` sweeps over ``horizon`` [s] from its last measurement.
+        """The box obstacle ``k`` sweeps over ``horizon`` [s] from ``start`` [s] after its
+        last measurement.
 
         Args:
             k: the obstacle's index.
             orientation: (4,) its quaternion (x, y, z, w).
             half_extents: (3,) its half sizes along its own axes [m].
             horizon: [s], >= 0.
+            start: [s], >= 0.
         """
-        if not horizon >= 0:
-            raise MmrfError(f"horizon must be >= 0 s, got {horizon}")
+        if not horizon >= 0 or not start >= 0:
+            raise MmrfError(f"horizon and start must be >= 0 s, got {horizon} and {start}")
         travel = self.velocity[k] * float(horizon)
         orn = np.asarray(orientation, dtype=float)
         own = quat_rotate(quat_conjugate(orn), travel)  # the travel along the box's own axes
         doubt = 0.0  # a still obstacle's velocity is zero, not noisy
         if np.isfinite(self._span[k]):
-            doubt = VELOCITY_DEVIATIONS * 2**0.5 * self.noise / self._span[k] * float(horizon)
+            doubt = (
+                VELOCITY_DEVIATIONS * 2**0.5 * self.noise / self._span[k]
+                * float(start + horizon)
+            )
         return SweptBox(
-            self.positions[k] + travel / 2,
+            self.positions[k] + self.velocity[k] * float(start) + travel / 2,
             orn,
             np.asarray(half_extents, dtype=float) + np.abs(own) / 2 + doubt,
         )

@@ -30,7 +30,9 @@ SUBTASK_COLORS = {
 #: Bars of the other lanes.
 LANE_COLORS = {"planning": "#6a3d9a", "replan": "#e31a1c", "hold": "#969696", "retreat": "#ff7f00"}
 #: Moments: (marker, colour).
-MOMENT_STYLES = {"interference": ("v", "#ff7f00"), "failure": ("X", "#d62728")}
+MOMENT_STYLES = {
+    "detour": (">", "#33a02c"), "interference": ("v", "#ff7f00"), "failure": ("X", "#d62728")
+}
 #: Text size of labels in the plots [pt].
 LABEL_SIZE = 7.0
 #: Spans of one lane and label with gaps under this share one label [s]: a wait comes in

@@ -99,6 +99,7 @@ class Episode:
         options = RigOptions(
             self.seed, self.clock, self.workers, self.control,
             optimize=self.policy.optimize, raw_paths=self.policy.raw_paths, recheck=RECHECK,
+            reroute=self.policy.reroutes,
         )  # fmt: skip
         with build_rig(self.scenario, options, self.evaluator) as rig:
             self.rig = rig

@@ -55,6 +55,7 @@ class EpisodeResult:
         obstacle_contacts: times a robot link began touching an obstacle (0 is the target).
         guard_stops: times the Robot Controller stopped short of an obstacle in its way.
         retreats: times the still arm moved out of the way of an obstacle coming at it.
+        detours: times the moving arm took a detour around an obstacle coming into its way.
         wall_time: wall seconds of the whole run [s].
         initial_planning_time: wall seconds of the initial TAMP plan (not counted) [s].
         clock: measured or model.
@@ -85,6 +86,7 @@ class EpisodeResult:
     obstacle_contacts: int = 0
     guard_stops: int = 0
     retreats: int = 0
+    detours: int = 0
     wall_time: float = 0.0
     initial_planning_time: float = 0.0
     clock: str = "measured"
@@ -116,6 +118,7 @@ class EpisodeResult:
             "obstacle_contacts": self.obstacle_contacts,
             "guard_stops": self.guard_stops,
             "retreats": self.retreats,
+            "detours": self.detours,
             "wall_time": round(self.wall_time, 3),
             "initial_planning_time": round(self.initial_planning_time, 3),
             "clock": self.clock,

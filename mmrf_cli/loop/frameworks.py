@@ -7,7 +7,9 @@ the shared loop (:class:`~mmrf_cli.loop.episode_loop.EpisodeLoop`) asks of it.
 - what to do when stuck (:meth:`Framework.stuck`, :meth:`Framework.infeasible`): wait, then
   replan at TAMP level, or (RC) wait and try again;
 - what to do after a run of a subtask (:meth:`Framework.after`): replan after repeated
-  execution failures, or (RC) go on to the next subtask of P_n.
+  execution failures, or (RC) go on to the next subtask of P_n;
+- what the Robot Controller does when a moving obstacle comes into a transit's way
+  (:attr:`Framework.reroutes`): MMRF takes a detour while the arm moves, the others stop.
 
 The TAMP Solver's trigger is the same for every framework that has one, as in the paper's
 experiment setting (Section IV-B): it replans when the scheduler finds no actual plan for 20 s or
@@ -44,6 +46,9 @@ class Framework:
         follows_obstacles: a verdict that fell is verified again as soon as an obstacle has
             moved (not at the next recheck), and while an obstacle is about (a person's hand)
             the verified subtasks before an infeasible one start.
+        reroutes: a transit the guard would stop for a moving obstacle takes a detour around
+            its predicted volume (:mod:`mmrf_cli.skills.detour`); the others stop, and plan
+            the subtask again once it restarts.
     """
 
     name: ClassVar[str]
@@ -52,6 +57,7 @@ class Framework:
     raw_paths: ClassVar[bool] = False
     eager: ClassVar[bool] = False
     follows_obstacles: ClassVar[bool] = False
+    reroutes: ClassVar[bool] = False
 
     def actual(self, loop: EpisodeLoop, logic: frozenset[Fact]) -> tuple[Subtask, ...] | None:
         """P_a from L_curr: the Subtask Scheduler's (None: no plan from P_n reaches the goal)."""
@@ -174,6 +180,7 @@ class MMRF(Framework):
     summary = "MMRF: scheduler, look-ahead planner with online optimization, TAMP"
     optimize = True
     follows_obstacles = True
+    reroutes = True
     prefix: ClassVar[bool] = False
 
     def verdict(
@@ -214,11 +221,22 @@ class MMRFPrefix(MMRF):
 
 class MMRFTimer(MMRF):
     """MMRF as the paper has it where obstacles move: a fallen verdict verified again at the
-    next recheck, and no subtask started before all of P_a is feasible."""
+    next recheck, no subtask started before all of P_a is feasible, and no detour (the arm
+    stops short of a moving obstacle)."""
 
     name = "mmrf-timer"
     summary = "MMRF not following obstacles: rechecks on a timer, all of P_a verified first"
     follows_obstacles = False
+    reroutes = False
+
+
+class MMRFStop(MMRF):
+    """MMRF stopping short of a moving obstacle as RLDS does, instead of re-routing around
+    it while the arm moves."""
+
+    name = "mmrf-stop"
+    summary = "MMRF without re-routing: stops short of a moving obstacle, as RLDS does"
+    reroutes = False
 
 
 class MMRFEager(MMRF):
@@ -281,7 +299,7 @@ FRAMEWORKS: dict[str, type[Framework]] = {
     f.name: f
     for f in (
         MMRF, RLDS, RC, MMRFNoOpt, MMRFPrefix, MMRFNoLookahead, RLDSShorten, RLDSRaw, RLDSKeep,
-        MMRFEager, RLDSEager, MMRFTimer,
+        MMRFEager, RLDSEager, MMRFTimer, MMRFStop,
     )
 }  # fmt: skip
 DEFAULT_FRAMEWORK = "mmrf"

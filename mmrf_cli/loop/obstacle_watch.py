@@ -60,8 +60,11 @@ class ObstacleWatch:
 
     def about(self, poses: Mapping[str, Pose]) -> tuple[str, ...]:
         """The obstacles that, in ``poses`` (name -> measured pose), stand away from where the
-        scenario put them, or that were last measured moving."""
-        moving = self.track.moving if self.track.time is not None else np.zeros(len(self.names))
+        scenario put them, or that were measured moving within the track's baseline (an older
+        measurement says nothing of now: the track is updated only while a verdict waits)."""
+        track = self.track
+        recent = track.time is not None and self.world.time - track.time <= track.baseline
+        moving = track.moving if recent else np.zeros(len(self.names), dtype=bool)
         out = []
         for k, name in enumerate(self.names):
             pose = poses.get(name)

@@ -44,6 +44,7 @@ class RigOptions:
         optimize: the Subtask Planner takes the anytime step over verified plans.
         raw_paths: searched transit paths are executed as found, not shortened.
         recheck: how often the Subtask Planner verifies an infeasible plan again [s].
+        reroute: the Robot Controller takes detours around moving obstacles.
     """
 
     seed: int
@@ -53,6 +54,7 @@ class RigOptions:
     optimize: bool
     raw_paths: bool
     recheck: float
+    reroute: bool = False
 
 
 @dataclass(frozen=True)
@@ -132,7 +134,9 @@ def build_rig(
             planner, options.clock, optimize=options.optimize, recheck=options.recheck
         )
         controller = stack.enter_context(
-            RobotController(world, mode=options.control, kinematics=pw.kinematics)
+            RobotController(
+                world, mode=options.control, kinematics=pw.kinematics, reroute=options.reroute
+            )
         )
         yield Rig(
             scenario, options.clock, world, pw, evaluator, audit, solver, scheduler, planner,

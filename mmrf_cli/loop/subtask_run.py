@@ -15,6 +15,7 @@ if TYPE_CHECKING:
     from mmrf_cli.loop.episode_log import EpisodeLog
     from mmrf_cli.loop.pacing import Pacer
     from mmrf_cli.loop.rig import Rig
+    from mmrf_cli.skills.detour import Detour
     from mmrf_cli.skills.evasion import Retreat
 
 
@@ -43,6 +44,7 @@ class SubtaskRunner:
         if beside:
             rig.activity.want(rest, self._expected_end(subtask), rig.t)
         pacer.sample()
+        detours = len(rig.controller.detours)
         while True:
             due = pacer.timeline.due(rig.t)
             for ev in due:
@@ -53,6 +55,9 @@ class SubtaskRunner:
                 else:
                     rig.activity.poll(rig.t)
             status = rig.controller.step()
+            if len(rig.controller.detours) > detours:
+                self._detour(rig.controller.detours[detours])
+                detours += 1
             if status is not ControllerStatus.RUNNING:
                 break
             pacer.step()
@@ -79,6 +84,20 @@ class SubtaskRunner:
             pacer.sample()
         self.log.result.retreats += 1
         pacer.trace.span("retreat", began, rig.t, f"from {retreat.obstacle}")
+
+    def _detour(self, detour: Detour) -> None:
+        """Logs a detour the arm has just taken."""
+        self.log.result.detours += 1
+        how = (
+            f"around where it goes in {detour.horizon:g} s" if detour.horizon > 0
+            else "out of its way first, then on behind it"
+        )
+        self.log.log(
+            "execution",
+            f"detour around the obstacle {detour.obstacle} ({how}): decided in "
+            f"{detour.decided_in * 1e3:.0f} ms",
+        )
+        self.pacer.trace.moment("detour", self.rig.t, f"around {detour.obstacle}")
 
     def _record(self, subtask: Subtask, outcome: ExecutionResult, began: float) -> None:
         result, log = self.log.result, self.log

@@ -4,7 +4,8 @@ path, with the scene they happened in.
 The timeline has one lane per kind of activity (:data:`LANES`): each subtask executed, the
 robot holding still for thinking (``planning``) or for a TAMP replan (``replan``), holding
 still for anything else (``hold``: waiting out the patience, a guard stop), moving out of an
-obstacle's way (``retreat``), and the moments of interference and of execution failures.
+obstacle's way (``retreat``), and the moments of detours around one (``detour``), of
+interference and of execution failures.
 The path is the measured grasp point, sampled every :data:`PATH_PERIOD` of simulated time
 while the arm executes.
 
@@ -17,9 +18,11 @@ from __future__ import annotations
 from typing import Any, NamedTuple
 
 #: The timeline's lanes, top to bottom in a figure.
-LANES = ("subtask", "planning", "replan", "hold", "retreat", "interference", "failure")
+LANES = (
+    "subtask", "planning", "replan", "hold", "retreat", "detour", "interference", "failure"
+)
 #: Lanes whose entries are moments, not spans.
-MOMENTS = ("interference", "failure")
+MOMENTS = ("detour", "interference", "failure")
 #: Simulated seconds between two path samples [s].
 PATH_PERIOD = 0.2
 #: Gaps shorter than this join two spans of one lane [s] (holds come in 0.25 s pieces).

@@ -30,7 +30,7 @@ stepped with no controller in the loop.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Generator
+from collections.abc import Callable, Generator, Sequence
 from typing import TYPE_CHECKING, NamedTuple, Protocol
 
 import numpy as np
@@ -82,6 +82,18 @@ class Watch(Protocol):
     def look(self, refs: np.ndarray, k: int, dt: float) -> Halt | None:
         """Whether to stop: ``refs`` is the (n + 1, 7) reference [rad], one row per step of
         ``dt`` [s]; the arm is at row ``k`` now."""
+        ...
+
+
+class Reroute(Protocol):
+    """Plans a detour when a :class:`Watch` halts a motion."""
+
+    def __call__(
+        self, start: np.ndarray, lead: float, goal: np.ndarray, halt: Halt
+    ) -> Sequence[tuple[np.ndarray, float]] | None:
+        """Legs ((K, 7) path [rad], fraction of the limits) from ``start`` (where the arm
+        comes to rest on its path, ``lead`` [s] from now) to ``goal``, the end of the motion,
+        or None to stop there."""
         ...
 
 
@@ -259,6 +271,7 @@ class Tracker:
         stall: float | None = None,
         watch: Watch | None = None,
         speed: float | None = None,
+        reroute: Reroute | None = None,
     ) -> Generator[None, None, float | Halt | None]:
         """Tracks the quintic trajectory through ``path`` from the measured configuration,
         then holds its end until the arm is within SETTLE_TOLERANCE or SETTLE_STEPS passed.
@@ -270,12 +283,35 @@ class Tracker:
             watch: looks ahead every ``watch.period`` steps while the reference moves; when
                 it halts, the arm is stopped on its path (:func:`stop_profile`) and held.
             speed: fraction of the limits for this motion (default the tracker's).
+            reroute: asked for a detour when the watch halts: the arm brakes onto its path
+                as for a stop and, at rest there, goes on along the detour to the same end
+                (it is then watched as the motion was); None, or no detour: it stops.
 
         Returns (as the generator's value): the tracking error [rad] that stopped the motion,
         the watch's Halt, or None when it ran to its end.
         """
+        legs: list[tuple[np.ndarray, float | None]] = [(path, speed)]
+        while legs:
+            leg, leg_speed = legs.pop(0)
+            out = yield from self._leg(
+                np.array(leg, dtype=float), stall, watch, leg_speed, reroute
+            )
+            if isinstance(out, list):
+                legs = out  # a detour, from where the arm came to rest
+            elif out is not None:
+                return out
+        return None
+
+    def _leg(
+        self,
+        path: np.ndarray,
+        stall: float | None,
+        watch: Watch | None,
+        speed: float | None,
+        reroute: Reroute | None,
+    ) -> Generator[None, None, float | Halt | list[tuple[np.ndarray, float | None]] | None]:
+        """:meth:`follow` along one path; a detour (its legs) when one was taken."""
         positions, velocities = self.world.joint_state()
-        path = np.array(path, dtype=float)
         path[0] = positions[:7]
         dt = self.world.time_step
         traj = time_parameterize(path, self.speed if speed is None else speed)
@@ -293,29 +329,39 @@ class Tracker:
             if watch is not None and k < n and k % watch.period == 0:
                 halt = watch.look(refs_q, k, dt)
                 if halt is not None:
-                    yield from self._stop(traj, k * dt, stall)
-                    return halt
+                    profile = stop_profile(traj, k * dt, self.speed, dt)
+                    detour = None
+                    if reroute is not None:
+                        detour = reroute(profile[0][-1], len(profile[0]) * dt, path[-1], halt)
+                    stopped = yield from self._stop(profile, stall, settle=detour is None)
+                    return list(detour) if detour is not None and stopped else halt
             self.law.command(positions, velocities, refs_q[j], refs_qd[j], refs_qdd[j])
             self.hold_q = refs_q[j]
             yield
         return None
 
     def _stop(
-        self, traj: Trajectory, t0: float, stall: float | None
-    ) -> Generator[None, None, None]:
-        """Brings the reference to rest on ``traj``'s path from its time ``t0`` [s], then
-        holds until the arm settles there."""
-        qs, qds, qdds = stop_profile(traj, t0, self.speed, self.world.time_step)
-        for i in range(len(qs) + SETTLE_STEPS):
+        self,
+        profile: tuple[np.ndarray, np.ndarray, np.ndarray],
+        stall: float | None,
+        settle: bool = True,
+    ) -> Generator[None, None, bool]:
+        """Follows a :func:`stop_profile` to rest, then (``settle``) holds until the arm
+        settles there. Returns (as the generator's value): False when the arm stalled."""
+        qs, qds, qdds = profile
+        for i in range(len(qs) + (SETTLE_STEPS if settle else 0)):
             positions, velocities = self.world.joint_state()
             j = min(i, len(qs) - 1)
             error = self._record(positions[:7], qs[j])
-            if (stall is not None and error > stall) or (i >= len(qs) and error < SETTLE_TOLERANCE):
+            if stall is not None and error > stall:
+                return False
+            if i >= len(qs) and error < SETTLE_TOLERANCE:
                 break
             # the profile's last row is at rest: held until the arm settles on it
             self.law.command(positions, velocities, qs[j], qds[j], qdds[j])
             self.hold_q = qs[j]
             yield
+        return True
 
     def hold(
         self, steps: int, until: Callable[[np.ndarray], bool] | None = None

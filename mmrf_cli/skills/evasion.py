@@ -225,28 +225,45 @@ class Evasion:
         return True
 
     def _directions(self, q: np.ndarray, obstacle: str) -> list[np.ndarray]:
-        """Up, toward the base, sideways out of the obstacle's way, and back along the
-        approach: the directions worth a retreat, most likely first."""
+        """The directions worth a retreat from ``q`` (:func:`escape_directions`)."""
         assert self._chain is not None
         _, grasp = jacobian(q, self._chain, FINGER)
-        hand = grasp[:3, 3]
         k = self.names.index(obstacle)
-        v = self.track.velocity[k]
-        offset = hand - self.track.positions[k]
-        dirs = [np.array([0.0, 0.0, 1.0])]
-        toward_base = self._chain[0][:3, 3] - hand
-        toward_base[2] = 0.0
-        if np.linalg.norm(toward_base) > 1e-6:
-            dirs.append(toward_base / np.linalg.norm(toward_base))
-        speed = float(np.linalg.norm(v))
-        if speed > 0:
-            side = offset - (offset @ v) / speed**2 * v  # across the obstacle's motion
-            side[2] = 0.0
-            if np.linalg.norm(side) > 1e-6:
-                dirs.append(side / np.linalg.norm(side))
-            dirs.append(v / speed)  # ahead of it, when it comes from behind
-        dirs.append(-grasp[:3, 2])
-        # up and away at once, where neither alone is free (two people reaching in)
-        dirs += [(dirs[0] + d) / np.linalg.norm(dirs[0] + d) for d in dirs[1:3]
-                 if np.linalg.norm(dirs[0] + d) > 1e-6]
-        return dirs
+        return escape_directions(
+            grasp, self._chain[0][:3, 3], self.track.positions[k], self.track.velocity[k]
+        )
+
+
+def escape_directions(
+    grasp: np.ndarray, base: np.ndarray, centre: np.ndarray, velocity: np.ndarray
+) -> list[np.ndarray]:
+    """Up, toward the base, sideways out of an obstacle's way, ahead of it, back along the
+    approach, and up and away at once: the directions worth moving the hand out of the way of
+    an obstacle, most likely first (unit (3,) vectors, world frame).
+
+    Args:
+        grasp: (4, 4) the grasp frame.
+        base: (3,) the robot base's position [m].
+        centre: (3,) the obstacle's measured centre [m].
+        velocity: (3,) its measured velocity [m/s].
+    """
+    hand = grasp[:3, 3]
+    v = np.asarray(velocity, dtype=float)
+    offset = hand - np.asarray(centre, dtype=float)
+    dirs = [np.array([0.0, 0.0, 1.0])]
+    toward_base = np.asarray(base, dtype=float) - hand
+    toward_base[2] = 0.0
+    if np.linalg.norm(toward_base) > 1e-6:
+        dirs.append(toward_base / np.linalg.norm(toward_base))
+    speed = float(np.linalg.norm(v))
+    if speed > 0:
+        side = offset - (offset @ v) / speed**2 * v  # across the obstacle's motion
+        side[2] = 0.0
+        if np.linalg.norm(side) > 1e-6:
+            dirs.append(side / np.linalg.norm(side))
+        dirs.append(v / speed)  # ahead of it, when it comes from behind
+    dirs.append(-grasp[:3, 2])
+    # up and away at once, where neither alone is free (two people reaching in)
+    dirs += [(dirs[0] + d) / np.linalg.norm(dirs[0] + d) for d in dirs[1:3]
+             if np.linalg.norm(dirs[0] + d) > 1e-6]
+    return dirs

@@ -33,13 +33,14 @@ from mmrf_cli.core.geometry import (
 from mmrf_cli.core.panda import FINGER_OPEN
 from mmrf_cli.core.state import NumericState
 from mmrf_cli.core.subtask import Grasp, Subtask
-from mmrf_cli.motion.control_laws import Halt, Tracker
+from mmrf_cli.motion.control_laws import Halt, Reroute, Tracker
 from mmrf_cli.motion.trajectory import GRIPPER_TIME
 from mmrf_cli.sim.kinematics import Kinematics
 from mmrf_cli.sim.world import World
 from mmrf_cli.skills.surfaces import placement_pose
 
 if TYPE_CHECKING:
+    from mmrf_cli.skills.detour import Rerouter
     from mmrf_cli.skills.guard import ObstacleGuard
 
 #: A block (or surface) farther than this from where it was planned is not chased [m].
@@ -57,6 +58,8 @@ STALL_ERROR = 0.05
 REACH_TOLERANCE = 0.01
 #: The gripper counts as open within this of its full width [m].
 OPEN_TOLERANCE = 0.002
+#: Detours at most in one motion; then the arm stops as without re-routing.
+MOST_DETOURS = 3
 #: Longest wait for the gripper to open [s].
 OPEN_TIME = 1.0
 #: Longest wait for the camera's next frame before a descent, in frame periods.
@@ -97,6 +100,8 @@ class Executor:
         kinematics: gives the IK for re-aimed descents (built on first use).
         guard: checks the coming stretch of every path against the measured obstacles, or
             None (a scene without obstacles).
+        rerouter: plans a detour when the guard sees an obstacle ahead of a transit, or None
+            (the arm stops).
     """
 
     def __init__(
@@ -105,11 +110,13 @@ class Executor:
         tracker: Tracker,
         kinematics: Callable[[], Kinematics],
         guard: ObstacleGuard | None = None,
+        rerouter: Rerouter | None = None,
     ) -> None:
         self.world = world
         self.tracker = tracker
         self._kinematics = kinematics
         self.guard = guard
+        self.rerouter = rerouter
         #: What the arm is doing: idle, transit, look, approach, close, open, retreat, recover.
         self.phase = "idle"
         self._aimed = np.zeros(3)  # where the last descent aims the gripper [m]
@@ -137,15 +144,20 @@ class Executor:
         fails the subtask ("the arm is blocked ``where``"), leaving it ``back`` at a
         configuration (the gripper opened first if ``open_gripper``) or, with no ``back``,
         where it is. An obstacle the guard sees ahead stops the arm on its path and fails
-        the subtask naming it, the arm held where it stopped."""
+        the subtask naming it, the arm held where it stopped; on a transit, the
+        :attr:`rerouter` (if any) is asked for a detour first."""
         self.phase = phase
         watch = self.guard.watch(held) if self.guard is not None else None
-        error = yield from self.tracker.follow(path, stall=STALL_ERROR, watch=watch)
+        reroute = self._reroute(held) if phase == "transit" else None
+        error = yield from self.tracker.follow(
+            path, stall=STALL_ERROR, watch=watch, reroute=reroute
+        )
         if isinstance(error, Halt):
             where_to = f"{error.ahead:.2f} s ahead" if error.ahead > 0 else "where the arm is"
+            miss = f"; {self.rerouter.miss}" if reroute and self.rerouter.miss else ""
             raise ExecutionFailure(
                 f"stopped short of the obstacle {error.obstacle} {where}: the path "
-                f"{where_to} comes within {max(error.distance, 0.0) * 100:.1f} cm of it",
+                f"{where_to} comes within {max(error.distance, 0.0) * 100:.1f} cm of it{miss}",
                 None,
                 False,
                 obstacle=error.obstacle,
@@ -157,6 +169,26 @@ class Executor:
                 back,
                 open_gripper,
             )
+
+    def _reroute(self, held: Grasp | None) -> Reroute | None:
+        """The detours of one motion: at most MOST_DETOURS, then the arm stops."""
+        rerouter = self.rerouter
+        if rerouter is None:
+            return None
+        taken = 0
+
+        def reroute(
+            start: np.ndarray, lead: float, goal: np.ndarray, halt: Halt
+        ) -> tuple[tuple[np.ndarray, float], ...] | None:
+            nonlocal taken
+            if taken >= MOST_DETOURS:
+                rerouter.miss = f"no detour ({MOST_DETOURS} taken in this motion already)"
+                return None
+            legs = rerouter.plan(start, lead, goal, halt.obstacle, held)
+            taken += legs is not None
+            return legs
+
+        return reroute
 
     def look(self) -> Iterator[None]:
         """Holds the arm still for the camera's next frame (``sensing.mode: camera``; at once

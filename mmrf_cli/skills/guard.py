@@ -59,6 +59,10 @@ class ObstacleGuard(Closing):
         self.period = max(1, round(LOOK_PERIOD / world.time_step))
         self._checker: PlanningWorld | None = None
         self.track = ObstacleTrack(self.names, world.scenario.sensing.position_noise)
+        #: (M, 4) the obstacles' orientations as of the last look.
+        self.orientations = np.array(
+            [o.quaternion for o in world.scenario.obstacles], dtype=float
+        ).reshape(-1, 4)
         self._held: Grasp | None = None
         self._refs: np.ndarray | None = None
         self._clear_to = 0  # rows of the reference found clear of the still obstacles
@@ -80,6 +84,7 @@ class ObstacleGuard(Closing):
         self.looks += 1
         checker = self.checker()
         positions, orientations = self.world.measure_obstacles()
+        self.orientations = np.asarray(orientations, dtype=float).reshape(-1, 4)
         velocity = self.track.update(self.world.time, positions)
         moving = self.track.moving
         still = ~moving

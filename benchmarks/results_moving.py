@@ -1,6 +1,6 @@
 """Generated blocks of ``docs/results.md`` on the moving-obstacle suite (``mmrf compare
---suite moving``): per scenario and framework, success, completion, contacts, guard stops and
-retreats, and MMRF's completion against RLDS's."""
+--suite moving``): per scenario and framework, success, completion, contacts, guard stops,
+detours and retreats, the detours' decision times, and MMRF's completion against RLDS's."""
 
 from __future__ import annotations
 
@@ -10,7 +10,7 @@ from results_format import label, mean_std, table
 from results_more import _by_scenario, _cell, _frameworks, _scenarios
 
 #: Frameworks in the order of the table, those the stored run has.
-ORDER = ("rc", "rlds", "mmrf-timer", "mmrf")
+ORDER = ("rc", "rlds", "mmrf-timer", "mmrf-stop", "mmrf")
 
 
 def _count(records: list[dict], key: str) -> int:
@@ -18,7 +18,8 @@ def _count(records: list[dict], key: str) -> int:
 
 
 def moving_runs() -> str:
-    """Per scenario and framework: success, completion, contacts, guard stops, retreats."""
+    """Per scenario and framework: success, completion, contacts, guard stops, detours,
+    retreats."""
     groups = _by_scenario("moving")
     frameworks = [f for f in ORDER if f in _frameworks("moving")]
     rows = []
@@ -30,9 +31,9 @@ def moving_runs() -> str:
             c = _cell(rs)
             rows.append([sc, label(f), f"{c.successes}/{c.trials}", mean_std(c), c.path,
                          c.obstacle_contacts, _count(rs, "guard_stops"),
-                         _count(rs, "retreats")])
+                         _count(rs, "detours"), _count(rs, "retreats")])
     header = ["scenario", "framework", "success", "completion [s]", "path [rad]", "contacts",
-              "guard stops", "retreats"]
+              "guard stops", "detours", "retreats"]
     return table(header, rows)
 
 

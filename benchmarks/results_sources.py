@@ -142,7 +142,7 @@ SOURCES: dict[str, Source] = {
         _bench("stress-plans", "bench_stress", "--seeds", "3"),
         _compare("stress", "rlds", "mmrf", "--suite", "stress", "--trials", "2", "--clock",
                  "model"),
-        _compare("moving", "rc", "rlds", "mmrf-timer", "mmrf", "--suite", "moving", "--trials",
+        _compare("moving", "rc", "rlds", "mmrf-timer", "mmrf-stop", "mmrf", "--suite", "moving", "--trials",
                  "5", "--clock", "measured", "--jobs", "2", quiet=True),
         _bench("mbm", "bench_mbm", "tests/data/mbm-dev", "--repeats", "3"),
         _bench("mbm-exact", "bench_mbm", "tests/data/mbm-dev", "--no-spheres"),

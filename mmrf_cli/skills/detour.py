@@ -13,17 +13,22 @@ planning cycle the decision has), to the same goal as the transit, around:
 - every still obstacle grown by the planning world's clearance;
 - the scene as measured (the blocks, the table, the held block with the arm).
 
-The horizons are tried longest first (:data:`HORIZONS`): a long one keeps the detour clear
-for longer, but a fast obstacle's volume may then cover the arm or its goal; a shorter one
-still steers around where the obstacle is about to be. The planner is the Subtask Planner's
-(the straight line first, then the compiled search on the sphere model, which is
-conservative, so a configuration it clears of a volume is clear of it) with a wall-clock
-budget of :data:`BUDGET`: a detour not found in that time is no detour, and the arm stops as
-it did before. The arm brakes to rest on its path and leaves along the detour the moment it
-is there (every waypoint of a trajectory here is a rest point: rest-to-rest quintics), never
-held, the subtask never failed. The guard watches the detour as it watches every motion, and
-may turn it again, up to :data:`~mmrf_cli.skills.execution.MOST_DETOURS` times in one
-motion.
+Each horizon of :data:`HORIZONS` gives a detour: a long one keeps it clear for longer, but a
+fast obstacle's volume may then cover the arm or its goal, and the way around a long volume
+is long; a shorter one still steers around where the obstacle is about to be. Of those that
+keep clear of the obstacles where they will be as the arm passes (up to :data:`TRUSTED`
+ahead, at the guard's margin: a detour the guard would stop at once is none), the quickest
+is taken. When none does (an obstacle that will pass where the arm comes to rest), the hand
+first moves straight out of its way, at the retreat's speed, then on behind it to the goal.
+
+The planner is the Subtask Planner's (the straight line first, then the compiled search on
+the sphere model, which is conservative, so a configuration it clears of a volume is clear
+of it) with a wall-clock budget of :data:`BUDGET`: a detour not found in that time is no
+detour, and the arm stops as it did before. The arm brakes to rest on its path and leaves
+along the detour the moment it is there (every waypoint of a trajectory here is a rest point:
+rest-to-rest quintics), never held, the subtask never failed. The guard watches the detour as
+it watches every motion, and may turn it again, up to
+:data:`~mmrf_cli.skills.execution.MOST_DETOURS` times in one motion.
 """
 
 from __future__ import annotations
@@ -59,7 +64,7 @@ BUDGET = 0.1
 #: How far beyond the braking a detour is checked against where the obstacles will be [s]:
 #: a person keeps a velocity for about that long (a reach of 30-60 cm at 0.3-0.5 m/s);
 #: the guard watches the rest of the detour as it comes.
-TRUSTED = 1.5
+TRUSTED = 1.0
 #: Spacing of the predicted obstacle poses a detour is checked against [s].
 SAMPLE = 0.05
 #: Lengths of the straight move out of an obstacle's way tried first [m].
@@ -179,15 +184,21 @@ class Rerouter:
         seed = int(np.random.SeedSequence([self.seed, self._searches]).generate_state(1)[0])
         why = []
         start, goal = np.asarray(start, dtype=float), np.asarray(goal, dtype=float)
+        best: tuple[float, float, tuple[Leg, ...]] | None = None  # (duration, horizon, legs)
         for horizon in HORIZONS:
             around = _AroundVolumes(checker, self._volumes(0.0, lead + horizon))
             path, reason = self._leg(around, start, goal, held, seed, deadline)
             if path is not None:
                 legs = (Leg(path, self.speed),)
                 if self._clear_in_time(legs, lead, held):
-                    return self._taken(legs, obstacle, horizon, t0)
+                    duration = _duration(legs)
+                    if best is None or duration < best[0]:
+                        best = (duration, horizon, legs)
+                    continue
                 reason = "the path found meets it as the arm passes"
             why.append(f"around where it goes in {horizon:g} s: {reason}")
+        if best is not None:
+            return self._taken(best[2], obstacle, best[1], t0)
         legs = self._out_of_the_way(start, lead, goal, obstacle, held, seed, deadline)
         if legs is not None:
             return self._taken(legs, obstacle, 0.0, t0)
@@ -328,6 +339,11 @@ class Rerouter:
             )
             out.append(Solid(prim, prim.name))
         return tuple(out)
+
+
+def _duration(legs: tuple[Leg, ...]) -> float:
+    """The time the arm takes along ``legs`` [s]."""
+    return sum(time_parameterize(leg.path, leg.speed).duration for leg in legs)
 
 
 _WHY = {

@@ -65,10 +65,11 @@ def test_a_still_arm_is_no_threat_to_itself_without_obstacles():
         assert not evasion.moving() and evasion.threat(world.q, None) is None
 
 
-@pytest.mark.parametrize("framework", ["rlds", "mmrf"])
+@pytest.mark.parametrize("framework", ["rlds", "mmrf-stop"])
 def test_a_forearm_sweeping_at_the_stopped_arm_meets_a_retreat_not_the_arm(scenario, framework):
     """The guard stops the carried block short of the forearm, which keeps coming: the arm
-    moves out of its way, and the run goes on to its goal without a contact."""
+    moves out of its way, and the run goes on to its goal without a contact (MMRF itself
+    takes a detour instead: ``tests/test_detour.py``)."""
     clock = ThinkingClock(Clock.MODEL, scenario.compute_scale)
     result = Episode(scenario, framework=framework, seed=0, clock=clock).run()
     assert result.success, result.failure_reason

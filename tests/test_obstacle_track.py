@@ -51,9 +51,11 @@ def test_a_moving_obstacle_is_seen_within_the_baseline_and_its_velocity_measured
     assert not track.moving[1]
 
 
-def test_the_swept_box_holds_the_obstacle_over_the_horizon():
+@pytest.mark.parametrize("start", [0.0, 0.5])
+def test_the_swept_box_holds_the_obstacle_over_the_horizon(start):
     """A turned box moving across the table: its swept box, taken from its measured motion,
-    contains every corner of it at every moment of the horizon."""
+    contains every corner of it at every moment of the horizon (from now, or from 0.5 s on:
+    where a detour's second leg meets it)."""
     half = np.array([0.15, 0.04, 0.04])
     orn = np.array(yaw_quaternion(0.7))
     velocity = np.array([0.25, -0.3, 0.05])
@@ -61,9 +63,9 @@ def test_the_swept_box_holds_the_obstacle_over_the_horizon():
     for i in range(6):
         track.update(i * DT, (np.array([0.4, 0.3, 0.2]) + velocity * i * DT)[None])
     horizon = 0.8
-    box = track.swept(0, orn, half, horizon)
+    box = track.swept(0, orn, half, horizon, start)
     corners = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)])
-    for t in np.linspace(0, horizon, 17):
+    for t in np.linspace(start, start + horizon, 17):
         centre = track.positions[0] + velocity * t
         for c in corners:
             point = centre + quat_rotate(orn, c * half)
@@ -95,6 +97,8 @@ def test_moved_from_and_bad_input():
         track.update(0.0, np.zeros((1, 3)))
     with pytest.raises(MmrfError, match="baseline"):
         ObstacleTrack(("hand",), 0.0, baseline=0)
+    with pytest.raises(MmrfError, match="start must be >= 0 s"):
+        track.swept(0, np.array([0, 0, 0, 1.0]), np.ones(3), 1.0, start=-0.1)
 
 
 def test_the_prediction_covers_where_a_scripted_obstacle_went():

@@ -45,7 +45,8 @@ def test_the_default_campaign_is_the_papers_experiment():
 
 def test_the_suites_paper_obstacles_and_all():
     assert list(SUITES) == [
-        "paper", "obstacles", "all", "push", "camera", "scale", "moving", "stress"
+        "paper", "obstacles", "all", "push", "camera", "scale", "moving", "moving-stress",
+        "stress",
     ]
     assert SUITES["paper"].files() == paper_scenarios()
     assert campaign_scenarios() == paper_scenarios()  # the default
@@ -69,6 +70,8 @@ def test_the_suites_paper_obstacles_and_all():
     moving = [p.relative_to(SUITES["moving"].files()[0].parent) for p in SUITES["moving"].files()]
     assert [str(p) for p in moving[:2]] == ["cross_move.yaml", "cross_place.yaml"]
     assert len(moving) >= 6 and all(str(p).startswith("moving/") for p in moving[2:])
+    generated = {p.stem for p in SUITES["moving-stress"].files()}
+    assert generated == {f"{k}_{s}" for k in ("cross", "reach", "sweep") for s in range(4)}
 
 
 def test_a_suite_with_files_missing_names_every_one(tmp_path):
@@ -111,7 +114,7 @@ def test_condition_of_splits_the_level_off_obstacle_scenarios():
 
 def test_the_suite_option_is_in_the_help_and_a_missing_file_exits_2(monkeypatch):
     r = CliRunner().invoke(main, ["compare", "--help"], terminal_width=200)
-    suites = "--suite [paper|obstacles|all|push|camera|scale|moving|stress]"
+    suites = "--suite [paper|obstacles|all|push|camera|scale|moving|moving-stress|stress]"
     assert r.exit_code == 0 and suites in r.output
     gone = Suite("obstacles", "test", ("stack_wall_nowhere", "cross_nowhere"))
     monkeypatch.setitem(SUITES, "obstacles", gone)

@@ -1,7 +1,8 @@
 """The scenario files a campaign runs: the paper's conditions, the obstacle scenarios, named
 suites of them (:data:`SUITES`: ``paper``, ``obstacles``, ``all``, ``push``, ``camera``,
-``scale``, ``moving``, ``stress``) and globs (:func:`campaign_scenarios`). Nothing here runs an
-episode, so ``mmrf compare --help`` reads the suites without the loop's imports.
+``scale``, ``moving``, ``moving-stress``, ``stress``) and globs (:func:`campaign_scenarios`).
+Nothing here runs an episode, so ``mmrf compare --help`` reads the suites without the loop's
+imports.
 """
 
 from __future__ import annotations
@@ -47,6 +48,11 @@ MOVING_CONDITIONS: tuple[str, ...] = (
     "cross_move",
     "cross_place",
     *(f"moving/{name}" for name in ("sweep", "hand_tower", "toward_hand", "two_arms", "stays")),
+)
+#: The seeded moving-obstacle scenes (``benchmarks/moving_scenes.py`` writes them, seeds 0-3 of
+#: each kind): forearms sweeping and crossing, hands reaching, none stopping short of the robot.
+MOVING_STRESS_CONDITIONS: tuple[str, ...] = tuple(
+    f"moving_stress/{kind}_{seed}" for kind in ("cross", "reach", "sweep") for seed in range(4)
 )
 #: The obstacle scenarios: a wall in each domain at every level, and the crossing ones.
 OBSTACLE_CONDITIONS: tuple[str, ...] = (
@@ -130,6 +136,13 @@ SUITES: dict[str, Suite] = {
             "two at once): moving/*.yaml and cross_*.yaml",
             MOVING_CONDITIONS,
             ("moving/*.yaml",),
+        ),
+        Suite(
+            "moving-stress",
+            "seeded people's arms sweeping, crossing and reaching into the arm's way, none "
+            "stopping short of the robot: moving_stress/*.yaml",
+            MOVING_STRESS_CONDITIONS,
+            ("moving_stress/*.yaml",),
         ),
         Suite(
             "stress",

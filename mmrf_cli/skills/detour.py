@@ -46,6 +46,7 @@ from mmrf_cli.motion.motion_planner import MotionPlanner, MotionStatus
 from mmrf_cli.motion.retreat import jacobian, retreat
 from mmrf_cli.motion.sphere_filter import sphere_scene
 from mmrf_cli.motion.sphere_model import panda_model
+from mmrf_cli.motion.sphere_search import warm_up
 from mmrf_cli.motion.trajectory import time_parameterize
 from mmrf_cli.sim.planning_world import OBSTACLE_CLEARANCE, PlanningWorld
 from mmrf_cli.sim.world import World
@@ -162,6 +163,7 @@ class Rerouter:
         self.detours: list[Detour] = []
         #: Why the last decision found no detour ("" when it found one).
         self.miss = ""
+        warm_up()  # the first decision must not spend its budget loading machine code
 
     def plan(
         self,

@@ -4,6 +4,8 @@ detours and retreats, the detours' decision times, and MMRF's completion against
 
 from __future__ import annotations
 
+import re
+import statistics
 from collections.abc import Callable
 
 from results_format import label, mean_std, table
@@ -59,7 +61,70 @@ def moving_ratios() -> str:
     return "\n".join(lines)
 
 
+#: How a detour's event gives its decision time.
+DECIDED = re.compile(r"^detour around the obstacle .*: decided in (\d+) ms$")
+
+
+def _decisions(records: list[dict]) -> list[float]:
+    """The decision times [ms] of every detour of ``records``."""
+    out = []
+    for r in records:
+        for e in r.get("events", ()):
+            m = DECIDED.match(e["detail"])
+            if m:
+                out.append(float(m.group(1)))
+    return out
+
+
+def _detour_line(source: str) -> str:
+    """The detours of a source's MMRF episodes: how many, decided how fast."""
+    mmrf = [e for rs in _by_scenario(source).values() for e in rs if e["framework"] == "mmrf"]
+    times = _decisions(mmrf)
+    if not times:
+        return "- MMRF took no detour."
+    return (f"- MMRF took {len(times)} detours in {len(mmrf)} episodes, each decided in "
+            f"{statistics.median(times):.0f} ms (median; largest {max(times):.0f} ms; target: "
+            "a median of 50 ms).")
+
+
+def moving_detours() -> str:
+    """MMRF's detours on the moving suite and how fast they were decided."""
+    return _detour_line("moving")
+
+
+def moving_stress() -> str:
+    """Per seeded scene and framework: success, completion, contacts, guard stops, detours,
+    retreats; then the totals."""
+    groups = _by_scenario("moving-stress")
+    frameworks = [f for f in ORDER if f in _frameworks("moving-stress")]
+    rows = []
+    for sc in _scenarios("moving-stress"):
+        cells = []
+        for f in frameworks:
+            rs = groups.get((sc, f), [])
+            c = _cell(rs) if rs else None
+            if c is None:
+                cells.append("-")
+                continue
+            done = f"{c.completion_mean:.1f} s" if c.completion_mean is not None else "failed"
+            cells.append(f"{done}, {c.obstacle_contacts} / {_count(rs, 'guard_stops')} / "
+                         f"{_count(rs, 'detours')}")
+        rows.append([sc, *cells])
+    header = ["scene", *(f"{label(f)}: completion, contacts / stops / detours"
+                         for f in frameworks)]
+    lines = [table(header, rows), ""]
+    for f in frameworks:
+        rs = [e for (_, g), es in groups.items() if g == f for e in es]
+        lines.append(f"- {label(f)}: {sum(bool(e['success']) for e in rs)} of {len(rs)} reached "
+                     f"the goal; contacts {_count(rs, 'obstacle_contacts')}, guard stops "
+                     f"{_count(rs, 'guard_stops')}, detours {_count(rs, 'detours')}.")
+    lines.append(_detour_line("moving-stress"))
+    return "\n".join(lines)
+
+
 BLOCKS: dict[str, Callable[[], str]] = {
     "moving-runs": moving_runs,
     "moving-ratios": moving_ratios,
+    "moving-detours": moving_detours,
+    "moving-stress": moving_stress,
 }

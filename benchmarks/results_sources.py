@@ -144,6 +144,8 @@ SOURCES: dict[str, Source] = {
                  "model"),
         _compare("moving", "rc", "rlds", "mmrf-timer", "mmrf-stop", "mmrf", "--suite", "moving",
                  "--trials", "5", "--clock", "measured", "--jobs", "2", quiet=True),
+        _compare("moving-stress", "rlds", "mmrf-stop", "mmrf", "--suite", "moving-stress",
+                 "--trials", "1", "--clock", "model", quiet=True),
         _bench("mbm", "bench_mbm", "tests/data/mbm-dev", "--repeats", "3"),
         _bench("mbm-exact", "bench_mbm", "tests/data/mbm-dev", "--no-spheres"),
         _bench("mbm-step-1", "bench_mbm", "tests/data/mbm-dev", "--step", "1.0", "--repeats",

@@ -216,15 +216,17 @@ def test_mmrf_follows_a_hand_over_the_target_and_goes_on_the_moment_it_has_gone(
     """A hand comes over red as green sets off and stays 3 s. The paper's rule (mmrf-timer)
     keeps the arm still while the place is infeasible and looks again every 2 s; MMRF moves
     green over red once the way there is clear, verifies again as the hand withdraws, and
-    places before it, and no later than RLDS, which looks again on its timer."""
+    places before it, and no later than RLDS, which looks again on its timer. (Without
+    re-routing, mmrf-stop: MMRF itself goes around the hand instead of stopping for it.)"""
     scenario = load_scenario(SCENARIOS / "moving" / "hand_tower.yaml")
     got = {}
-    for framework in ("mmrf", "mmrf-timer", "rlds"):
+    for framework in ("mmrf", "mmrf-stop", "mmrf-timer", "rlds"):
         clock = ThinkingClock(Clock.MODEL, scenario.compute_scale)
         result = Episode(scenario, seed=0, framework=framework, clock=clock).run()
         assert result.success and result.obstacle_contacts == 0, framework
         got[framework] = result
     place = {fw: _started(r, "place green red") for fw, r in got.items()}
-    assert place["mmrf"] <= place["rlds"] and place["mmrf"] < place["mmrf-timer"]
-    assert any("while hand is about" in e.detail for e in got["mmrf"].events)
+    assert place["mmrf-stop"] <= place["rlds"] and place["mmrf-stop"] < place["mmrf-timer"]
+    assert place["mmrf"] <= place["mmrf-stop"]
+    assert any("while hand is about" in e.detail for e in got["mmrf-stop"].events)
     assert not any("while hand is about" in e.detail for e in got["mmrf-timer"].events)

@@ -4,7 +4,6 @@ detours and retreats, the detours' decision times, and MMRF's completion against
 
 from __future__ import annotations
 
-import re
 import statistics
 from collections.abc import Callable
 
@@ -61,19 +60,9 @@ def moving_ratios() -> str:
     return "\n".join(lines)
 
 
-#: How a detour's event gives its decision time.
-DECIDED = re.compile(r"^detour around the obstacle .*: decided in (\d+) ms$")
-
-
 def _decisions(records: list[dict]) -> list[float]:
     """The decision times [ms] of every detour of ``records``."""
-    out = []
-    for r in records:
-        for e in r.get("events", ()):
-            m = DECIDED.match(e["detail"])
-            if m:
-                out.append(float(m.group(1)))
-    return out
+    return [float(t) for r in records for t in r.get("detour_ms", ())]
 
 
 def _detour_line(source: str) -> str:

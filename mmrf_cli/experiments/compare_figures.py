@@ -23,9 +23,11 @@ from typing import TYPE_CHECKING, Any
 from mmrf_cli.experiments.completion_plot import framework_colors
 from mmrf_cli.experiments.run_figure import (
     KEY_WIDTH,
+    draw_obstacle_paths,
     draw_path,
     draw_scene,
     new_figure,
+    obstacle_path_handle,
     path_handle,
     scene_handles,
     set_views,
@@ -155,10 +157,14 @@ def compare_figure(runs: Sequence[EpisodeResult], colors: dict[str, str]) -> Fig
         color = colors.get(run.framework, "0.2")
         draw_scene(top, side, trace.scene, starts=False, end_edge=color, tag=run.framework)
         draw_path(top, side, trace.path, color, run.framework, gid=f"path {run.framework}")
+    # the person's script is the same in every run: one run's obstacle paths stand for all
+    moved = draw_obstacle_paths(top, side, traces[0])
     handles = [
         path_handle(colors.get(r.framework, "0.2"), f"{r.framework}: {r.ee_path_length:.2f} m")
         for r in runs
     ]
+    if moved:
+        handles.append(obstacle_path_handle())
     key.axis("off")
     style = {"frameon": False, "fontsize": LABEL_SIZE + 1, "title_fontsize": LABEL_SIZE + 1}
     legends = [

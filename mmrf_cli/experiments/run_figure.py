@@ -4,11 +4,13 @@ seen from above (x-y) and from the side (x-z) in the scene it ran in.
 The timeline is :mod:`mmrf_cli.experiments.timeline_plot`'s. The views are in metres with equal
 aspect: blocks' start positions are hollow squares in the block's colour and their end
 positions filled ones (the record keeps no yaw at the end: ends are drawn unrotated); regions
-and obstacles are rectangles, rotated by their yaw from above; the path starts at a hollow
-circle and ends at a filled one. Below them, a key and the run's counts.
+and obstacles are rectangles, rotated by their yaw from above, where they started; a moving
+obstacle's path is a dashed line in its colour, an arrow where it ended; the grasp point's path
+starts at a hollow circle and ends at a filled one. Below them, a key and the run's counts.
 
-The views' parts (:func:`set_views`, :func:`draw_scene`, :func:`draw_path`) also draw a
-comparison's figures (:mod:`mmrf_cli.experiments.compare_figures`).
+The views' parts (:func:`set_views`, :func:`draw_scene`, :func:`draw_path`,
+:func:`draw_obstacle_paths`) also draw a comparison's figures
+(:mod:`mmrf_cli.experiments.compare_figures`).
 """
 
 from __future__ import annotations
@@ -71,7 +73,10 @@ def run_figure(result: EpisodeResult) -> Figure:
     set_views(top, side, [trace])
     draw_scene(top, side, trace.scene)
     draw_path(top, side, trace.path, PATH_COLOR, "grasp point")
+    moved = draw_obstacle_paths(top, side, trace)
     handles = [path_handle(PATH_COLOR, "grasp point's path"), *scene_handles(trace.scene)]
+    if moved:
+        handles.append(obstacle_path_handle())
     key.axis("off")
     key.legend(handles=handles, loc="upper left", fontsize=LABEL_SIZE + 1, frameon=False)
     key.text(
@@ -263,6 +268,31 @@ def draw_path(
         ax.plot(xs, vertical, color=color, lw=1.1, label=label, gid=gid, zorder=5)
         ax.plot(xs[0], vertical[0], "o", mfc="white", mec=color, ms=5, zorder=6)
         ax.plot(xs[-1], vertical[-1], "o", color=color, ms=5, zorder=6)
+
+
+def draw_obstacle_paths(top: Axes, side: Axes, trace: Trace) -> int:
+    """Draws each obstacle's path that moved (its centre's samples) into both views: a dashed
+    line in its colour and an arrow head where it ended. Returns how many were drawn."""
+    colors = {b.name: b.color for b in trace.scene if b.kind == "obstacle"}
+    drawn = 0
+    for name, path in trace.obstacles.items():
+        if len(path) < 2:
+            continue
+        drawn += 1
+        color = colors.get(name, (0.8, 0.4, 0.5, 1.0))
+        xs, ys, zs = ([p[i] for p in path] for i in (1, 2, 3))
+        for ax, vertical in ((top, ys), (side, zs)):
+            ax.plot(xs, vertical, ls="--", color=color, lw=1.4, gid=f"obstacle {name}", zorder=4)
+            ax.annotate("", xy=(xs[-1], vertical[-1]), xytext=(xs[-2], vertical[-2]),
+                        arrowprops={"arrowstyle": "-|>", "color": color, "lw": 1.4}, zorder=4)
+    return drawn
+
+
+def obstacle_path_handle() -> Any:
+    """A legend entry for the paths :func:`draw_obstacle_paths` draws."""
+    from matplotlib.lines import Line2D
+
+    return Line2D([], [], ls="--", color=(0.8, 0.4, 0.5, 1.0), lw=1.4, label="obstacle's path")
 
 
 def path_handle(color: str, label: str) -> Any:

@@ -66,10 +66,15 @@ class Pacer:
         #: obstacles coming at the arm); it may move the arm and step the world.
         self.still: Callable[[], None] | None = None
         self._contacts = 0  # robot-obstacle contacts logged so far
+        self._obstacles = tuple(o.name for o in world.scenario.obstacles)
 
     def step(self) -> None:
-        """One physics step, a robot-obstacle contact it began logged, then the watcher."""
+        """One physics step, a robot-obstacle contact it began logged, the obstacles' paths
+        sampled for the trace, then the watcher."""
         self.world.step()
+        if self._obstacles and self.trace.obstacles_due(now := self.log.now()):
+            pose = self.world.obstacle_pose
+            self.trace.sample_obstacles(now, {n: pose(n)[0] for n in self._obstacles})
         contacts = self.world.obstacle_contacts
         for _, obstacle, link in contacts[self._contacts :]:
             self.log.log("execution", f"contact: robot link {link} touched the obstacle {obstacle}")

@@ -7,7 +7,9 @@ still for anything else (``hold``: waiting out the patience, a guard stop), movi
 obstacle's way (``retreat``), and the moments of detours around one (``detour``), of
 interference and of execution failures.
 The path is the measured grasp point, sampled every :data:`PATH_PERIOD` of simulated time
-while the arm executes.
+while the arm executes; each obstacle's path (its true centre, for figures) is sampled at the
+same period whenever it has moved :data:`OBSTACLE_STEP` since its last sample, so a still
+obstacle adds one sample.
 
 Size budget: a span is about 40 bytes of JSON and a path sample about 35, so a paper scenario
 (40-80 s, 30-60 spans) adds 10-20 kB to its record and a 16-block run (140 s) about 30 kB.
@@ -25,6 +27,8 @@ LANES = (
 MOMENTS = ("detour", "interference", "failure")
 #: Simulated seconds between two path samples [s].
 PATH_PERIOD = 0.2
+#: An obstacle's path gets a sample when it has moved this far since its last one [m].
+OBSTACLE_STEP = 0.002
 #: Gaps shorter than this join two spans of one lane [s] (holds come in 0.25 s pieces).
 _JOIN = 1e-6
 
@@ -77,8 +81,11 @@ class Trace:
         self.spans: list[Span] = []
         self.path: list[tuple[float, float, float, float]] = []  # (t [s], x, y, z [m])
         self.scene: list[SceneBox] = []
+        #: Obstacle name -> its centre's path, (t [s], x, y, z [m]) samples.
+        self.obstacles: dict[str, list[tuple[float, float, float, float]]] = {}
         self._period = path_period
         self._last_sample = -float("inf")
+        self._last_obstacles = -float("inf")
 
     def span(self, lane: str, start: float, end: float, label: str = "") -> None:
         """Adds an activity from ``start`` to ``end`` [s]; one that continues the last span of
@@ -105,13 +112,35 @@ class Trace:
             self._last_sample = t
             self.path.append((t, float(x[0]), float(x[1]), float(x[2])))
 
+    def obstacles_due(self, t: float) -> bool:
+        """Whether a period has passed since the obstacles were last sampled, at ``t`` [s]."""
+        return t - self._last_obstacles >= self._period - 1e-9
+
+    def sample_obstacles(self, t: float, centres: dict[str, tuple[float, float, float]]) -> None:
+        """Adds each obstacle's centre [m] at ``t`` [s] to its path where it has moved
+        OBSTACLE_STEP since its last sample (and the first time)."""
+        self._last_obstacles = t
+        for name, (x, y, z) in centres.items():
+            path = self.obstacles.setdefault(name, [])
+            if path:
+                _, px, py, pz = path[-1]
+                if (x - px) ** 2 + (y - py) ** 2 + (z - pz) ** 2 < OBSTACLE_STEP**2:
+                    continue
+            path.append((t, float(x), float(y), float(z)))
+
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready, rounded to the millimetre and the millisecond."""
-        return {
+        out: dict[str, Any] = {
             "spans": [[s.lane, round(s.start, 3), round(s.end, 3), s.label] for s in self.spans],
             "path": [[round(v, 3) for v in p] for p in self.path],
             "scene": [_box_dict(b) for b in self.scene],
         }
+        if self.obstacles:
+            out["obstacles"] = {
+                name: [[round(v, 3) for v in p] for p in path]
+                for name, path in self.obstacles.items()
+            }
+        return out
 
     @classmethod
     def from_dict(cls, data: dict[str, Any]) -> Trace:
@@ -124,6 +153,10 @@ class Trace:
             (float(t), float(x), float(y), float(z)) for t, x, y, z in data.get("path", ())
         ]
         trace.scene = [_box_of(b) for b in data.get("scene", ())]
+        trace.obstacles = {
+            str(name): [(float(t), float(x), float(y), float(z)) for t, x, y, z in path]
+            for name, path in data.get("obstacles", {}).items()
+        }
         return trace
 
 

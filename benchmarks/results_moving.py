@@ -122,9 +122,26 @@ def moving_stress() -> str:
     return "\n".join(lines)
 
 
+def detour_runs() -> str:
+    """The runs of the detour figures: per scenario, RLDS's and MMRF's completion, guard
+    stops, detours and contacts."""
+    groups = _by_scenario("detour")
+    rows = []
+    for sc in _scenarios("detour"):
+        for f in ("rlds", "mmrf"):
+            rs = groups.get((sc, f), [])
+            if rs:
+                c = _cell(rs)
+                rows.append([sc, label(f), mean_std(c), _count(rs, "guard_stops"),
+                             _count(rs, "detours"), c.obstacle_contacts])
+    return table(["scenario", "framework", "completion [s]", "guard stops", "detours",
+                  "contacts"], rows)
+
+
 BLOCKS: dict[str, Callable[[], str]] = {
     "moving-runs": moving_runs,
     "moving-ratios": moving_ratios,
     "moving-detours": moving_detours,
     "moving-stress": moving_stress,
+    "detour": detour_runs,
 }

@@ -121,6 +121,15 @@ SOURCES: dict[str, Source] = {
                 ("figure_stack_wall_heavy.png", "media/figure_stack_wall_heavy.png"),
             ],
         ),
+        _compare(
+            "detour", "rlds", "mmrf", "--scenarios", "scenarios/moving/sweep.yaml",
+            "--scenarios", "scenarios/moving/hand_tower.yaml", "--trials", "1", "--clock",
+            "model",
+            figures=[
+                ("figure_sweep.png", "media/figure_sweep.png"),
+                ("figure_hand_tower.png", "media/figure_hand_tower.png"),
+            ],
+        ),
         _compare("ablations", *ABLATIONS, "--trials", "3", "--clock", "model"),
         _compare("ablations-30", *ABLATIONS, "--trials", "3", "--clock", "model",
                  "--compute-scale", "30"),

@@ -84,6 +84,22 @@ def test_the_path_in_both_views_is_the_traces_path(rearrange):
     assert (top.get_xlabel(), top.get_ylabel(), side.get_ylabel()) == ("x [m]", "y [m]", "z [m]")
 
 
+def test_a_moving_obstacles_path_is_drawn_where_it_went_and_a_still_scene_draws_none(rearrange):
+    """The forearm sweeping across the table (MMRF's detour around it): its traced centres
+    are a dashed line in both views; the heavy rearrange task has no obstacle to draw."""
+    sweep = episode("moving/sweep", "mmrf")
+    fig = run_figure(sweep)
+    _, top, side = axes_of(fig)
+    path = np.array(Trace.from_dict(sweep.trace).obstacles["arm"])
+    assert len(path) > 5 and np.ptp(path[:, 2]) > 1.0  # across the table along y
+    (above,) = [line for line in top.lines if line.get_gid() == "obstacle arm"]
+    (beside,) = [line for line in side.lines if line.get_gid() == "obstacle arm"]
+    assert np.array_equal(above.get_ydata(), path[:, 2])
+    assert np.array_equal(beside.get_ydata(), path[:, 3]) and above.get_linestyle() == "--"
+    _, top, _ = axes_of(run_figure(rearrange))
+    assert not [line for line in top.lines if str(line.get_gid()).startswith("obstacle")]
+
+
 def test_blocks_start_hollow_and_end_filled_and_regions_are_rectangles(rearrange):
     fig = run_figure(rearrange)
     _, top, side = axes_of(fig)

@@ -42,6 +42,24 @@ def test_the_path_is_sampled_once_per_period() -> None:
     assert all(b - a >= PATH_PERIOD - 1e-9 for a, b in itertools.pairwise(times))
 
 
+def test_an_obstacle_path_gains_a_sample_only_where_it_moved() -> None:
+    trace = Trace()
+    for k in range(11):  # two seconds: still for one, then 0.3 m/s along x
+        t = k * PATH_PERIOD
+        assert trace.obstacles_due(t)
+        x = 0.6 - 0.3 * max(0.0, t - 1.0)
+        trace.sample_obstacles(t, {"hand": (x, 0.0, 0.2), "wall": (0.3, 0.3, 0.1)})
+        assert not trace.obstacles_due(t + PATH_PERIOD / 2)
+    assert len(trace.obstacles["wall"]) == 1
+    assert [round(p[1], 3) for p in trace.obstacles["hand"]] == [
+        0.6, 0.54, 0.48, 0.42, 0.36, 0.3
+    ]
+    back = Trace.from_dict(json.loads(json.dumps(trace.to_dict())))
+    assert back.obstacles == {n: [tuple(round(v, 3) for v in p) for p in path]
+                              for n, path in trace.obstacles.items()}
+    assert "obstacles" not in Trace().to_dict()  # a scene without obstacles adds no key
+
+
 def test_the_dict_form_round_trips_through_json() -> None:
     trace = Trace()
     trace.span("subtask", 0.0, 1.23456, "move_free red")

@@ -33,7 +33,7 @@ SCENARIOS = (
     "cross_place",
 )
 #: Fields measured on the wall clock, which no two runs share.
-WALL_FIELDS = frozenset({"wall_time", "initial_planning_time"})
+WALL_FIELDS = frozenset({"wall_time", "initial_planning_time", "detour_decisions"})
 
 
 def run_one(job: tuple[str, str]) -> dict[str, Any]:

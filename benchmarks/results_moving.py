@@ -62,7 +62,7 @@ def moving_ratios() -> str:
 
 def _decisions(records: list[dict]) -> list[float]:
     """The decision times [ms] of every detour of ``records``."""
-    return [float(t) for r in records for t in r.get("detour_ms", ())]
+    return [1e3 * float(t) for r in records for t in r.get("detour_decisions", ())]
 
 
 def _detour_line(source: str) -> str:

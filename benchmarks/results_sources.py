@@ -16,7 +16,6 @@ from __future__ import annotations
 import datetime
 import json
 import os
-import re
 import shlex
 import shutil
 import subprocess
@@ -51,6 +50,7 @@ KEPT_FIELDS = (
     "guard_stops",
     "retreats",
     "detours",
+    "detour_decisions",
     "wall_time",
     "initial_planning_time",
     "planner_cycles",
@@ -59,21 +59,6 @@ KEPT_FIELDS = (
     "sensing",
     "crashed",
 )
-#: A detour's event, with the wall time of its decision (kept as ``detour_ms``).
-DETOUR_EVENT = re.compile(r"^detour around the obstacle .*: decided in (\d+) ms$")
-
-
-def kept(record: dict) -> dict:
-    """What a stored campaign keeps of an episode record: KEPT_FIELDS, and the decision
-    times of its detours [ms] from its events (the events themselves are not kept)."""
-    out = {k: record[k] for k in KEPT_FIELDS if k in record}
-    times = [int(m.group(1)) for e in record.get("events", ())
-             if (m := DETOUR_EVENT.match(e["detail"]))]
-    if times:
-        out["detour_ms"] = times
-    return out
-
-
 @dataclass(frozen=True)
 class Source:
     """One stored measurement.
@@ -264,7 +249,7 @@ def run(source: Source) -> Path:
         "date": datetime.date.today().isoformat(),
         "machine": summary["machine"],
         "wall_time": round(time.perf_counter() - t0, 1),
-        "episodes": [kept(r) for r in records],
+        "episodes": [{k: r[k] for k in KEPT_FIELDS if k in r} for r in records],
     }
     source.path.write_text(json.dumps(stored, indent=None, separators=(",", ":")) + "\n")
     for name, target in source.figures:

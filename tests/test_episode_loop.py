@@ -21,7 +21,7 @@ from mmrf_cli.scenario.loader import load_scenario
 
 RECORDS = REPO_ROOT / "tests" / "data" / "loop_records.jsonl"
 #: What depends on the wall clock, which no two runs share.
-WALL_FIELDS = ("wall_time", "initial_planning_time")
+WALL_FIELDS = ("wall_time", "initial_planning_time", "detour_decisions")
 
 
 def _run(name: str, framework: str):

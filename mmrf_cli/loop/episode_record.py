@@ -56,6 +56,8 @@ class EpisodeResult:
         guard_stops: times the Robot Controller stopped short of an obstacle in its way.
         retreats: times the still arm moved out of the way of an obstacle coming at it.
         detours: times the moving arm took a detour around an obstacle coming into its way.
+        detour_decisions: wall seconds each detour took to decide [s] (like ``wall_time``,
+            not repeatable).
         wall_time: wall seconds of the whole run [s].
         initial_planning_time: wall seconds of the initial TAMP plan (not counted) [s].
         clock: measured or model.
@@ -87,6 +89,7 @@ class EpisodeResult:
     guard_stops: int = 0
     retreats: int = 0
     detours: int = 0
+    detour_decisions: list[float] = field(default_factory=list)
     wall_time: float = 0.0
     initial_planning_time: float = 0.0
     clock: str = "measured"
@@ -119,6 +122,7 @@ class EpisodeResult:
             "guard_stops": self.guard_stops,
             "retreats": self.retreats,
             "detours": self.detours,
+            "detour_decisions": [round(t, 4) for t in self.detour_decisions],
             "wall_time": round(self.wall_time, 3),
             "initial_planning_time": round(self.initial_planning_time, 3),
             "clock": self.clock,

@@ -88,15 +88,12 @@ class SubtaskRunner:
     def _detour(self, detour: Detour) -> None:
         """Logs a detour the arm has just taken."""
         self.log.result.detours += 1
+        self.log.result.detour_decisions.append(detour.decided_in)
         how = (
             f"around where it goes in {detour.horizon:g} s" if detour.horizon > 0
             else "out of its way first, then on behind it"
         )
-        self.log.log(
-            "execution",
-            f"detour around the obstacle {detour.obstacle} ({how}): decided in "
-            f"{detour.decided_in * 1e3:.0f} ms",
-        )
+        self.log.log("execution", f"detour around the obstacle {detour.obstacle} ({how})")
         self.pacer.trace.moment("detour", self.rig.t, f"around {detour.obstacle}")
 
     def _record(self, subtask: Subtask, outcome: ExecutionResult, began: float) -> None:

@@ -53,16 +53,19 @@ def test_every_planned_and_executed_path_keeps_clear_of_the_wall():
             assert not touches(pw, q, None, "wall")
 
 
-@pytest.mark.parametrize("framework", ["mmrf", "rlds", "rc"])
+@pytest.mark.parametrize("framework", ["mmrf", "mmrf-stop", "rlds", "rc"])
 @pytest.mark.parametrize("name", ["cross_move", "cross_place"])
-def test_an_arm_crossing_the_path_stops_the_robot_short_and_the_run_reaches_its_goal(
+def test_an_arm_crossing_the_path_stops_the_robot_short_or_is_gone_around_and_the_run_ends(
     name, framework
 ):
+    """Every framework stops short of the crossing arm; MMRF may go around it instead (a
+    transit), but it must do one or the other."""
     scenario = load_scenario(SCENARIOS / f"{name}.yaml")
     result = Episode(scenario, framework=framework, clock=ThinkingClock(Clock.MODEL)).run()
     assert result.success, result.failure_reason
     assert result.obstacle_contacts == 0
-    assert result.guard_stops >= 1
+    assert result.guard_stops + result.detours >= 1
+    assert result.detours == 0 or framework == "mmrf"
     obstacle = scenario.obstacles[0].name
     stops = [e for e in result.events if f"stopped short of the obstacle {obstacle}" in e.detail]
     assert len(stops) == result.guard_stops

@@ -11,7 +11,8 @@ import pytest
 from mmrf_cli.components.robot_controller import ControllerStatus, RobotController
 from mmrf_cli.components.scenario_plan import plan_scenario
 from mmrf_cli.core.panda import QDDOT_MAX
-from mmrf_cli.motion.control_laws import stop_profile
+from mmrf_cli.motion.control_laws import Halt, Tracker, stop_profile
+from mmrf_cli.motion.control_modes import DEFAULT_CONTROL_MODE, make_law
 from mmrf_cli.motion.trajectory import time_parameterize
 from mmrf_cli.scenario import Action, ActionKind, Obstacle, Shape
 from mmrf_cli.scenario.loader import parse_scenario
@@ -123,3 +124,40 @@ def test_a_stop_stays_on_the_path_within_the_acceleration_limits(seed):
     dense = traj.sample_many(np.linspace(0, traj.duration, 20000))[0]
     gaps = [np.abs(dense - row).max(axis=1).min() for row in q]
     assert max(gaps) < 2e-3
+
+
+class _HaltAt:
+    """A look-out that halts the motion at its n-th look (the guard's part in a tracker's
+    contract, without an obstacle to stage)."""
+
+    period = 12
+
+    def __init__(self, n: int) -> None:
+        self.n, self.looks = n, 0
+
+    def look(self, refs: np.ndarray, k: int, dt: float) -> Halt | None:
+        self.looks += 1
+        return Halt("hand", 0.3, 0.02) if self.looks == self.n else None
+
+
+def test_a_motion_faster_than_the_task_stops_within_its_own_limits(planned):
+    """A retreat's leg runs at 0.8 of the limits while the task's motions run at 0.3: halted
+    at full speed, it brakes within its own limits, in a fraction of a second (within the
+    task's, the stop could not be met at all)."""
+    scenario, plan, seed = planned
+    path = np.asarray(plan[0].motion.segments[0].path)
+    with World(scenario, seed=seed) as world:
+        settled_start(world)
+        tracker = Tracker(world, make_law(DEFAULT_CONTROL_MODE, world), 0.3)
+        steps = 0
+        run = tracker.follow(np.array([world.q, path[-1]]), watch=_HaltAt(4), speed=0.8)
+        try:
+            while True:
+                next(run)
+                world.step()
+                steps += 1
+        except StopIteration as done:
+            out = done.value
+        _, qd = world.joint_state()
+    assert isinstance(out, Halt) and out.obstacle == "hand"
+    assert steps * world.time_step < 1.5 and np.abs(qd[:7]).max() < 1e-2

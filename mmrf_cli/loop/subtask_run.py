@@ -90,9 +90,11 @@ class SubtaskRunner:
         self.log.result.detours += 1
         self.log.result.detour_decisions.append(detour.decided_in)
         how = (
-            f"around where it goes in {detour.horizon:g} s" if detour.horizon > 0
-            else "out of its way first, then on behind it"
+            "out of its way first, then on behind it" if detour.horizon <= 0
+            else f"around where it goes in {detour.horizon:g} s"
         )
+        if detour.quicker:
+            how = f"a quicker way, the prediction having changed: {how}"
         self.log.log("execution", f"detour around the obstacle {detour.obstacle} ({how})")
         self.pacer.trace.moment("detour", self.rig.t, f"around {detour.obstacle}")
 

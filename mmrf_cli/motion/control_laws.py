@@ -86,7 +86,8 @@ class Watch(Protocol):
 
 
 class Reroute(Protocol):
-    """Plans a detour when a :class:`Watch` halts a motion."""
+    """Plans detours for a motion a :class:`Watch` would stop, and quicker ones while a
+    detour runs."""
 
     def __call__(
         self, start: np.ndarray, lead: float, goal: np.ndarray, halt: Halt
@@ -94,6 +95,13 @@ class Reroute(Protocol):
         """Legs ((K, 7) path [rad], fraction of the limits) from ``start`` (where the arm
         comes to rest on its path, ``lead`` [s] from now) to ``goal``, the end of the motion,
         or None to stop there."""
+        ...
+
+    def shorter(
+        self, start: np.ndarray, lead: float, goal: np.ndarray, remaining: float
+    ) -> Sequence[tuple[np.ndarray, float]] | None:
+        """While a detour runs: legs as :meth:`__call__`'s that reach ``goal`` sooner than
+        the detour's ``remaining`` [s] from now, or None to keep to it."""
         ...
 
 
@@ -285,19 +293,27 @@ class Tracker:
             speed: fraction of the limits for this motion (default the tracker's).
             reroute: asked for a detour when the watch halts: the arm brakes onto its path
                 as for a stop and, at rest there, goes on along the detour to the same end
-                (it is then watched as the motion was); None, or no detour: it stops.
+                (it is then watched as the motion was); None, or no detour: it stops. While
+                a detour runs, it is asked at every look for a quicker one
+                (:meth:`Reroute.shorter`), taken the same way.
 
         Returns (as the generator's value): the tracking error [rad] that stopped the motion,
         the watch's Halt, or None when it ran to its end.
         """
         legs: list[tuple[np.ndarray, float | None]] = [(path, speed)]
+        goal = np.array(path, dtype=float)[-1]
+        detour = False  # whether the legs are a detour's
         while legs:
             leg, leg_speed = legs.pop(0)
+            later = sum(
+                time_parameterize(p, self.speed if s is None else s).duration for p, s in legs
+            )
             out = yield from self._leg(
-                np.array(leg, dtype=float), stall, watch, leg_speed, reroute
+                np.array(leg, dtype=float), stall, watch, leg_speed, reroute, goal,
+                later if detour else None,
             )
             if isinstance(out, list):
-                legs = out  # a detour, from where the arm came to rest
+                legs, detour = out, True  # a detour, from where the arm came to rest
             elif out is not None:
                 return out
         return None
@@ -309,12 +325,17 @@ class Tracker:
         watch: Watch | None,
         speed: float | None,
         reroute: Reroute | None,
+        goal: np.ndarray,
+        later: float | None,
     ) -> Generator[None, None, float | Halt | list[tuple[np.ndarray, float | None]] | None]:
-        """:meth:`follow` along one path; a detour (its legs) when one was taken."""
+        """:meth:`follow` along one path toward the motion's ``goal``; a detour (its legs)
+        when one was taken. ``later``: on a detour, the time its legs after this one take
+        [s] (a quicker way is then looked for at every look), else None."""
         positions, velocities = self.world.joint_state()
         path[0] = positions[:7]
         dt = self.world.time_step
-        traj = time_parameterize(path, self.speed if speed is None else speed)
+        speed = self.speed if speed is None else speed
+        traj = time_parameterize(path, speed)
         n = math.ceil(traj.duration / dt - 1e-9)
         refs_q, refs_qd, refs_qdd = traj.sample_many(np.arange(n + 1) * dt)
         for k in range(n + SETTLE_STEPS + 1):
@@ -328,13 +349,21 @@ class Tracker:
                 return None
             if watch is not None and k < n and k % watch.period == 0:
                 halt = watch.look(refs_q, k, dt)
-                if halt is not None:
-                    profile = stop_profile(traj, k * dt, self.speed, dt)
-                    detour = None
-                    if reroute is not None:
-                        detour = reroute(profile[0][-1], len(profile[0]) * dt, path[-1], halt)
-                    stopped = yield from self._stop(profile, stall, settle=detour is None)
-                    return list(detour) if detour is not None and stopped else halt
+                if halt is not None or (reroute is not None and later is not None):
+                    # within this motion's limits: a retreat's leg goes faster than the task
+                    profile = stop_profile(traj, k * dt, speed, dt)
+                    lead = len(profile[0]) * dt
+                detour = None
+                if halt is not None and reroute is not None:
+                    detour = reroute(profile[0][-1], lead, goal, halt)
+                elif halt is None and reroute is not None and later is not None:
+                    remaining = traj.duration - k * dt + later
+                    detour = reroute.shorter(profile[0][-1], lead, goal, remaining)
+                if halt is not None or detour is not None:
+                    stalled = yield from self._stop(profile, stall, settle=detour is None)
+                    if stalled is not None:
+                        return halt if halt is not None else stalled
+                    return list(detour) if detour is not None else halt
             self.law.command(positions, velocities, refs_q[j], refs_qd[j], refs_qdd[j])
             self.hold_q = refs_q[j]
             yield
@@ -345,23 +374,24 @@ class Tracker:
         profile: tuple[np.ndarray, np.ndarray, np.ndarray],
         stall: float | None,
         settle: bool = True,
-    ) -> Generator[None, None, bool]:
+    ) -> Generator[None, None, float | None]:
         """Follows a :func:`stop_profile` to rest, then (``settle``) holds until the arm
-        settles there. Returns (as the generator's value): False when the arm stalled."""
+        settles there. Returns (as the generator's value): the tracking error [rad] when the
+        arm stalled, else None."""
         qs, qds, qdds = profile
         for i in range(len(qs) + (SETTLE_STEPS if settle else 0)):
             positions, velocities = self.world.joint_state()
             j = min(i, len(qs) - 1)
             error = self._record(positions[:7], qs[j])
             if stall is not None and error > stall:
-                return False
+                return error
             if i >= len(qs) and error < SETTLE_TOLERANCE:
                 break
             # the profile's last row is at rest: held until the arm settles on it
             self.law.command(positions, velocities, qs[j], qds[j], qdds[j])
             self.hold_q = qs[j]
             yield
-        return True
+        return None
 
     def hold(
         self, steps: int, until: Callable[[np.ndarray], bool] | None = None

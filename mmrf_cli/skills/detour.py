@@ -29,6 +29,12 @@ along the detour the moment it is there (every waypoint of a trajectory here is 
 rest-to-rest quintics), never held, the subtask never failed. The guard watches the detour as
 it watches every motion, and may turn it again, up to
 :data:`~mmrf_cli.skills.execution.MOST_DETOURS` times in one motion.
+
+A detour is planned on a prediction: the obstacles measured moving then are assumed to keep
+their velocity. When that changes while the detour runs (the hand it went around has come to
+rest short of where it was heading, or another one set off), a new decision is made once, in
+the same way, from where the arm would come to rest; it replaces the detour when it reaches
+the goal at least :data:`SHORTER` sooner (:meth:`Rerouter.shorter`).
 """
 
 from __future__ import annotations
@@ -66,6 +72,8 @@ BUDGET = 0.1
 #: a person keeps a velocity for about that long (a reach of 30-60 cm at 0.3-0.5 m/s);
 #: the guard watches the rest of the detour as it comes.
 TRUSTED = 1.0
+#: A quicker way replaces a running detour when it saves at least this [s].
+SHORTER = 0.3
 #: Spacing of the predicted obstacle poses a detour is checked against [s].
 SAMPLE = 0.05
 #: Lengths of the straight move out of an obstacle's way tried first [m].
@@ -94,6 +102,7 @@ class Detour(NamedTuple):
         legs: from where the arm comes to rest to the transit's goal.
         obstacle: the obstacle it goes around.
         horizon: the prediction horizon it was planned for [s] (0: out of the way first).
+        quicker: it replaced a running detour, the prediction having changed.
         decided_in: wall time of the decision [s].
         t: simulated time of the decision [s] (the world's clock).
     """
@@ -103,6 +112,7 @@ class Detour(NamedTuple):
     horizon: float
     decided_in: float
     t: float
+    quicker: bool = False
 
 
 class _AroundVolumes:
@@ -159,6 +169,7 @@ class Rerouter:
         self._halves = [np.asarray(o.half_extents, dtype=float) for o in world.scenario.obstacles]
         self._chain: np.ndarray | None = None
         self._measured: dict = {}  # the obstacles' poses as measured for the decision
+        self._planned_on: np.ndarray | None = None  # which obstacles moved when it was taken
         #: Every detour taken, in order.
         self.detours: list[Detour] = []
         #: Why the last decision found no detour ("" when it found one).
@@ -177,6 +188,43 @@ class Rerouter:
         from now) to ``goal`` ((7,) [rad]) around ``obstacle`` and the others, or None (then
         :attr:`miss` says why)."""
         t0 = time.perf_counter()
+        found, horizon, why = self._best(start, lead, goal, held, t0, obstacle)
+        if found is not None:
+            return self._taken(found, obstacle, horizon, t0)
+        self.miss = "no detour (" + "; ".join(why) + ")"
+        return None
+
+    def shorter(
+        self, start: np.ndarray, lead: float, goal: np.ndarray, remaining: float,
+        held: Grasp | None,
+    ) -> tuple[Leg, ...] | None:
+        """While a detour runs: a quicker way from ``start`` (where the arm comes to rest
+        ``lead`` [s] from now) to ``goal``, by SHORTER at least than the detour's
+        ``remaining`` [s], or None. Looked for only once the prediction the detour was
+        planned on has changed (an obstacle it went around has come to rest, or another
+        set off): a hand that stops short of where it was heading leaves a shorter way."""
+        moving = self.track.moving
+        if self._planned_on is None or np.array_equal(moving, self._planned_on):
+            return None
+        self._planned_on = moving.copy()  # once per change
+        t0 = time.perf_counter()
+        found, horizon, _ = self._best(start, lead, goal, held, t0, None)
+        if found is None or lead + _duration(found) > remaining - SHORTER:
+            return None
+        obstacle = self.detours[-1].obstacle if self.detours else ""
+        return self._taken(found, obstacle, horizon, t0, quicker=True)
+
+    def _best(
+        self,
+        start: np.ndarray,
+        lead: float,
+        goal: np.ndarray,
+        held: Grasp | None,
+        t0: float,
+        obstacle: str | None,
+    ) -> tuple[tuple[Leg, ...] | None, float, list[str]]:
+        """(the quickest detour clear in time, its horizon, why the others were not); out
+        of ``obstacle``'s way first when none is (not without an ``obstacle``)."""
         deadline = t0 + BUDGET
         checker = self._checker()
         measured = self.world.numeric_state()
@@ -200,22 +248,26 @@ class Rerouter:
                 reason = "the path found meets it as the arm passes"
             why.append(f"around where it goes in {horizon:g} s: {reason}")
         if best is not None:
-            return self._taken(best[2], obstacle, best[1], t0)
-        legs = self._out_of_the_way(start, lead, goal, obstacle, held, seed, deadline)
-        if legs is not None:
-            return self._taken(legs, obstacle, 0.0, t0)
+            return best[2], best[1], why
+        if obstacle is not None and self.track.moving[self.track.names.index(obstacle)]:
+            legs = self._out_of_the_way(start, lead, goal, obstacle, held, seed, deadline)
+            if legs is not None:
+                return legs, 0.0, why
         why.append("out of its way first: none clear in time")
-        self.miss = "no detour (" + "; ".join(why) + ")"
-        return None
+        return None, 0.0, why
 
     # -- pieces --------------------------------------------------------------------------
 
     def _taken(
-        self, legs: tuple[Leg, ...], obstacle: str, horizon: float, t0: float
+        self, legs: tuple[Leg, ...], obstacle: str, horizon: float, t0: float,
+        quicker: bool = False,
     ) -> tuple[Leg, ...]:
         decided = time.perf_counter() - t0
-        self.detours.append(Detour(legs, obstacle, horizon, decided, self.world.time))
+        self.detours.append(
+            Detour(legs, obstacle, horizon, decided, self.world.time, quicker)
+        )
         self.miss = ""
+        self._planned_on = self.track.moving.copy()
         return legs
 
     def _leg(

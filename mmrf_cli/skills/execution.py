@@ -171,24 +171,8 @@ class Executor:
             )
 
     def _reroute(self, held: Grasp | None) -> Reroute | None:
-        """The detours of one motion: at most MOST_DETOURS, then the arm stops."""
-        rerouter = self.rerouter
-        if rerouter is None:
-            return None
-        taken = 0
-
-        def reroute(
-            start: np.ndarray, lead: float, goal: np.ndarray, halt: Halt
-        ) -> tuple[tuple[np.ndarray, float], ...] | None:
-            nonlocal taken
-            if taken >= MOST_DETOURS:
-                rerouter.miss = f"no detour ({MOST_DETOURS} taken in this motion already)"
-                return None
-            legs = rerouter.plan(start, lead, goal, halt.obstacle, held)
-            taken += legs is not None
-            return legs
-
-        return reroute
+        """The detours of one motion (:class:`_Detours`), or None without a rerouter."""
+        return None if self.rerouter is None else _Detours(self.rerouter, held)
 
     def look(self) -> Iterator[None]:
         """Holds the arm still for the camera's next frame (``sensing.mode: camera``; at once
@@ -296,6 +280,33 @@ class Executor:
                 back,
                 open_gripper,
             )
+
+
+class _Detours:
+    """The detours of one motion, carrying ``held``: at most MOST_DETOURS (a quicker way
+    taken while one runs counts too), then the arm stops."""
+
+    def __init__(self, rerouter: Rerouter, held: Grasp | None) -> None:
+        self.rerouter, self.held, self.taken = rerouter, held, 0
+
+    def __call__(
+        self, start: np.ndarray, lead: float, goal: np.ndarray, halt: Halt
+    ) -> tuple[tuple[np.ndarray, float], ...] | None:
+        if self.taken >= MOST_DETOURS:
+            self.rerouter.miss = f"no detour ({MOST_DETOURS} taken in this motion already)"
+            return None
+        legs = self.rerouter.plan(start, lead, goal, halt.obstacle, self.held)
+        self.taken += legs is not None
+        return legs
+
+    def shorter(
+        self, start: np.ndarray, lead: float, goal: np.ndarray, remaining: float
+    ) -> tuple[tuple[np.ndarray, float], ...] | None:
+        if self.taken >= MOST_DETOURS:
+            return None
+        legs = self.rerouter.shorter(start, lead, goal, remaining, self.held)
+        self.taken += legs is not None
+        return legs
 
 
 def off_placement(ctl: Executor, st: Subtask) -> np.ndarray:

@@ -2,8 +2,9 @@
 written here runs an episode, and seeded model-clock runs give, field by field, the records
 stored in ``tests/data/loop_records.jsonl`` (made before the loop's code was last rearranged,
 and again when the motion layer changed, since motions shape the records, when the record
-gained its retreats and MMRF began to follow moving obstacles, and when it gained its detours
-and MMRF began to re-route (every other field the same, but for MMRF on cross_move): ``python
+gained its retreats and MMRF began to follow moving obstacles, when it gained its detours
+and MMRF began to re-route, and when a detour gave way to a quicker one (every other field the
+same, but for MMRF on cross_move): ``python
 benchmarks/equivalence.py record FILE --only SCENARIO:FRAMEWORK ...`` makes them)."""
 
 from __future__ import annotations

@@ -11,8 +11,8 @@ import pytest
 from mmrf_cli.components.robot_controller import ControllerStatus, RobotController
 from mmrf_cli.components.scenario_plan import plan_scenario
 from mmrf_cli.core.panda import QDDOT_MAX
-from mmrf_cli.motion.control_laws import Halt, Tracker, stop_profile
 from mmrf_cli.motion.control_modes import DEFAULT_CONTROL_MODE, make_law
+from mmrf_cli.motion.tracker import Halt, Tracker, stop_profile
 from mmrf_cli.motion.trajectory import time_parameterize
 from mmrf_cli.scenario import Action, ActionKind, Obstacle, Shape
 from mmrf_cli.scenario.loader import parse_scenario

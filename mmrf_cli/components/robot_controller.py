@@ -3,11 +3,11 @@
 u_a = pi_a(chi_curr, u_n): the subtask's skill (:mod:`mmrf_cli.skills`) runs its body on an
 :class:`~mmrf_cli.skills.execution.Executor`: the planned motion u_n is time-parameterized
 (rest-to-rest quintics, :func:`mmrf_cli.motion.trajectory.time_parameterize`) from the arm's
-measured configuration and tracked by a law of :mod:`mmrf_cli.motion.control_laws` (joint
-impedance by computed torque, or position control). Pick and place follow the objects' live
-poses: a descent is re-aimed at the grasp of the block where it is measured now (or at the
-placement on the surface where it is now), then the gripper closes (and holds 0.5 s before
-lifting) or opens (until it is open).
+measured configuration and tracked (:mod:`mmrf_cli.motion.tracker`) by a law of
+:mod:`mmrf_cli.motion.control_laws` (joint impedance by computed torque, or position control).
+Pick and place follow the objects' live poses: a descent is re-aimed at the grasp of the block
+where it is measured now (or at the placement on the surface where it is now), then the
+gripper closes (and holds 0.5 s before lifting) or opens (until it is open).
 
 Execution failures (paper, Fig. 5) end the subtask with status FAILED and a reason naming it:
 the gripper closed on nothing or on something else, the block did not rise with the gripper, a
@@ -55,8 +55,9 @@ import numpy as np
 from mmrf_cli.core.closing import Closing
 from mmrf_cli.core.subtask import Grasp, Subtask
 from mmrf_cli.errors import MmrfError
-from mmrf_cli.motion.control_laws import NATURAL_FREQUENCY, Tracker
+from mmrf_cli.motion.control_laws import NATURAL_FREQUENCY
 from mmrf_cli.motion.control_modes import DEFAULT_CONTROL_MODE, make_law
+from mmrf_cli.motion.tracker import Tracker
 from mmrf_cli.motion.trajectory import for_motion
 from mmrf_cli.sim.client import ClientOwner
 from mmrf_cli.sim.kinematics import Kinematics

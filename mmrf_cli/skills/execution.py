@@ -33,7 +33,7 @@ from mmrf_cli.core.geometry import (
 from mmrf_cli.core.panda import FINGER_OPEN
 from mmrf_cli.core.state import NumericState
 from mmrf_cli.core.subtask import Grasp, Subtask
-from mmrf_cli.motion.control_laws import Halt, Reroute, Tracker
+from mmrf_cli.motion.tracker import Halt, Reroute, Tracker
 from mmrf_cli.motion.trajectory import GRIPPER_TIME
 from mmrf_cli.sim.kinematics import Kinematics
 from mmrf_cli.sim.world import World

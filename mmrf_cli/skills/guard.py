@@ -11,7 +11,7 @@ a margin for what it can do before the next look; a still one only for contact, 
 Planner already kept its paths clear of it (its planning world inflates obstacles by
 :data:`~mmrf_cli.sim.planning_world.OBSTACLE_CLEARANCE`). When the stretch ahead comes too
 near, the tracker stops the arm on its path
-(:func:`mmrf_cli.motion.control_laws.stop_profile`) and the subtask fails naming the obstacle.
+(:func:`mmrf_cli.motion.tracker.stop_profile`) and the subtask fails naming the obstacle.
 
 The horizon: stopping from the Panda's velocity limits within its acceleration limits (both
 scaled by the same speed fraction) takes at most 1.5 max(qdot_max / qddot_max) = 0.44 s of
@@ -30,7 +30,7 @@ import numpy as np
 from mmrf_cli.core.closing import Closing
 from mmrf_cli.core.obstacle_track import ObstacleTrack
 from mmrf_cli.core.subtask import Grasp
-from mmrf_cli.motion.control_laws import Halt
+from mmrf_cli.motion.tracker import Halt
 from mmrf_cli.sim.planning_world import PlanningWorld
 from mmrf_cli.sim.world import World
 

@@ -21,11 +21,10 @@ the robot: it is the robot's to keep out of the way.
 
 from __future__ import annotations
 
-import argparse
 from pathlib import Path
 
 import numpy as np
-from stress_scenes import _scene, _spread, _tower
+from stress_scenes import _scene, _spread, _tower, generate
 
 ROOT = Path(__file__).resolve().parent.parent
 OUT = ROOT / "scenarios" / "moving_stress"
@@ -99,27 +98,12 @@ KINDS = {"sweep": sweep_scene, "reach": reach_scene, "cross": cross_scene}
 
 
 def scenes(seeds: int) -> dict[str, str]:
-    """File name -> YAML of every scene."""
-    return {f"{kind}_{seed}.yaml": make(seed) for kind, make in KINDS.items()
-            for seed in range(seeds)}
+    """File stem -> YAML of every scene."""
+    return {f"{kind}_{seed}": make(seed) for kind, make in KINDS.items() for seed in range(seeds)}
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--seeds", type=int, default=4, help="scenes of each kind (default 4)")
-    parser.add_argument("--write", action="store_true", help=f"rewrite {OUT.relative_to(ROOT)}/")
-    args = parser.parse_args()
-    out = scenes(args.seeds)
-    if not args.write:
-        for name, text in out.items():
-            print(f"# {name}\n{text}")
-        return
-    OUT.mkdir(exist_ok=True)
-    for old in OUT.glob("*.yaml"):
-        old.unlink()
-    for name, text in out.items():
-        (OUT / name).write_text(text)
-    print(f"wrote {len(out)} scenes to {OUT.relative_to(ROOT)}/")
+    generate(__doc__.splitlines()[0], scenes, OUT)
 
 
 if __name__ == "__main__":

@@ -188,22 +188,34 @@ def scenes(seeds: int) -> dict[str, str]:
     return out
 
 
-def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--seeds", type=int, default=4, help="scenes per kind")
-    parser.add_argument("--write", action="store_true", help=f"rewrite {OUT}")
+def generate(description: str, scenes: Callable[[int], dict[str, str]], out: Path) -> None:
+    """The command line of a seeded scene generator: ``--seeds N`` scenes of each kind
+    (default 4), printed, or with ``--write`` written to ``out`` in place of its YAML files.
+
+    Args:
+        description: the help text's first line.
+        scenes: seeds -> file stem -> YAML.
+        out: the scenario folder the scenes are kept in.
+    """
+    parser = argparse.ArgumentParser(description=description)
+    parser.add_argument("--seeds", type=int, default=4, help="scenes of each kind (default 4)")
+    parser.add_argument("--write", action="store_true", help=f"rewrite {out.relative_to(ROOT)}/")
     args = parser.parse_args()
     found = scenes(args.seeds)
     if not args.write:
-        for text in found.values():
-            print(text)
+        for stem, text in found.items():
+            print(f"# {stem}.yaml\n{text}")
         return
-    OUT.mkdir(exist_ok=True)
-    for old in OUT.glob("*.yaml"):
+    out.mkdir(exist_ok=True)
+    for old in out.glob("*.yaml"):
         old.unlink()
     for stem, text in found.items():
-        (OUT / f"{stem}.yaml").write_text(text)
-    print(f"wrote {len(found)} scenes to {OUT.relative_to(ROOT)}")
+        (out / f"{stem}.yaml").write_text(text)
+    print(f"wrote {len(found)} scenes to {out.relative_to(ROOT)}/")
+
+
+def main() -> None:
+    generate(__doc__.splitlines()[0], scenes, OUT)
 
 
 if __name__ == "__main__":

@@ -17,10 +17,10 @@ import moving_scenes
 
 def test_the_kept_scenes_are_the_generators_and_valid():
     made = moving_scenes.scenes(4)
-    kept = sorted(p.name for p in moving_scenes.OUT.glob("*.yaml"))
+    kept = sorted(p.stem for p in moving_scenes.OUT.glob("*.yaml"))
     assert kept == sorted(made)
     for name, text in made.items():
-        path = moving_scenes.OUT / name
+        path = moving_scenes.OUT / f"{name}.yaml"
         assert path.read_text() == text, f"{name}: run benchmarks/moving_scenes.py --write"
         assert Validator().validate([path]).valid, name
         scenario = load_scenario(path)

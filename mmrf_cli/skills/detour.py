@@ -9,7 +9,7 @@ planning cycle the decision has), to the same goal as the transit, around:
 
 - every moving obstacle's predicted volume (:meth:`~mmrf_cli.core.obstacle_track.
   ObstacleTrack.swept`, from measured centres only) over the braking time and a horizon,
-  grown by :data:`MARGIN`;
+  grown by :data:`MARGIN` (:mod:`mmrf_cli.skills.predicted_world`);
 - every still obstacle grown by the planning world's clearance;
 - the scene as measured (the blocks, the table, the held block with the arm).
 
@@ -40,24 +40,23 @@ the goal at least :data:`SHORTER` sooner (:meth:`Rerouter.shorter`).
 from __future__ import annotations
 
 import time
-from collections.abc import Callable, Collection, Sequence
+from collections.abc import Callable
 from typing import NamedTuple
 
 import numpy as np
 
 from mmrf_cli.core.obstacle_track import ObstacleTrack
-from mmrf_cli.core.primitives import CollisionScene, Kind, Primitive, Solid
 from mmrf_cli.core.subtask import Grasp
 from mmrf_cli.motion.motion_planner import MotionPlanner, MotionStatus
 from mmrf_cli.motion.retreat import jacobian, retreat
-from mmrf_cli.motion.sphere_filter import sphere_scene
 from mmrf_cli.motion.sphere_model import panda_model
 from mmrf_cli.motion.sphere_search import warm_up
 from mmrf_cli.motion.trajectory import time_parameterize
-from mmrf_cli.sim.planning_world import OBSTACLE_CLEARANCE, PlanningWorld
+from mmrf_cli.sim.planning_world import PlanningWorld
 from mmrf_cli.sim.world import World
 from mmrf_cli.skills.evasion import EVADE_SPEED, escape_directions
 from mmrf_cli.skills.guard import LOOK_PERIOD, MOVING_MARGIN
+from mmrf_cli.skills.predicted_world import PredictedWorld, predicted_volumes
 
 #: Prediction horizons tried, longest first [s], beyond the braking time. 1 s at a person's
 #: hand speed (0.3-0.5 m/s) is 30-50 cm of travel, past the 0.6 s the guard looks ahead, so
@@ -102,9 +101,9 @@ class Detour(NamedTuple):
         legs: from where the arm comes to rest to the transit's goal.
         obstacle: the obstacle it goes around.
         horizon: the prediction horizon it was planned for [s] (0: out of the way first).
-        quicker: it replaced a running detour, the prediction having changed.
         decided_in: wall time of the decision [s].
         t: simulated time of the decision [s] (the world's clock).
+        quicker: it replaced a running detour, the prediction having changed.
     """
 
     legs: tuple[Leg, ...]
@@ -113,29 +112,6 @@ class Detour(NamedTuple):
     decided_in: float
     t: float
     quicker: bool = False
-
-
-class _AroundVolumes:
-    """A planning world with volumes added: the arm must keep out of them too (checked on the
-    sphere model, which covers the arm: free there is free)."""
-
-    def __init__(self, world: PlanningWorld, volumes: tuple[Solid, ...]) -> None:
-        self._world = world
-        self._volumes = volumes
-
-    def collision_scene(self, held: Grasp | None = None) -> CollisionScene:
-        scene = self._world.collision_scene(held)
-        return scene._replace(solids=scene.solids + self._volumes)
-
-    def check(
-        self, q: Sequence[float], held: Grasp | None = None, allowed: Collection[str] = ()
-    ) -> bool:
-        if not self._world.check(q, held, allowed):
-            return False
-        scene = self._world.collision_scene(held)._replace(solids=self._volumes)
-        packed = sphere_scene(scene)
-        row = np.asarray(q, dtype=float)[None]
-        return bool(packed.free(row, finger=scene.finger, held=scene.held)[0])
 
 
 class Rerouter:
@@ -236,7 +212,7 @@ class Rerouter:
         start, goal = np.asarray(start, dtype=float), np.asarray(goal, dtype=float)
         best: tuple[float, float, tuple[Leg, ...]] | None = None  # (duration, horizon, legs)
         for horizon in HORIZONS:
-            around = _AroundVolumes(checker, self._volumes(0.0, lead + horizon))
+            around = self._around(checker, 0.0, lead + horizon)
             path, reason = self._leg(around, start, goal, held, seed, deadline)
             if path is not None:
                 legs = (Leg(path, self.speed),)
@@ -272,7 +248,7 @@ class Rerouter:
 
     def _leg(
         self,
-        around: _AroundVolumes,
+        around: PredictedWorld,
         a: np.ndarray,
         b: np.ndarray,
         held: Grasp | None,
@@ -310,7 +286,7 @@ class Rerouter:
             self._chain = panda_model().chain(base)
         k = self.track.names.index(obstacle)
         _, grasp = jacobian(start, self._chain, FINGER)
-        still = _AroundVolumes(checker, self._volumes(0.0, 0.0, moving=False))
+        still = self._around(checker, 0.0, 0.0, moving=False)
         reflex = max(self.speed, EVADE_SPEED)
         for direction in escape_directions(
             grasp, self._chain[0][:3, 3], self.track.positions[k], self.track.velocity[k]
@@ -326,7 +302,7 @@ class Rerouter:
                 ).still_valid(out.path, held=held):
                     break  # longer ones in this direction meet the scene too
                 there = lead + time_parameterize(out.path, reflex).duration
-                for around in (_AroundVolumes(checker, self._volumes(there, 0.0)), still):
+                for around in (self._around(checker, there, 0.0), still):
                     on, _ = self._leg(around, way[i], goal, held, seed, deadline)
                     if on is None:
                         continue
@@ -372,27 +348,16 @@ class Rerouter:
         checker.set_obstacles(self._measured)
         return True
 
-    def _volumes(self, start: float, horizon: float, moving: bool = True) -> tuple[Solid, ...]:
-        """Every obstacle as a box to keep out of: a moving one's swept volume over
-        ``horizon`` [s] from ``start`` [s] grown by MARGIN (none without ``moving``), a still
-        one grown by the planning clearance."""
-        track, orientations = self.track, self._orientations()
-        out = []
-        for k, name in enumerate(track.names):
-            orn = orientations[k]
-            if track.moving[k]:
-                if not moving:
-                    continue
-                box = track.swept(k, orn, self._halves[k], horizon, start)
-                centre, half = box.center, box.half_extents + MARGIN
-            else:
-                centre, half = track.positions[k], self._halves[k] + OBSTACLE_CLEARANCE
-            prim = Primitive(
-                f"{name} (predicted)", Kind.BOX, tuple(map(float, half)),
-                tuple(map(float, centre)), tuple(map(float, orn)),  # type: ignore[arg-type]
-            )
-            out.append(Solid(prim, prim.name))
-        return tuple(out)
+    def _around(
+        self, checker: PlanningWorld, start: float, horizon: float, moving: bool = True
+    ) -> PredictedWorld:
+        """``checker`` with the obstacles' volumes over ``horizon`` [s] from ``start`` [s]
+        (:func:`~mmrf_cli.skills.predicted_world.predicted_volumes`; moving ones grown by
+        MARGIN)."""
+        volumes = predicted_volumes(
+            self.track, self._orientations(), self._halves, start, horizon, MARGIN, moving
+        )
+        return PredictedWorld(checker, volumes)
 
 
 def _duration(legs: tuple[Leg, ...]) -> float:

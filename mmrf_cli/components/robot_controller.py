@@ -46,7 +46,7 @@ restoring one taken at another moment.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
 from enum import Enum
 
@@ -187,9 +187,10 @@ class RobotController(Closing):
         return self._executor.phase
 
     @property
-    def detours(self) -> tuple[Detour, ...]:
-        """Every detour the arm took around a moving obstacle, in order."""
-        return () if self._rerouter is None else tuple(self._rerouter.detours)
+    def detours(self) -> Sequence[Detour]:
+        """Every detour the arm took around a moving obstacle, in order (not copied: the
+        loop looks at it every physics step)."""
+        return () if self._rerouter is None else self._rerouter.detours
 
     @property
     def result(self) -> ExecutionResult | None:

@@ -40,6 +40,8 @@ class TampResult:
         reused_params: subtasks whose params came from the previous plan.
         reused_motions: subtasks whose motion came from the previous plan.
         check: the independent check of the returned plan.
+        left_hover: the ``gripper-on`` facts of the start the plan does not use: the descent
+            from where the gripper hovered failed, and the plan approaches afresh.
     """
 
     status: TampStatus
@@ -52,6 +54,7 @@ class TampResult:
     reused_params: int = 0
     reused_motions: int = 0
     check: PlanCheck | None = None
+    left_hover: frozenset[Fact] = frozenset()
 
     def __bool__(self) -> bool:
         """Whether a plan was found."""
@@ -69,6 +72,8 @@ class SolveStats:
         solver_facts: the facts the geometry added so far (``obstructs x s``).
         later: stacks found in the way of a block still to be picked, said to the search
             (:mod:`~mmrf_cli.components.later_obstruction`).
+        left_hover: the ``gripper-on`` facts of the start the searches no longer see, since
+            the descent from where the gripper hovered failed.
     """
 
     t0: float
@@ -76,6 +81,7 @@ class SolveStats:
     searches: int = 0
     solver_facts: set[Fact] = field(default_factory=set)
     later: int = 0
+    left_hover: frozenset[Fact] = frozenset()
     bindings: int = 0
     backtracks: int = 0
     closest: tuple[float, str] = (-1.0, "no plan")
@@ -99,6 +105,8 @@ class SolveStats:
         if self.later:
             parts.append(f"{self.later} stack{'s' if self.later != 1 else ''} found in the way "
                          "of a block still to pick")
+        if self.left_hover:
+            parts.append("a fresh approach instead of the descent from where the gripper was")
         return ", ".join(parts)
 
     def gave_up(self) -> str:
@@ -127,4 +135,5 @@ class SolveStats:
             reused_params,
             reused_motions,
             check,
+            frozenset(self.left_hover),
         )

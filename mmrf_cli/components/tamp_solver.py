@@ -32,7 +32,7 @@ from mmrf_cli.components.tamp_result import SolveStats, TampResult, TampStatus
 from mmrf_cli.core.geometry import cube_upright
 from mmrf_cli.core.panda import GRASPABLE_SIZE, Q_LOWER, Q_UPPER
 from mmrf_cli.core.predicates import Fact
-from mmrf_cli.core.subtask import Grasp, PlanState, Subtask
+from mmrf_cli.core.subtask import Grasp, PlanState, Subtask, SubtaskType
 from mmrf_cli.errors import MmrfError, PddlError
 from mmrf_cli.logic import symbolic, transfers
 from mmrf_cli.logic.problem import make_problem
@@ -148,11 +148,16 @@ class TampSolver:
                 if isinstance(found, TampResult):
                     return found
                 skeleton, problem_init = found
-            old = {(st.type, st.args): st for st in previous}
-            priors = [old.get((st.type, st.args)) for st in skeleton]
+            priors = _priors(skeleton, previous)
             bound = self.binder.bind(skeleton, start, priors, stats.t0 + budget)
             if isinstance(bound, BindFailure):
                 last = stats.failed(skeleton, bound)
+                hover = _hover_in_the_way(logic, skeleton, bound.index)
+                if hover:  # the arm hovers there by chance: the next search may move it first
+                    logic -= hover
+                    stats.left_hover |= hover
+                    skeleton = None
+                    continue
                 later = built_in_the_way(skeleton, bound.index, bound.obstructing)
                 if later is not None:  # a stack the chain builds is in the way: move it first
                     new = {later}
@@ -301,6 +306,40 @@ def read_domain(path: Path) -> tuple[str, Domain]:
 
 def _held(start: PlanState) -> str | None:
     return start.held.block if start.held is not None else None
+
+
+def _hover_in_the_way(
+    logic: frozenset[Fact], skeleton: Sequence[Subtask], index: int
+) -> frozenset[Fact]:
+    """The ``gripper-on`` facts of ``logic`` when subtask ``index`` of ``skeleton`` failed from
+    where the gripper hovers now (nothing before it moves the arm, and it descends: a pick or
+    a place); empty otherwise.
+
+    A search that finds the gripper above a block picks it from there, with the grasp the
+    hover happens to give; when that grasp's descent is blocked, a fresh approach (a
+    move_free first) lets the binder choose among all of the block's grasps.
+    """
+    moves = (SubtaskType.MOVE_FREE, SubtaskType.MOVE_HOLD)
+    if index >= len(skeleton) or skeleton[index].type in moves:
+        return frozenset()
+    if any(st.type in moves for st in skeleton[:index]):
+        return frozenset()
+    return frozenset(f for f in logic if f.predicate == "gripper-on")
+
+
+def _priors(
+    skeleton: Sequence[Subtask], previous: Sequence[Subtask]
+) -> list[Subtask | None]:
+    """Each subtask's prior version in ``previous``: the k-th ``pick b3`` of the skeleton gets
+    the k-th of the previous plan (a block put aside and later taken to its goal is planned
+    twice, for two scenes), or None."""
+    left: dict[tuple[SubtaskType, tuple[str, ...]], list[Subtask]] = {}
+    for st in previous:
+        left.setdefault((st.type, st.args), []).append(st)
+    return [
+        (left[key].pop(0) if left.get(key) else None)
+        for key in ((st.type, st.args) for st in skeleton)
+    ]
 
 
 def _ground(st: Subtask) -> symbolic.GroundAction:

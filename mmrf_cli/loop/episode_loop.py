@@ -20,13 +20,14 @@ from mmrf_cli.core.predicates import Fact
 from mmrf_cli.loop.failure_streak import Escalation, FailureStreak
 from mmrf_cli.loop.in_the_way import known_in_way, still_in_way
 from mmrf_cli.loop.obstacle_watch import ObstacleWatch
+from mmrf_cli.loop.plan_memory import PlanMemory
 from mmrf_cli.loop.subtask_run import SubtaskRunner
 from mmrf_cli.skills.surfaces import table_spots
 
 if TYPE_CHECKING:
     from mmrf_cli.components.subtask_planner import CycleResult
     from mmrf_cli.components.tamp_solver import TampResult
-    from mmrf_cli.core.subtask import PlanState, Subtask, SubtaskRef
+    from mmrf_cli.core.subtask import PlanState, Subtask
     from mmrf_cli.loop.episode_log import EpisodeLog
     from mmrf_cli.loop.pacing import Pacer
     from mmrf_cli.loop.rig import Rig
@@ -102,8 +103,11 @@ class EpisodeLoop:
         self.limits = rig.scenario.limits
         self.goal = tuple(rig.scenario.goal)
         self.nominal: tuple[Subtask, ...] = ()  # P_n
-        self.memory: dict[SubtaskRef, Subtask] = {}  # each subtask's last planned record
+        self.memory = PlanMemory()  # each subtask's last planned record
         self.obstructs: frozenset[Fact] = frozenset()  # what the solver knew to be in the way
+        # where the gripper hovers, if P_n approaches afresh: the scheduler must not skip that
+        # approach as done until the arm has moved
+        self.hover_left: frozenset[Fact] = frozenset()
         self.repair_logged = False  # the scheduler's repair is said once per P_n
         self.streak = FailureStreak()
         self.waiting = Waiting()
@@ -202,7 +206,7 @@ class EpisodeLoop:
             self.pacer.hold(hold, label="motion infeasible", until=until)
             return False
         self.log.log("tamp", f"{bad} infeasible at motion level ({cycle.reason}): replanning")
-        known = tuple(self.rig.activity.memory.get(st.ref, st) for st in actual)
+        known = self.rig.activity.memory.chain(actual)
         if not self.replan(current, logic, known):
             return True
         w.infeasible = None
@@ -261,6 +265,7 @@ class EpisodeLoop:
         if rig.audit is not None:
             rig.audit.started()
         outcome = self.runner.execute(first, self.policy.beside(actual))
+        self.hover_left = frozenset()
         if outcome.stopped_for:
             # The arm stopped short of an obstacle in its way: no fault of the plan's, so it
             # never escalates; the motion is planned again around it from here, once the robot
@@ -288,7 +293,9 @@ class EpisodeLoop:
         """The Subtask Scheduler's P_a from L_curr (the robot holds while it thinks)."""
         rig, view = self.rig, self.log.view
         self.obstructs = still_in_way(self.obstructs, logic)
-        schedule = rig.scheduler.refine(logic, self.goal, self.nominal, self.obstructs)
+        schedule = rig.scheduler.refine(
+            logic - self.hover_left, self.goal, self.nominal, self.obstructs
+        )
         cost = rig.clock.schedule(schedule)
         self.result.scheduler_time += cost
         self.pacer.owe(cost)
@@ -348,7 +355,8 @@ class EpisodeLoop:
         self.nominal = found.plan
         self.rig.evaluator.put_down_at(table_spots(self.rig.scenario, found.plan))
         self.obstructs = known_in_way(logic, found.solver_facts)
-        self.memory = {st.ref: st for st in found.plan}
+        self.hover_left = found.left_hover
+        self.memory = PlanMemory(found.plan)
         self.rig.activity.reset(found.plan, self.rig.t)
         self.repair_logged = False
         what = "replanned" if replan else "initial plan"

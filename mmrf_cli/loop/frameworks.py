@@ -116,7 +116,7 @@ class RLDS(Framework):
     ) -> CycleResult:
         """The first subtask's motion planned afresh (or re-verified), the robot waiting."""
         activity, clock = loop.rig.activity, loop.rig.clock
-        first = loop.memory.get(actual[0].ref, actual[0])
+        first = loop.memory.get(actual[0])
         if not self.keep_motions:
             first = replace(first, motion=None, start=None)
         cycle = activity.blocking((first,), current)
@@ -124,8 +124,7 @@ class RLDS(Framework):
         if cycle and self.improve:
             cycle = activity.blocking_improve(cycle)
             loop.pacer.pause(clock.cycle(cycle))
-        for st in cycle.plan:
-            loop.memory[st.ref] = st
+        loop.memory.put(actual[:1], cycle.plan)
         loop.show(cycle)
         return cycle
 

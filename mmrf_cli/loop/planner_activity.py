@@ -20,8 +20,9 @@ from dataclasses import dataclass, replace
 from typing import NamedTuple
 
 from mmrf_cli.components.subtask_planner import CycleResult, SubtaskPlanner
-from mmrf_cli.core.subtask import PlanState, Subtask, SubtaskRef
+from mmrf_cli.core.subtask import PlanState, Subtask
 from mmrf_cli.loop.clock import ThinkingClock
+from mmrf_cli.loop.plan_memory import PlanMemory, Slot
 from mmrf_cli.skills.verdict_reuse import SAME_Q, SAME_TURN, moved_obstacles, obstacles_clear
 from mmrf_cli.skills.work import Work
 
@@ -31,7 +32,8 @@ class Verdict(NamedTuple):
 
     Attributes:
         result: the cycle.
-        refs: the P_a it verified.
+        refs: the P_a it verified, by the places of its subtasks in P_n.
+        sources: that P_a's subtasks as P_n has them.
         start: the state it started from.
         begun: when it began [s, simulated].
         ready: when its whole verdict is known [s].
@@ -40,7 +42,8 @@ class Verdict(NamedTuple):
     """
 
     result: CycleResult
-    refs: tuple[SubtaskRef, ...]
+    refs: tuple[Slot, ...]
+    sources: tuple[Subtask, ...]
     start: PlanState
     begun: float
     ready: float
@@ -51,7 +54,7 @@ class Verdict(NamedTuple):
 @dataclass
 class _Input:
     actual: tuple[Subtask, ...]
-    refs: tuple[SubtaskRef, ...]
+    refs: tuple[Slot, ...]
     start: PlanState
     since: float
 
@@ -74,7 +77,7 @@ class PlannerActivity:
         self.optimize = optimize
         self.recheck = recheck
         self.same_pose = planner.binder.same_pose
-        self.memory: dict[SubtaskRef, Subtask] = {}
+        self.memory = PlanMemory()
         self.latest: Verdict | None = None  # the newest verdict known
         self.running: Verdict | None = None  # begun, not known yet
         self._input: _Input | None = None
@@ -88,13 +91,13 @@ class PlannerActivity:
 
     def reset(self, nominal: tuple[Subtask, ...], now: float) -> None:
         """A new nominal plan: what the planner remembers and was doing is dropped."""
-        self.memory = {st.ref: st for st in nominal}
+        self.memory = PlanMemory(nominal)
         self.latest = self.running = self._input = None
         self._free_at = now
 
     def want(self, actual: tuple[Subtask, ...], start: PlanState, now: float) -> None:
         """The newest input: verify ``actual`` from ``start`` (as of ``now`` [s])."""
-        refs = _refs(actual)
+        refs = self.memory.slots(actual)
         if self._input is None or not self._same(self._input.refs, self._input.start, refs, start):
             self._input = _Input(tuple(actual), refs, start, now)
             run = self.running
@@ -129,7 +132,7 @@ class PlannerActivity:
                 a cycle over all of P_a has passed from a state that still holds, the paper).
         """
         self.poll(now)
-        refs, done, run = _refs(actual), self.latest, self.running
+        refs, done, run = self.memory.slots(actual), self.latest, self.running
         if done is not None and self._same(done.refs, done.start, refs, current):
             return done.result
         if (
@@ -178,20 +181,24 @@ class PlannerActivity:
         if stale or retry:
             if retry and not stale:
                 begin = max(begin, done.ready + self.recheck)  # type: ignore[union-attr]
-            chain = tuple(self.memory.get(st.ref, st) for st in wanted.actual)
-            result = self.planner.cycle(chain, wanted.start)
-            return self._verdict(result, wanted.refs, wanted.start, begin, improved=False)
+            result = self.planner.cycle(self.memory.chain(wanted.actual), wanted.start)
+            return self._verdict(
+                result, wanted.refs, wanted.actual, wanted.start, begin, improved=False
+            )
         if done is not None and self.planner.can_improve(done.result):
             # One subtask at a time, so that newer input waits one small step at most.
             better = self.planner.improve(done.result, shorten=self.optimize, subtasks=1)
             # Still the verdict from where it was verified: only the paths improve.
-            return self._verdict(better, done.refs, done.start, begin, improved=True)
+            return self._verdict(
+                better, done.refs, done.sources, done.start, begin, improved=True
+            )
         return None
 
     def _verdict(
         self,
         result: CycleResult,
-        refs: tuple[SubtaskRef, ...],
+        refs: tuple[Slot, ...],
+        sources: tuple[Subtask, ...],
         start: PlanState,
         begin: float,
         *,
@@ -201,7 +208,7 @@ class PlannerActivity:
         first = price
         if result.progress:
             first = min(price, self.clock.work(result.progress[0]))
-        return Verdict(result, refs, start, begin, begin + price, begin + first, improved)
+        return Verdict(result, refs, sources, start, begin, begin + price, begin + first, improved)
 
     def _count(self, result: CycleResult) -> float:
         """Adds a cycle to the planner's record; its price [s]."""
@@ -215,14 +222,13 @@ class PlannerActivity:
         self.running = None
         self._free_at = verdict.ready
         self.latest = verdict
-        for st in verdict.result.plan:
-            self.memory[st.ref] = st
+        self.memory.put(verdict.sources, verdict.result.plan)
 
     def _same(
         self,
-        refs: tuple[SubtaskRef, ...],
+        refs: tuple[Slot, ...],
         verified_from: PlanState,
-        other: tuple[SubtaskRef, ...],
+        other: tuple[Slot, ...],
         now: PlanState,
     ) -> bool:
         """Whether P_a ``other`` from ``now`` is P_a ``refs`` from ``verified_from``, within
@@ -244,6 +250,3 @@ class PlannerActivity:
             self.planner.scenario, (st.motion for st in done.result.plan), moved
         )
 
-
-def _refs(actual: tuple[Subtask, ...]) -> tuple[SubtaskRef, ...]:
-    return tuple(st.ref for st in actual)

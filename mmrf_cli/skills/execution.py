@@ -37,6 +37,7 @@ from mmrf_cli.motion.tracker import Halt, Reroute, Tracker
 from mmrf_cli.motion.trajectory import GRIPPER_TIME
 from mmrf_cli.sim.kinematics import Kinematics
 from mmrf_cli.sim.world import World
+from mmrf_cli.skills.primitives import DESCENT_LIMIT
 from mmrf_cli.skills.surfaces import placement_pose
 
 if TYPE_CHECKING:
@@ -47,6 +48,9 @@ if TYPE_CHECKING:
 RETARGET_LIMIT = 0.06
 #: Re-aimed by more than this, the arm shifts at the approach height, then descends [m].
 SHIFT_ABOVE = 0.005
+#: A re-aimed descent ends this close to the live target at least [m]: placing and grasping
+#: tolerate millimetres, and the planned end was farther off by the shift it corrects.
+AIM_TOLERANCE = 0.002
 #: Closer than this (and turned less than SAME_TURN) to the planned target: follow the plan [m].
 SAME_TARGET = 1e-4
 SAME_TURN = 1e-3  # [rad]
@@ -254,14 +258,32 @@ class Executor:
     def _ik(
         kin: Kinematics, pos: np.ndarray, orn: np.ndarray, seed: np.ndarray, what: str
     ) -> np.ndarray:
+        """The configuration at ``pos``, ``orn`` on the branch of ``seed``: the re-aimed
+        descent is the straight joint-space line to it, unchecked, so one on another branch
+        (IK's restarts find those near the joint limits) would swing the arm through the
+        scene instead of going down. The branch's own answer is taken to within
+        :data:`AIM_TOLERANCE` (a planned target at a joint limit may have no exact one)."""
         result = kin.ik(pos, orn, seed)
+        if not (result and _same_branch(result.q, seed)):
+            near = kin.ik(pos, orn, seed, tolerance=AIM_TOLERANCE, rounds=1)
+            result = near if near else result
         if not result:
             raise ExecutionFailure(
                 f"{what} is out of reach where it is now (IK error {result.error * 1e3:.1f} mm)",
                 None,
                 False,
             )
-        return np.asarray(result.q, dtype=float)
+        q = np.asarray(result.q, dtype=float)
+        if not _same_branch(q, seed):
+            turn = float(np.max(np.abs(q - seed)))
+            raise ExecutionFailure(
+                f"{what} is within reach where it is now only on another branch of the arm "
+                f"(a joint would turn {turn:.2f} rad, more than {DESCENT_LIMIT}): "
+                "plan the subtask again",
+                None,
+                False,
+            )
+        return q
 
     def retreat(self, path: np.ndarray) -> np.ndarray:
         """The ascent ``path``, back through the approach-height point of a shifted descent."""
@@ -280,6 +302,11 @@ class Executor:
                 back,
                 open_gripper,
             )
+
+
+def _same_branch(q: np.ndarray, seed: np.ndarray) -> bool:
+    """Whether ``q`` is within a descent's joint turn of ``seed`` (both (7,) [rad])."""
+    return float(np.max(np.abs(np.asarray(q, dtype=float) - seed))) <= DESCENT_LIMIT
 
 
 class _Detours:

@@ -24,7 +24,8 @@ class MoveFree(TransitSkill):
     def target(self, tools: Primitives, st: Subtask, start: PlanState) -> Target | SkillResult:
         block, grasp = st.args[0], st.params.grasp
         assert grasp is not None
-        q, why = approach_above(tools, start.poses[block], grasp, APPROACH, start.q, None)
+        seed = self.seed(st, start)
+        q, why = approach_above(tools, start.poses[block], grasp, APPROACH, seed, None)
         if q is None:
             return SkillResult(SkillStatus.NO_TARGET, reason=f"{st}: approach pose {why}")
         blocked = tools.blocking(q, None, ())

@@ -32,7 +32,7 @@ class MoveHold(TransitSkill):
         pose = placement_pose(tools.scenario, placement, start.poses)
         # Only the approach pose matters here: a block lying on the placement makes the
         # place infeasible, not the move above it (as in the paper's heavy interference).
-        q, why = approach_above(tools, pose, grasp, APPROACH, start.q, grasp)
+        q, why = approach_above(tools, pose, grasp, APPROACH, self.seed(st, start), grasp)
         if q is None:
             return SkillResult(SkillStatus.NO_TARGET, reason=f"{st}: approach pose {why}")
         blocked = tools.blocking(q, grasp, ())

@@ -23,6 +23,13 @@ class TransitSkill(Skill):
 
     transit = True
 
+    @staticmethod
+    def seed(st: Subtask, start: PlanState) -> tuple[float, ...]:
+        """(7,) IK seed of the approach pose [rad]: where the subtask's prior version ended
+        (the target its next subtask's descent was checked from: an elbow chosen for it stays
+        chosen), else the start."""
+        return st.end.q if st.end is not None else start.q
+
     def motion(
         self, tools: Primitives, st: Subtask, start: PlanState, target: Target, prior: Motion | None
     ) -> SkillResult:

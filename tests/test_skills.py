@@ -98,3 +98,33 @@ def test_a_subtask_that_does_not_fit_its_start_is_invalid(nominal, skills):
     result = skills.plan(place, nominal[0].end)  # nothing held yet
     assert result.status is SkillStatus.INVALID
     assert "holds nothing" in result.reason
+
+
+def test_an_approach_keeps_the_elbow_its_prior_version_ended_at(nominal, skills):
+    # The binder may have chosen another elbow for a move_free than IK's nearest one, so that
+    # the pick's descent from there is clear; verified again alone (RLDS), the move_free must
+    # end there too, not where IK from its start lands.
+    from dataclasses import replace
+
+    from mmrf_cli.core.panda import HOME_Q
+
+    move_free = nominal[0]
+    assert move_free.type.value == "move_free"
+    start = replace(move_free.end, q=tuple(map(float, HOME_Q)))  # only q differs
+    nearest = skills.target(replace(move_free, end=None), start)
+    assert isinstance(nearest, Target)
+    q = np.asarray(nearest.q)
+    pose, grasp = start.poses[move_free.args[0]], move_free.params.grasp
+    other = None
+    for d1, d3 in ((0.0, 1.2), (0.0, -1.2), (0.6, -1.8), (-0.6, 1.8)):
+        seed = tuple(q + np.array([d1, 0.0, d3, 0.0, 0.0, 0.0, 0.0]))
+        found, _ = skills.ik_above(pose, grasp, APPROACH, seed)
+        if found is not None and np.max(np.abs(found - q)) > 0.5:
+            other = found
+            break
+    assert other is not None, "no second elbow above the block: pick another seed"
+    prior = replace(move_free, end=replace(start, q=tuple(map(float, other))))
+    kept = skills.target(prior, start)
+    assert isinstance(kept, Target)
+    assert np.max(np.abs(np.asarray(kept.q) - other)) < 1e-3
+

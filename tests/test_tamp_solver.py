@@ -328,3 +328,30 @@ def test_a_block_the_tower_would_grow_past_is_moved_aside_before_it_is_built(mon
     steps = [" ".join((st.action, *st.args)) for st in result.plan]
     assert steps.index("pick b3") < steps.index("place b1 b0")
     assert steps[-1] == "place b4 b3"
+
+
+def test_a_descent_blocked_from_where_the_gripper_hovers_is_approached_afresh():
+    # The gripper hovers over b5 with its fingers toward b0, 8 cm away: no descent from there
+    # misses b0. A fresh approach turned a quarter does; moving b0 aside is not needed.
+    from mmrf_cli.core.subtask import Grasp, PlanState
+    from mmrf_cli.skills.skill import APPROACH
+
+    scenario = load_scenario(STRESS / "hover.yaml")
+    numeric, logic = measured(scenario)
+    toward_b0 = Grasp("b5", (0.0, 0.0, 0.0), (-np.sqrt(0.5), np.sqrt(0.5), 0.0, 0.0))
+    with PlanningWorld(scenario) as pw:
+        pw.set_state(numeric)
+        solver = TampSolver(scenario, pw)
+        start = start_state(numeric, logic)
+        q, why = solver.skills.ik_above(start.poses["b5"], toward_b0, APPROACH, start.q)
+        assert q is not None, why
+        hovering = PlanState(start.poses, tuple(map(float, q)), None, start.obstacles)
+        over_b5 = logic | {Fact("gripper-on", ("b5",))}
+        result = solver.solve(hovering, over_b5)
+        assert result, result.reason
+        assert result.left_hover == {Fact("gripper-on", ("b5",))}
+        assert [str(st) for st in result.plan[:2]] == ["move_free b5", "pick b5"]
+        assert "b0" not in {st.args[0] for st in result.plan}
+        again = check_plan(solver.domain, result.plan, over_b5, scenario.goal, world=pw,
+                           start=hovering, resolution=0.004)
+        assert again, again.problems

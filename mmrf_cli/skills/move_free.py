@@ -6,8 +6,6 @@ from dataclasses import replace
 from typing import TYPE_CHECKING
 
 from mmrf_cli.core.subtask import PlanState, Subtask, SubtaskType
-from mmrf_cli.skills.clear_ik import approach_above
-from mmrf_cli.skills.skill import APPROACH
 from mmrf_cli.skills.skill_result import SkillResult, SkillStatus, Target
 from mmrf_cli.skills.transit import TransitSkill
 
@@ -24,8 +22,7 @@ class MoveFree(TransitSkill):
     def target(self, tools: Primitives, st: Subtask, start: PlanState) -> Target | SkillResult:
         block, grasp = st.args[0], st.params.grasp
         assert grasp is not None
-        seed = self.seed(st, start)
-        q, why = approach_above(tools, start.poses[block], grasp, APPROACH, seed, None)
+        q, why = self.approach(tools, st, start, start.poses[block], grasp, None)
         if q is None:
             return SkillResult(SkillStatus.NO_TARGET, reason=f"{st}: approach pose {why}")
         blocked = tools.blocking(q, None, ())

@@ -7,9 +7,7 @@ from dataclasses import replace
 from typing import TYPE_CHECKING
 
 from mmrf_cli.core.subtask import PlanState, Subtask, SubtaskType
-from mmrf_cli.skills.clear_ik import approach_above
 from mmrf_cli.skills.primitives import held_block_pose
-from mmrf_cli.skills.skill import APPROACH
 from mmrf_cli.skills.skill_result import SkillResult, SkillStatus, Target
 from mmrf_cli.skills.surfaces import placement_pose
 from mmrf_cli.skills.transit import TransitSkill
@@ -32,7 +30,7 @@ class MoveHold(TransitSkill):
         pose = placement_pose(tools.scenario, placement, start.poses)
         # Only the approach pose matters here: a block lying on the placement makes the
         # place infeasible, not the move above it (as in the paper's heavy interference).
-        q, why = approach_above(tools, pose, grasp, APPROACH, self.seed(st, start), grasp)
+        q, why = self.approach(tools, st, start, pose, grasp, grasp)
         if q is None:
             return SkillResult(SkillStatus.NO_TARGET, reason=f"{st}: approach pose {why}")
         blocked = tools.blocking(q, grasp, ())

@@ -276,6 +276,21 @@ def camera_pose() -> str:
     )
 
 
+def marker_pixels() -> str:
+    r = _r("marker-pixels")
+    rows = [[f"{b['from_px']:.0f}-{b['to_px']:.0f}" if b["to_px"] is not None
+             else f"{b['from_px']:.0f} and more", b["markers"], f"{100 * b['rate']:.0f} %"]
+            for b in r["bins"]]  # fmt: skip
+    seen = sum(b["markers"] for b in r["bins"])
+    return "\n".join([
+        table(["apparent marker side [px]", "markers", "detected"], rows),
+        "",
+        f"- {seen} markers wholly in the image, of {r['views']} random cameras (seed "
+        f"{r['seed']}); detected in at least {100 * r['min_detection']:.0f} % of the frames from "
+        f"{r['threshold_px']:g} px on. `mmrf validate` warns below {r['validator_px']:g} px.",
+    ])
+
+
 def clock() -> str:
     r = _r("clock")
     rows = [
@@ -315,4 +330,5 @@ BLOCKS: dict[str, Callable[[], str]] = {
     "backends": backends,
     "camera-pose": camera_pose,
     "camera-rtf": camera_rtf,
+    "marker-pixels": marker_pixels,
 }

@@ -83,8 +83,11 @@ def run(
     from mmrf_cli.loop.clock import ThinkingClock
     from mmrf_cli.loop.episode import Episode
     from mmrf_cli.scenario.loader import load_scenario
+    from mmrf_cli.validation.camera_view import camera_findings
 
     sc, lines = load_scenario(scenario, with_lines=True)
+    for finding in camera_findings(scenario, sc, lines):  # said before the run, not after it
+        click.echo(str(finding), err=True)
     if budget is not None:
         sc = replace(sc, limits=replace(sc.limits, planning=budget))
     clock = ThinkingClock.of(sc, clock_mode)

@@ -24,6 +24,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from mmrf_cli.core.camera_model import Pinhole
 from mmrf_cli.core.geometry import wrap_quarter_turn, yaw_quaternion
 from mmrf_cli.sim.client import bullet
 from mmrf_cli.sim.image_windows import Window, merged, square
@@ -82,17 +83,11 @@ class CameraSensor:
         self.estimates: dict[str, Estimate] = {}
         width, height = spec.resolution
         p = bullet()
-        eye, target = np.asarray(spec.eye, float), np.asarray(spec.target, float)
-        forward = (target - eye) / np.linalg.norm(target - eye)
-        # Up in the image is the world's z, or its y for a camera looking straight down or up.
-        up = (0.0, 0.0, 1.0) if abs(forward[2]) < 0.99 else (0.0, 1.0, 0.0)
-        self._view = p.computeViewMatrix(spec.eye, spec.target, up)
-        self.focal = height / (2 * math.tan(math.radians(spec.fov) / 2))  # [px]
-        right = np.cross(forward, up)
-        right /= np.linalg.norm(right)
-        down = np.cross(forward, right)
-        self._rotation = np.stack([right, down, forward], axis=1)  # world <- camera (OpenCV)
-        self._eye = eye
+        self.view = Pinhole.looking(spec.eye, spec.target, spec.fov, spec.resolution)
+        self._view = p.computeViewMatrix(spec.eye, spec.target, self.view.up)
+        self.focal = self.view.focal  # [px]
+        self._rotation = self.view.rotation  # world <- camera (OpenCV)
+        self._eye = self.view.eye
         self._detector = cv2.aruco.ArucoDetector(dictionary(), cv2.aruco.DetectorParameters())
         self._last: float | None = None
         self._last_whole: float | None = None

@@ -3,8 +3,9 @@ face of a UV-mapped cube (pybullet_data's ``cube.obj``; a ``GEOM_BOX`` visual ma
 unreadably).
 
 The texture is the marker (OpenCV's 4x4 dictionary of 50) inside a white border of
-:data:`BORDER` of the face on each side, so the black square is :data:`MARKER_FRACTION` of the
-block's edge and stays clear of the edges the neighbouring faces share.
+:data:`~mmrf_cli.core.camera_model.MARKER_BORDER` of the face on each side, so the black square
+is :data:`~mmrf_cli.core.camera_model.MARKER_FRACTION` of the block's edge and stays clear of
+the edges the neighbouring faces share.
 """
 
 from __future__ import annotations
@@ -14,6 +15,7 @@ import tempfile
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from mmrf_cli.core.camera_model import MARKER_FRACTION
 from mmrf_cli.errors import MmrfError
 
 if TYPE_CHECKING:
@@ -23,10 +25,6 @@ if TYPE_CHECKING:
 DICTIONARY = "DICT_4X4_50"
 #: Markers in it.
 MARKERS = 50
-#: White margin around the marker, as a fraction of the face on each side.
-BORDER = 0.2
-#: The marker's side as a fraction of the block's edge.
-MARKER_FRACTION = 1.0 - 2 * BORDER
 #: Texture size [px].
 TEXTURE_PX = 256
 

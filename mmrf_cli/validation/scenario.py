@@ -9,6 +9,7 @@ from typing import TYPE_CHECKING, Protocol
 from mmrf_cli.core.predicates import normalize_predicate
 from mmrf_cli.errors import Finding, ScenarioError, did_you_mean
 from mmrf_cli.scenario.loader import load_scenario
+from mmrf_cli.validation.camera_view import camera_findings
 from mmrf_cli.validation.reach import overflowing_regions, reach_radius
 from mmrf_cli.validation.report import FileReport, blocking
 from mmrf_cli.validation.source import Source
@@ -89,6 +90,7 @@ def check_scenario(path: Path, validator: Domains) -> FileReport:
         line = lines.get(key, lines.get("goal", 0))
         findings.append(Finding(path, line, key, message, "error", 0, code))
     findings += _beyond_reach(path, scenario, lines)
+    findings += camera_findings(path, scenario, lines)
     return FileReport(path, "scenario", tuple(findings), against=domain)
 
 

@@ -24,7 +24,7 @@ if TYPE_CHECKING:
     from mmrf_cli.scenario import Scenario
 
 #: Apparent marker side from which on OpenCV's detector reads it [px] (the measured curve).
-MIN_MARKER_PX = 14.0
+MIN_MARKER_PX = 12.0
 #: Detection rate the threshold stands for, from the stored curve.
 MIN_DETECTION = 0.9
 

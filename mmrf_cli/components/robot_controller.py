@@ -91,6 +91,7 @@ class ExecutionResult:
         mean_error: mean over steps of the largest joint error [rad].
         path_length: joint-space length of the executed arm trajectory [rad].
         stopped_for: the obstacle the arm stopped short of ("" when none did).
+        doubt: the block whose estimate the failure put in doubt ("" when none).
     """
 
     subtask: str
@@ -101,6 +102,7 @@ class ExecutionResult:
     mean_error: float
     path_length: float
     stopped_for: str = ""
+    doubt: str = ""
 
     def __bool__(self) -> bool:
         """Whether the subtask was done."""
@@ -261,6 +263,21 @@ class RobotController(Closing):
             )
         self._begin(None, self._retreat(np.asarray(retreat.path, dtype=float)))
 
+    def start_look(self, path: np.ndarray) -> None:
+        """Begins moving the still arm along ``path`` ((n, 7) [rad]) to where it hides nothing
+        the camera must see, then holding it there for the camera's next frame, outside any
+        subtask; then :meth:`step` as for a subtask.
+
+        Raises:
+            MmrfError: a subtask is running.
+        """
+        if self._program is not None:
+            raise MmrfError(
+                f"cannot look again: the controller is executing {self._subtask}; looking is "
+                "for the still arm"
+            )
+        self._begin(None, self._look(np.asarray(path, dtype=float)))
+
     def execute(self, subtask: Subtask, max_time: float | None = None) -> ExecutionResult:
         """Runs ``subtask`` to its end, stepping the world: start, then step and world.step.
 
@@ -315,6 +332,7 @@ class RobotController(Closing):
         self._result = None
         self._reason = ""
         self._stopped_for = ""
+        self._doubt = ""
         self._start_time = self.world.time
         self._executor.begin()
         self._tracker.reset()
@@ -333,6 +351,7 @@ class RobotController(Closing):
             tracker.mean_error,
             tracker.path_length,
             self._stopped_for,
+            self._doubt,
         )
         self._program = None
         self._executor.phase = "idle"
@@ -345,8 +364,14 @@ class RobotController(Closing):
         except ExecutionFailure as failure:
             self._reason = f"{st}: {failure.reason}"
             self._stopped_for = failure.obstacle
+            self._doubt = failure.doubt
             self._tracker.stop()
             yield from self._recover(failure)
+
+    def _look(self, path: np.ndarray) -> Iterator[None]:
+        self._executor.phase = "look"
+        yield from self._tracker.follow(path)
+        yield from self._executor.look()
 
     def _retreat(self, path: np.ndarray) -> Iterator[None]:
         self._executor.phase = "evade"

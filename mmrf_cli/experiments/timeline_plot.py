@@ -28,7 +28,8 @@ SUBTASK_COLORS = {
     "push": "#fb9a99",
 }
 #: Bars of the other lanes.
-LANE_COLORS = {"planning": "#6a3d9a", "replan": "#e31a1c", "hold": "#969696", "retreat": "#ff7f00"}
+LANE_COLORS = {"planning": "#6a3d9a", "replan": "#e31a1c", "hold": "#969696", "retreat": "#ff7f00",
+               "look": "#1f78b4"}
 #: Moments: (marker, colour).
 MOMENT_STYLES = {
     "detour": (">", "#33a02c"), "interference": ("v", "#ff7f00"), "failure": ("X", "#d62728")

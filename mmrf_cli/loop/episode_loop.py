@@ -25,6 +25,7 @@ from mmrf_cli.loop.subtask_run import SubtaskRunner
 from mmrf_cli.skills.surfaces import table_spots
 
 if TYPE_CHECKING:
+    from mmrf_cli.components.robot_controller import ExecutionResult
     from mmrf_cli.components.subtask_planner import CycleResult
     from mmrf_cli.components.tamp_solver import TampResult
     from mmrf_cli.core.subtask import PlanState, Subtask
@@ -114,6 +115,7 @@ class EpisodeLoop:
         self.watch = ObstacleWatch(rig.world, rig.activity.same_pose)
         self.pacer.still = self._look_out
         self._no_way_out = ""  # the obstacle last found coming with no retreat from it
+        self.outcome: ExecutionResult | None = None  # of the last subtask run
 
     def run(self) -> None:
         """Plans P_n, then turns until the goal, a failure or the time limit."""
@@ -265,6 +267,7 @@ class EpisodeLoop:
         if rig.audit is not None:
             rig.audit.started()
         outcome = self.runner.execute(first, self.policy.beside(actual))
+        self.outcome = outcome
         self.hover_left = frozenset()
         if outcome.stopped_for:
             # The arm stopped short of an obstacle in its way: no fault of the plan's, so it
@@ -275,6 +278,8 @@ class EpisodeLoop:
             return False
         if not outcome and rig.audit is not None:
             rig.audit.failed()
+        if not outcome and outcome.doubt:  # a miss is evidence: look before trying again
+            self.runner.look_again(outcome.doubt)
         step = self.streak.record(first.ref, bool(outcome))
         if step is Escalation.GIVE_UP:
             self.log.fail(f"{self.failure(first)} (at execution level, after {rig.t:.1f} s)")
@@ -283,8 +288,7 @@ class EpisodeLoop:
 
     def failure(self, subtask: Subtask) -> str:
         """How ``subtask`` failed, in its streak: ``pick blue failed 3 times: ...``."""
-        outcome = self.rig.controller.result
-        reason = outcome.reason if outcome is not None else ""
+        reason = self.outcome.reason if self.outcome is not None else ""
         return f"{subtask} failed {self.streak.count} times: {reason}"
 
     # -- what the policies use ---------------------------------------------------------------

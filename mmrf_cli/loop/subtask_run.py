@@ -7,7 +7,10 @@ from __future__ import annotations
 from dataclasses import replace
 from typing import TYPE_CHECKING
 
+import numpy as np
+
 from mmrf_cli.components.robot_controller import ControllerStatus
+from mmrf_cli.skills.viewpoint import Viewpoint
 
 if TYPE_CHECKING:
     from mmrf_cli.components.robot_controller import ExecutionResult
@@ -32,6 +35,7 @@ class SubtaskRunner:
         self.rig = rig
         self.pacer = pacer
         self.log = log
+        self._viewpoints: Viewpoint | None = None  # built on the first look again
 
     def execute(self, subtask: Subtask, rest: tuple[Subtask, ...]) -> ExecutionResult:
         """Runs one subtask to its end; meanwhile the planner verifies ``rest`` (the rest of
@@ -84,6 +88,53 @@ class SubtaskRunner:
             pacer.sample()
         self.log.result.retreats += 1
         pacer.trace.span("retreat", began, rig.t, f"from {retreat.obstacle}")
+
+    def look_again(self, block: str) -> None:
+        """After a failure that put ``block``'s estimate in doubt, with a camera: the arm moves
+        to where it hides nothing of the block and its surroundings
+        (:class:`~mmrf_cli.skills.viewpoint.Viewpoint`) and holds for the camera's next frame,
+        so that the next try starts from what the camera sees, not from what it saw last."""
+        rig, pacer = self.rig, self.pacer
+        camera = rig.world.camera
+        if camera is None:
+            return
+        began, since = rig.t, rig.world.time
+        numeric = rig.world.numeric_state()
+        last = numeric.positions[numeric.index(block)]
+        rig.planning_world.set_state(numeric)
+        q = np.asarray(numeric.q, dtype=float)
+        path = self._viewpoint().find(q, (tuple(last), (0.0, 0.0, 0.0, 1.0)),
+                                      rig.scenario.block(block).size)  # fmt: skip
+        rig.controller.start_look(path if path is not None else np.array([q, q]))
+        pacer.sample()
+        while True:
+            for ev in pacer.timeline.due(rig.t):
+                pacer.interfere(ev.do)
+            if rig.controller.step() is not ControllerStatus.RUNNING:
+                break
+            pacer.step()
+            pacer.sample()
+        estimate = camera.sensor.estimates.get(block)
+        how = "the arm moves out of the camera's view of it" if path is not None else (
+            "the arm hides nothing of it")
+        if estimate is not None and estimate.seen >= since:
+            moved = float(np.linalg.norm(np.asarray(estimate.position) - last))
+            found = f"seen {moved * 100:.1f} cm from where it was last seen"
+        else:
+            found = (f"not seen: lost, last seen at ({last[0]:.3f}, {last[1]:.3f}, "
+                     f"{last[2]:.3f})")  # fmt: skip
+        self.log.log("execution", f"look again at {block}: {how}; {found}")
+        pacer.trace.span("look", began, rig.t, block)
+
+    def _viewpoint(self) -> Viewpoint:
+        if self._viewpoints is None:
+            rig = self.rig
+            assert rig.world.camera is not None
+            self._viewpoints = Viewpoint(
+                rig.planning_world, rig.planner.motion_planner, rig.planning_world.kinematics,
+                rig.world.camera.sensor.view,
+            )
+        return self._viewpoints
 
     def _detour(self, detour: Detour) -> None:
         """Logs a detour the arm has just taken."""

@@ -4,8 +4,8 @@ path, with the scene they happened in.
 The timeline has one lane per kind of activity (:data:`LANES`): each subtask executed, the
 robot holding still for thinking (``planning``) or for a TAMP replan (``replan``), holding
 still for anything else (``hold``: waiting out the patience, a guard stop), moving out of an
-obstacle's way (``retreat``), and the moments of detours around one (``detour``), of
-interference and of execution failures.
+obstacle's way (``retreat``), looking again at a block after a miss (``look``), and the
+moments of detours around one (``detour``), of interference and of execution failures.
 The path is the measured grasp point, sampled every :data:`PATH_PERIOD` of simulated time
 while the arm executes; each obstacle's path (its true centre, for figures) is sampled at the
 same period whenever it has moved :data:`OBSTACLE_STEP` since its last sample, so a still
@@ -21,7 +21,8 @@ from typing import Any, NamedTuple
 
 #: The timeline's lanes, top to bottom in a figure.
 LANES = (
-    "subtask", "planning", "replan", "hold", "retreat", "detour", "interference", "failure"
+    "subtask", "planning", "replan", "hold", "retreat", "look", "detour", "interference",
+    "failure",
 )
 #: Lanes whose entries are moments, not spans.
 MOMENTS = ("detour", "interference", "failure")

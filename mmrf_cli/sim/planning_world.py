@@ -281,6 +281,26 @@ class PlanningWorld(ClientOwner):
         order = [0, n, *sorted(range(1, n), key=lambda i: abs(i - n / 2))]
         return all(self.check(a + (b - a) * (i / n), held, allowed) for i in order)
 
+    def robot_in_view(
+        self,
+        q: Sequence[float],
+        eye: Sequence[float],
+        points: np.ndarray,
+        held: Grasp | None = None,
+    ) -> np.ndarray:
+        """(N,) whether the arm at ``q`` (holding ``held``) is the first thing on the straight
+        line from a camera at ``eye`` ((3,) [m]) to each of ``points`` ((N, 3) [m])."""
+        self._check_args(q, held)
+        proxy = self._pose(q, held)
+        points = np.asarray(points, dtype=float).reshape(-1, 3)
+        hits = self._p.rayTestBatch(
+            [tuple(map(float, eye))] * len(points),
+            [tuple(map(float, pt)) for pt in points],
+            physicsClientId=self.client,
+        )
+        arm = {self.bodies.robot, proxy}
+        return np.array([h[0] in arm for h in hits], dtype=bool)
+
     def _check_args(self, q: Sequence[float], held: Grasp | None) -> None:
         if len(q) != 7:
             raise MmrfError(f"q must have 7 joint angles, got {len(q)}")

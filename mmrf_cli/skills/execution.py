@@ -82,16 +82,24 @@ class ExecutionFailure(Exception):
         safe_q: (7,) configuration to go back to [rad], or None to hold still where it is.
         open_gripper: open the gripper first.
         obstacle: the obstacle the arm stopped short of, if that is what happened.
+        doubt: the block whose estimate the failure puts in doubt (a grasp that closed on
+            nothing, a block that is not where it was put), if any.
     """
 
     def __init__(
-        self, reason: str, safe_q: np.ndarray | None, open_gripper: bool, obstacle: str = ""
+        self,
+        reason: str,
+        safe_q: np.ndarray | None,
+        open_gripper: bool,
+        obstacle: str = "",
+        doubt: str = "",
     ) -> None:
         super().__init__(reason)
         self.reason = reason
         self.safe_q = safe_q
         self.open_gripper = open_gripper
         self.obstacle = obstacle
+        self.doubt = doubt
 
 
 class Executor:

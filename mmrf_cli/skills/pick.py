@@ -79,8 +79,14 @@ class Pick(Skill):
         live = measured_poses(ctl.sense())[block]
         held = (np.asarray(grasp.position), np.asarray(grasp.orientation))
         path = ctl.aim(path, held, live, block)
-        yield from ctl.follow(path, down.kind, "on the way down", back=safe, open_gripper=True)
-        ctl.check_reach(safe, open_gripper=True)
+        try:
+            yield from ctl.follow(path, down.kind, "on the way down", back=safe,
+                                  open_gripper=True)  # fmt: skip
+            ctl.check_reach(safe, open_gripper=True)
+        except ExecutionFailure as failure:
+            if not failure.obstacle:  # met on the way down: most likely the block, moved
+                failure.doubt = block
+            raise
         yield from ctl.close_gripper()
         self._check_grip(ctl, st, safe)
         path = ctl.retreat(np.array(up.path, dtype=float))
@@ -99,7 +105,8 @@ class Pick(Skill):
         width = state.gripper_width
         if width < size - GRIP_TOLERANCE:
             raise ExecutionFailure(
-                f"gripper closed on nothing (width {width * 1e3:.1f} mm)", safe, True
+                f"gripper closed on nothing (width {width * 1e3:.1f} mm)", safe, True,
+                doubt=block,
             )
         if width > size + GRIP_TOLERANCE:
             raise ExecutionFailure(

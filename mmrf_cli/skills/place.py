@@ -120,4 +120,5 @@ class Place(Skill):
                 f"on {placement.surface}",
                 None,
                 False,
+                doubt=block,
             )

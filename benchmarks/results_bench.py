@@ -291,6 +291,21 @@ def marker_pixels() -> str:
     ])
 
 
+def look_again() -> str:
+    r = _r("look-again")
+    lines = []
+    for fw, runs in r["runs"].items():
+        ok = sum(x["success"] for x in runs)
+        worst = max(x["failed_picks"] for x in runs)
+        found = sorted(cm for x in runs for cm in x["found_cm"])
+        where = f"{found[len(found) // 2]:.1f} cm (median)" if found else "-"
+        lines.append(f"- {label(fw)}: {ok} of {len(runs)} runs reach the goal, at most {worst} "
+                     f"failed pick{'s' if worst != 1 else ''} in a run (target: 1); "
+                     f"{sum(x['looks'] for x in runs)} looks again, each finding blue away from "
+                     f"its stale estimate by {where}.")  # fmt: skip
+    return "\n".join(lines)
+
+
 def clock() -> str:
     r = _r("clock")
     rows = [
@@ -331,4 +346,5 @@ BLOCKS: dict[str, Callable[[], str]] = {
     "camera-pose": camera_pose,
     "camera-rtf": camera_rtf,
     "marker-pixels": marker_pixels,
+    "look-again": look_again,
 }

@@ -52,6 +52,13 @@ def test_a_camera_aimed_away_from_a_block_says_it_does_not_see_it():
     assert outside and "yellow" in outside[0].message
 
 
+def test_a_second_camera_that_reads_the_markers_answers_for_a_far_first_one():
+    far = "{eye: [2.2, 0.0, 0.5], target: [0.45, 0.0, 0.0], resolution: [640, 480]}"
+    text = BASE + f"sensing:\n  mode: camera\n  cameras:\n    - {far}\n    - {{}}\n"
+    scenario, lines = parse_scenario(text, PATH, with_lines=True)
+    assert camera_findings(PATH, scenario, lines) == []
+
+
 def test_truth_sensing_is_not_judged():
     scenario, lines = parse_scenario(BASE, PATH, with_lines=True)
     assert camera_findings(PATH, scenario, lines) == []

@@ -42,6 +42,9 @@ def test_truth_is_the_default_and_the_camera_is_opt_in() -> None:
             "sensing.camera.rate: expected a number in (0, 60], got 0",
         ),
         ("sensing: {camera: {eye: [1, 0, 1], target: [1, 0, 1]}}", "looks at its own eye"),
+        ("sensing: {cameras: []}", "sensing.cameras: expected a list of 1 to 4 cameras"),
+        ("sensing: {cameras: [{rate: 2}], camera: {rate: 2}}", "not both"),
+        ("sensing: {cameras: [{}, {fov: 0}]}", "sensing.cameras[1].fov"),
     ],
 )
 def test_bad_sensing_values_are_named_with_their_line(sensing: str, says: str) -> None:
@@ -51,10 +54,21 @@ def test_bad_sensing_values_are_named_with_their_line(sensing: str, says: str) -
     assert says in text and "s.yaml:" in text
 
 
-def test_the_sensing_section_round_trips_through_yaml() -> None:
-    s = _with("sensing: {mode: camera, camera: {eye: [1.1, 0.1, 0.8], depth_noise: 0.002}}")
+@pytest.mark.parametrize("sensing", [
+    "sensing: {mode: camera, camera: {eye: [1.1, 0.1, 0.8], depth_noise: 0.002}}",
+    "sensing: {mode: camera, cameras: [{eye: [0.45, 0, 1.3], target: [0.45, 0, 0]}, {rate: 2}]}",
+])
+def test_the_sensing_section_round_trips_through_yaml(sensing: str) -> None:
+    s = _with(sensing)
     again = parse_scenario(dump_scenario(s), "again.yaml")
     assert again.sensing == s.sensing
+
+
+def test_several_cameras_are_listed_the_first_first() -> None:
+    s = _with("sensing: {mode: camera, cameras: [{eye: [0.45, 0, 1.3], target: [0.45, 0, 0]}, "
+              "{fov: 60}]}").sensing  # fmt: skip
+    assert [c.eye for c in s.cameras] == [(0.45, 0.0, 1.3), CameraSpec.eye]
+    assert s.camera == s.cameras[0] and s.cameras[1].fov == 60.0
 
 
 def test_without_opencv_a_camera_scenario_says_how_to_install_it(tmp_path) -> None:

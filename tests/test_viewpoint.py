@@ -24,6 +24,7 @@ from mmrf_cli.skills.viewpoint import Viewpoint, targets
 pytest.importorskip("cv2", reason="camera sensing needs opencv-contrib-python-headless")
 
 TOP_NUDGE = REPO_ROOT / "tests" / "data" / "camera" / "top_nudge.yaml"
+TOP_SIDE_NUDGE = REPO_ROOT / "tests" / "data" / "camera" / "top_side_nudge.yaml"
 ABOVE = Pinhole.looking((0.45, 0.0, 1.35), (0.45, 0.0, 0.0), 55.0, (960, 720))
 
 
@@ -31,7 +32,7 @@ ABOVE = Pinhole.looking((0.45, 0.0, 1.35), (0.45, 0.0, 0.0), 55.0, (960, 720))
 def viewpoint():
     scenario = load_scenario(SCENARIOS / "stack_none.yaml")
     with PlanningWorld(scenario) as world:
-        yield Viewpoint(world, MotionPlanner(world), world.kinematics, ABOVE), scenario
+        yield Viewpoint(world, MotionPlanner(world), world.kinematics, [ABOVE]), scenario
 
 
 def _hovering(vp: Viewpoint, position) -> np.ndarray:
@@ -72,3 +73,14 @@ def test_a_block_nudged_under_the_hovering_hand_is_looked_at_again_and_picked(se
     assert len(missed) <= 1
     looks = [e.detail for e in result.events if e.detail.startswith("look again at blue")]
     assert looks and "seen" in looks[0] and "not seen" not in looks[0]
+
+
+def test_with_a_camera_from_the_side_too_the_nudge_is_seen_and_no_pick_is_blind():
+    # The side camera sees under the hand: the pick's frame already has blue where it went.
+    scenario = load_scenario(TOP_SIDE_NUDGE)
+    assert len(scenario.sensing.cameras) == 2
+    result = Episode(scenario, seed=0, framework="mmrf",
+                     clock=ThinkingClock(Clock.MODEL, 1.0)).run()  # fmt: skip
+    assert result.success, result.failure_reason
+    assert not [e for e in result.events if "failed:" in e.detail]
+    assert not [e for e in result.events if e.detail.startswith("look again")]

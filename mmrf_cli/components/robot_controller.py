@@ -256,12 +256,7 @@ class RobotController(Closing):
         Raises:
             MmrfError: a subtask is running.
         """
-        if self._program is not None:
-            raise MmrfError(
-                f"cannot retreat: the controller is executing {self._subtask}; a retreat is "
-                "for the still arm"
-            )
-        self._begin(None, self._retreat(np.asarray(retreat.path, dtype=float)))
+        self._start_still("retreat", self._retreat(np.asarray(retreat.path, dtype=float)))
 
     def start_look(self, path: np.ndarray) -> None:
         """Begins moving the still arm along ``path`` ((n, 7) [rad]) to where it hides nothing
@@ -271,12 +266,7 @@ class RobotController(Closing):
         Raises:
             MmrfError: a subtask is running.
         """
-        if self._program is not None:
-            raise MmrfError(
-                f"cannot look again: the controller is executing {self._subtask}; looking is "
-                "for the still arm"
-            )
-        self._begin(None, self._look(np.asarray(path, dtype=float)))
+        self._start_still("look again", self._look(np.asarray(path, dtype=float)))
 
     def execute(self, subtask: Subtask, max_time: float | None = None) -> ExecutionResult:
         """Runs ``subtask`` to its end, stepping the world: start, then step and world.step.
@@ -325,6 +315,14 @@ class RobotController(Closing):
             self._model.close()
             self._model = None
             self._kinematics = None
+
+    def _start_still(self, what: str, program: Iterator[None]) -> None:
+        if self._program is not None:
+            raise MmrfError(
+                f"cannot {what}: the controller is executing {self._subtask}; that is for the "
+                "still arm"
+            )
+        self._begin(None, program)
 
     def _begin(self, subtask: Subtask | None, program: Iterator[None]) -> None:
         """Starts ``program`` (a subtask's, or a retreat's when ``subtask`` is None) afresh."""

@@ -132,7 +132,7 @@ class SubtaskRunner:
             assert rig.world.camera is not None
             self._viewpoints = Viewpoint(
                 rig.planning_world, rig.planner.motion_planner, rig.planning_world.kinematics,
-                rig.world.camera.sensor.view,
+                [sensor.view for sensor in rig.world.camera.sensors],
             )
         return self._viewpoints
 

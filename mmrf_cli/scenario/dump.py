@@ -184,15 +184,15 @@ def dump_scenario(scenario: Scenario, *, base: Path | None = None) -> str:
     sensing: dict[str, object] = {"position_noise": s.sensing.position_noise}
     if s.sensing.mode.value != "truth":
         sensing["mode"] = s.sensing.mode.value
-    cam = s.sensing.camera
-    sensing["camera"] = {
-        "eye": list(cam.eye),
-        "target": list(cam.target),
-        "resolution": list(cam.resolution),
-        "fov": cam.fov,
-        "rate": cam.rate,
-        "depth_noise": cam.depth_noise,
-    }
+    cams = [
+        {"eye": list(cam.eye), "target": list(cam.target), "resolution": list(cam.resolution),
+         "fov": cam.fov, "rate": cam.rate, "depth_noise": cam.depth_noise}
+        for cam in s.sensing.cameras
+    ]  # fmt: skip
+    if len(cams) == 1:
+        sensing["camera"] = cams[0]
+    else:
+        sensing["cameras"] = cams
     lines.append(f"sensing: {_flow(sensing)}")
     lines.append(f"clock: {s.clock.value}")
     lines.append(f"compute_scale: {_flow(s.compute_scale)}")

@@ -71,16 +71,23 @@ class CameraSensor:
         scenario: the blocks (their sizes and marker ids).
         spec: pose, resolution, field of view, rate and depth noise of the camera.
         rng: draws the depth noise.
+        estimates: block -> estimate, shared with other cameras of the scene (each writes what
+            it sees, and looks for each block around the newest estimate); default: its own.
     """
 
     def __init__(
-        self, client: int, scenario: Scenario, spec: CameraSpec, rng: np.random.Generator
+        self,
+        client: int,
+        scenario: Scenario,
+        spec: CameraSpec,
+        rng: np.random.Generator,
+        estimates: dict[str, Estimate] | None = None,
     ) -> None:
         cv2 = opencv()
         self.client, self.spec, self.rng = client, spec, rng
         self.ids = {i: name for name, i in marker_ids(scenario).items()}
         self.sizes = {b.name: b.size for b in scenario.blocks}
-        self.estimates: dict[str, Estimate] = {}
+        self.estimates: dict[str, Estimate] = {} if estimates is None else estimates
         width, height = spec.resolution
         p = bullet()
         self.view = Pinhole.looking(spec.eye, spec.target, spec.fov, spec.resolution)

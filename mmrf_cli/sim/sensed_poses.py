@@ -23,7 +23,7 @@ import numpy as np
 
 from mmrf_cli.core.geometry import quaternion_yaw, wrap_quarter_turn
 from mmrf_cli.errors import SensingError
-from mmrf_cli.sim.camera_sensor import CameraSensor
+from mmrf_cli.sim.camera_sensor import CameraSensor, Estimate
 
 if TYPE_CHECKING:
     from mmrf_cli.core.geometry import Pose
@@ -50,7 +50,12 @@ class SensedPoses:
     """
 
     def __init__(self, client: int, scenario: Scenario, rng: np.random.Generator) -> None:
-        self.sensor = CameraSensor(client, scenario, scenario.sensing.camera, rng)
+        shared: dict[str, Estimate] = {}
+        #: Every camera, the first first; they share one estimate per block.
+        self.sensors = [
+            CameraSensor(client, scenario, spec, rng, shared) for spec in scenario.sensing.cameras
+        ]
+        self.sensor = self.sensors[0]
         self.names = [b.name for b in scenario.blocks]
         self.frames = 0
         self.errors: list[float] = []  # [m], each block seen in each frame
@@ -61,7 +66,7 @@ class SensedPoses:
 
     def due(self, t: float) -> bool:
         """Whether the camera's next frame is due at ``t`` [s] (one every 1 / rate)."""
-        return self.frames > 0 and self.sensor.due(t)
+        return self.frames > 0 and any(s.due(t) for s in self.sensors)
 
     def capture(self, t: float, truth: list[Pose], grasp: np.ndarray, width: float) -> None:
         """Takes the frame due at ``t`` [s]: the camera runs at its rate whether or not anyone
@@ -73,7 +78,11 @@ class SensedPoses:
             grasp: (3,) the grasp point, from the encoders [m].
             width: the gap between the fingers [m].
         """
-        seen = self.sensor.observe(t, held=frozenset(self._carried))
+        held = frozenset(self._carried)
+        seen: set[str] = set()
+        for sensor in self.sensors:
+            if self.frames == 0 or sensor.due(t):
+                seen |= sensor.observe(t, held=held)
         self.frames += 1
         self.missed += len(self.names) - len(seen)
         for name, (position, orientation) in zip(self.names, truth, strict=True):
@@ -98,6 +107,13 @@ class SensedPoses:
         """
         unseen = [n for n in self.names if n not in self.sensor.estimates]
         if unseen:
+            if len(self.sensors) > 1:
+                raise SensingError(
+                    f"none of the {len(self.sensors)} cameras has seen {', '.join(unseen)}; "
+                    "move sensing.cameras so that they see every block, or use "
+                    "sensing.mode: truth",
+                    "sensing.cameras",
+                )
             spec = self.sensor.spec
             raise SensingError(
                 f"the camera at {list(spec.eye)} looking at {list(spec.target)} has not seen "
@@ -160,16 +176,16 @@ class SensedPoses:
 
     def stats(self) -> dict[str, Any]:
         """For the episode record: frames, misses and the error of the estimates seen."""
-        sensor = self.sensor
         out: dict[str, Any] = {
             "mode": "camera",
             "frames": self.frames,
             "missed": self.missed,
-            "whole_frames": sensor.whole_frames,
+            "whole_frames": sum(s.whole_frames for s in self.sensors),
         }
         if self.frames:
-            image = sensor.spec.resolution[0] * sensor.spec.resolution[1]
-            out["pixels_per_frame"] = round(sensor.pixels / self.frames / image, 3)
+            image = sum(s.spec.resolution[0] * s.spec.resolution[1] for s in self.sensors)
+            pixels = sum(s.pixels for s in self.sensors)
+            out["pixels_per_frame"] = round(pixels / self.frames / image, 3)
         if self.errors:
             out["position_error_median_mm"] = round(float(np.median(self.errors)) * 1e3, 2)
             out["position_error_p90_mm"] = round(float(np.percentile(self.errors, 90)) * 1e3, 2)

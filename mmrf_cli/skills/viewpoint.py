@@ -15,6 +15,7 @@ it is found (straight first, else planned).
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -58,7 +59,7 @@ class Viewpoint:
         world: the planning world, with the blocks and obstacles as measured.
         motion: plans the motion there.
         kinematics: the planning world's kinematics (for the lifts).
-        camera: the scenario's camera.
+        cameras: the scenario's cameras.
     """
 
     def __init__(
@@ -66,14 +67,18 @@ class Viewpoint:
         world: PlanningWorld,
         motion: MotionPlanner,
         kinematics: Kinematics,
-        camera: Pinhole,
+        cameras: Sequence[Pinhole],
     ) -> None:
-        self.world, self.motion, self.kinematics, self.camera = world, motion, kinematics, camera
+        self.world, self.motion, self.kinematics = world, motion, kinematics
+        self.cameras = tuple(cameras)
 
     def hides(self, q: np.ndarray, points: np.ndarray, held: Grasp | None = None) -> bool:
-        """Whether the arm at ``q`` (holding ``held``) stands between the camera and any of
-        ``points`` ((N, 3) [m])."""
-        return bool(np.any(self.world.robot_in_view(q, self.camera.eye, points, held)))
+        """Whether the arm at ``q`` (holding ``held``) stands, for every camera, between it
+        and one of ``points`` ((N, 3) [m]): no camera sees them all."""
+        return all(
+            bool(np.any(self.world.robot_in_view(q, camera.eye, points, held)))
+            for camera in self.cameras
+        )
 
     def find(
         self, q: np.ndarray, block: Pose, size: float, held: Grasp | None = None

@@ -30,13 +30,18 @@ MIN_DETECTION = 0.9
 
 
 def marker_views(scenario: Scenario) -> dict[str, MarkerView]:
-    """Block name -> its best marker from the scenario's camera, at its start pose."""
-    spec = scenario.sensing.camera
-    camera = Pinhole.looking(spec.eye, spec.target, spec.fov, spec.resolution)
+    """Block name -> its best marker at its start pose, from whichever of the scenario's
+    cameras sees it best (within the image first, then largest)."""
+    cameras = [Pinhole.looking(c.eye, c.target, c.fov, c.resolution)
+               for c in scenario.sensing.cameras]  # fmt: skip
     centres = scenario.start_positions()
     covered = {b.on for b in scenario.blocks if b.on is not None}
     return {
-        b.name: marker_view(camera, centres[b.name], b.yaw, b.size, top=b.name not in covered)
+        b.name: max(
+            (marker_view(c, centres[b.name], b.yaw, b.size, top=b.name not in covered)
+             for c in cameras),
+            key=lambda v: (v.inside, v.pixels),
+        )
         for b in scenario.blocks
     }
 
@@ -55,7 +60,7 @@ def camera_findings(path: Path, scenario: Scenario, lines: Mapping[str, int]) ->
 
     if scenario.sensing.mode is not SensingMode.CAMERA:
         return []
-    key = "sensing.camera" if "sensing.camera" in lines else "sensing"
+    key = next((k for k in ("sensing.camera", "sensing.cameras") if k in lines), "sensing")
     line = lines.get(key, 0)
     views = marker_views(scenario)
     outside, small = unreadable(views)

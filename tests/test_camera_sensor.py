@@ -88,6 +88,30 @@ def test_a_hidden_block_keeps_its_last_estimate_and_grows_stale() -> None:
         assert world.camera.missed >= 1
 
 
+def test_a_block_moved_while_hidden_is_seen_where_it_went_in_the_first_frame_it_shows() -> None:
+    scenario = _camera_scenario()
+    with World(scenario, seed=0) as world:
+        world.numeric_state()
+        x, y, z = world.block_pose("green")[0]
+        eye = np.asarray(scenario.sensing.camera.eye)
+        screen = add_box(world.client, (0.1, 0.1, 0.1))
+        p = bullet()
+        middle = ((np.asarray((x, y, z)) + eye) / 2).tolist()
+        p.resetBasePositionAndOrientation(screen, middle, (0, 0, 0, 1),
+                                          physicsClientId=world.client)  # fmt: skip
+        world.step(60)
+        moved = _put(world, "green", x + 0.03, y + 0.03, 0.2)  # a nudge, behind the screen
+        world.step(60)
+        assert math.dist(world.camera.sensor.estimates["green"].position, moved) > 0.03
+        p.resetBasePositionAndOrientation(screen, (3.0, 3.0, 0.05), (0, 0, 0, 1),
+                                          physicsClientId=world.client)  # fmt: skip
+        shown = world.time
+        world.step(round(1.05 / (scenario.sensing.camera.rate * world.time_step)))
+        estimate = world.camera.sensor.estimates["green"]
+        assert estimate.seen > shown
+        assert math.dist(estimate.position, moved) < 0.005
+
+
 def test_a_camera_that_sees_no_block_is_refused_with_the_reason() -> None:
     scenario = _camera_scenario(eye=(0.4, 0.0, 0.5), target=(-1.0, 0.0, 0.8))  # away, upwards
     with World(scenario, seed=0) as world, pytest.raises(MmrfError, match="has not seen red"):

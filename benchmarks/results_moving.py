@@ -9,6 +9,7 @@ from collections.abc import Callable
 
 from results_format import label, mean_std, table
 from results_more import _by_scenario, _cell, _frameworks, _scenarios
+from results_sources import load
 
 #: Frameworks in the order of the table, those the stored run has.
 ORDER = ("rc", "rlds", "mmrf-timer", "mmrf-stop", "mmrf")
@@ -127,10 +128,32 @@ def detour_runs() -> str:
                   "contacts"], rows)
 
 
+def moving_resume() -> str:
+    """How soon RLDS and MMRF move again once an obstacle has come to rest (target: MMRF no
+    later than RLDS on every scenario)."""
+    r = load("moving-resume")["results"]
+    rows, later = [], []
+    for row in r["scenarios"]:
+        cells = [row["scenario"]]
+        for fw in ("rlds", "mmrf"):
+            d = row[fw]
+            cells.append("-" if d["mean"] is None else f"{d['mean']:.2f} ({len(d['delays'])})")
+        m, g = row["mmrf"]["mean"], row["rlds"]["mean"]
+        if m is not None and g is not None and m > g + 1e-9:
+            later.append(row["scenario"])
+        rows.append(cells)
+    header = ["scenario", "rlds: mean delay [s] (rests)", "mmrf: mean delay [s] (rests)"]
+    verdict = ("MMRF starts no later than RLDS on every scenario" if not later
+               else f"MMRF starts later than RLDS on {', '.join(later)}")  # fmt: skip
+    return "\n".join([table(header, rows), "",
+                      f"- Seeds 0-{r['seeds'] - 1}, model clock: {verdict}."])  # fmt: skip
+
+
 BLOCKS: dict[str, Callable[[], str]] = {
     "moving-runs": moving_runs,
     "moving-ratios": moving_ratios,
     "moving-detours": moving_detours,
     "moving-stress": moving_stress,
     "detour": detour_runs,
+    "moving-resume": moving_resume,
 }

@@ -6,10 +6,10 @@ then). Before the next try the arm moves to where the camera model says it hides
 the block's surroundings, and waits there for a frame.
 
 Candidates, nearest first: the hand straight up from where it is (:data:`LIFTS`), the arm swung
-about its base (:data:`SWINGS`), and the home configuration. One is taken when the camera's rays
-to the block's top and to points around it (:data:`AROUND`: where a nudge the camera missed
-may have put it) meet no link of the arm, the configuration is collision-free, and a motion to
-it is found (straight first, else planned).
+about its base (:data:`SWINGS`), and the home configuration. One is taken when one camera's rays
+to the block's top and to points around it at that height (:data:`AROUND`: where a nudge the
+camera missed may have put it) all meet no link of the arm, the configuration is collision-free,
+and a motion to it is found (straight first, else planned).
 """
 
 from __future__ import annotations
@@ -44,8 +44,8 @@ BUDGET = 0.5
 
 
 def targets(position: np.ndarray, size: float) -> np.ndarray:
-    """(1 + RING, 3) points the camera must see [m]: the block's top at ``position`` and the
-    table around it."""
+    """(1 + RING, 3) points a camera must see [m]: the top of the block at ``position`` and
+    points around it at that height."""
     top = np.asarray(position, dtype=float) + np.array([0.0, 0.0, size / 2])
     angles = np.linspace(0.0, 2 * math.pi, RING, endpoint=False)
     ring = np.stack([np.cos(angles), np.sin(angles), np.zeros(RING)], axis=1) * AROUND
@@ -53,7 +53,7 @@ def targets(position: np.ndarray, size: float) -> np.ndarray:
 
 
 class Viewpoint:
-    """Finds where the arm hides nothing of a block from the camera.
+    """Finds where the arm hides nothing of a block from one of the cameras.
 
     Args:
         world: the planning world, with the blocks and obstacles as measured.

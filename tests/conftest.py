@@ -49,6 +49,20 @@ def compiled_kernels() -> None:
     warm_up()
 
 
+@pytest.fixture(scope="module")
+def kin():
+    """Kinematics of a Panda (self-collision on) in a client of its own, one per module."""
+    from mmrf_cli.scenario import Robot
+    from mmrf_cli.sim.client import bullet, connect
+    from mmrf_cli.sim.kinematics import Kinematics
+    from mmrf_cli.sim.scene import add_robot
+
+    cid = connect()
+    robot = add_robot(cid, Robot(), self_collision=True)
+    yield Kinematics(cid, robot, seed=0)
+    bullet().disconnect(cid)
+
+
 def random_solids(rng: np.random.Generator, n: int) -> list:
     """``n`` random boxes, cylinders and spheres at random poses about the robot."""
     out = []

@@ -6,23 +6,11 @@ import numpy as np
 import pytest
 
 from mmrf_cli.core.panda import Q_UPPER
-from mmrf_cli.scenario import Robot
-from mmrf_cli.sim.client import bullet, connect
-from mmrf_cli.sim.kinematics import Kinematics
-from mmrf_cli.sim.scene import add_robot
 from mmrf_cli.skills.execution import AIM_TOLERANCE, ExecutionFailure, Executor
 from mmrf_cli.skills.primitives import DESCENT_LIMIT
 
 #: A placement a tower's binding chose with joints 1 and 7 at their upper limits (pillar_0).
 AT_LIMITS = np.array([Q_UPPER[0], -0.20719, -2.62764, -2.43193, -0.19897, 2.60431, Q_UPPER[6]])
-
-
-@pytest.fixture(scope="module")
-def kin() -> Kinematics:
-    cid = connect()
-    robot = add_robot(cid, Robot(), self_collision=True)
-    yield Kinematics(cid, robot, seed=0)
-    bullet().disconnect(cid)
 
 
 def test_a_target_shifted_past_a_joint_limit_is_reached_on_the_same_branch(kin):

@@ -35,14 +35,6 @@ angles = st.floats(-10.0, 10.0, allow_nan=False)
 unit = st.floats(-1.0, 1.0, allow_nan=False)
 
 
-@pytest.fixture(scope="module")
-def kin() -> Kinematics:
-    cid = connect()
-    robot = add_robot(cid, Robot(), self_collision=True)
-    yield Kinematics(cid, robot, seed=0)
-    bullet().disconnect(cid)
-
-
 def _down(orientation: np.ndarray) -> float:
     """z component of the grasp frame's z axis: -1 when pointing straight down."""
     return float(quat_rotate(orientation, np.array([0.0, 0.0, 1.0]))[2])

@@ -169,6 +169,7 @@ class RobotController(Closing):
         self._model: _KinematicsModel | None = None
         self._program: Iterator[None] | None = None
         self._subtask: Subtask | None = None
+        self._still = ""  # what the still arm's motion is ("retreat", "look again")
         self._result: ExecutionResult | None = None
 
     # ----- state ----------------------------------------------------------------------------
@@ -323,6 +324,7 @@ class RobotController(Closing):
                 "still arm"
             )
         self._begin(None, program)
+        self._still = what
 
     def _begin(self, subtask: Subtask | None, program: Iterator[None]) -> None:
         """Starts ``program`` (a subtask's, or a retreat's when ``subtask`` is None) afresh."""
@@ -341,7 +343,7 @@ class RobotController(Closing):
         tracker.release()
         status = ControllerStatus.FAILED if self._reason else ControllerStatus.DONE
         self._result = ExecutionResult(
-            str(self._subtask) if self._subtask is not None else "retreat",
+            str(self._subtask) if self._subtask is not None else self._still,
             status,
             self._reason,
             self.world.time - self._start_time,

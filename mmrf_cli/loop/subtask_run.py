@@ -78,14 +78,7 @@ class SubtaskRunner:
         rig, pacer = self.rig, self.pacer
         began = rig.t
         rig.controller.start_retreat(retreat)
-        pacer.sample()
-        while True:
-            for ev in pacer.timeline.due(rig.t):
-                pacer.interfere(ev.do)
-            if rig.controller.step() is not ControllerStatus.RUNNING:
-                break
-            pacer.step()
-            pacer.sample()
+        self._until_still()
         self.log.result.retreats += 1
         pacer.trace.span("retreat", began, rig.t, f"from {retreat.obstacle}")
 
@@ -106,14 +99,7 @@ class SubtaskRunner:
         path = self._viewpoint().find(q, (tuple(last), (0.0, 0.0, 0.0, 1.0)),
                                       rig.scenario.block(block).size)  # fmt: skip
         rig.controller.start_look(path if path is not None else np.array([q, q]))
-        pacer.sample()
-        while True:
-            for ev in pacer.timeline.due(rig.t):
-                pacer.interfere(ev.do)
-            if rig.controller.step() is not ControllerStatus.RUNNING:
-                break
-            pacer.step()
-            pacer.sample()
+        self._until_still()
         estimate = camera.sensor.estimates.get(block)
         how = "the arm moves out of the camera's view of it" if path is not None else (
             "the arm hides nothing of it")
@@ -125,6 +111,19 @@ class SubtaskRunner:
                      f"{last[2]:.3f})")  # fmt: skip
         self.log.log("execution", f"look again at {block}: {how}; {found}")
         pacer.trace.span("look", began, rig.t, block)
+
+    def _until_still(self) -> None:
+        """Steps the world until the controller's motion of the still arm (a retreat, a
+        look) has ended, the person's timed interference going on meanwhile."""
+        rig, pacer = self.rig, self.pacer
+        pacer.sample()
+        while True:
+            for ev in pacer.timeline.due(rig.t):
+                pacer.interfere(ev.do)
+            if rig.controller.step() is not ControllerStatus.RUNNING:
+                break
+            pacer.step()
+            pacer.sample()
 
     def _viewpoint(self) -> Viewpoint:
         if self._viewpoints is None:

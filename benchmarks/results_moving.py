@@ -149,6 +149,27 @@ def moving_resume() -> str:
                       f"- Seeds 0-{r['seeds'] - 1}, model clock: {verdict}."])  # fmt: skip
 
 
+def moving_bound() -> str:
+    """The best MMRF / RLDS ratio any framework could reach per scenario: the task's time with
+    the people gone over RLDS's with them."""
+    r = load("moving-bound")["results"]
+    rows, out = [], []
+    for row in r["scenarios"]:
+        floor = min(row["rlds_unobstructed"], row["mmrf_unobstructed"])
+        won = "-" if row["won_back"] is None else f"{row['won_back']:.0%}"
+        rows.append([row["scenario"], f"{floor:.2f}", f"{row['rlds']:.2f}", f"{row['mmrf']:.2f}",
+                     f"{row['bound']:.2f}", f"{row['ratio']:.2f}", won])
+        if row["bound"] > r["target"]:
+            out.append(row["scenario"])
+    header = ["scenario", "no people [s]", "rlds [s]", "mmrf [s]", "best ratio", "mmrf / rlds",
+              "delay won back"]
+    verdict = (f"no framework can reach {r['target']} on {', '.join(out)}: the people cost RLDS "
+               f"less than {1 - r['target']:.0%} of the task there" if out
+               else f"every scenario leaves room for {r['target']}")  # fmt: skip
+    return "\n".join([table(header, rows), "",
+                      f"- Seeds 0-{r['seeds'] - 1}, model clock: {verdict}."])  # fmt: skip
+
+
 BLOCKS: dict[str, Callable[[], str]] = {
     "moving-runs": moving_runs,
     "moving-ratios": moving_ratios,
@@ -156,4 +177,5 @@ BLOCKS: dict[str, Callable[[], str]] = {
     "moving-stress": moving_stress,
     "detour": detour_runs,
     "moving-resume": moving_resume,
+    "moving-bound": moving_bound,
 }

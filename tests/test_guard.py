@@ -10,6 +10,7 @@ import pytest
 
 from mmrf_cli.components.robot_controller import ControllerStatus, RobotController
 from mmrf_cli.components.scenario_plan import plan_scenario
+from mmrf_cli.core.obstacle_track import ObstacleTrack
 from mmrf_cli.core.panda import QDDOT_MAX
 from mmrf_cli.motion.control_modes import DEFAULT_CONTROL_MODE, make_law
 from mmrf_cli.motion.tracker import Halt, Tracker, stop_profile
@@ -19,7 +20,7 @@ from mmrf_cli.scenario.loader import parse_scenario
 from mmrf_cli.sim.planning_world import PlanningWorld
 from mmrf_cli.sim.start import settled_start
 from mmrf_cli.sim.world import World
-from mmrf_cli.skills.guard import STRIDE, ObstacleGuard
+from mmrf_cli.skills.guard import START_HORIZON, STRIDE, ObstacleGuard, would_stop
 
 TEXT = """
 blocks:
@@ -161,3 +162,40 @@ def test_a_motion_faster_than_the_task_stops_within_its_own_limits(planned):
         _, qd = world.joint_state()
     assert isinstance(out, Halt) and out.obstacle == "hand"
     assert steps * world.time_step < 1.5 and np.abs(qd[:7]).max() < 1e-2
+
+
+def _coming(scenario, q: np.ndarray, speed: float, arrive: float) -> ObstacleTrack:
+    """A track that has measured the arm, twice, on its way at ``speed`` [m/s] toward the
+    grasp point of the arm at ``q`` ((7,) [rad]), there ``arrive`` [s] after the last
+    measurement."""
+    with PlanningWorld(scenario) as pw:
+        end = np.asarray(pw.kinematics.fk(q)[0])
+    heading = np.array([end[0], end[1], 0.0]) / np.hypot(end[0], end[1])
+    track = ObstacleTrack(("arm",), noise=0.0)
+    for t in (0.0, 0.05):
+        track.update(t, (end + heading * speed * (arrive + 0.05 - t))[None])
+    return track
+
+
+def test_a_motion_is_not_started_into_an_obstacle_measured_coming_into_its_way(planned):
+    scenario, plan, _ = planned
+    motion = plan[0].motion
+    traj = time_parameterize(np.asarray(motion.segments[0].path), 0.3)
+    orientations = np.array([ARM.quaternion])
+    arrives = min(traj.duration, START_HORIZON) - 0.2  # within what is looked at
+    there = traj.sample(arrives)[0]  # where the arm is then
+    with PlanningWorld(scenario, obstacle_clearance=0.0) as checker:
+
+        def stop(track: ObstacleTrack) -> Halt | None:
+            return would_stop(checker, track, orientations, motion, 0.3, 1 / 240)
+
+        halt = stop(_coming(scenario, there, 0.4, arrives))
+        assert halt is not None and halt.obstacle == "arm"
+        assert halt.ahead <= arrives + 0.05
+        # The same arm still where it was measured, or going away: nothing to wait for.
+        far = _coming(scenario, there, 0.4, arrives).positions
+        still = ObstacleTrack(("arm",), noise=0.0)
+        still.update(0.0, far)
+        still.update(0.05, far)
+        assert stop(still) is None
+        assert stop(_coming(scenario, there, -0.4, -arrives)) is None

@@ -71,6 +71,24 @@ def test_an_arm_crossing_the_path_stops_the_robot_short_or_is_gone_around_and_th
     assert len(stops) == result.guard_stops
 
 
+def test_a_place_stopped_for_a_hand_coming_over_its_block_waits_for_it_rather_than_start_again():
+    """The hand comes as the place starts: every framework is stopped once. RLDS starts again
+    into the hand and is stopped again; MMRF sees it coming on its measured velocity and
+    waits, the arm still, until the hand has gone, and is not later for it."""
+    scenario = load_scenario(SCENARIOS / "cross_place.yaml")
+    runs = {
+        fw: Episode(scenario, framework=fw, clock=ThinkingClock(Clock.MODEL)).run()
+        for fw in ("rlds", "mmrf")
+    }
+    for result in runs.values():
+        assert result.success, result.failure_reason
+        assert result.obstacle_contacts == 0
+    assert runs["rlds"].guard_stops >= 2
+    assert runs["mmrf"].guard_stops == 1
+    assert any("place green red waits: the obstacle hand" in e.detail for e in runs["mmrf"].events)
+    assert runs["mmrf"].completion_time <= runs["rlds"].completion_time
+
+
 @pytest.mark.parametrize("height", [0.26, 0.30, 0.35])
 def test_cyan_is_carried_over_a_tall_box_and_put_down_beside_it(height: float) -> None:
     from dataclasses import replace

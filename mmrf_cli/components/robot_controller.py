@@ -57,7 +57,7 @@ from mmrf_cli.core.subtask import Grasp, Subtask
 from mmrf_cli.errors import MmrfError
 from mmrf_cli.motion.control_laws import NATURAL_FREQUENCY
 from mmrf_cli.motion.control_modes import DEFAULT_CONTROL_MODE, make_law
-from mmrf_cli.motion.tracker import Tracker
+from mmrf_cli.motion.tracker import Halt, Tracker
 from mmrf_cli.motion.trajectory import for_motion
 from mmrf_cli.sim.client import ClientOwner
 from mmrf_cli.sim.kinematics import Kinematics
@@ -66,7 +66,7 @@ from mmrf_cli.sim.world import World
 from mmrf_cli.skills.detour import Detour, Rerouter
 from mmrf_cli.skills.evasion import EVADE_SPEED, Evasion, Retreat
 from mmrf_cli.skills.execution import OPEN_TIME, ExecutionFailure, Executor, is_open
-from mmrf_cli.skills.guard import ObstacleGuard
+from mmrf_cli.skills.guard import ObstacleGuard, would_stop
 from mmrf_cli.skills.registry import skill_of
 
 
@@ -249,6 +249,22 @@ class RobotController(Closing):
         if name is None:
             return None
         return name, ev.way_out(self.world.q, grasp, name)
+
+    def would_stop(self, subtask: Subtask) -> Halt | None:
+        """While the arm holds still: the stop the guard would make if ``subtask`` (its motion
+        planned) started now, on the moving obstacles' velocities as the look-out last
+        measured them (:func:`~mmrf_cli.skills.guard.would_stop`), or None. Nothing is
+        measured here: a look-out older than the track's baseline says nothing of now."""
+        ev, guard = self._evasion, self._guard
+        if ev is None or guard is None or self.busy or subtask.motion is None:
+            return None
+        track = ev.track
+        if track.time is None or self.world.time - track.time > track.baseline:
+            return None
+        return would_stop(
+            guard.checker(), track, guard.orientations, subtask.motion, self.speed,
+            self.world.time_step, since=self.world.time - track.time,
+        )
 
     def start_retreat(self, retreat: Retreat) -> None:
         """Begins moving the still arm along ``retreat.path``, outside any subtask (the

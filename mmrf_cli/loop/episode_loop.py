@@ -47,6 +47,7 @@ class Policy(Protocol):
     documents each)."""
 
     follows_obstacles: bool
+    reroutes: bool
 
     def actual(self, loop: EpisodeLoop, logic: frozenset[Fact]) -> tuple[Subtask, ...] | None:
         """P_a from L_curr, or None."""
@@ -115,6 +116,7 @@ class EpisodeLoop:
         self.watch = ObstacleWatch(rig.world, rig.activity.same_pose)
         self.pacer.still = self._look_out
         self._no_way_out = ""  # the obstacle last found coming with no retreat from it
+        self._held_for = ""  # the obstacle a subtask last waited for
         self.outcome: ExecutionResult | None = None  # of the last subtask run
 
     def run(self) -> None:
@@ -264,6 +266,8 @@ class EpisodeLoop:
             for ev in due:
                 self.pacer.interfere(ev.do)
             return False
+        if self.policy.follows_obstacles and self._held_back(first):
+            return False
         if rig.audit is not None:
             rig.audit.started()
         outcome = self.runner.execute(first, self.policy.beside(actual))
@@ -285,6 +289,31 @@ class EpisodeLoop:
             self.log.fail(f"{self.failure(first)} (at execution level, after {rig.t:.1f} s)")
             return True
         return not self.policy.after(self, first, actual, step)
+
+    def _held_back(self, first: Subtask) -> bool:
+        """Whether ``first`` waits, the robot holding still, because the guard would stop it
+        at once for an obstacle measured coming into its way: started, it would fail, and the
+        arm would hold where the guard braked it, nearer the obstacle. A transit with
+        re-routing starts all the same: its detour goes around the obstacle."""
+        assert first.motion is not None
+        if self.policy.reroutes and first.motion.segments[0].kind == "transit":
+            return False
+        controller = self.rig.controller
+        halt = controller.would_stop(first)
+        if halt is None:
+            self._held_for = ""
+            return False
+        if self._held_for != halt.obstacle:
+            self._held_for = halt.obstacle
+            self.log.log(
+                "execution",
+                f"{first} waits: the obstacle {halt.obstacle} is coming into its way "
+                f"({halt.ahead:.2f} s into it)",
+            )
+        self.pacer.hold(
+            HOLD, label="obstacle coming", until=lambda: controller.would_stop(first) is None
+        )
+        return True
 
     def failure(self, subtask: Subtask) -> str:
         """How ``subtask`` failed, in its streak: ``pick blue failed 3 times: ...``."""

@@ -29,8 +29,9 @@ import numpy as np
 
 from mmrf_cli.core.closing import Closing
 from mmrf_cli.core.obstacle_track import ObstacleTrack
-from mmrf_cli.core.subtask import Grasp
+from mmrf_cli.core.subtask import Grasp, Motion
 from mmrf_cli.motion.tracker import Halt
+from mmrf_cli.motion.trajectory import GRIPPER_TIME, time_parameterize
 from mmrf_cli.sim.planning_world import PlanningWorld
 from mmrf_cli.sim.world import World
 
@@ -44,6 +45,10 @@ STRIDE = 3
 #: Distance a moving obstacle must keep from the arm, besides what it covers until the next
 #: look [m].
 MOVING_MARGIN = 0.02
+#: How far into a motion not yet started :func:`would_stop` looks [s]: the guard's horizon
+#: and as long again, about as long as a person's hand keeps a velocity (a reach of 30-60 cm
+#: at 0.3-0.5 m/s); a prediction further out is the next look's to make.
+START_HORIZON = 1.2
 
 
 class ObstacleGuard(Closing):
@@ -137,3 +142,56 @@ class ObstacleGuard(Closing):
         if self._checker is None:
             self._checker = PlanningWorld(self.world.scenario, obstacle_clearance=0.0)
         return self._checker
+
+
+def would_stop(
+    checker: PlanningWorld,
+    track: ObstacleTrack,
+    orientations: np.ndarray,
+    motion: Motion,
+    speed: float,
+    dt: float,
+    since: float = 0.0,
+) -> Halt | None:
+    """Whether the guard would stop ``motion`` if it started now: its first
+    :data:`START_HORIZON` checked against where each obstacle ``track`` last measured moving
+    will be as the arm passes (its velocity kept), at the guard's margin for it.
+
+    Args:
+        checker: the planning world to check in (the obstacles at their true size).
+        track: the obstacles' measured motion (recent: the caller has just measured).
+        orientations: (M, 4) the obstacles' quaternions.
+        motion: the motion, from the arm's configuration.
+        speed: fraction of the Panda's limits it runs at, in (0, 1].
+        dt: the guard's look step [s] (a physics step): a moving obstacle's margin grows by
+            what it covers in a look period of them.
+        since: how long ago ``track`` last measured [s], >= 0.
+
+    Returns:
+        The stop (obstacle, when into the motion [s], distance [m]), or None.
+    """
+    moving = np.flatnonzero(track.moving)
+    if not len(moving):
+        return None
+    speeds = np.linalg.norm(track.velocity, axis=1)
+    period = max(1, round(LOOK_PERIOD / dt))
+    margins = {track.names[i]: MOVING_MARGIN + float(speeds[i]) * period * dt for i in moving}
+    t0 = 0.0
+    for seg in motion.segments:
+        traj = time_parameterize(seg.path, speed)
+        times = np.arange(0.0, min(traj.duration, START_HORIZON - t0) + 1e-9, STRIDE * dt)
+        if len(times):
+            qs = traj.sample_many(times)[0]
+            for t, q in zip(times, qs, strict=True):
+                ahead = track.ahead(since + t0 + float(t))
+                checker.set_obstacles({
+                    track.names[i]: (tuple(map(float, ahead[i])), tuple(orientations[i]))
+                    for i in moving
+                })
+                near = checker.nearest_obstacle(q, seg.held, margins)
+                if near is not None:
+                    return Halt(near[0], t0 + float(t), near[1])
+        t0 += traj.duration + (GRIPPER_TIME if seg.gripper is not None else 0.0)
+        if t0 >= START_HORIZON:
+            break
+    return None

@@ -30,7 +30,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 LOCK = ROOT / "constraints.txt"
 #: The extras .ci/run installs; the lock must cover all of them.
-EXTRAS = "test,ray,camera"
+EXTRAS = "test,ray,camera,replay"
 #: The project itself is installed from the checkout, never pinned.
 PROJECT = "mmrf"
 
@@ -143,7 +143,7 @@ def main() -> int:
         found[version] = pins
     header = [
         "# The lock: the exact versions the quick tests passed with, for the README's install",
-        "# and .ci/run (pip install -e '.[test,ray,camera]' -c constraints.txt). pyproject.toml",
+        "# and .ci/run (pip install -e '.[test,ray,camera,replay]' -c constraints.txt). pyproject.toml",
         "# keeps its ranges loose; this file is what makes a fresh clone install what was tested.",
         f"# Written by .ci/refresh_lock.py on {datetime.date.today().isoformat()}, on "
         f"{platform.system()} {platform.machine()}, for Python {', '.join(_by_version(found))}.",

@@ -84,6 +84,23 @@ if TYPE_CHECKING:
     help="With --backend ray: the cluster's head, host:port (as `ray start --head` prints it) "
     "or auto [default: start a local Ray with --jobs CPUs].",
 )
+@click.option(
+    "--rerun",
+    "rerun_dir",
+    type=click.Path(path_type=Path, file_okay=False),
+    default=None,
+    metavar="DIR",
+    help="Write a Rerun recording of every episode run now to DIR/<scenario>_<framework>_"
+    "seed<seed>.rrd (as mmrf run --rerun; local back-end). Needs the [replay] extra.",
+)
+@click.option(
+    "--mcap",
+    "mcap_dir",
+    type=click.Path(path_type=Path, file_okay=False),
+    default=None,
+    metavar="DIR",
+    help="Likewise an MCAP log of every episode run now, DIR/<...>.mcap.",
+)
 def compare(
     frameworks: tuple[str, ...],
     patterns: tuple[str, ...],
@@ -96,6 +113,8 @@ def compare(
     seed: int | None,
     backend: str,
     address: str | None,
+    rerun_dir: Path | None,
+    mcap_dir: Path | None,
 ) -> None:
     """Run frameworks over scenarios and trials and print the paper's Table I as measured here.
 
@@ -110,6 +129,7 @@ def compare(
     """
     if address is not None and backend != "ray":
         raise click.BadParameter("--address is for --backend ray", param_hint="--address")
+    recordings = _recordings({"rerun": rerun_dir, "mcap": mcap_dir}, backend)
     from rich.console import Console
 
     from mmrf_cli.experiments.campaign import PAPER_FRAMEWORKS, Campaign, run_campaign
@@ -118,7 +138,8 @@ def compare(
     console = Console()
     paths = campaign_scenarios((suite,) if suite else (), patterns)
     campaign = Campaign(
-        frameworks or PAPER_FRAMEWORKS, paths, trials, clock_mode, compute_scale, seed
+        frameworks or PAPER_FRAMEWORKS, paths, trials, clock_mode, compute_scale, seed,
+        recordings,
     )
     progress, started, finished = _progress(console, out)
     with progress:  # the scenarios are loaded first: a ScenarioError means nothing ran
@@ -134,6 +155,26 @@ def compare(
     _stop_unless_complete(done, out)
     written = _write_tables(console, campaign, done, out)
     sys.exit(_report(done, written))
+
+
+def _recordings(asked: dict[str, Path | None], backend: str) -> tuple[tuple[str, str], ...]:
+    """(format, directory) of each recording asked for, checked before anything runs."""
+    from mmrf_cli.experiments.replay import FORMATS, check_recording
+
+    out = []
+    for kind, folder in asked.items():
+        if folder is None:
+            continue
+        option = FORMATS[kind].option
+        if backend != "local":
+            raise click.BadParameter(
+                f"recordings are written where each episode runs: use --backend local, not "
+                f"{backend}", param_hint=option,
+            )
+        check_recording(kind, folder, directory=True)
+        folder.mkdir(parents=True, exist_ok=True)
+        out.append((kind, str(folder.resolve())))
+    return tuple(out)
 
 
 def _progress(console: Console, out: Path) -> tuple[Progress, Callable[[int, int], None], OnRecord]:

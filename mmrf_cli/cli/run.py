@@ -71,13 +71,16 @@ def run(
     plot: Path | None,
     gui: bool,
     pace: float,
+    rerun: Path | None,
+    mcap: Path | None,
 ) -> None:
     """Run a scenario with the full MMRF loop in headless PyBullet.
 
     Shows the nominal plan against the actual plan live (plain event lines when the output is
     not a terminal), then a summary; --record adds a video, --plot a figure of the run, --gui
-    a window paced at real time. Exit status: 0 goal reached, 1 the run failed (the reason
-    says why; the JSON is still written), 2 bad input.
+    a window paced at real time, --rerun and --mcap recordings to scrub through. Exit
+    status: 0 goal reached, 1 the run failed (the reason says why; the JSON is still
+    written), 2 bad input.
     """
     from mmrf_cli.cli.run_view import summary
     from mmrf_cli.loop.clock import ThinkingClock
@@ -104,6 +107,7 @@ def run(
         camera=camera,
         gui=gui,
         pace=pace,
+        recordings={"rerun": rerun, "mcap": mcap},
     )
     with media:
         episode = Episode(

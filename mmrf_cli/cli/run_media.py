@@ -1,5 +1,6 @@
-"""What ``mmrf run`` shows beyond its table: a video (``--record``), a figure (``--plot``) and a
-window paced at real time (``--gui``, and ``mmrf view``).
+"""What ``mmrf run`` shows beyond its table: a video (``--record``), a figure (``--plot``), a
+window paced at real time (``--gui``, and ``mmrf view``), and recordings to scrub through
+(``--rerun``, ``--mcap``).
 
 The camera names come from :data:`mmrf_cli.sim.camera.CAMERAS` (a light module: pybullet is
 imported when a frame is rendered); imageio and matplotlib only when asked for.
@@ -22,6 +23,7 @@ if TYPE_CHECKING:
     from mmrf_cli.loop.episode_record import EpisodeResult, View
     from mmrf_cli.loop.pacing import StepWatcher
     from mmrf_cli.loop.recorder import VideoRecorder
+    from mmrf_cli.loop.replay_capture import ReplayCapture
     from mmrf_cli.scenario import Scenario
     from mmrf_cli.sim.world import World
 
@@ -110,6 +112,24 @@ def media_options(fn: F) -> F:
             help="Show the run in a pybullet window (needs a display), paced by --pace.",
         ),
         pace_option("With --gui: simulated seconds per wall second (1 is real time)."),
+        click.option(
+            "--rerun",
+            "rerun",
+            type=click.Path(path_type=Path, dir_okay=False),
+            metavar="FILE.rrd",
+            help="Write a Rerun recording of the run to FILE.rrd (open it with: rerun FILE.rrd): "
+            "the robot, blocks and obstacles on the simulated-time timeline, the planned and "
+            "executed grasp-point paths, the events and the planner's timeline. Needs the "
+            "[replay] extra.",
+        ),
+        click.option(
+            "--mcap",
+            "mcap",
+            type=click.Path(path_type=Path, dir_okay=False),
+            metavar="FILE.mcap",
+            help="Write the same as an MCAP log in Foxglove's schemas (open it in Foxglove). "
+            "Needs the [replay] extra.",
+        ),
     ]
     return functools.reduce(lambda f, opt: opt(f), reversed(options), fn)
 
@@ -121,9 +141,11 @@ class RunMedia(Closing):
         scenario, seed, framework: the run.
         record, fps, size, camera: ``--record`` and its options (``record`` None: no video).
         gui, pace: ``--gui`` and ``--pace``.
+        recordings: format (a key of :data:`mmrf_cli.experiments.replay.FORMATS`) -> file.
 
     Raises:
-        MmrfError: a bad video file name, or no display for the window.
+        MmrfError: a bad video or recording file name, a recording's extra missing, or no
+            display for the window.
     """
 
     def __init__(
@@ -138,10 +160,22 @@ class RunMedia(Closing):
         camera: Any,
         gui: bool,
         pace: float,
+        recordings: dict[str, Path] | None = None,
     ) -> None:
         self.recorder: VideoRecorder | None = None
         self._watchers: list[StepWatcher] = []
         self._window: World | None = None
+        self._scenario = scenario
+        self._recordings = {k: p for k, p in (recordings or {}).items() if p is not None}
+        self._capture: ReplayCapture | None = None
+        if self._recordings:
+            from mmrf_cli.experiments.replay import check_recording
+            from mmrf_cli.loop.replay_capture import ReplayCapture
+
+            for kind, path in self._recordings.items():
+                check_recording(kind, path)
+            self._capture = ReplayCapture()
+            self._watchers.append(self._capture)
         try:
             if record is not None:
                 from mmrf_cli.loop.recorder import VideoRecorder
@@ -202,6 +236,18 @@ class RunMedia(Closing):
             from mmrf_cli.experiments.run_figure import draw_run
 
             click.echo(f"figure: {draw_run(result, plot)}", err=err)
+        if self._capture is not None:
+            from mmrf_cli.experiments.replay import write_recording
+
+            log, sc = self._capture.log(), self._scenario
+            for kind, path in self._recordings.items():
+                written = write_recording(
+                    kind, path, result.to_dict(), log, sc.robot.base,
+                    (sc.table.size, sc.table.center),
+                )
+                size = written.stat().st_size / 1e6
+                click.echo(f"{kind}: {written} ({len(log.times)} samples, {size:.1f} MB)",
+                           err=err)
 
     def close(self) -> None:
         """Stops the renderer and closes the window."""

@@ -48,6 +48,8 @@ class Campaign:
         clock: measured or model; None: each scenario's own.
         compute_scale: factor on the price of thinking; None: each scenario's own.
         seed: base seed instead of each scenario's.
+        recordings: (format, directory) of the recordings each episode run writes
+            (:mod:`mmrf_cli.experiments.replay`).
     """
 
     frameworks: tuple[str, ...] = PAPER_FRAMEWORKS
@@ -56,6 +58,7 @@ class Campaign:
     clock: str | None = None
     compute_scale: float | None = None
     seed: int | None = None
+    recordings: tuple[tuple[str, str], ...] = ()
 
     def __post_init__(self) -> None:
         for name in self.frameworks:
@@ -100,6 +103,7 @@ class Campaign:
                             (base + trial) % (SEED[1] + 1),
                             clock,
                             float(scale),
+                            self.recordings,
                         )
                     )
         return jobs

@@ -22,6 +22,8 @@ class Job(NamedTuple):
         seed: the scenario's seed plus ``trial``, mod 2^32.
         clock: measured or model.
         compute_scale: factor on the price of thinking.
+        recordings: (format, directory) of each recording of the episode to write
+            (:mod:`mmrf_cli.experiments.replay`); none by default.
     """
 
     path: str
@@ -32,6 +34,7 @@ class Job(NamedTuple):
     seed: int
     clock: str
     compute_scale: float
+    recordings: tuple[tuple[str, str], ...] = ()
 
     @property
     def key(self) -> tuple[str, str, int, str, float]:
@@ -77,10 +80,17 @@ def run_job(job: Job) -> dict[str, Any]:
         "compute_scale": job.compute_scale,
     }
     t0 = time.perf_counter()
+    capture = None
     try:
         scenario = load_scenario(job.path)
         clock = ThinkingClock.of(scenario, job.clock, job.compute_scale)
-        result = Episode(scenario, seed=job.seed, framework=job.framework, clock=clock).run()
+        if job.recordings:
+            from mmrf_cli.loop.replay_capture import ReplayCapture
+
+            capture = ReplayCapture()
+        result = Episode(
+            scenario, seed=job.seed, framework=job.framework, clock=clock, watcher=capture
+        ).run()
     except Exception as e:  # a bug, not an outcome: recorded, reported, run again next time
         result = EpisodeResult(
             job.scenario,
@@ -91,6 +101,26 @@ def run_job(job: Job) -> dict[str, Any]:
             clock=job.clock,
         )
         identity["crashed"] = True
+        capture = None
     record = result.to_dict()
+    if capture is not None:
+        _write_recordings(job, scenario, record, capture.log())
     record.update(identity)
     return record
+
+
+def _write_recordings(job: Job, scenario: Any, record: dict[str, Any], log: Any) -> None:
+    """Writes the episode's recordings into their directories, named by
+    :func:`~mmrf_cli.experiments.replay.episode_name`; a failure is recorded in
+    ``record["recording_error"]``, the episode's result stands."""
+    from pathlib import Path
+
+    from mmrf_cli.experiments.replay import FORMATS, episode_name, write_recording
+
+    for kind, folder in job.recordings:
+        path = Path(folder) / f"{episode_name(record)}{FORMATS[kind].suffix}"
+        try:
+            write_recording(kind, path, record, log, scenario.robot.base,
+                            (scenario.table.size, scenario.table.center))  # fmt: skip
+        except Exception as e:
+            record["recording_error"] = f"{kind} {path}: {type(e).__name__}: {e}"

@@ -166,6 +166,8 @@ class View:
         motion: per row of ``nominal``: planned, verified or infeasible, with path length.
         events: the log so far.
         t: simulated time [s]; wall: wall time since execution started [s].
+        running: the subtask being executed, as verified (its motion is the one the arm
+            follows), or None between subtasks.
     """
 
     nominal: tuple[Subtask, ...] = ()
@@ -176,6 +178,7 @@ class View:
     events: list[Event] = field(default_factory=list)
     t: float = 0.0
     wall: float = 0.0
+    running: Subtask | None = None
 
     def new_nominal(
         self, plan: tuple[Subtask, ...], previous: tuple[Subtask, ...] = (), *, replan: bool
@@ -194,6 +197,7 @@ class View:
 
     def mark(self, subtask: Subtask, state: str) -> None:
         """Sets the status of ``subtask``'s row of the current plan (pending, current, done)."""
+        self.running = subtask if state == "current" else None
         i = self._row(subtask)
         if i is not None:
             self.status[i] = state

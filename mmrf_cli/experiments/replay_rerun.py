@@ -1,0 +1,156 @@
+"""A run as a Rerun recording (``.rrd``): open it with ``rerun FILE.rrd`` and scrub the
+``sim_time`` timeline.
+
+Entities:
+- ``world/table``, ``world/regions/<name>``: static boxes.
+- ``world/blocks/<name>``, ``world/obstacles/<name>``: a box each, moved by a transform per
+  sample.
+- ``world/robot/link<k>``: each link's spheres (the sphere model), moved by its frame.
+- ``plans/nominal/<i>``: the grasp-point path of each motion of the current nominal plan P_n,
+  from the moment it was planned (a replan clears the old one); ``plans/actual/<i>``: the
+  path of each motion an executed subtask followed, as verified, from when it started.
+- ``executed/<i>``: the measured grasp-point path of each executed subtask, at its end.
+- ``events``: the event log, each entry's level the event's (tamp, logic, motion,
+  execution, interference); ``subtasks``: each subtask's name when it starts, "-" at its end.
+- ``timeline/<lane>``: 1 while the robot is doing that (a subtask, planning, a replan, a
+  hold, a retreat, a look), else 0; ``planner/pause``: the thinking the robot waited for so
+  far [s]; ``planner/infeasible``: the infeasible verdicts so far.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from mmrf_cli.experiments.replay_scene import PLOTTED_LANES, ReplayScene
+from mmrf_cli.motion.sphere_kernels import N_LINKS
+
+TIMELINE = "sim_time"
+#: Colours [0-255] of the planned and executed paths.
+NOMINAL_COLOR = (120, 120, 255)
+ACTUAL_COLOR = (255, 150, 0)
+EXECUTED_COLOR = (20, 160, 60)
+ROBOT_COLOR = (235, 235, 240)
+
+
+def write_rerun(path: Path, scene: ReplayScene, recording_id: str) -> Path:
+    """Writes ``scene``'s run to ``path`` (``.rrd``).
+
+    Args:
+        path: the file.
+        scene: the run's geometry.
+        recording_id: names the recording (the scenario, framework and seed).
+
+    Returns:
+        ``path``.
+    """
+    import rerun as rr
+
+    rec = rr.RecordingStream("mmrf", recording_id=recording_id)
+    rec.save(str(path))
+    _scene(rr, rec, scene)
+    _robot(rr, rec, scene)
+    _plans(rr, rec, scene)
+    _timeline(rr, rec, scene)
+    rec.flush()
+    rec.disconnect()
+    return path
+
+
+def _entity(kind: str, name: str) -> str:
+    group = {"block": "blocks", "obstacle": "obstacles", "region": "regions"}.get(kind)
+    return "world/table" if group is None else f"world/{group}/{name}"
+
+
+def _color(rgba: np.ndarray) -> list[int]:
+    return [round(255 * float(c)) for c in rgba]
+
+
+def _scene(rr, rec, scene: ReplayScene) -> None:
+    log = scene.log
+    moving = {n: (log.block_poses, i) for i, n in enumerate(log.blocks)}
+    moving.update({n: (log.obstacle_poses, i) for i, n in enumerate(log.obstacles)})
+    times = rr.TimeColumn(TIMELINE, duration=log.times)
+    for box in scene.boxes():
+        entity = _entity(box.kind, box.name)
+        if box.name in moving and box.kind != "region":
+            poses, i = moving[box.name]
+            rec.log(entity, rr.Boxes3D(half_sizes=[box.half], colors=[_color(box.color)],
+                                       fill_mode="solid"), static=True)  # fmt: skip
+            rec.send_columns(
+                entity, indexes=[times],
+                columns=rr.Transform3D.columns(
+                    translation=poses[:, i, :3], quaternion=poses[:, i, 3:]
+                ),
+            )
+        else:
+            rec.log(entity, rr.Boxes3D(centers=[box.center], half_sizes=[box.half],
+                                       colors=[_color(box.color)]), static=True)  # fmt: skip
+
+
+def _robot(rr, rec, scene: ReplayScene) -> None:
+    fr = scene.link_frames
+    times = rr.TimeColumn(TIMELINE, duration=scene.log.times)
+    for link in range(N_LINKS - 1):  # the last frame is the grasp point, no body
+        entity = f"world/robot/link{link}"
+        spheres = scene.link_spheres.get(link)
+        if spheres is not None and len(spheres):
+            rec.log(entity, rr.Points3D(spheres[:, :3], radii=spheres[:, 3],
+                                        colors=[ROBOT_COLOR]), static=True)  # fmt: skip
+        rec.send_columns(
+            entity, indexes=[times],
+            columns=rr.Transform3D.columns(
+                translation=fr[:, link, :3, 3], mat3x3=fr[:, link, :3, :3]
+            ),
+        )
+
+
+def _plans(rr, rec, scene: ReplayScene) -> None:
+    for t, motions in scene.nominal_plans():
+        rec.set_time(TIMELINE, duration=t)
+        rec.log("plans/nominal", rr.Clear(recursive=True))
+        for i, m in enumerate(motions):
+            rec.log(f"plans/nominal/{i:02d}", rr.LineStrips3D(
+                [scene.grasp_path(m.path)], colors=[NOMINAL_COLOR], labels=[m.subtask]))
+    for i, m in enumerate(scene.actual_motions()):
+        rec.set_time(TIMELINE, duration=m.t)
+        rec.log(f"plans/actual/{i:02d}", rr.LineStrips3D(
+            [scene.grasp_path(m.path)], colors=[ACTUAL_COLOR], labels=[m.subtask]))
+    for i, (start, end, label) in enumerate(scene.spans("subtask")):
+        points = scene.executed_path(start, end)
+        if len(points) >= 2:
+            rec.set_time(TIMELINE, duration=end)
+            rec.log(f"executed/{i:02d}", rr.LineStrips3D(
+                [points], colors=[EXECUTED_COLOR], labels=[label]))
+
+
+def _timeline(rr, rec, scene: ReplayScene) -> None:
+    for e in scene.record["events"]:
+        rec.set_time(TIMELINE, duration=e["t"])
+        rec.log("events", rr.TextLog(e["detail"], level=e["level"]))
+    for start, end, label in scene.spans("subtask"):
+        rec.set_time(TIMELINE, duration=start)
+        rec.log("subtasks", rr.TextLog(label, level="subtask"))
+        rec.set_time(TIMELINE, duration=end)
+        rec.log("subtasks", rr.TextLog("-", level="subtask"))
+    for lane in PLOTTED_LANES:
+        for start, end, _ in scene.spans(lane):
+            for t, v in ((start, 1.0), (end, 0.0)):
+                rec.set_time(TIMELINE, duration=t)
+                rec.log(f"timeline/{lane}", rr.Scalars(v))
+    paused = 0.0
+    rec.set_time(TIMELINE, duration=0.0)
+    rec.log("planner/pause", rr.Scalars(0.0))
+    for start, end, _ in sorted(scene.spans("planning") + scene.spans("replan")):
+        paused += end - start
+        rec.set_time(TIMELINE, duration=end)
+        rec.log("planner/pause", rr.Scalars(paused))
+    verdicts = 0
+    rec.set_time(TIMELINE, duration=0.0)
+    rec.log("planner/infeasible", rr.Scalars(0.0))
+    for e in scene.record["events"]:
+        if "infeasible at motion level" in e["detail"]:
+            verdicts += 1
+            rec.set_time(TIMELINE, duration=e["t"])
+            rec.log("planner/infeasible", rr.Scalars(float(verdicts)))

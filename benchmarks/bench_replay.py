@@ -18,10 +18,9 @@ from pathlib import Path
 
 from bench_json import add_json_option, write_json
 
-from mmrf_cli.experiments.replay import FORMATS, write_recording
+from mmrf_cli.experiments.replay import FORMATS, capture_for, write_recording
 from mmrf_cli.loop.clock import ThinkingClock
 from mmrf_cli.loop.episode import Episode
-from mmrf_cli.loop.replay_capture import ReplayCapture
 from mmrf_cli.scenario import Clock
 from mmrf_cli.scenario.loader import load_scenario
 
@@ -40,7 +39,7 @@ def once(scenario, folder: Path) -> dict[str, float]:
     t0 = time.perf_counter()
     plain = episode()
     out = {"plain": time.perf_counter() - t0}
-    capture = ReplayCapture()
+    capture = capture_for(scenario)
     t0 = time.perf_counter()
     recorded = episode(capture)
     run = time.perf_counter() - t0
@@ -49,8 +48,7 @@ def once(scenario, folder: Path) -> dict[str, float]:
     log, record = capture.log(), recorded.to_dict()
     for kind, fmt in FORMATS.items():
         t0 = time.perf_counter()
-        path = write_recording(kind, folder / f"run{fmt.suffix}", record, log,
-                               scenario.robot.base, (scenario.table.size, scenario.table.center))
+        path = write_recording(kind, folder / f"run{fmt.suffix}", record, log, scenario)
         out[kind] = run + time.perf_counter() - t0
         out[f"{kind}_mb"] = path.stat().st_size / 1e6
     out["samples"] = len(log.times)

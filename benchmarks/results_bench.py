@@ -332,7 +332,20 @@ def clock() -> str:
     )
 
 
+def replay() -> str:
+    r = _r("replay")
+    m, t = r["median"], r["targets"]
+    lines = [f"- {r['scenario']}, model clock, {r['runs']} runs (medians): unrecorded "
+             f"{m['plain']:.2f} s of wall time, {int(m['samples'])} samples."]  # fmt: skip
+    for kind, f in r["formats"].items():
+        lines.append(f"- {kind}: {f['ratio']:.2f}x the wall time (target <= {t['ratio']}, "
+                     f"{_met(f['ratio'] <= t['ratio'])}), {f['mb']:.1f} MB (target <= "
+                     f"{t['mb']:g}, {_met(f['mb'] <= t['mb'])}).")  # fmt: skip
+    return "\n".join(lines)
+
+
 BLOCKS: dict[str, Callable[[], str]] = {
+    "replay": replay,
     "paper-planner": paper_planner,
     "beside": beside,
     "noise": noise,

@@ -184,6 +184,7 @@ SOURCES: dict[str, Source] = {
         _bench("look-again", "bench_look_again", "--seeds", "5", quiet=False),
         _bench("moving-resume", "bench_resume", "--seeds", "3", quiet=False),
         _bench("moving-bound", "bench_moving_bound", "--seeds", "3", quiet=False),
+        _bench("replay", "bench_replay", "--runs", "5"),
         _bench("camera-rtf", "bench_episode", "--suite", "camera", "--seeds", "3", "--fresh",
                "--target", "2"),
         _compare("camera", "rlds", "mmrf", "rlds-eager", "mmrf-eager", "--suite", "camera",

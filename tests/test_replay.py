@@ -41,8 +41,7 @@ def run():
 def _write(kind, tmp_path, run):
     scenario, record, log = run
     suffix = replay.FORMATS[kind].suffix
-    return write_recording(kind, tmp_path / f"run{suffix}", record, log, scenario.robot.base,
-                           (scenario.table.size, scenario.table.center))  # fmt: skip
+    return write_recording(kind, tmp_path / f"run{suffix}", record, log, scenario)
 
 
 def _final_ends(record):
@@ -68,8 +67,8 @@ def test_a_rerun_recording_reads_back_with_every_event_subtask_and_final_pose(tm
     assert {"/world/table", "/world/blocks/red", "/world/blocks/green",
             "/world/obstacles/hand"} <= entities
     assert {f"/world/robot/link{k}" for k in range(11)} <= entities
-    assert {"/plans/nominal/00", "/plans/actual/00", "/executed/00", "/events",
-            "/subtasks", "/timeline/subtask", "/planner/pause"} <= entities  # fmt: skip
+    assert {"/plans/nominal/00", "/plans/actual/00", "/executed/00", "/events", "/subtasks",
+            "/timeline/subtask", "/planner/pause", "/planner/busy"} <= entities
     # Every event, in order, with its level.
     texts = _flat(columns[("/events", "TextLog:text")])
     assert texts == [e["detail"] for e in record["events"]]
@@ -113,6 +112,7 @@ def test_an_mcap_log_reads_back_in_foxglove_schemas_with_every_event_and_final_p
     frames = 11 + len(log.blocks) + len(log.obstacles)
     assert topics["/tf"] == frames * len(log.times)
     assert topics["/scene"] == 1
+    assert topics["/planner"] == len(log.times)
     assert events == [(pytest.approx(e["t"], abs=1e-6), e["level"], e["detail"])
                       for e in record["events"]]  # fmt: skip
     for name, end in _final_ends(record).items():
@@ -191,3 +191,31 @@ def test_the_link_rotations_logged_as_quaternions_are_the_frames_rotations():
     back = _matrix_quat(mats)
     for qi, bi in zip(q, back, strict=True):
         assert np.allclose(quat_rotate(bi, v), quat_rotate(qi, v), atol=1e-9)
+
+
+@pytest.mark.slow
+def test_a_camera_run_records_the_cameras_frames_and_the_markers_found_in_them(tmp_path):
+    from mcap.reader import make_reader
+
+    from mmrf_cli.experiments.replay import capture_for
+
+    scenario = load_scenario(SCENARIOS / "camera" / "stack_slight.yaml")
+    capture = capture_for(scenario)
+    result = Episode(
+        scenario, framework="mmrf", clock=ThinkingClock(Clock.MODEL), watcher=capture
+    ).run()
+    log = capture.log()
+    assert result.success and len(log.states) >= 10
+    path = write_recording("mcap", tmp_path / "cam.mcap", result.to_dict(), log, scenario)
+    images, found = 0, []
+    with open(path, "rb") as f:
+        for _, channel, message in make_reader(f).iter_messages():
+            if channel.topic == "/camera0/image":
+                images += 1
+                assert json.loads(message.data)["format"] == "jpeg"
+            if channel.topic == "/camera0/markers":
+                found.append({t["text"] for t in json.loads(message.data)["texts"]})
+    assert images == len(found) == len(log.states)
+    blocks = {b.name for b in scenario.blocks}
+    assert found[0] == blocks  # at the start every block is in view
+    assert set().union(*found) <= blocks

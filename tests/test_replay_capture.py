@@ -45,6 +45,9 @@ def test_the_capture_samples_the_run_and_keeps_every_plan_and_executed_motion():
     assert np.all(np.diff(log.times[1:]) == pytest.approx(0.1, abs=1e-6))
     assert log.times[-1] == pytest.approx(result.completion_time, abs=0.11)
     assert log.joints.shape == (len(log.times), 9)
+    # The Subtask Planner's work so far: it only grows, to the record's total.
+    assert np.all(np.diff(log.busy) >= 0)
+    assert 0 < log.busy[-1] <= result.planner_busy
     assert log.blocks == ("red", "green") and log.obstacles == ("hand",)
     # The hand came in and went back: its sampled path covers the scripted reach.
     xs = log.obstacle_poses[:, 0, 0]

@@ -169,12 +169,11 @@ class RunMedia(Closing):
         self._recordings = {k: p for k, p in (recordings or {}).items() if p is not None}
         self._capture: ReplayCapture | None = None
         if self._recordings:
-            from mmrf_cli.experiments.replay import check_recording
-            from mmrf_cli.loop.replay_capture import ReplayCapture
+            from mmrf_cli.experiments.replay import capture_for, check_recording
 
             for kind, path in self._recordings.items():
                 check_recording(kind, path)
-            self._capture = ReplayCapture()
+            self._capture = capture_for(scenario)
             self._watchers.append(self._capture)
         try:
             if record is not None:
@@ -239,12 +238,9 @@ class RunMedia(Closing):
         if self._capture is not None:
             from mmrf_cli.experiments.replay import write_recording
 
-            log, sc = self._capture.log(), self._scenario
+            log = self._capture.log()
             for kind, path in self._recordings.items():
-                written = write_recording(
-                    kind, path, result.to_dict(), log, sc.robot.base,
-                    (sc.table.size, sc.table.center),
-                )
+                written = write_recording(kind, path, result.to_dict(), log, self._scenario)
                 size = written.stat().st_size / 1e6
                 click.echo(f"{kind}: {written} ({len(log.times)} samples, {size:.1f} MB)",
                            err=err)

@@ -85,9 +85,9 @@ def run_job(job: Job) -> dict[str, Any]:
         scenario = load_scenario(job.path)
         clock = ThinkingClock.of(scenario, job.clock, job.compute_scale)
         if job.recordings:
-            from mmrf_cli.loop.replay_capture import ReplayCapture
+            from mmrf_cli.experiments.replay import capture_for
 
-            capture = ReplayCapture()
+            capture = capture_for(scenario)
         result = Episode(
             scenario, seed=job.seed, framework=job.framework, clock=clock, watcher=capture
         ).run()
@@ -120,7 +120,6 @@ def _write_recordings(job: Job, scenario: Any, record: dict[str, Any], log: Any)
     for kind, folder in job.recordings:
         path = Path(folder) / f"{episode_name(record)}{FORMATS[kind].suffix}"
         try:
-            write_recording(kind, path, record, log, scenario.robot.base,
-                            (scenario.table.size, scenario.table.center))  # fmt: skip
+            write_recording(kind, path, record, log, scenario)
         except Exception as e:
             record["recording_error"] = f"{kind} {path}: {type(e).__name__}: {e}"

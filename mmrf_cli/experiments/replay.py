@@ -14,11 +14,15 @@ from __future__ import annotations
 import importlib.util
 from collections.abc import Callable
 from pathlib import Path
-from typing import Any, NamedTuple
+from typing import TYPE_CHECKING, Any, NamedTuple
 
 from mmrf_cli.errors import MmrfError
 from mmrf_cli.experiments.replay_scene import ReplayScene
-from mmrf_cli.loop.replay_capture import ReplayLog
+from mmrf_cli.loop.replay_capture import FRAME_RATE, ReplayCapture, ReplayLog
+from mmrf_cli.scenario.sensing import SensingMode
+
+if TYPE_CHECKING:
+    from mmrf_cli.scenario import Scenario
 
 #: The install command a missing extra's message names.
 INSTALL = "pip install -e '.[replay]'"
@@ -82,13 +86,15 @@ def episode_name(record: dict[str, Any]) -> str:
     return f"{record['scenario']}_{record['framework']}_seed{record['seed']}"
 
 
+def capture_for(scenario: Scenario) -> ReplayCapture:
+    """The capture a recording of a run of ``scenario`` needs: world states for the cameras'
+    frames too in camera mode."""
+    camera = scenario.sensing.mode is SensingMode.CAMERA
+    return ReplayCapture(frame_rate=FRAME_RATE if camera else 0.0)
+
+
 def write_recording(
-    kind: str,
-    path: Path,
-    record: dict[str, Any],
-    log: ReplayLog,
-    base: tuple[float, ...],
-    table: tuple[tuple[float, float], tuple[float, float]],
+    kind: str, path: Path, record: dict[str, Any], log: ReplayLog, scenario: Scenario
 ) -> Path:
     """Writes one run's recording.
 
@@ -96,14 +102,13 @@ def write_recording(
         kind: a key of :data:`FORMATS`.
         path: the file (its parent is made).
         record: the episode's JSON record.
-        log: what was captured while it ran.
-        base: the robot base's position [m].
-        table: the table's (size, centre) [m].
+        log: what was captured while it ran (:func:`capture_for`).
+        scenario: the scenario it ran.
 
     Returns:
         The file written.
     """
     check_recording(kind, path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    scene = ReplayScene(record, log, base, table)
+    scene = ReplayScene(record, log, scenario)
     return FORMATS[kind].write(path, scene, episode_name(record))

@@ -14,9 +14,14 @@ Channels:
 - ``/executed`` (``foxglove.SceneUpdate``): the measured grasp-point path of each subtask at
   its end.
 - ``/events`` (``foxglove.Log``): the event log; ``name`` is the event's level.
+- ``/camera<k>/image`` (``foxglove.CompressedImage``), ``/camera<k>/calibration``
+  (``foxglove.CameraCalibration``), ``/camera<k>/markers`` (``foxglove.ImageAnnotations``), in
+  camera mode: each sensing camera's frames (rendered again from the run's states), its
+  pinhole, and the markers its detector finds; its frame ``camera<k>`` is in ``/tf``.
 - ``/timeline`` (``mmrf.Timeline``): per change, which lanes are on (subtask, planning,
   replan, hold, retreat, look), the thinking waited for so far [s] and the infeasible
-  verdicts so far: plottable.
+  verdicts so far: plottable; ``/planner`` (``mmrf.Planner``): per sample, the Subtask
+  Planner's work so far [s] (beside execution too).
 """
 
 from __future__ import annotations
@@ -27,7 +32,7 @@ from typing import Any
 
 import numpy as np
 
-from mmrf_cli.experiments.replay_scene import PLOTTED_LANES, ReplayScene, event_severity
+from mmrf_cli.experiments.replay_scene import PLOTTED_LANES, ReplayScene, event_severity, jpeg
 from mmrf_cli.motion.sphere_kernels import N_LINKS
 
 _VEC3 = {"type": "object", "properties": {k: {"type": "number"} for k in "xyz"}}
@@ -60,6 +65,27 @@ SCHEMAS: dict[str, dict[str, Any]] = {
     "foxglove.Log": {"type": "object", "properties": {
         "timestamp": _TIME, "level": {"type": "integer"}, "message": {"type": "string"},
         "name": {"type": "string"}, "file": {"type": "string"}, "line": {"type": "integer"}}},
+    "foxglove.CompressedImage": {"type": "object", "properties": {
+        "timestamp": _TIME, "frame_id": {"type": "string"},
+        "data": {"type": "string", "contentEncoding": "base64"}, "format": {"type": "string"}}},
+    "foxglove.CameraCalibration": {"type": "object", "properties": {
+        "timestamp": _TIME, "frame_id": {"type": "string"}, "width": {"type": "integer"},
+        "height": {"type": "integer"}, "distortion_model": {"type": "string"},
+        **{k: {"type": "array", "items": {"type": "number"}} for k in "DKRP"}}},
+    "foxglove.ImageAnnotations": {"type": "object", "properties": {
+        "circles": {"type": "array"},
+        "points": {"type": "array", "items": {"type": "object", "properties": {
+            "timestamp": _TIME, "type": {"type": "integer"},
+            "points": {"type": "array", "items": {"type": "object", "properties": {
+                "x": {"type": "number"}, "y": {"type": "number"}}}},
+            "outline_color": _COLOR, "outline_colors": {"type": "array"},
+            "fill_color": _COLOR, "thickness": {"type": "number"}}}},
+        "texts": {"type": "array", "items": {"type": "object", "properties": {
+            "timestamp": _TIME, "position": {"type": "object", "properties": {
+                "x": {"type": "number"}, "y": {"type": "number"}}},
+            "text": {"type": "string"}, "font_size": {"type": "number"},
+            "text_color": _COLOR, "background_color": _COLOR}}}}},
+    "mmrf.Planner": {"type": "object", "properties": {"busy": {"type": "number"}}},
     "mmrf.Timeline": {"type": "object", "properties": {
         **{lane: {"type": "number"} for lane in PLOTTED_LANES},
         "subtask_name": {"type": "string"}, "pause": {"type": "number"},
@@ -72,9 +98,17 @@ CHANNELS = {
     "/executed": "foxglove.SceneUpdate",
     "/events": "foxglove.Log",
     "/timeline": "mmrf.Timeline",
+    "/planner": "mmrf.Planner",
 }
 SEPARATORS = (",", ":")  # compact JSON
+#: Each camera's channels (k: its index in sensing.cameras), in camera mode.
+CAMERA_CHANNELS = {
+    "/camera{k}/image": "foxglove.CompressedImage",
+    "/camera{k}/calibration": "foxglove.CameraCalibration",
+    "/camera{k}/markers": "foxglove.ImageAnnotations",
+}
 LINE_STRIP = 0  # foxglove.LinePrimitive type
+LINE_LOOP = 2  # foxglove.PointsAnnotation type
 DELETE_ALL = 1  # foxglove.SceneEntityDeletion type
 
 
@@ -117,9 +151,12 @@ def write_mcap(path: Path, scene: ReplayScene) -> Path:
             name: writer.register_schema(name, "jsonschema", json.dumps(s).encode())
             for name, s in SCHEMAS.items()
         }
+        topics = dict(CHANNELS)
+        for k in range(len(scene.cameras())):
+            topics.update({t.format(k=k): name for t, name in CAMERA_CHANNELS.items()})
         channel = {
             topic: writer.register_channel(topic, "json", schema_ids[schema])
-            for topic, schema in CHANNELS.items()
+            for topic, schema in topics.items()
         }
         messages = sorted(_messages(scene), key=lambda m: m[1])
         for seq, (topic, t, msg) in enumerate(messages):
@@ -157,6 +194,43 @@ def _messages(scene: ReplayScene) -> list[tuple[str, float, dict[str, Any] | byt
             "timestamp": _stamp(e["t"]), "level": event_severity(e["level"], e["detail"]),
             "message": e["detail"], "name": e["level"], "file": "", "line": 0}))  # fmt: skip
     out += _timeline(scene)
+    out += [("/planner", t, {"busy": b})
+            for t, b in zip(scene.log.times.tolist(), scene.log.busy.tolist(), strict=True)]
+    out += _cameras(scene)
+    return out
+
+
+def _cameras(scene: ReplayScene) -> list[tuple[str, float, dict[str, Any] | bytes]]:
+    """Each camera's frame in /tf, its calibration, its frames and the markers found."""
+    import base64
+
+    out: list[tuple[str, float, dict[str, Any] | bytes]] = []
+    for k, cam in enumerate(scene.cameras()):
+        f, w, h = cam.focal, cam.width, cam.height
+        out.append(("/tf", 0.0, {"timestamp": _stamp(0.0), "parent_frame_id": "world",
+                                 "child_frame_id": f"camera{k}", "translation": _vec(cam.eye),
+                                 "rotation": _quat(_matrix_quat(cam.rotation))}))  # fmt: skip
+        out.append((f"/camera{k}/calibration", 0.0, {
+            "timestamp": _stamp(0.0), "frame_id": f"camera{k}", "width": w, "height": h,
+            "distortion_model": "plumb_bob", "D": [0.0] * 5,
+            "K": [f, 0.0, w / 2, 0.0, f, h / 2, 0.0, 0.0, 1.0],
+            "R": [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0],
+            "P": [f, 0.0, w / 2, 0.0, 0.0, f, h / 2, 0.0, 0.0, 0.0, 1.0, 0.0]}))  # fmt: skip
+    pink = _rgba((1.0, 0.16, 0.78, 1.0))
+    for fr in scene.camera_frames:
+        stamp = _stamp(fr.t)
+        out.append((f"/camera{fr.camera}/image", fr.t, {
+            "timestamp": stamp, "frame_id": f"camera{fr.camera}",
+            "data": base64.b64encode(jpeg(fr.rgb)).decode(), "format": "jpeg"}))  # fmt: skip
+        out.append((f"/camera{fr.camera}/markers", fr.t, {"circles": [], "points": [
+            {"timestamp": stamp, "type": LINE_LOOP,
+             "points": [{"x": float(u), "y": float(v)} for u, v in corners],
+             "outline_color": pink, "outline_colors": [], "fill_color": _rgba((0, 0, 0, 0)),
+             "thickness": 2.0} for _, corners in fr.markers],
+            "texts": [{"timestamp": stamp, "position": {"x": float(c[0, 0]), "y": float(c[0, 1])},
+                       "text": name, "font_size": 14.0, "text_color": pink,
+                       "background_color": _rgba((0, 0, 0, 0.5))}
+                      for name, c in fr.markers]}))  # fmt: skip
     return out
 
 

@@ -12,9 +12,13 @@ Entities:
 - ``executed/<i>``: the measured grasp-point path of each executed subtask, at its end.
 - ``events``: the event log, each entry's level the event's (tamp, logic, motion,
   execution, interference); ``subtasks``: each subtask's name when it starts, "-" at its end.
+- ``world/camera<k>`` (camera mode): each sensing camera's pinhole where it stands;
+  ``world/camera<k>/image``: its frames (rendered again from the run's states,
+  :mod:`mmrf_cli.sim.sensor_frames`), ``.../image/markers``: the markers its detector finds.
 - ``timeline/<lane>``: 1 while the robot is doing that (a subtask, planning, a replan, a
-  hold, a retreat, a look), else 0; ``planner/pause``: the thinking the robot waited for so
-  far [s]; ``planner/infeasible``: the infeasible verdicts so far.
+  hold, a retreat, a look), else 0; ``planner/busy``: the Subtask Planner's work so far [s]
+  (beside execution too); ``planner/pause``: the thinking the robot waited for so far [s];
+  ``planner/infeasible``: the infeasible verdicts so far.
 """
 
 from __future__ import annotations
@@ -23,7 +27,7 @@ from pathlib import Path
 
 import numpy as np
 
-from mmrf_cli.experiments.replay_scene import PLOTTED_LANES, ReplayScene
+from mmrf_cli.experiments.replay_scene import PLOTTED_LANES, ReplayScene, jpeg
 from mmrf_cli.motion.sphere_kernels import N_LINKS
 
 TIMELINE = "sim_time"
@@ -32,6 +36,7 @@ NOMINAL_COLOR = (120, 120, 255)
 ACTUAL_COLOR = (255, 150, 0)
 EXECUTED_COLOR = (20, 160, 60)
 ROBOT_COLOR = (235, 235, 240)
+MARKER_COLOR = (255, 40, 200)
 
 
 def write_rerun(path: Path, scene: ReplayScene, recording_id: str) -> Path:
@@ -53,6 +58,7 @@ def write_rerun(path: Path, scene: ReplayScene, recording_id: str) -> Path:
     _robot(rr, rec, scene)
     _plans(rr, rec, scene)
     _timeline(rr, rec, scene)
+    _cameras(rr, rec, scene)
     rec.flush()
     rec.disconnect()
     return path
@@ -139,6 +145,10 @@ def _timeline(rr, rec, scene: ReplayScene) -> None:
             for t, v in ((start, 1.0), (end, 0.0)):
                 rec.set_time(TIMELINE, duration=t)
                 rec.log(f"timeline/{lane}", rr.Scalars(v))
+    if len(scene.log.busy):
+        times = rr.TimeColumn(TIMELINE, duration=scene.log.times)
+        rec.send_columns("planner/busy", indexes=[times],
+                         columns=rr.Scalars.columns(scalars=scene.log.busy))  # fmt: skip
     paused = 0.0
     rec.set_time(TIMELINE, duration=0.0)
     rec.log("planner/pause", rr.Scalars(0.0))
@@ -154,3 +164,21 @@ def _timeline(rr, rec, scene: ReplayScene) -> None:
             verdicts += 1
             rec.set_time(TIMELINE, duration=e["t"])
             rec.log("planner/infeasible", rr.Scalars(float(verdicts)))
+
+
+def _cameras(rr, rec, scene: ReplayScene) -> None:
+    for k, cam in enumerate(scene.cameras()):
+        entity = f"world/camera{k}"
+        rec.log(entity, rr.Transform3D(translation=cam.eye, mat3x3=cam.rotation), static=True)
+        rec.log(entity, rr.Pinhole(focal_length=cam.focal, width=cam.width, height=cam.height,
+                                   camera_xyz=rr.ViewCoordinates.RDF), static=True)  # fmt: skip
+    for frame in scene.camera_frames:
+        entity = f"world/camera{frame.camera}/image"
+        rec.set_time(TIMELINE, duration=frame.t)
+        rec.log(entity, rr.EncodedImage(contents=jpeg(frame.rgb), media_type="image/jpeg"))
+        if frame.markers:
+            rec.log(f"{entity}/markers", rr.LineStrips2D(
+                [np.vstack([c, c[:1]]) for _, c in frame.markers],
+                labels=[name for name, _ in frame.markers], colors=[MARKER_COLOR]))
+        else:
+            rec.log(f"{entity}/markers", rr.Clear(recursive=False))

@@ -11,19 +11,27 @@ from __future__ import annotations
 
 import functools
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from mmrf_cli.core.camera_model import Pinhole
 from mmrf_cli.loop.replay_capture import PlannedMotion, ReplayLog
 from mmrf_cli.motion.path_sampling import interpolate
 from mmrf_cli.motion.sphere_kernels import HELD, frames
 from mmrf_cli.motion.sphere_model import panda_model
+from mmrf_cli.scenario.sensing import SensingMode
+from mmrf_cli.sim.sensor_frames import SensorFrame, sensor_frames
+
+if TYPE_CHECKING:
+    from mmrf_cli.scenario import Scenario
 
 #: Resolution of a planned motion's grasp-point path [rad of the largest joint step].
 PATH_RESOLUTION = 0.05
 #: Each finger's opening where the capture has none (a planned motion) [m].
 FINGER = 0.04
+#: JPEG quality of the cameras' frames: markers stay readable, a 960x720 frame about 60 kB.
+JPEG_QUALITY = 80
 #: The timeline's lanes drawn as on/off plots (the others are moments, in the event log).
 PLOTTED_LANES = ("subtask", "planning", "replan", "hold", "retreat", "look")
 
@@ -51,28 +59,22 @@ class ReplayScene:
     """A run's geometry for a recording.
 
     Args:
-        record: the episode's JSON record (``EpisodeResult.to_json()``).
+        record: the episode's JSON record (``EpisodeResult.to_dict()``).
         log: what was captured while it ran.
-        base: (2,) or (3,) the robot base's position [m].
-        table: ((sx, sy), (cx, cy)) the table's size and centre [m].
+        scenario: the scenario it ran (the robot's base, the table, the cameras).
     """
 
-    def __init__(
-        self,
-        record: dict[str, Any],
-        log: ReplayLog,
-        base: tuple[float, ...],
-        table: tuple[tuple[float, float], tuple[float, float]],
-    ) -> None:
+    def __init__(self, record: dict[str, Any], log: ReplayLog, scenario: Scenario) -> None:
         self.record = record
         self.log = log
+        self.scenario = scenario
         model = panda_model()
         b = np.eye(4)
-        b[: len(base), 3] = base
+        b[:2, 3] = scenario.robot.base
         self._chain = model.chain(b)
         #: Model link -> (n, 4) its spheres in its own frame (centre [m], radius [m]).
         self.link_spheres = dict(sorted(model.link_spheres.items()))
-        (sx, sy), (cx, cy) = table
+        (sx, sy), (cx, cy) = scenario.table.size, scenario.table.center
         self.table = Box("table", "table", np.array([cx, cy, -0.01]),
                          np.array([sx / 2, sy / 2, 0.01]), np.array([0.8, 0.8, 0.78, 1.0]))
 
@@ -83,6 +85,21 @@ class ReplayScene:
         return np.array([frames(q[:7], self._chain, float(q[7])) for q in j]).reshape(
             len(j), -1, 4, 4
         )
+
+    @functools.cached_property
+    def camera_frames(self) -> list[SensorFrame]:
+        """Each sensing camera's frames of the states kept, with their markers (none for a
+        run without a camera)."""
+        if not self.log.states:
+            return []
+        return list(sensor_frames(self.scenario, int(self.record["seed"]), self.log.states))
+
+    def cameras(self) -> list[Pinhole]:
+        """The sensing cameras' pinholes, in ``sensing.cameras`` order (none without)."""
+        if self.scenario.sensing.mode is not SensingMode.CAMERA:
+            return []
+        return [Pinhole.looking(c.eye, c.target, c.fov, c.resolution)
+                for c in self.scenario.sensing.cameras]  # fmt: skip
 
     def grasp_path(self, path: np.ndarray) -> np.ndarray:
         """(K, 3) the grasp point along a joint path's straight segments [m]."""
@@ -121,6 +138,17 @@ class ReplayScene:
         lo = max(0, int(np.searchsorted(t, start, side="right")) - 1)
         hi = min(len(t), int(np.searchsorted(t, end, side="left")) + 1)
         return self.link_frames[lo:hi, HELD, :3, 3]
+
+
+def jpeg(rgb: np.ndarray, quality: int = JPEG_QUALITY) -> bytes:
+    """(h, w, 3) uint8 RGB as JPEG bytes."""
+    import io
+
+    from PIL import Image
+
+    buf = io.BytesIO()
+    Image.fromarray(np.ascontiguousarray(rgb)).save(buf, "JPEG", quality=quality)
+    return buf.getvalue()
 
 
 def event_severity(level: str, detail: str) -> int:

@@ -19,6 +19,7 @@ the framework's policy (:mod:`mmrf_cli.loop.frameworks`).
 from __future__ import annotations
 
 import time
+from typing import TYPE_CHECKING
 
 from mmrf_cli.components.state_evaluator import StateEvaluator
 from mmrf_cli.errors import UnknownNameError
@@ -34,6 +35,9 @@ from mmrf_cli.loop.trace import Trace
 from mmrf_cli.loop.trace_scene import scene_boxes, with_ends
 from mmrf_cli.motion.control_modes import DEFAULT_CONTROL_MODE
 from mmrf_cli.scenario import Scenario
+
+if TYPE_CHECKING:
+    from mmrf_cli.sim.world import World
 
 __all__ = ["Episode", "EpisodeResult", "Event", "Observer", "View"]
 
@@ -107,7 +111,8 @@ class Episode:
             log = EpisodeLog(self.result, self.view, self.observer, lambda: rig.t, wall0)
             timeline = Timeline(self.scenario.interference)
             pacer = Pacer(
-                rig.world, timeline, log, self.trace, self.meter, self.result, self.watcher
+                rig.world, timeline, log, self.trace, self.meter, self.result,
+                _with_busy(self.watcher, rig),
             )
             try:
                 EpisodeLoop(rig, self.policy, log, pacer).run()
@@ -131,3 +136,16 @@ class Episode:
         self.result.planner_cycles = activity.cycles
         self.result.planner_busy = activity.busy
         self.result.planner_work = activity.work.counts()
+
+
+def _with_busy(watcher: StepWatcher | None, rig: Rig) -> StepWatcher | None:
+    """``watcher``, shown the Subtask Planner's work so far in ``View.planner_busy``."""
+    if watcher is None:
+        return None
+    activity = rig.activity
+
+    def watch(world: World, view: View, t: float) -> None:
+        view.planner_busy = activity.busy
+        watcher(world, view, t)
+
+    return watch

@@ -168,6 +168,8 @@ class View:
         t: simulated time [s]; wall: wall time since execution started [s].
         running: the subtask being executed, as verified (its motion is the one the arm
             follows), or None between subtasks.
+        planner_busy: simulated seconds the Subtask Planner has worked so far [s] (as a
+            watcher sees it).
     """
 
     nominal: tuple[Subtask, ...] = ()
@@ -179,6 +181,7 @@ class View:
     t: float = 0.0
     wall: float = 0.0
     running: Subtask | None = None
+    planner_busy: float = 0.0
 
     def new_nominal(
         self, plan: tuple[Subtask, ...], previous: tuple[Subtask, ...] = (), *, replan: bool

@@ -16,7 +16,7 @@ with 4 blocks takes 800 samples, about 250 kB in memory.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -24,7 +24,7 @@ import numpy as np
 from mmrf_cli.errors import MmrfError
 
 if TYPE_CHECKING:
-    from mmrf_cli.core.snapshot import BodyState
+    from mmrf_cli.core.snapshot import BodyState, WorldSnapshot
     from mmrf_cli.core.subtask import Motion, Subtask
     from mmrf_cli.loop.episode_record import View
     from mmrf_cli.sim.world import World
@@ -32,6 +32,10 @@ if TYPE_CHECKING:
 #: Samples per simulated second, by default: smooth enough to scrub through a 0.3 m/s motion
 #: (1.5 cm apart) and small enough for the size target.
 DEFAULT_RATE = 20.0
+#: World states kept per simulated second for the cameras' frames of a camera run (rendered
+#: after it, :mod:`mmrf_cli.sim.sensor_frames`): a frame costs 20-50 ms to render and about
+#: 40 kB as JPEG, so 2 Hz keeps a 40 s run's frames near 3 s and 4 MB.
+FRAME_RATE = 2.0
 
 
 @dataclass(frozen=True)
@@ -66,6 +70,8 @@ class ReplayLog:
         obstacle_poses: (N, O, 7) likewise.
         motions: every motion planned, in the order they appeared.
         rate: samples per simulated second.
+        busy: (N,) simulated seconds the Subtask Planner had worked by each sample [s].
+        states: (simulated time [s], world state) kept for the cameras' frames, if any.
     """
 
     times: np.ndarray
@@ -76,6 +82,8 @@ class ReplayLog:
     obstacle_poses: np.ndarray
     motions: tuple[PlannedMotion, ...]
     rate: float
+    busy: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    states: tuple[tuple[float, WorldSnapshot], ...] = ()
 
 
 class ReplayCapture:
@@ -83,17 +91,25 @@ class ReplayCapture:
 
     Args:
         rate: samples per simulated second, in [1, 240].
+        frame_rate: world states kept per simulated second for camera frames, in [0, rate]
+            (0: none).
     """
 
-    def __init__(self, rate: float = DEFAULT_RATE) -> None:
+    def __init__(self, rate: float = DEFAULT_RATE, frame_rate: float = 0.0) -> None:
         if not 1.0 <= rate <= 240.0:
             raise MmrfError(f"a recording's rate must be 1-240 samples per second, got {rate}")
+        if not 0.0 <= frame_rate <= rate:
+            raise MmrfError(f"frame_rate must be 0-{rate:g} per second, got {frame_rate}")
         self.rate = float(rate)
+        self.frame_rate = float(frame_rate)
+        self._next_frame = 0.0
+        self._states: list[tuple[float, WorldSnapshot]] = []
         self._next = 0.0
         self._times: list[float] = []
         self._joints: list[tuple[float, ...]] = []
         self._blocks: list[np.ndarray] = []
         self._obstacles: list[np.ndarray] = []
+        self._busy: list[float] = []
         self._names: tuple[tuple[str, ...], tuple[str, ...]] | None = None
         self._motions: list[PlannedMotion] = []
         self._seen: set[tuple[int, str]] = set()  # (id of a motion kept, its plan)
@@ -116,6 +132,11 @@ class ReplayCapture:
         self._joints.append(tuple(snap.joint_positions))
         self._blocks.append(_poses(snap.blocks))
         self._obstacles.append(_poses(snap.obstacles))
+        self._busy.append(float(view.planner_busy))
+        if self.frame_rate > 0 and t + 1e-9 >= self._next_frame:
+            self._states.append((float(t), snap))
+            while self._next_frame <= t + 1e-9:
+                self._next_frame += 1.0 / self.frame_rate
 
     def _plans(self, view: View, t: float) -> None:
         for st in view.nominal:
@@ -157,6 +178,8 @@ class ReplayCapture:
             ),
             motions=tuple(self._motions),
             rate=self.rate,
+            busy=np.array(self._busy),
+            states=tuple(self._states),
         )
 
 

@@ -15,15 +15,17 @@ Entities:
 - ``world/camera<k>`` (camera mode): each sensing camera's pinhole where it stands;
   ``world/camera<k>/image``: its frames (rendered again from the run's states,
   :mod:`mmrf_cli.sim.sensor_frames`), ``.../image/markers``: the markers its detector finds.
-- ``timeline/<lane>``: 1 while the robot is doing that (a subtask, planning, a replan, a
-  hold, a retreat, a look), else 0; ``planner/busy``: the Subtask Planner's work so far [s]
-  (beside execution too); ``planner/pause``: the thinking the robot waited for so far [s];
-  ``planner/infeasible``: the infeasible verdicts so far.
+- ``timeline/<lane>``: k + 0.8 while the robot is doing that (a subtask, planning, a
+  replan, a hold, a retreat, a look), else k, k the lane's row (a Gantt chart as a plot).
+- ``planner/busy``: the Subtask Planner's work so far [s] (beside execution too);
+  ``planner/pause``: the thinking the robot waited for so far [s]; ``planner/infeasible``:
+  the infeasible verdicts so far.
 """
 
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -36,6 +38,13 @@ NOMINAL_COLOR = (120, 120, 255)
 ACTUAL_COLOR = (255, 150, 0)
 EXECUTED_COLOR = (20, 160, 60)
 ROBOT_COLOR = (235, 235, 240)
+#: How long an on/off edge of the timeline's plots takes [s], and how high a lane's "on" is
+#: above its row.
+EDGE = 1e-3
+LANE_HEIGHT = 0.8
+#: Where the 3D view looks from and at [m] (the robot's base at the origin, the table ahead).
+EYE = (1.15, -0.95, 0.8)
+LOOK_AT = (0.45, 0.0, 0.1)
 MARKER_COLOR = (255, 40, 200)
 
 
@@ -53,7 +62,7 @@ def write_rerun(path: Path, scene: ReplayScene, recording_id: str) -> Path:
     import rerun as rr
 
     rec = rr.RecordingStream("mmrf", recording_id=recording_id)
-    rec.save(str(path))
+    rec.save(str(path), default_blueprint=layout(len(scene.cameras())))
     _scene(rr, rec, scene)
     _robot(rr, rec, scene)
     _plans(rr, rec, scene)
@@ -62,6 +71,30 @@ def write_rerun(path: Path, scene: ReplayScene, recording_id: str) -> Path:
     rec.flush()
     rec.disconnect()
     return path
+
+
+def layout(cameras: int = 0) -> Any:
+    """The viewer's layout (a ``rerun.blueprint.Blueprint``): the scene in 3D (and each of
+    ``cameras`` cameras' images), beside the event log, the timeline's lanes and the
+    planner's plots; paused at the start."""
+    import rerun.blueprint as rrb
+
+    eye = rrb.archetypes.EyeControls3D(position=EYE, look_target=LOOK_AT)
+    left = [rrb.Spatial3DView(origin="/", contents=["world/**", "plans/**", "executed/**"],
+                              name="scene", eye_controls=eye)]  # fmt: skip
+    left += [rrb.Spatial2DView(origin=f"world/camera{k}/image", name=f"camera {k}")
+             for k in range(cameras)]  # fmt: skip
+    right = rrb.Vertical(
+        rrb.TextLogView(origin="events", name="events"),
+        rrb.TimeSeriesView(origin="timeline", name="what the robot does"),
+        rrb.TimeSeriesView(origin="planner", name="planner"),
+        row_shares=[2, 1, 1],
+    )
+    return rrb.Blueprint(
+        rrb.Horizontal(right, rrb.Vertical(*left), column_shares=[2, 3]),
+        rrb.TimePanel(timeline=TIMELINE, state="collapsed", play_state="paused"),
+        collapse_panels=True,
+    )
 
 
 def _entity(kind: str, name: str) -> str:
@@ -118,17 +151,19 @@ def _plans(rr, rec, scene: ReplayScene) -> None:
         rec.log("plans/nominal", rr.Clear(recursive=True))
         for i, m in enumerate(motions):
             rec.log(f"plans/nominal/{i:02d}", rr.LineStrips3D(
-                [scene.grasp_path(m.path)], colors=[NOMINAL_COLOR], labels=[m.subtask]))
+                [scene.grasp_path(m.path)], colors=[NOMINAL_COLOR], labels=[m.subtask],
+                show_labels=False))
     for i, m in enumerate(scene.actual_motions()):
         rec.set_time(TIMELINE, duration=m.t)
         rec.log(f"plans/actual/{i:02d}", rr.LineStrips3D(
-            [scene.grasp_path(m.path)], colors=[ACTUAL_COLOR], labels=[m.subtask]))
+            [scene.grasp_path(m.path)], colors=[ACTUAL_COLOR], labels=[m.subtask],
+            show_labels=False))
     for i, (start, end, label) in enumerate(scene.spans("subtask")):
         points = scene.executed_path(start, end)
         if len(points) >= 2:
             rec.set_time(TIMELINE, duration=end)
             rec.log(f"executed/{i:02d}", rr.LineStrips3D(
-                [points], colors=[EXECUTED_COLOR], labels=[label]))
+                [points], colors=[EXECUTED_COLOR], labels=[label], show_labels=False))
 
 
 def _timeline(rr, rec, scene: ReplayScene) -> None:
@@ -140,11 +175,20 @@ def _timeline(rr, rec, scene: ReplayScene) -> None:
         rec.log("subtasks", rr.TextLog(label, level="subtask"))
         rec.set_time(TIMELINE, duration=end)
         rec.log("subtasks", rr.TextLog("-", level="subtask"))
-    for lane in PLOTTED_LANES:
+    for row, lane in enumerate(PLOTTED_LANES):
+        # Exact steps: no averaging of the points a pixel holds, and each edge drawn upright;
+        # each lane on its own row, as in a Gantt chart.
+        rec.log(f"timeline/{lane}", rr.SeriesLines(names=[lane], aggregation_policy="off"),
+                static=True)  # fmt: skip
+        off, on = float(row), row + LANE_HEIGHT
+        rec.set_time(TIMELINE, duration=0.0)
+        rec.log(f"timeline/{lane}", rr.Scalars(off))
         for start, end, _ in scene.spans(lane):
-            for t, v in ((start, 1.0), (end, 0.0)):
+            for t, before, after in ((start, off, on), (end, on, off)):
+                rec.set_time(TIMELINE, duration=max(0.0, t - EDGE))
+                rec.log(f"timeline/{lane}", rr.Scalars(before))
                 rec.set_time(TIMELINE, duration=t)
-                rec.log(f"timeline/{lane}", rr.Scalars(v))
+                rec.log(f"timeline/{lane}", rr.Scalars(after))
     if len(scene.log.busy):
         times = rr.TimeColumn(TIMELINE, duration=scene.log.times)
         rec.send_columns("planner/busy", indexes=[times],

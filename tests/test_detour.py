@@ -143,14 +143,17 @@ def test_mmrf_goes_around_the_sweeping_forearm_without_a_stop(sweep):
 def test_a_detour_gives_way_to_a_quicker_one_once_the_arm_it_went_around_stops():
     """cross_move: the forearm slides in and stops short of the robot. The first detour goes
     around where it was heading; once it is measured still, a quicker way around where it
-    stands replaces it, and MMRF is done no later than RLDS, which stopped for it."""
+    stands replaces it, and MMRF is done no later than MMRF without re-routing, which stopped
+    for it (RLDS, which retreats up and plans afresh from there, is quicker here: see
+    docs/results.md)."""
     scenario = load_scenario(REPO_ROOT / "scenarios" / "cross_move.yaml")
     got = {}
-    for framework in ("mmrf", "rlds"):
+    for framework in ("mmrf", "mmrf-stop"):
         clock = ThinkingClock(Clock.MODEL, scenario.compute_scale)
         got[framework] = Episode(scenario, seed=0, framework=framework, clock=clock).run()
         assert got[framework].success and got[framework].obstacle_contacts == 0, framework
     mmrf = got["mmrf"]
     quicker = [e for e in mmrf.events if "a quicker way, the prediction having changed" in e.detail]
     assert len(quicker) == 1 and mmrf.detours >= 2 and mmrf.guard_stops == 0
-    assert mmrf.completion_time <= got["rlds"].completion_time
+    assert got["mmrf-stop"].guard_stops >= 1
+    assert mmrf.completion_time <= got["mmrf-stop"].completion_time

@@ -4,7 +4,9 @@ stored in ``tests/data/loop_records.jsonl`` (made before the loop's code was las
 and again when the motion layer changed, since motions shape the records, when the record
 gained its retreats and MMRF began to follow moving obstacles, when it gained its detours
 and MMRF began to re-route, and when a detour gave way to a quicker one (every other field the
-same, but for MMRF on cross_move): ``python
+same, but for MMRF on cross_move), and when the still arm's look-out came to look every look
+period across holds (every other field the same, but for RLDS on cross_move, which now
+retreats before it starts again): ``python
 benchmarks/equivalence.py record FILE --only SCENARIO:FRAMEWORK ...`` makes them)."""
 
 from __future__ import annotations

@@ -53,6 +53,7 @@ from enum import Enum
 import numpy as np
 
 from mmrf_cli.core.closing import Closing
+from mmrf_cli.core.geometry import Pose
 from mmrf_cli.core.subtask import Grasp, Subtask
 from mmrf_cli.errors import MmrfError
 from mmrf_cli.motion.control_laws import NATURAL_FREQUENCY
@@ -265,6 +266,23 @@ class RobotController(Closing):
             guard.checker(), track, guard.orientations, subtask.motion, self.speed,
             self.world.time_step, since=self.world.time - track.time,
         )
+
+    def obstacles_ahead(self, dt: float) -> dict[str, Pose]:
+        """While the arm holds still: where each obstacle the look-out last measured moving
+        will be ``dt`` [s] from now, its velocity kept (name -> pose); none when the
+        look-out's last measurement is older than the track's baseline."""
+        ev, guard = self._evasion, self._guard
+        if ev is None or guard is None or self.busy:
+            return {}
+        track = ev.track
+        if track.time is None or self.world.time - track.time > track.baseline:
+            return {}
+        ahead = track.ahead(self.world.time - track.time + dt)
+        return {
+            name: (tuple(map(float, ahead[i])), tuple(map(float, guard.orientations[i])))
+            for i, name in enumerate(track.names)
+            if track.moving[i]
+        }
 
     def start_retreat(self, retreat: Retreat) -> None:
         """Begins moving the still arm along ``retreat.path``, outside any subtask (the

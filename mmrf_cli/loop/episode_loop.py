@@ -12,7 +12,7 @@ long as the policy's patience; execution failures of one subtask escalate
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING, Protocol
 
 from mmrf_cli.components.state_evaluator import goal_reached, lost_block
@@ -36,6 +36,10 @@ if TYPE_CHECKING:
 #: How long the loop holds still between two attempts while it waits [s].
 HOLD = 0.25
 
+
+#: How far ahead a moving obstacle is placed for MMRF's verdicts [s]: about the time a
+#: subtask takes to reach where it works (a transit's 1-2 s, a descent's 0.5-1 s).
+PREDICTION = 1.0
 
 #: A verdict that fell is verified again at most this often while an obstacle moves [s]: each
 #: time is a planner cycle, and a hand at 0.3 m/s moves 7.5 cm meanwhile.
@@ -143,6 +147,8 @@ class EpisodeLoop:
         rig, policy = self.rig, self.policy
         numeric = rig.world.numeric_state()
         current, logic = rig.measure(numeric)
+        if policy.follows_obstacles:
+            current = self._ahead(current)
         if rig.audit is not None:
             rig.audit.check(numeric, logic)
         lost = lost_block(rig.scenario.table, current)
@@ -234,6 +240,16 @@ class EpisodeLoop:
             f"is about: {actual[0]} starts, verified",
         )
         return True
+
+    def _ahead(self, current: PlanState) -> PlanState:
+        """``current`` with each obstacle measured moving where it will be
+        :data:`PREDICTION` from now: a hand leaving where the next subtask goes does not hold
+        the arm until it has gone (the guard still watches it, on its measured velocity, and
+        a motion it would stop at once waits: :meth:`_held_back`)."""
+        ahead = self.rig.controller.obstacles_ahead(PREDICTION)
+        if not ahead:
+            return current
+        return replace(current, obstacles={**current.obstacles, **ahead})
 
     def _look_out(self) -> None:
         """While the robot holds still: out of the way of an obstacle coming at the arm."""

@@ -4,6 +4,7 @@ each hold and pause written to the run's trace."""
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from typing import TYPE_CHECKING, Protocol
 
@@ -65,6 +66,7 @@ class Pacer:
         #: Asked every :data:`LOOK` while the robot holds still (the loop's look-out for
         #: obstacles coming at the arm); it may move the arm and step the world.
         self.still: Callable[[], None] | None = None
+        self._looked = -math.inf  # world step of the look-out's last look
         self._contacts = 0  # robot-obstacle contacts logged so far
         self._obstacles = tuple(o.name for o in world.scenario.obstacles)
 
@@ -93,7 +95,9 @@ class Pacer:
     ) -> None:
         """The robot holds still for ``duration`` [s] while the world goes on; the trace
         files the time under ``lane``. ``until``, asked every :data:`LOOK` [s], ends the hold
-        early when it says True."""
+        early when it says True. The look-out (:attr:`still`) looks every :data:`LOOK` of
+        holding still, counted across holds: a run of short pauses (planner cycles a few
+        milliseconds each) must not leave the still arm blind to what comes at it."""
         steps = max(1, round(duration / self.world.time_step))
         every = max(1, round(LOOK / self.world.time_step))
         start = self.log.now()
@@ -104,10 +108,11 @@ class Pacer:
                 self.interfere(ev.do)
             self.step()
             i += 1
+            if self.still is not None and self.world.steps - self._looked >= every:
+                self._looked = self.world.steps
+                self.still()  # a retreat steps the world: the hold ends on time all the same
             if i % every or self.world.steps >= end:
                 continue
-            if self.still is not None:
-                self.still()  # a retreat steps the world: the hold ends on time all the same
             if until is not None and until():
                 break
         self.trace.span(lane, start, self.log.now(), label)

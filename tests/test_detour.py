@@ -10,7 +10,8 @@ import numpy as np
 import pytest
 from conftest import REPO_ROOT
 
-from mmrf_cli.components.robot_controller import ControllerStatus, RobotController
+from mmrf_cli.components.execution_result import ControllerStatus
+from mmrf_cli.components.robot_controller import RobotController
 from mmrf_cli.components.scenario_plan import plan_scenario
 from mmrf_cli.loop.clock import ThinkingClock
 from mmrf_cli.loop.episode import Episode

@@ -8,7 +8,8 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from mmrf_cli.components.robot_controller import ControllerStatus, RobotController
+from mmrf_cli.components.execution_result import ControllerStatus
+from mmrf_cli.components.robot_controller import RobotController
 from mmrf_cli.components.scenario_plan import plan_scenario
 from mmrf_cli.core.obstacle_track import ObstacleTrack
 from mmrf_cli.core.panda import QDDOT_MAX

@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 from conftest import SCENARIOS
 
-from mmrf_cli.components.robot_controller import ControllerStatus, ExecutionResult, RobotController
+from mmrf_cli.components.execution_result import ControllerStatus, ExecutionResult
+from mmrf_cli.components.robot_controller import RobotController
 from mmrf_cli.components.scenario_plan import plan_scenario
 from mmrf_cli.components.state_evaluator import StateEvaluator
 from mmrf_cli.core.geometry import quaternion_yaw, yaw_quaternion

@@ -47,11 +47,10 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Iterator, Sequence
-from dataclasses import dataclass
-from enum import Enum
 
 import numpy as np
 
+from mmrf_cli.components.execution_result import ControllerStatus, ExecutionResult
 from mmrf_cli.core.closing import Closing
 from mmrf_cli.core.geometry import Pose
 from mmrf_cli.core.subtask import Grasp, Subtask
@@ -69,45 +68,6 @@ from mmrf_cli.skills.evasion import EVADE_SPEED, Evasion, Retreat
 from mmrf_cli.skills.execution import OPEN_TIME, ExecutionFailure, Executor, is_open
 from mmrf_cli.skills.guard import ObstacleGuard, would_stop
 from mmrf_cli.skills.registry import skill_of
-
-
-class ControllerStatus(str, Enum):
-    """Where the execution of a subtask stands."""
-
-    RUNNING = "running"
-    DONE = "done"
-    FAILED = "failed"
-
-
-@dataclass(frozen=True)
-class ExecutionResult:
-    """How the execution of one subtask went.
-
-    Attributes:
-        subtask: its written form, ``pick blue``.
-        status: DONE or FAILED.
-        reason: why it failed, naming the subtask ("" when done).
-        duration: simulated time from start to end [s].
-        max_error: largest joint tracking error, max over joints and steps [rad].
-        mean_error: mean over steps of the largest joint error [rad].
-        path_length: joint-space length of the executed arm trajectory [rad].
-        stopped_for: the obstacle the arm stopped short of ("" when none did).
-        doubt: the block whose estimate the failure put in doubt ("" when none).
-    """
-
-    subtask: str
-    status: ControllerStatus
-    reason: str
-    duration: float
-    max_error: float
-    mean_error: float
-    path_length: float
-    stopped_for: str = ""
-    doubt: str = ""
-
-    def __bool__(self) -> bool:
-        """Whether the subtask was done."""
-        return self.status is ControllerStatus.DONE
 
 
 class _KinematicsModel(ClientOwner):

@@ -12,20 +12,22 @@ long as the policy's patience; execution failures of one subtask escalate
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from typing import TYPE_CHECKING, Protocol
 
 from mmrf_cli.components.state_evaluator import goal_reached, lost_block
 from mmrf_cli.core.predicates import Fact
 from mmrf_cli.loop.failure_streak import Escalation, FailureStreak
 from mmrf_cli.loop.in_the_way import known_in_way, still_in_way
+from mmrf_cli.loop.moving_obstacles import MovingObstacles
 from mmrf_cli.loop.obstacle_watch import ObstacleWatch
+from mmrf_cli.loop.pacing import HOLD
 from mmrf_cli.loop.plan_memory import PlanMemory
 from mmrf_cli.loop.subtask_run import SubtaskRunner
 from mmrf_cli.skills.surfaces import table_spots
 
 if TYPE_CHECKING:
-    from mmrf_cli.components.robot_controller import ExecutionResult
+    from mmrf_cli.components.execution_result import ExecutionResult
     from mmrf_cli.components.subtask_planner import CycleResult
     from mmrf_cli.components.tamp_solver import TampResult
     from mmrf_cli.core.subtask import PlanState, Subtask
@@ -33,13 +35,7 @@ if TYPE_CHECKING:
     from mmrf_cli.loop.pacing import Pacer
     from mmrf_cli.loop.rig import Rig
 
-#: How long the loop holds still between two attempts while it waits [s].
-HOLD = 0.25
 
-
-#: How far ahead a moving obstacle is placed for MMRF's verdicts [s]: about the time a
-#: subtask takes to reach where it works (a transit's 1-2 s, a descent's 0.5-1 s).
-PREDICTION = 1.0
 
 #: A verdict that fell is verified again at most this often while an obstacle moves [s]: each
 #: time is a planner cycle, and a hand at 0.3 m/s moves 7.5 cm meanwhile.
@@ -118,9 +114,8 @@ class EpisodeLoop:
         self.streak = FailureStreak()
         self.waiting = Waiting()
         self.watch = ObstacleWatch(rig.world, rig.activity.same_pose)
-        self.pacer.still = self._look_out
-        self._no_way_out = ""  # the obstacle last found coming with no retreat from it
-        self._held_for = ""  # the obstacle a subtask last waited for
+        self.people = MovingObstacles(rig, log, pacer, self.runner, self.watch, policy)
+        self.pacer.still = self.people.look_out
         self.outcome: ExecutionResult | None = None  # of the last subtask run
 
     def run(self) -> None:
@@ -148,7 +143,7 @@ class EpisodeLoop:
         numeric = rig.world.numeric_state()
         current, logic = rig.measure(numeric)
         if policy.follows_obstacles:
-            current = self._ahead(current)
+            current = self.people.ahead(current)
         if rig.audit is not None:
             rig.audit.check(numeric, logic)
         lost = lost_block(rig.scenario.table, current)
@@ -172,7 +167,7 @@ class EpisodeLoop:
         if cycle is None:
             return False  # the robot waited for the planner; look again
         self._audit_wait("planner", not cycle)
-        if not cycle and not self._past_obstacle(actual, cycle, current):
+        if not cycle and not self.people.past(actual, cycle, current):
             return self._infeasible(actual, cycle, current, logic)
         self.waiting.infeasible = None
         return self._start(actual, cycle)
@@ -222,58 +217,6 @@ class EpisodeLoop:
         w.infeasible = None
         return False
 
-    def _past_obstacle(
-        self, actual: tuple[Subtask, ...], cycle: CycleResult, current: PlanState
-    ) -> bool:
-        """Whether the verified subtasks before P_a's infeasible one may start: for a policy
-        that follows obstacles, while one is about (a person's hand, which may be gone by the
-        time the arm gets there). A block in the way stays there; a hand seldom does."""
-        k = cycle.infeasible
-        if not self.policy.follows_obstacles or not k:
-            return False
-        about = self.watch.about(current.obstacles)
-        if not about:
-            return False
-        self.log.log(
-            "motion",
-            f"{actual[k]} infeasible at motion level ({cycle.reason}) while {', '.join(about)} "
-            f"is about: {actual[0]} starts, verified",
-        )
-        return True
-
-    def _ahead(self, current: PlanState) -> PlanState:
-        """``current`` with each obstacle measured moving where it will be
-        :data:`PREDICTION` from now: a hand leaving where the next subtask goes does not hold
-        the arm until it has gone (the guard still watches it, on its measured velocity, and
-        a motion it would stop at once waits: :meth:`_held_back`)."""
-        ahead = self.rig.controller.obstacles_ahead(PREDICTION)
-        if not ahead:
-            return current
-        return replace(current, obstacles={**current.obstacles, **ahead})
-
-    def _look_out(self) -> None:
-        """While the robot holds still: out of the way of an obstacle coming at the arm."""
-        rig = self.rig
-        found = rig.controller.look_out(lambda: rig.measure()[0].held)
-        if found is None:
-            return
-        name, retreat = found
-        if retreat is None:
-            if self._no_way_out != name:
-                self._no_way_out = name
-                self.log.log(
-                    "execution", f"the obstacle {name} comes at the still arm: no retreat is free"
-                )
-            return
-        self._no_way_out = ""
-        d = retreat.direction
-        self.log.log(
-            "execution",
-            f"retreat from the obstacle {name}: the hand moves ({d[0]:+.2f}, {d[1]:+.2f}, "
-            f"{d[2]:+.2f}) for {retreat.duration:.1f} s",
-        )
-        self.runner.evade(retreat)
-
     def _start(self, actual: tuple[Subtask, ...], cycle: CycleResult) -> bool:
         """Runs P_a's first subtask, unless a person acts the moment it would start."""
         rig, first = self.rig, cycle.plan[0]
@@ -282,7 +225,7 @@ class EpisodeLoop:
             for ev in due:
                 self.pacer.interfere(ev.do)
             return False
-        if self.policy.follows_obstacles and self._held_back(first):
+        if self.policy.follows_obstacles and self.people.held_back(first):
             return False
         if rig.audit is not None:
             rig.audit.started()
@@ -305,31 +248,6 @@ class EpisodeLoop:
             self.log.fail(f"{self.failure(first)} (at execution level, after {rig.t:.1f} s)")
             return True
         return not self.policy.after(self, first, actual, step)
-
-    def _held_back(self, first: Subtask) -> bool:
-        """Whether ``first`` waits, the robot holding still, because the guard would stop it
-        at once for an obstacle measured coming into its way: started, it would fail, and the
-        arm would hold where the guard braked it, nearer the obstacle. A transit with
-        re-routing starts all the same: its detour goes around the obstacle."""
-        assert first.motion is not None
-        if self.policy.reroutes and first.motion.segments[0].kind == "transit":
-            return False
-        controller = self.rig.controller
-        halt = controller.would_stop(first)
-        if halt is None:
-            self._held_for = ""
-            return False
-        if self._held_for != halt.obstacle:
-            self._held_for = halt.obstacle
-            self.log.log(
-                "execution",
-                f"{first} waits: the obstacle {halt.obstacle} is coming into its way "
-                f"({halt.ahead:.2f} s into it)",
-            )
-        self.pacer.hold(
-            HOLD, label="obstacle coming", until=lambda: controller.would_stop(first) is None
-        )
-        return True
 
     def failure(self, subtask: Subtask) -> str:
         """How ``subtask`` failed, in its streak: ``pick blue failed 3 times: ...``."""

@@ -19,6 +19,8 @@ if TYPE_CHECKING:
     from mmrf_cli.sim.world import World
 
 
+#: How long the loop holds still between two attempts while it waits [s].
+HOLD = 0.25
 #: How often a hold that may end early looks [s]: as often as the Robot Controller's guard.
 LOOK = LOOK_PERIOD
 

@@ -9,11 +9,11 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from mmrf_cli.components.robot_controller import ControllerStatus
+from mmrf_cli.components.execution_result import ControllerStatus
 from mmrf_cli.skills.viewpoint import Viewpoint
 
 if TYPE_CHECKING:
-    from mmrf_cli.components.robot_controller import ExecutionResult
+    from mmrf_cli.components.execution_result import ExecutionResult
     from mmrf_cli.core.subtask import PlanState, Subtask
     from mmrf_cli.loop.episode_log import EpisodeLog
     from mmrf_cli.loop.pacing import Pacer

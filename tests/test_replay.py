@@ -23,7 +23,7 @@ from mmrf_cli.loop.replay_capture import ReplayCapture
 from mmrf_cli.scenario import Clock
 from mmrf_cli.scenario.loader import load_scenario
 
-pytest.importorskip("mcap")
+pytest.importorskip("mcap", reason="recordings need the replay extra: pip install -e '.[replay]'")
 
 
 @pytest.fixture(scope="module")
@@ -50,7 +50,7 @@ def _final_ends(record):
 
 
 def test_a_rerun_recording_reads_back_with_every_event_subtask_and_final_pose(tmp_path, run):
-    pytest.importorskip("rerun")  # Python 3.11 and newer
+    pytest.importorskip("rerun", reason="rerun-sdk (the replay extra) needs Python 3.11 or newer")
     from rerun.chunk import RrdReader
 
     _, record, log = run

@@ -53,6 +53,7 @@ import numpy as np
 from mmrf_cli.components.execution_result import ControllerStatus, ExecutionResult
 from mmrf_cli.core.closing import Closing
 from mmrf_cli.core.geometry import Pose
+from mmrf_cli.core.obstacle_track import ObstacleTrack
 from mmrf_cli.core.subtask import Grasp, Subtask
 from mmrf_cli.errors import MmrfError
 from mmrf_cli.motion.control_laws import NATURAL_FREQUENCY
@@ -216,33 +217,40 @@ class RobotController(Closing):
         planned) started now, on the moving obstacles' velocities as the look-out last
         measured them (:func:`~mmrf_cli.skills.guard.would_stop`), or None. Nothing is
         measured here: a look-out older than the track's baseline says nothing of now."""
-        ev, guard = self._evasion, self._guard
-        if ev is None or guard is None or self.busy or subtask.motion is None:
+        track = self._recent_track()
+        if track is None or subtask.motion is None:
             return None
-        track = ev.track
-        if track.time is None or self.world.time - track.time > track.baseline:
-            return None
+        assert self._guard is not None
         return would_stop(
-            guard.checker(), track, guard.orientations, subtask.motion, self.speed,
-            self.world.time_step, since=self.world.time - track.time,
+            self._guard.checker(), track, self._guard.orientations, subtask.motion,
+            self.speed, self.world.time_step, since=self.world.time - track.time,
         )
 
     def obstacles_ahead(self, dt: float) -> dict[str, Pose]:
         """While the arm holds still: where each obstacle the look-out last measured moving
         will be ``dt`` [s] from now, its velocity kept (name -> pose); none when the
         look-out's last measurement is older than the track's baseline."""
-        ev, guard = self._evasion, self._guard
-        if ev is None or guard is None or self.busy:
+        track = self._recent_track()
+        if track is None:
             return {}
-        track = ev.track
-        if track.time is None or self.world.time - track.time > track.baseline:
-            return {}
+        assert self._guard is not None
         ahead = track.ahead(self.world.time - track.time + dt)
         return {
-            name: (tuple(map(float, ahead[i])), tuple(map(float, guard.orientations[i])))
+            name: (tuple(map(float, ahead[i])), tuple(map(float, self._guard.orientations[i])))
             for i, name in enumerate(track.names)
             if track.moving[i]
         }
+
+    def _recent_track(self) -> ObstacleTrack | None:
+        """The look-out's obstacle track while the arm holds still, if it measured within
+        the track's baseline; else None."""
+        ev = self._evasion
+        if ev is None or self._guard is None or self.busy:
+            return None
+        track = ev.track
+        if track.time is None or self.world.time - track.time > track.baseline:
+            return None
+        return track
 
     def start_retreat(self, retreat: Retreat) -> None:
         """Begins moving the still arm along ``retreat.path``, outside any subtask (the

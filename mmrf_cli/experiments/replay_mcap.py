@@ -26,6 +26,7 @@ Channels:
 
 from __future__ import annotations
 
+import bisect
 import json
 from pathlib import Path
 from typing import Any
@@ -286,10 +287,10 @@ def _timeline(scene: ReplayScene) -> list[tuple[str, float, dict[str, Any]]]:
     for lane in PLOTTED_LANES:
         for start, end, label in scene.spans(lane):
             changes += [(start, lane, 1.0, label), (end, lane, 0.0, "-")]
-    pauses = sorted(scene.spans("planning") + scene.spans("replan"))
-    infeasible = sorted(e["t"] for e in scene.record["events"]
-                        if "infeasible at motion level" in e["detail"])  # fmt: skip
-    times = sorted({0.0, *(c[0] for c in changes), *(p[1] for p in pauses), *infeasible})
+    pauses = scene.pause_totals()
+    paused_at = [t for t, _ in pauses]
+    infeasible = scene.infeasible_times()
+    times = sorted({0.0, *(c[0] for c in changes), *paused_at, *infeasible})
     state = {lane: 0.0 for lane in PLOTTED_LANES}
     name = "-"
     out = []
@@ -301,8 +302,9 @@ def _timeline(scene: ReplayScene) -> list[tuple[str, float, dict[str, Any]]]:
             state[lane] = v
             if lane == "subtask":
                 name = label
-        paused = sum(e - s for s, e, _ in pauses if e <= t + 1e-9)
-        count = sum(1 for x in infeasible if x <= t + 1e-9)
+        k = bisect.bisect_right(paused_at, t + 1e-9)
+        paused = pauses[k - 1][1] if k else 0.0
+        count = bisect.bisect_right(infeasible, t + 1e-9)
         out.append(("/timeline", t, {**state, "subtask_name": name, "pause": paused,
                                      "infeasible": float(count)}))  # fmt: skip
     return out

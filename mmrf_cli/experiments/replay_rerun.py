@@ -193,21 +193,12 @@ def _timeline(rr, rec, scene: ReplayScene) -> None:
         times = rr.TimeColumn(TIMELINE, duration=scene.log.times)
         rec.send_columns("planner/busy", indexes=[times],
                          columns=rr.Scalars.columns(scalars=scene.log.busy))  # fmt: skip
-    paused = 0.0
-    rec.set_time(TIMELINE, duration=0.0)
-    rec.log("planner/pause", rr.Scalars(0.0))
-    for start, end, _ in sorted(scene.spans("planning") + scene.spans("replan")):
-        paused += end - start
-        rec.set_time(TIMELINE, duration=end)
-        rec.log("planner/pause", rr.Scalars(paused))
-    verdicts = 0
-    rec.set_time(TIMELINE, duration=0.0)
-    rec.log("planner/infeasible", rr.Scalars(0.0))
-    for e in scene.record["events"]:
-        if "infeasible at motion level" in e["detail"]:
-            verdicts += 1
-            rec.set_time(TIMELINE, duration=e["t"])
-            rec.log("planner/infeasible", rr.Scalars(float(verdicts)))
+    verdicts = [(t, float(k)) for k, t in enumerate(scene.infeasible_times(), start=1)]
+    for entity, values in (("planner/pause", scene.pause_totals()),
+                           ("planner/infeasible", verdicts)):  # fmt: skip
+        for t, value in [(0.0, 0.0), *values]:
+            rec.set_time(TIMELINE, duration=t)
+            rec.log(entity, rr.Scalars(value))
 
 
 def _cameras(rr, rec, scene: ReplayScene) -> None:

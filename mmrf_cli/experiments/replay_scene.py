@@ -32,6 +32,8 @@ PATH_RESOLUTION = 0.05
 FINGER = 0.04
 #: JPEG quality of the cameras' frames: markers stay readable, a 960x720 frame about 60 kB.
 JPEG_QUALITY = 80
+#: The words of an infeasible verdict's event.
+INFEASIBLE = "infeasible at motion level"
 #: The timeline's lanes drawn as on/off plots (the others are moments, in the event log).
 PLOTTED_LANES = ("subtask", "planning", "replan", "hold", "retreat", "look")
 
@@ -130,6 +132,19 @@ class ReplayScene:
     def spans(self, lane: str) -> list[tuple[float, float, str]]:
         """(start, end [s], label) of each of the record's spans on ``lane``."""
         return [(s[1], s[2], s[3]) for s in self.record["trace"]["spans"] if s[0] == lane]
+
+    def pause_totals(self) -> list[tuple[float, float]]:
+        """(time [s], the thinking the robot waited for so far [s]) at the end of each
+        planning or replan span, in order."""
+        out, total = [], 0.0
+        for start, end, _ in sorted(self.spans("planning") + self.spans("replan")):
+            total += end - start
+            out.append((end, total))
+        return out
+
+    def infeasible_times(self) -> list[float]:
+        """When each infeasible verdict was logged [s], in order."""
+        return sorted(e["t"] for e in self.record["events"] if INFEASIBLE in e["detail"])
 
     def executed_path(self, start: float, end: float) -> np.ndarray:
         """(K, 3) the grasp point from ``start`` to ``end`` [s] as sampled, a sample either
